@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+project(spbpm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SPBPM_SANITIZE "Build with a sanitizer: address (ASan+UBSan) or thread" "")
+
+# Every dependency is a Debian 12 package (scripts/install-deps.sh).
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+# OpenColorIO's CMake config on Debian 12 points at /include: take it through pkg-config.
+pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(SPBPM_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(SPBPM_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread)
+  add_link_options(-fsanitize=thread)
+endif()
+
+# Where the shipped OpenColorIO config and queues live (overridable at run time
+# with SPBPM_CONFIG_DIR).
+set(SPBPM_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/configs")
+
+add_subdirectory(renderer)
+add_subdirectory(bench)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,18 @@
+#!/bin/sh
+# Renders the Mitsuba 3 references of tests/references/ one after the other,
+# niced and on one thread so that it can run beside a build. Each run can be
+# stopped and started again: finished passes are kept in
+# $TMPDIR/spbpm-make-reference/NAME and are not rendered twice. Raising
+# --passes later extends a reference with more passes of the same kind.
+# Run from the repository root:  nohup sh bench/references/render_references.sh > /tmp/refs.log 2>&1 &
+set -e
+export DRJIT_LIBLLVM_PATH=${DRJIT_LIBLLVM_PATH:-/usr/lib/x86_64-linux-gnu/libLLVM-19.so}
+PY=${PYTHON:-python3}
+# Cornell box: 40 x 1024 spp (about 24 min on one core), estimated error ~0.65 %.
+nice -n 19 $PY bench/references/make_reference.py scenes/cornell-box/scene.yaml \
+    -o tests/references/cornell-box.exr --spp-per-pass 1024 --passes 40 --threads 1 \
+    --png "${TMPDIR:-/tmp}/spbpm-refs-cornell-box.png"
+# Caustics: 60 x 1024 spp (about 50 min on one core), estimated error ~1.2 %.
+nice -n 19 $PY bench/references/make_reference.py scenes/cornell-caustics/scene.yaml \
+    -o tests/references/cornell-caustics.exr --spp-per-pass 1024 --passes 60 --threads 1 \
+    --png "${TMPDIR:-/tmp}/spbpm-refs-cornell-caustics.png"

@@ -1,0 +1,40 @@
+# The renderer library: every step of the method, and the spbpm command on top.
+add_library(spbpm_renderer STATIC
+  core/transform.cpp
+  scene/scene_node.cpp
+  scene/camera.cpp
+  scene/render_settings.cpp
+  scene/scene_loader.cpp
+  geometry/shape.cpp
+  geometry/shape_factories.cpp
+  geometry/geometry.cpp
+  materials/diffuse.cpp
+  materials/dielectric.cpp
+  materials/conductor.cpp
+  materials/registry.cpp
+  lights/area_light.cpp
+  lights/point_lights.cpp
+  lights/infinite_lights.cpp
+  lights/light_sampler.cpp
+  lights/registry.cpp
+  integrators/common/direct_light.cpp
+  integrators/common/film_accumulator.cpp
+  integrators/path/path_tracer.cpp
+  integrators/spbpm/backward_pass.cpp
+  integrators/spbpm/photon_map.cpp
+  integrators/spbpm/spbpm_integrator.cpp
+  integrators/render_loop.cpp
+  output/accuracy.cpp
+  output/atomic_file.cpp
+  output/exr.cpp
+  output/png.cpp
+  output/stats_json.cpp
+)
+target_include_directories(spbpm_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(spbpm_renderer PUBLIC SPBPM_CONFIG_DIR="${SPBPM_CONFIG_DIR}")
+target_link_libraries(spbpm_renderer
+  PUBLIC embree TBB::tbb yaml-cpp Threads::Threads
+  PRIVATE tinyobjloader::tinyobjloader OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json)
+
+add_executable(spbpm app/main.cpp)
+target_link_libraries(spbpm PRIVATE spbpm_renderer CLI11::CLI11)

@@ -1,0 +1,130 @@
+// The spbpm command: `render` a scene to OUT.exr, OUT.png and OUT.json, or
+// `compare` two images with the accuracy metric.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include "integrators/render_loop.h"
+#include "output/accuracy.h"
+#include "output/exr.h"
+#include "output/png.h"
+#include "output/stats_json.h"
+#include "scene/scene.h"
+
+namespace spbpm {
+namespace {
+
+struct RenderOptions {
+    std::string scene, output;
+    std::optional<double> timeLimit, accuracy;
+    std::optional<int64_t> iterations;
+    std::optional<int> threads;
+    std::optional<std::string> method, integrator;
+    std::optional<uint64_t> seed;
+    bool quiet = false;
+};
+
+std::string ocioConfig() {
+    const char* dir = std::getenv("SPBPM_CONFIG_DIR");
+    return std::string(dir ? dir : SPBPM_CONFIG_DIR) + "/ocio/config.ocio";
+}
+
+std::string withExtension(const std::string& path, const std::string& ext) {
+    return std::filesystem::path(path).replace_extension(ext).string();
+}
+
+std::string si(double v) {
+    char buf[32];
+    if (v >= 1e9) std::snprintf(buf, sizeof buf, "%.2fG", v / 1e9);
+    else if (v >= 1e6) std::snprintf(buf, sizeof buf, "%.2fM", v / 1e6);
+    else if (v >= 1e3) std::snprintf(buf, sizeof buf, "%.1fk", v / 1e3);
+    else std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+}
+
+/// The one-line progress display, redrawn in place on a terminal.
+void showProgress(const RenderStats& s) {
+    double t = std::max(s.seconds, 1e-9);
+    std::fprintf(stderr, "\r%s  it %lld  %.1fs  %s rays/s (%s fwd/s)  err %s   ", s.integrator.c_str(),
+                 (long long)s.iterations, s.seconds, si(double(s.counts.totalRays()) / t).c_str(),
+                 si(double(s.counts.forwardRays) / t).c_str(),
+                 std::isfinite(s.estimatedError) && s.estimatedError > 0
+                     ? (std::to_string(s.estimatedError * 100).substr(0, 5) + "%").c_str()
+                     : "-");
+    std::fflush(stderr);
+}
+
+int runRender(const RenderOptions& o) {
+    auto scene = Scene::load(o.scene);
+    RenderSettings settings = scene->settings;
+    if (o.timeLimit) settings.timeLimit = *o.timeLimit;
+    if (o.accuracy) settings.accuracy = *o.accuracy;
+    if (o.iterations) settings.iterations = *o.iterations;
+    if (o.threads) settings.threads = *o.threads;
+    if (o.method) settings.method = *o.method;
+    if (o.integrator) settings.integrator = *o.integrator;
+    if (o.seed) settings.seed = *o.seed;
+
+    FilmAccumulator film(scene->film.width, scene->film.height);
+    bool terminal = !o.quiet && isatty(STDERR_FILENO);
+    RenderStats stats = renderProgressively(*scene, settings, film, terminal ? ProgressCallback(showProgress) : nullptr);
+    if (terminal) std::fprintf(stderr, "\n");
+
+    FloatImage image = film.image();
+    writeExr(o.output, image);
+    writePng(withExtension(o.output, ".png"), image, ocioConfig());
+    writeStatsJson(withExtension(o.output, ".json"), stats, o.scene);
+    if (stats.counts.rejectedSamples > 0)
+        std::fprintf(stderr, "spbpm: %llu samples were NaN or infinite and were left out\n",
+                     (unsigned long long)stats.counts.rejectedSamples);
+    return 0;
+}
+
+int runCompare(const std::string& a, const std::string& reference) {
+    FloatImage img = readExr(a), ref = readExr(reference);
+    double error = relativeRmsError(img, ref);
+    double meanRatio = meanLuminance(img) / meanLuminance(ref);
+    std::printf("relative_rms_error %.6f\nmean_luminance_ratio %.6f\n", error, meanRatio);
+    return 0;
+}
+
+}  // namespace
+}  // namespace spbpm
+
+int main(int argc, char** argv) {
+    using namespace spbpm;
+    CLI::App app{"spbpm: stochastic progressive backward photon mapping"};
+    app.require_subcommand(1);
+
+    RenderOptions r;
+    CLI::App* render = app.add_subcommand("render", "Render a scene to OUT.exr, OUT.png and OUT.json");
+    render->add_option("scene", r.scene, "Scene file (YAML)")->required();
+    render->add_option("-o,--output", r.output, "Output EXR path")->required();
+    render->add_option("--time-limit", r.timeLimit, "Seconds; stop then whatever the accuracy");
+    render->add_option("--accuracy", r.accuracy, "Stop once the estimated relative error is at or below this");
+    render->add_option("--iterations", r.iterations, "Stop after this many iterations");
+    render->add_option("--threads", r.threads, "Threads (0 = every core)");
+    render->add_option("--method", r.method, "Parallelization: sync | async | semisync");
+    render->add_option("--integrator", r.integrator, "spbpm (default) | pt (plain path tracer)");
+    render->add_option("--seed", r.seed, "Random seed");
+    render->add_flag("-q,--quiet", r.quiet, "No progress line");
+
+    std::string image, reference;
+    CLI::App* compare = app.add_subcommand("compare", "Accuracy metric of an image against a reference");
+    compare->add_option("image", image)->required();
+    compare->add_option("reference", reference)->required();
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        if (*render) return runRender(r);
+        return runCompare(image, reference);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "spbpm: %s\n", e.what());
+        return 1;
+    }
+}

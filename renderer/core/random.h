@@ -1,0 +1,39 @@
+// PCG32 (O'Neill 2014): small state, good statistics, independent streams.
+#pragma once
+#include <cstdint>
+
+namespace spbpm {
+
+class Rng {
+public:
+    explicit Rng(uint64_t seed = 0, uint64_t stream = 0) { seedWith(seed, stream); }
+
+    void seedWith(uint64_t seed, uint64_t stream) {
+        state_ = 0;
+        inc_ = (stream << 1u) | 1u;
+        nextUint();
+        state_ += mix(seed);
+        nextUint();
+    }
+
+    uint32_t nextUint() {
+        uint64_t old = state_;
+        state_ = old * 6364136223846793005ULL + inc_;
+        auto xorshifted = uint32_t(((old >> 18u) ^ old) >> 27u);
+        auto rot = uint32_t(old >> 59u);
+        return (xorshifted >> rot) | (xorshifted << ((~rot + 1u) & 31));
+    }
+
+    /// Uniform in [0, 1), never 1.
+    float uniform() { return float(nextUint() >> 8) * 0x1p-24f; }
+
+private:
+    static uint64_t mix(uint64_t v) {  // splitmix64 finalizer: decorrelates nearby seeds
+        v = (v ^ (v >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        v = (v ^ (v >> 27)) * 0x94d049bb133111ebULL;
+        return v ^ (v >> 31);
+    }
+    uint64_t state_ = 0, inc_ = 1;
+};
+
+}  // namespace spbpm

@@ -1,0 +1,132 @@
+#include "geometry/geometry.h"
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include "materials/material.h"
+
+namespace spbpm {
+namespace {
+
+void throwOnEmbreeError(RTCDevice device, const char* what) {
+    RTCError e = rtcGetDeviceError(device);
+    if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree: ") + what + " failed (error " + std::to_string(int(e)) + ")");
+}
+
+/// Occlusion filter of null surfaces: a shadow ray passes through them.
+void passThrough(const RTCFilterFunctionNArguments* args) {
+    for (unsigned i = 0; i < args->N; ++i) args->valid[i] = 0;
+}
+
+RTCGeometry makeTriangles(RTCDevice device, const TriangleMesh& m) {
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                          3 * sizeof(float), m.positions.size()));
+    std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(Vec3));
+    auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                               3 * sizeof(uint32_t), m.triangleCount()));
+    std::memcpy(idx, m.indices.data(), m.indices.size() * sizeof(uint32_t));
+    return g;
+}
+
+RTCGeometry makeSphere(RTCDevice device, const Sphere& s) {
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                                          4 * sizeof(float), 1));
+    v[0] = s.center.x; v[1] = s.center.y; v[2] = s.center.z; v[3] = s.radius;
+    return g;
+}
+
+}  // namespace
+
+Geometry::Geometry(const std::vector<Shape>& shapes) : shapes_(shapes) {
+    device_ = rtcNewDevice(nullptr);
+    if (!device_) throw std::runtime_error("Embree: cannot create a device");
+    scene_ = rtcNewScene(device_);
+    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+    for (unsigned id = 0; id < shapes.size(); ++id) {
+        const Shape& shape = shapes[id];
+        RTCGeometry g = std::holds_alternative<Sphere>(shape.geometry)
+                            ? makeSphere(device_, std::get<Sphere>(shape.geometry))
+                            : makeTriangles(device_, std::get<TriangleMesh>(shape.geometry));
+        if (shape.material->isNull()) rtcSetGeometryOccludedFilterFunction(g, &passThrough);
+        rtcCommitGeometry(g);
+        rtcAttachGeometryByID(scene_, g, id);
+        rtcReleaseGeometry(g);
+        bounds_.extend(shape.bounds());
+    }
+    rtcCommitScene(scene_);
+    throwOnEmbreeError(device_, "building the scene");
+}
+
+Geometry::~Geometry() {
+    rtcReleaseScene(scene_);
+    rtcReleaseDevice(device_);
+}
+
+std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh{};
+    rh.ray.org_x = ray.o.x; rh.ray.org_y = ray.o.y; rh.ray.org_z = ray.o.z;
+    rh.ray.dir_x = ray.d.x; rh.ray.dir_y = ray.d.y; rh.ray.dir_z = ray.d.z;
+    rh.ray.tnear = 0;
+    rh.ray.tfar = ray.tMax;
+    rh.ray.mask = ~0u;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_, &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    const Shape& shape = shapes_[rh.hit.geomID];
+    SurfaceHit hit = std::holds_alternative<Sphere>(shape.geometry)
+                         ? hitOnSphere(shape, ray, rh.ray.tfar)
+                         : hitOnTriangles(shape, rh.hit.primID, rh.hit.u, rh.hit.v);
+    hit.t = rh.ray.tfar;
+    hit.shape = &shape;
+    hit.primitive = rh.hit.primID;
+    return hit;
+}
+
+bool Geometry::occluded(const Ray& ray) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRay r{};
+    r.org_x = ray.o.x; r.org_y = ray.o.y; r.org_z = ray.o.z;
+    r.dir_x = ray.d.x; r.dir_y = ray.d.y; r.dir_z = ray.d.z;
+    r.tnear = 0;
+    r.tfar = ray.tMax;
+    r.mask = ~0u;
+    rtcOccluded1(scene_, &context, &r);
+    return r.tfar < 0;  // Embree sets tfar to -inf on a hit
+}
+
+/// The hit point from the barycentrics (exact to a few ulps of the vertices),
+/// the front normal from the winding, the shading normal from the vertex normals.
+SurfaceHit Geometry::hitOnTriangles(const Shape& shape, uint32_t prim, float u, float v) const {
+    const auto& m = std::get<TriangleMesh>(shape.geometry);
+    uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
+    Vec3 a = m.positions[i0], b = m.positions[i1], c = m.positions[i2];
+    SurfaceHit hit;
+    hit.p = a * (1 - u - v) + b * u + c * v;
+    hit.ng = normalize(cross(b - a, c - a));
+    hit.ns = hit.ng;
+    if (!m.normals.empty()) {
+        Vec3 n = m.normals[i0] * (1 - u - v) + m.normals[i1] * u + m.normals[i2] * v;
+        if (lengthSquared(n) > 0) hit.ns = faceForward(normalize(n), hit.ng);
+    }
+    hit.offsetScale = kRelativeOffset * std::max(magnitude(a), std::max(magnitude(b), magnitude(c)));
+    return hit;
+}
+
+/// The hit point re-projected onto the sphere, which removes the error of o + t d.
+SurfaceHit Geometry::hitOnSphere(const Shape& shape, const Ray& ray, float t) const {
+    const auto& s = std::get<Sphere>(shape.geometry);
+    Vec3 n = normalize(ray.o + ray.d * t - s.center);
+    SurfaceHit hit;
+    hit.p = s.center + n * s.radius;
+    hit.ng = hit.ns = n;
+    hit.offsetScale = kRelativeOffset * (magnitude(s.center) + s.radius);
+    return hit;
+}
+
+}  // namespace spbpm

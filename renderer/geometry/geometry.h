@@ -1,0 +1,43 @@
+// The scene's surfaces on Embree 3: one Embree geometry per shape, its ID the
+// shape's index. Null-material shapes are invisible to shadow rays.
+#pragma once
+#include <embree3/rtcore.h>
+#include <optional>
+#include <vector>
+#include "geometry/shape.h"
+#include "geometry/surface_hit.h"
+
+namespace spbpm {
+
+struct Ray {
+    Vec3 o, d;  // d need not be unit length: t is measured in units of |d|
+    float tMax = INFINITY;
+};
+
+class Geometry {
+public:
+    /// shapes must outlive the Geometry and stay where they are.
+    explicit Geometry(const std::vector<Shape>& shapes);
+    ~Geometry();
+    Geometry(const Geometry&) = delete;
+    Geometry& operator=(const Geometry&) = delete;
+
+    std::optional<SurfaceHit> intersect(const Ray& ray) const;
+    /// True when anything but a null surface lies on the ray in (0, tMax).
+    bool occluded(const Ray& ray) const;
+    /// A shadow ray between two points, each already offset from its surface.
+    bool occluded(Vec3 from, Vec3 to) const { return occluded(Ray{from, to - from, 1.0f}); }
+
+    Bounds3 bounds() const { return bounds_; }
+
+private:
+    SurfaceHit hitOnTriangles(const Shape& shape, uint32_t prim, float u, float v) const;
+    SurfaceHit hitOnSphere(const Shape& shape, const Ray& ray, float t) const;
+
+    const std::vector<Shape>& shapes_;
+    RTCDevice device_ = nullptr;
+    RTCScene scene_ = nullptr;
+    Bounds3 bounds_;
+};
+
+}  // namespace spbpm

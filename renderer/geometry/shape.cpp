@@ -1,0 +1,65 @@
+#include "geometry/shape.h"
+#include <cmath>
+#include "core/warp.h"
+#include "geometry/surface_hit.h"
+
+namespace spbpm {
+namespace {
+
+double triangleArea(const TriangleMesh& m, size_t i) {
+    Vec3 a = m.positions[m.indices[3 * i]], b = m.positions[m.indices[3 * i + 1]],
+         c = m.positions[m.indices[3 * i + 2]];
+    return 0.5 * double(length(cross(b - a, c - a)));
+}
+
+template <typename... F>
+struct Overloaded : F... { using F::operator()...; };
+
+}  // namespace
+
+Bounds3 Shape::bounds() const {
+    Bounds3 b;
+    std::visit(Overloaded{
+                   [&](const TriangleMesh& m) { for (Vec3 p : m.positions) b.extend(p); },
+                   [&](const Sphere& s) { b.extend(s.center - Vec3(s.radius)); b.extend(s.center + Vec3(s.radius)); },
+               },
+               geometry);
+    return b;
+}
+
+double Shape::area() const {
+    return std::visit(Overloaded{
+                          [&](const TriangleMesh&) { return triangleAreas_.total(); },
+                          [&](const Sphere& s) { return 4 * M_PI * double(s.radius) * s.radius; },
+                      },
+                      geometry);
+}
+
+float Shape::offsetScale() const {
+    Bounds3 b = bounds();
+    return kRelativeOffset * std::max(magnitude(b.lower), magnitude(b.upper));
+}
+
+void Shape::prepareSampling() {
+    if (auto* m = std::get_if<TriangleMesh>(&geometry)) {
+        std::vector<double> areas(m->triangleCount());
+        for (size_t i = 0; i < areas.size(); ++i) areas[i] = triangleArea(*m, i);
+        triangleAreas_ = Distribution1D(areas);
+    }
+}
+
+SurfacePoint Shape::sampleArea(Vec2 u, float uPrimitive) const {
+    if (const auto* s = std::get_if<Sphere>(&geometry)) {
+        Vec3 n = sampleUniformSphere(u);
+        return {s->center + n * s->radius, n};
+    }
+    const auto& m = std::get<TriangleMesh>(geometry);
+    size_t i = triangleAreas_.sample(uPrimitive);
+    Vec3 a = m.positions[m.indices[3 * i]], b = m.positions[m.indices[3 * i + 1]],
+         c = m.positions[m.indices[3 * i + 2]];
+    Vec2 bary = sampleUniformTriangle(u);
+    Vec3 p = a * bary.x + b * bary.y + c * (1 - bary.x - bary.y);
+    return {p, normalize(cross(b - a, c - a))};
+}
+
+}  // namespace spbpm

@@ -1,0 +1,64 @@
+// A shape of the scene: its geometry in world space, what it is made of, and
+// whether it emits. Rectangles, cubes, disks and OBJ meshes become triangle
+// meshes; spheres stay exact.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+#include "core/distribution.h"
+#include "core/rgb.h"
+#include "core/vector.h"
+
+namespace spbpm {
+
+class Material;
+class AreaLight;
+class SceneNode;
+
+struct TriangleMesh {
+    std::vector<Vec3> positions;
+    std::vector<Vec3> normals;       // per vertex, optional: they shade, the winding decides the front
+    std::vector<uint32_t> indices;   // three per triangle, counter-clockwise seen from the front
+    size_t triangleCount() const { return indices.size() / 3; }
+};
+
+struct Sphere {
+    Vec3 center;
+    float radius = 1;
+};
+
+/// A point drawn on a shape's surface, with its front normal.
+struct SurfacePoint {
+    Vec3 p, n;
+};
+
+struct Shape {
+    std::string name;  // for messages
+    std::variant<TriangleMesh, Sphere> geometry;
+    const Material* material = nullptr;
+    Rgb emission;            // radiance leaving the front side (both with twoSided)
+    bool twoSided = false;
+    const AreaLight* light = nullptr;  // set when emission is non-zero
+    int interior = -1, exterior = -1;  // media indices, -1 for none
+
+    bool isEmitter() const { return !emission.isBlack(); }
+    Bounds3 bounds() const;
+    double area() const;
+    /// The step that leaves any point of this shape's surface (see offsetOrigin).
+    float offsetScale() const;
+    /// Uniform by area: pdf = 1 / area().
+    SurfacePoint sampleArea(Vec2 u, float uPrimitive) const;
+    /// Prepares area sampling (the triangle distribution); call once geometry is final.
+    void prepareSampling();
+
+private:
+    Distribution1D triangleAreas_;
+};
+
+using ShapeFactory = void (*)(const SceneNode& node, Shape& shape);
+/// The registry of shape `type:` names: nullptr for an unknown type. A factory
+/// reads its own keys and sets shape.geometry in world space.
+ShapeFactory findShapeFactory(const std::string& type);
+
+}  // namespace spbpm

@@ -1,0 +1,59 @@
+#include "integrators/render_loop.h"
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include "integrators/common/timer.h"
+#include "integrators/integrator.h"
+
+namespace spbpm {
+namespace {
+
+/// The error estimate needs a few iterations in every bucket before it means much.
+constexpr int64_t kMinIterationsForAccuracy = 4 * FilmAccumulator::kBuckets;
+constexpr double kProgressInterval = 0.5;  // seconds
+
+}  // namespace
+
+RenderStats renderProgressively(const Scene& scene, const RenderSettings& settings, FilmAccumulator& film,
+                                const ProgressCallback& progress) {
+    int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+    auto integrator = makeIntegrator(scene, settings);
+
+    RenderStats stats;
+    stats.integrator = settings.integrator;
+    stats.method = settings.method;
+    stats.threads = threads;
+    Timer clock;
+    double lastIteration = 0, lastReport = 0, lastErrorCheck = 0;
+    while (true) {
+        Timer iterationClock;
+        integrator->iterate(film.iterations(), film, stats.counts, stats.time);
+        lastIteration = iterationClock.seconds();
+        stats.iterations = film.iterations();
+        stats.seconds = clock.seconds();
+
+        bool checkError = settings.accuracy && stats.iterations >= kMinIterationsForAccuracy &&
+                          stats.seconds - lastErrorCheck >= kProgressInterval;
+        if (checkError) {
+            stats.estimatedError = film.estimatedError();
+            lastErrorCheck = stats.seconds;
+        }
+        if (settings.iterations && stats.iterations >= *settings.iterations) {
+            stats.stopReason = "iterations";
+        } else if (checkError && stats.estimatedError <= *settings.accuracy) {
+            stats.stopReason = "accuracy";
+        } else if (stats.seconds + lastIteration > settings.timeLimit) {
+            stats.stopReason = "time_limit";  // another iteration would pass the limit
+        }
+        if (progress && (!stats.stopReason.empty() || stats.seconds - lastReport >= kProgressInterval)) {
+            if (!checkError && stats.iterations >= FilmAccumulator::kBuckets) stats.estimatedError = film.estimatedError();
+            progress(stats);
+            lastReport = stats.seconds;
+        }
+        if (!stats.stopReason.empty()) break;
+    }
+    stats.estimatedError = film.estimatedError();
+    return stats;
+}
+
+}  // namespace spbpm

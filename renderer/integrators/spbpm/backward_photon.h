@@ -1,0 +1,34 @@
+// A backward photon (a visible point): where a backward path from the camera
+// first met a non-specular surface, with what forward rays need to add their
+// light to its pixel.
+#pragma once
+#include <cstdint>
+#include "core/rgb.h"
+#include "geometry/surface_hit.h"
+
+namespace spbpm {
+
+class Material;
+
+struct BackwardPhoton {
+    Vec3 p;
+    Vec3 ng, ns;          // geometric and shading normals, both on the side of wo
+    Vec3 wo;              // towards the previous vertex of the backward path
+    Rgb beta;             // backward-path throughput: importance / pdf up to here
+    const Material* material = nullptr;
+    float radius2 = 0;    // this iteration's squared radius
+    uint32_t pixel = 0;     // film pixel
+    uint32_t slot = 0;      // position of that pixel in the iteration's list of traced pixels
+    uint16_t segments = 0;  // path segments from the camera to here
+
+    /// The surface as a hit record, for evaluating the material.
+    SurfaceHit surface() const {
+        SurfaceHit h;
+        h.p = p;
+        h.ng = ng;
+        h.ns = ns;
+        return h;
+    }
+};
+
+}  // namespace spbpm

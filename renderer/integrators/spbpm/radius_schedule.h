@@ -1,0 +1,20 @@
+// The progressive radius of probabilistic PPM (Knaus and Zwicker 2011):
+//   r_i^2 = r_1^2 * prod_{k=1}^{i-1} (k + alpha) / (k + 1),
+// which makes the average of iterations 1..n converge: the variance of each
+// iteration grows only as its kernel shrinks, and both bias and variance of the
+// average vanish. It depends on the global iteration index alone, so a resumed or
+// split render follows the same sequence.
+#pragma once
+#include <cmath>
+#include <cstdint>
+
+namespace spbpm {
+
+/// r_i^2 / r_1^2 for 1-based iteration i, in closed form through the log-gamma
+/// function: prod_{k=1}^{i-1} (k + alpha)/(k + 1) = Gamma(i + alpha) / (Gamma(1 + alpha) Gamma(i + 1)).
+inline double radiusSquaredFactor(int64_t i, double alpha) {
+    auto n = double(i);
+    return std::exp(std::lgamma(n + alpha) - std::lgamma(1 + alpha) - std::lgamma(n + 1));
+}
+
+}  // namespace spbpm

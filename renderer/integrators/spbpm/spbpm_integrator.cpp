@@ -1,0 +1,71 @@
+#include "integrators/spbpm/spbpm_integrator.h"
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+#include <cmath>
+#include <numeric>
+#include "core/warp.h"
+#include "integrators/common/timer.h"
+#include "integrators/path/path_tracer.h"
+#include "integrators/spbpm/radius_schedule.h"
+
+namespace spbpm {
+
+SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const RenderSettings& settings)
+    : scene_(scene), settings_(settings), backward_(scene, settings), forward_(scene, settings),
+      pixels_(size_t(scene.film.pixelCount())),
+      forwardRaysPerIteration_(uint64_t(std::ceil(settings.forwardRaysPerPixel * scene.film.pixelCount()))) {
+    std::iota(pixels_.begin(), pixels_.end(), 0u);
+}
+
+void SpbpmIntegrator::iterate(int64_t index, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) {
+    const double radius2Factor = radiusSquaredFactor(index + 1, settings_.alpha);
+    Timer timer;
+
+    // 1. Backward paths: direct light, and the backward photons.
+    BackwardPass::Result backward = backward_.trace(pixels_, index, radius2Factor, counts);
+    time.backward += timer.seconds();
+    timer.reset();
+
+    // 2. The backward photon map and its acceleration structure.
+    map_.build(std::move(backward.photons));
+    time.mapBuild += timer.seconds();
+    timer.reset();
+
+    // 3. Forward rays from the lights, depositing into the map.
+    tbb::combinable<RayCounts> local;
+    tbb::parallel_for(tbb::blocked_range<uint64_t>(0, forwardRaysPerIteration_, 1024),
+                      [&](const tbb::blocked_range<uint64_t>& r) {
+                          RayCounts& c = local.local();
+                          for (uint64_t k = r.begin(); k != r.end(); ++k)
+                              forward_.trace(index, k, c, [&](const ForwardHit& hit) {
+                                  map_.deposit(hit, settings_.maxDepth, c);
+                              });
+                      });
+    local.combine_each([&](const RayCounts& c) { counts += c; });
+    map_.countForwardRays(forwardRaysPerIteration_);
+    time.forward += timer.seconds();
+    timer.reset();
+
+    // 4. Image forming: L = Le_seen + Ld + beta / (N pi r^2) * sum Phi f.
+    std::vector<Rgb>& L = backward.direct;
+    const auto& photons = map_.photons();
+    const double n = double(map_.forwardRays());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, photons.size()), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t j = r.begin(); j != r.end(); ++j) {
+            const BackwardPhoton& ph = photons[j];
+            L[ph.slot] += ph.beta * map_.flux(j) * float(1.0 / (n * M_PI * double(ph.radius2)));
+        }
+    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels_.size()), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) film.add(pixels_[i], index, L[i]);
+    });
+    film.endIteration();
+    time.imageForming += timer.seconds();
+}
+
+std::unique_ptr<Integrator> makeIntegrator(const Scene& scene, const RenderSettings& settings) {
+    if (settings.integrator == "pt") return std::make_unique<PathTracer>(scene, settings);
+    return std::make_unique<SpbpmIntegrator>(scene, settings);
+}
+
+}  // namespace spbpm

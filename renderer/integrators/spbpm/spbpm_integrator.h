@@ -1,0 +1,26 @@
+// Stochastic progressive backward photon mapping: one iteration is the paper's
+// four steps, over the pixels of a mask (here the whole image).
+#pragma once
+#include "integrators/integrator.h"
+#include "integrators/spbpm/backward_pass.h"
+#include "integrators/spbpm/forward_pass.h"
+#include "integrators/spbpm/photon_map.h"
+
+namespace spbpm {
+
+class SpbpmIntegrator final : public Integrator {
+public:
+    SpbpmIntegrator(const Scene& scene, const RenderSettings& settings);
+    void iterate(int64_t index, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
+
+private:
+    const Scene& scene_;
+    const RenderSettings& settings_;
+    BackwardPass backward_;
+    ForwardPass forward_;
+    BackwardPhotonMap map_;
+    std::vector<uint32_t> pixels_;
+    uint64_t forwardRaysPerIteration_;
+};
+
+}  // namespace spbpm

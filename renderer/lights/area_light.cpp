@@ -1,0 +1,55 @@
+#include "lights/area_light.h"
+#include <cmath>
+#include "core/frame.h"
+#include "core/warp.h"
+
+namespace spbpm {
+
+float AreaLight::pdfLi(Vec3 ref, const SurfaceHit& onLight) const {
+    Vec3 d = onLight.p - ref;
+    float cosLight = std::abs(dot(onLight.ng, normalize(d)));
+    if (cosLight == 0) return 0;
+    // area density 1/A converted to solid angle: d^2 / (|cos theta_l| A)
+    return float(lengthSquared(d) / (cosLight * shape_.area()));
+}
+
+std::optional<LightSample> AreaLight::sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const {
+    SurfacePoint s = shape_.sampleArea(u, uPrimitive);
+    Vec3 d = s.p - ref;
+    float dist2 = lengthSquared(d);
+    if (dist2 == 0) return std::nullopt;
+    Vec3 wi = d / std::sqrt(dist2);
+    if (!emits(s.n, -wi)) return std::nullopt;
+    float cosLight = std::abs(dot(s.n, wi));
+    LightSample ls;
+    ls.wi = wi;
+    ls.target = s.p + faceForward(s.n, -wi) * shape_.offsetScale();
+    ls.Li = shape_.emission;
+    ls.pdf = float(dist2 / (cosLight * shape_.area()));
+    return ls;
+}
+
+std::optional<EmissionSample> AreaLight::sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const {
+    SurfacePoint s = shape_.sampleArea(uPosition, uPrimitive);
+    Vec3 n = s.n;
+    if (shape_.twoSided) {  // pick a side with probability 1/2, reusing the direction sample
+        if (uDirection.x < 0.5f) {
+            n = -n;
+            uDirection.x *= 2;
+        } else {
+            uDirection.x = 2 * uDirection.x - 1;
+        }
+    }
+    Vec3 local = sampleCosineHemisphere(uDirection);
+    if (local.z <= 0) return std::nullopt;
+    Vec3 d = Frame(n).toWorld(local);
+    // Phi = Le cos / ((1/A) (cos/pi) p(side)) = Le pi A / p(side)
+    float sides = shape_.twoSided ? 2.0f : 1.0f;
+    return EmissionSample{s.p + n * shape_.offsetScale(), d, shape_.emission * float(kPi * shape_.area() * sides)};
+}
+
+Rgb AreaLight::power() const {
+    return shape_.emission * float(kPi * shape_.area() * (shape_.twoSided ? 2 : 1));
+}
+
+}  // namespace spbpm

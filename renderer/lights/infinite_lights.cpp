@@ -1,0 +1,68 @@
+#include "lights/infinite_lights.h"
+#include <cmath>
+#include "core/warp.h"
+#include "scene/scene_node.h"
+
+namespace spbpm {
+namespace {
+
+/// A forward ray travelling along d from a disk of the scene sphere's radius, just
+/// outside the sphere, perpendicular to d: p(y_0) = 1 / (pi R^2).
+Vec3 originOnDisk(const SceneSphere& s, Vec3 d, Vec2 u) {
+    Vec2 disk = sampleUniformDisk(u);
+    Frame f(d);
+    return s.center + (f.s * disk.x + f.t * disk.y - d) * s.radius;
+}
+
+float diskArea(const SceneSphere& s) { return kPi * s.radius * s.radius; }
+
+LightSample towardsInfinity(Vec3 ref, Vec3 wi, Rgb Li, float pdf, bool delta) {
+    LightSample ls;
+    ls.wi = wi;
+    ls.target = ref + wi;
+    ls.infinite = true;
+    ls.Li = Li;
+    ls.pdf = pdf;
+    ls.delta = delta;
+    return ls;
+}
+
+}  // namespace
+
+std::unique_ptr<Light> DirectionalLight::create(const SceneNode& node) {
+    Vec3 d = node.getVec3("direction");
+    if (lengthSquared(d) == 0) node.failAt("direction", "must not be zero");
+    auto light = std::make_unique<DirectionalLight>(d, node.getRgbIn("irradiance", Rgb(1), 0, INFINITY));
+    node.finish();
+    return light;
+}
+
+std::optional<LightSample> DirectionalLight::sampleLi(Vec3 ref, Vec2, float) const {
+    return towardsInfinity(ref, -direction_, irradiance_, 1, true);
+}
+
+std::optional<EmissionSample> DirectionalLight::sampleEmission(Vec2 uPosition, Vec2, float) const {
+    return EmissionSample{originOnDisk(sphere_, direction_, uPosition), direction_, irradiance_ * diskArea(sphere_)};
+}
+
+Rgb DirectionalLight::power() const { return irradiance_ * diskArea(sphere_); }
+
+std::unique_ptr<Light> ConstantEnvironment::create(const SceneNode& node) {
+    auto light = std::make_unique<ConstantEnvironment>(node.getRgbIn("radiance", Rgb(1), 0, INFINITY));
+    node.finish();
+    return light;
+}
+
+std::optional<LightSample> ConstantEnvironment::sampleLi(Vec3 ref, Vec2 u, float) const {
+    return towardsInfinity(ref, sampleUniformSphere(u), radiance_, pdfLi(), false);
+}
+
+std::optional<EmissionSample> ConstantEnvironment::sampleEmission(Vec2 uPosition, Vec2 uDirection, float) const {
+    Vec3 d = sampleUniformSphere(uDirection);
+    // Phi = L / (p(w) p(y)) = L 4 pi pi R^2
+    return EmissionSample{originOnDisk(sphere_, d, uPosition), d, radiance_ * (diskArea(sphere_) / uniformSpherePdf())};
+}
+
+Rgb ConstantEnvironment::power() const { return radiance_ * (diskArea(sphere_) / uniformSpherePdf()); }
+
+}  // namespace spbpm

@@ -1,0 +1,52 @@
+// A source of light. Two queries serve the two halves of the method: sampleLi for
+// direct light at a backward-path vertex, sampleEmission for forward rays.
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include "core/rgb.h"
+#include "core/vector.h"
+
+namespace spbpm {
+
+class SceneNode;
+
+/// Incident light at a reference point from one sampled point (or direction) of a light.
+struct LightSample {
+    Vec3 wi;             // unit direction from the reference point towards the light
+    Vec3 target;         // shadow-ray end, already stepped off the light's surface
+    bool infinite = false;  // target is a direction at infinity: test wi unbounded
+    Rgb Li;              // incident radiance (or intensity / d^2 for a point light)
+    float pdf = 0;       // solid-angle density of wi; 1 for delta lights
+    bool delta = false;
+};
+
+/// A forward ray leaving a light, with the flux it carries:
+/// Phi_0 = Le |cos theta_0| / (p(y_0) p(w_0)), the light's selection not included.
+struct EmissionSample {
+    Vec3 o, d;
+    Rgb flux;
+};
+
+/// The sphere that bounds the scene, for lights at infinity.
+struct SceneSphere {
+    Vec3 center;
+    float radius = 1;
+};
+
+class Light {
+public:
+    virtual ~Light() = default;
+    virtual std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const = 0;
+    virtual std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const = 0;
+    /// Total emitted flux, for choosing lights in proportion to power.
+    virtual Rgb power() const = 0;
+    /// Lights at infinity learn the scene's extent once the geometry is known.
+    virtual void setSceneSphere(const SceneSphere&) {}
+};
+
+using LightFactory = std::unique_ptr<Light> (*)(const SceneNode&);
+/// The registry of `lights:` types (area lights come from shapes' emission instead).
+LightFactory findLightFactory(const std::string& type);
+
+}  // namespace spbpm

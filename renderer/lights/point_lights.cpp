@@ -1,0 +1,81 @@
+#include "lights/point_lights.h"
+#include <cmath>
+#include "core/warp.h"
+#include "scene/scene_node.h"
+
+namespace spbpm {
+namespace {
+
+/// Shared by the point and the spot light: light from a point, falling with 1/d^2.
+std::optional<LightSample> fromPoint(Vec3 position, Vec3 ref, Rgb intensityTowardsRef) {
+    Vec3 d = position - ref;
+    float dist2 = lengthSquared(d);
+    if (dist2 == 0 || intensityTowardsRef.isBlack()) return std::nullopt;
+    LightSample ls;
+    ls.wi = d / std::sqrt(dist2);
+    ls.target = position;
+    ls.Li = intensityTowardsRef / dist2;
+    ls.pdf = 1;
+    ls.delta = true;
+    return ls;
+}
+
+}  // namespace
+
+std::unique_ptr<Light> PointLight::create(const SceneNode& node) {
+    auto light = std::make_unique<PointLight>(node.getVec3("position"), node.getRgbIn("intensity", Rgb(1), 0, INFINITY));
+    node.finish();
+    return light;
+}
+
+std::optional<LightSample> PointLight::sampleLi(Vec3 ref, Vec2, float) const {
+    return fromPoint(position_, ref, intensity_);
+}
+
+std::optional<EmissionSample> PointLight::sampleEmission(Vec2, Vec2 uDirection, float) const {
+    return EmissionSample{position_, sampleUniformSphere(uDirection), intensity_ / uniformSpherePdf()};
+}
+
+Rgb PointLight::power() const { return intensity_ * (4 * kPi); }
+
+SpotLight::SpotLight(Vec3 position, Vec3 target, Rgb intensity, float cutoffDegrees, float beamWidthDegrees)
+    : position_(position), frame_(normalize(target - position)), intensity_(intensity),
+      cutoff_(cutoffDegrees * kPi / 180), beamWidth_(beamWidthDegrees * kPi / 180),
+      cosCutoff_(std::cos(cutoff_)), cosBeamWidth_(std::cos(beamWidth_)) {}
+
+std::unique_ptr<Light> SpotLight::create(const SceneNode& node) {
+    Vec3 position = node.getVec3("position");
+    Vec3 target = node.getVec3("target");
+    if (lengthSquared(target - position) == 0) node.failAt("target", "must differ from position");
+    Rgb intensity = node.getRgbIn("intensity", Rgb(1), 0, INFINITY);
+    auto cutoff = float(node.getNumberIn("cutoff_angle", 20, 1e-3, 90));
+    auto beam = float(node.getNumberIn("beam_width", cutoff * 0.75, 0, 90));
+    if (beam > cutoff) node.failAt("beam_width", "must not exceed cutoff_angle");
+    node.finish();
+    return std::make_unique<SpotLight>(position, target, intensity, cutoff, beam);
+}
+
+float SpotLight::falloff(Vec3 w) const {
+    float cosTheta = dot(w, frame_.n);
+    if (cosTheta <= cosCutoff_) return 0;
+    if (cosTheta >= cosBeamWidth_) return 1;
+    return (cutoff_ - std::acos(cosTheta)) / (cutoff_ - beamWidth_);
+}
+
+std::optional<LightSample> SpotLight::sampleLi(Vec3 ref, Vec2, float) const {
+    return fromPoint(position_, ref, intensity_ * falloff(normalize(ref - position_)));
+}
+
+std::optional<EmissionSample> SpotLight::sampleEmission(Vec2, Vec2 uDirection, float) const {
+    Vec3 d = frame_.toWorld(sampleUniformCone(uDirection, cosCutoff_));
+    float f = falloff(d);
+    if (f == 0) return std::nullopt;
+    return EmissionSample{position_, d, intensity_ * (f / uniformConePdf(cosCutoff_))};
+}
+
+Rgb SpotLight::power() const {
+    // integral of the falloff over the sphere, approximated by the middle of the ramp
+    return intensity_ * (2 * kPi * (1 - std::cos((cutoff_ + beamWidth_) / 2)));
+}
+
+}  // namespace spbpm

@@ -1,0 +1,26 @@
+#include "materials/dielectric.h"
+#include "materials/fresnel.h"
+#include "scene/scene_node.h"
+
+namespace spbpm {
+
+std::unique_ptr<Material> Dielectric::create(const SceneNode& node) {
+    double ior = node.getNumberIn("ior", 1.5046, 1e-3, 1e3);
+    double extIor = node.getNumberIn("ext_ior", 1.0, 1e-3, 1e3);
+    node.finish();
+    return std::make_unique<Dielectric>(float(ior), float(extIor));
+}
+
+std::optional<BsdfSample> Dielectric::sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2,
+                                             Transport mode) const {
+    float cosO = dot(wo, hit.ns);
+    float reflectance = fresnelDielectric(cosO, eta_);
+    if (uLobe < reflectance)
+        return BsdfSample{reflect(wo, hit.ns), Rgb(1), reflectance, true};
+    auto t = refract(wo, hit.ns, eta_);
+    if (!t) return std::nullopt;  // only reached by rounding: reflectance was 1
+    float scale = mode == Transport::Radiance ? 1 / (t->etaRelative * t->etaRelative) : 1;
+    return BsdfSample{t->wt, Rgb(scale), 1 - reflectance, true};
+}
+
+}  // namespace spbpm

@@ -1,0 +1,39 @@
+#include "materials/diffuse.h"
+#include "core/warp.h"
+#include "scene/scene_node.h"
+
+namespace spbpm {
+namespace {
+
+/// Reflection needs wo and wi on the same side of the geometric surface (no light
+/// through a wall), and on the same side of the shading normal (no negative cosine).
+bool sameSide(const SurfaceHit& hit, Vec3 wo, Vec3 wi) {
+    return dot(wo, hit.ng) * dot(wi, hit.ng) > 0 && dot(wo, hit.ns) * dot(wi, hit.ns) > 0;
+}
+
+}  // namespace
+
+std::unique_ptr<Material> Diffuse::create(const SceneNode& node) {
+    Rgb rho = node.getRgbIn("reflectance", Rgb(0.5f), 0.0f, 1.0f);
+    node.finish();
+    return std::make_unique<Diffuse>(rho);
+}
+
+Rgb Diffuse::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
+    return sameSide(hit, wo, wi) ? reflectance_ * kInvPi : Rgb(0);
+}
+
+float Diffuse::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
+    return sameSide(hit, wo, wi) ? cosineHemispherePdf(std::abs(dot(wi, hit.ns))) : 0;
+}
+
+std::optional<BsdfSample> Diffuse::sample(const SurfaceHit& hit, Vec3 wo, float, Vec2 u, Transport) const {
+    Vec3 n = faceForward(hit.ns, wo);
+    Vec3 local = sampleCosineHemisphere(u);
+    Vec3 wi = Frame(n).toWorld(local);
+    if (!sameSide(hit, wo, wi) || local.z <= 0) return std::nullopt;
+    // f |cos| / pdf = (rho / pi) cos / (cos / pi) = rho
+    return BsdfSample{wi, reflectance_, cosineHemispherePdf(local.z), false};
+}
+
+}  // namespace spbpm

@@ -1,0 +1,23 @@
+// Lambertian reflection, two-sided: f = rho / pi on whichever side wo lies.
+#pragma once
+#include "materials/material.h"
+
+namespace spbpm {
+
+class Diffuse final : public Material {
+public:
+    explicit Diffuse(Rgb reflectance) : reflectance_(reflectance) {}
+    static std::unique_ptr<Material> create(const SceneNode& node);
+
+    Kind kind() const override { return Kind::Diffuse; }
+    Rgb eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const override;
+    float pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const override;
+    std::optional<BsdfSample> sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u,
+                                     Transport mode) const override;
+    Rgb reflectance() const { return reflectance_; }
+
+private:
+    Rgb reflectance_;
+};
+
+}  // namespace spbpm

@@ -1,0 +1,47 @@
+// Fresnel reflectance and refraction for smooth dielectric interfaces.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include "core/vector.h"
+
+namespace spbpm {
+
+/// Unpolarized Fresnel reflectance for light arriving at cosThetaI (> 0 on the side
+/// the normal points to) at an interface with relative IOR eta = n_inside / n_outside.
+inline float fresnelDielectric(float cosThetaI, float eta) {
+    cosThetaI = std::clamp(cosThetaI, -1.0f, 1.0f);
+    if (cosThetaI < 0) {
+        eta = 1 / eta;
+        cosThetaI = -cosThetaI;
+    }
+    float sin2ThetaT = (1 - cosThetaI * cosThetaI) / (eta * eta);
+    if (sin2ThetaT >= 1) return 1;  // total internal reflection
+    float cosThetaT = std::sqrt(std::max(0.0f, 1 - sin2ThetaT));
+    float rParallel = (eta * cosThetaI - cosThetaT) / (eta * cosThetaI + cosThetaT);
+    float rPerpendicular = (cosThetaI - eta * cosThetaT) / (cosThetaI + eta * cosThetaT);
+    return (rParallel * rParallel + rPerpendicular * rPerpendicular) / 2;
+}
+
+struct Refraction {
+    Vec3 wt;
+    float etaRelative;  // n_transmitted / n_incident
+};
+
+/// Snell's law: the direction transmitted from wi (pointing away from the surface)
+/// through the interface with normal n and eta = n_inside / n_outside;
+/// empty under total internal reflection.
+inline std::optional<Refraction> refract(Vec3 wi, Vec3 n, float eta) {
+    float cosThetaI = dot(n, wi);
+    if (cosThetaI < 0) {
+        eta = 1 / eta;
+        cosThetaI = -cosThetaI;
+        n = -n;
+    }
+    float sin2ThetaT = std::max(0.0f, 1 - cosThetaI * cosThetaI) / (eta * eta);
+    if (sin2ThetaT >= 1) return std::nullopt;
+    float cosThetaT = std::sqrt(1 - sin2ThetaT);
+    return Refraction{normalize(-wi / eta + (cosThetaI / eta - cosThetaT) * n), eta};
+}
+
+}  // namespace spbpm

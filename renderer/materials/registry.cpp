@@ -1,0 +1,28 @@
+// The material registry: `type:` names to constructors.
+#include <map>
+#include <string>
+#include "materials/conductor.h"
+#include "materials/dielectric.h"
+#include "materials/diffuse.h"
+#include "materials/null_material.h"
+#include "scene/scene_node.h"
+
+namespace spbpm {
+
+std::unique_ptr<Material> NullMaterial::create(const SceneNode& node) {
+    node.finish();
+    return std::make_unique<NullMaterial>();
+}
+
+MaterialFactory findMaterialFactory(const std::string& type) {
+    static const std::map<std::string, MaterialFactory> registry = {
+        {"diffuse", &Diffuse::create},
+        {"dielectric", &Dielectric::create},
+        {"conductor", &Conductor::create},
+        {"null", &NullMaterial::create},
+    };
+    auto it = registry.find(type);
+    return it == registry.end() ? nullptr : it->second;
+}
+
+}  // namespace spbpm

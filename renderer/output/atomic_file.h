@@ -1,0 +1,15 @@
+// All-or-nothing file output: readers of `path` see the old file or the complete
+// new one, never a partial write, even if the writer throws or the process dies.
+#pragma once
+#include <functional>
+#include <string>
+
+namespace spbpm {
+
+/// Calls write(tmpPath) with tmpPath = path + ".tmp." + pid in the same folder,
+/// flushes it to disk and renames it onto `path`. If `write` throws, the
+/// temporary is removed, `path` is left untouched and the exception propagates.
+void writeFileAtomically(const std::string& path,
+                         const std::function<void(const std::string& tmpPath)>& write);
+
+}  // namespace spbpm

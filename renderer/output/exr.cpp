@@ -1,0 +1,96 @@
+#include "output/exr.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+
+#include <cstddef>
+#include <set>
+#include <stdexcept>
+
+#include "output/atomic_file.h"
+
+namespace spbpm {
+
+namespace {
+
+constexpr const char* kRgbNames[3] = {"R", "G", "B"};
+
+// Slice over component c of the interleaved Rgb pixels covering `window`.
+Imf::Slice rgbSlice(const Rgb* pixels, int c, const Imath::Box2i& window) {
+    constexpr size_t offsets[3] = {offsetof(Rgb, r), offsetof(Rgb, g), offsetof(Rgb, b)};
+    const size_t width = size_t(window.max.x - window.min.x + 1);
+    return Imf::Slice::Make(Imf::FLOAT, reinterpret_cast<const char*>(pixels) + offsets[c],
+                            window, sizeof(Rgb), sizeof(Rgb) * width);
+}
+
+// Throws if the beauty and extra planes do not make one well-formed image.
+void checkWritable(const FloatImage& beauty, const std::vector<NamedChannel>& extra) {
+    const size_t count = size_t(beauty.width) * beauty.height;
+    if (beauty.width <= 0 || beauty.height <= 0 || beauty.pixels.size() != count)
+        throw std::runtime_error("image is empty or its pixel count does not match its size");
+    std::set<std::string> names(std::begin(kRgbNames), std::end(kRgbNames));
+    for (const NamedChannel& c : extra) {
+        if (c.name.empty() || !names.insert(c.name).second)
+            throw std::runtime_error("channel name '" + c.name + "' is empty or repeated");
+        if (c.values.size() != count)
+            throw std::runtime_error("channel '" + c.name + "' holds " +
+                                     std::to_string(c.values.size()) + " values, not " +
+                                     std::to_string(count));
+    }
+}
+
+}  // namespace
+
+void writeExr(const std::string& path, const FloatImage& beauty,
+              const std::vector<NamedChannel>& extra) {
+    try {
+        checkWritable(beauty, extra);
+        Imf::Header header(beauty.width, beauty.height);
+        header.compression() = Imf::ZIP_COMPRESSION;
+        const Imath::Box2i window = header.dataWindow();
+
+        Imf::FrameBuffer frame;
+        for (int c = 0; c < 3; ++c) {
+            header.channels().insert(kRgbNames[c], Imf::Channel(Imf::FLOAT));
+            frame.insert(kRgbNames[c], rgbSlice(beauty.pixels.data(), c, window));
+        }
+        for (const NamedChannel& ch : extra) {
+            header.channels().insert(ch.name, Imf::Channel(Imf::FLOAT));
+            frame.insert(ch.name, Imf::Slice::Make(Imf::FLOAT, ch.values.data(), window));
+        }
+
+        writeFileAtomically(path, [&](const std::string& tmpPath) {
+            Imf::OutputFile file(tmpPath.c_str(), header);
+            file.setFrameBuffer(frame);
+            file.writePixels(beauty.height);
+        });
+    } catch (const std::exception& e) {
+        throw std::runtime_error("cannot write EXR '" + path + "': " + e.what());
+    }
+}
+
+FloatImage readExr(const std::string& path) {
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imf::Header& header = file.header();
+        for (const char* name : kRgbNames)
+            if (!header.channels().findChannel(name))
+                throw std::runtime_error(std::string("no channel ") + name);
+
+        const Imath::Box2i window = header.dataWindow();
+        FloatImage image(window.max.x - window.min.x + 1, window.max.y - window.min.y + 1);
+        Imf::FrameBuffer frame;
+        for (int c = 0; c < 3; ++c)
+            frame.insert(kRgbNames[c], rgbSlice(image.pixels.data(), c, window));
+        file.setFrameBuffer(frame);
+        file.readPixels(window.min.y, window.max.y);
+        return image;
+    } catch (const std::exception& e) {
+        throw std::runtime_error("cannot read EXR '" + path + "': " + e.what());
+    }
+}
+
+}  // namespace spbpm

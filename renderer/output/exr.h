@@ -1,0 +1,21 @@
+// OpenEXR output and input of linear float images.
+#pragma once
+#include <string>
+#include <vector>
+#include "output/image.h"
+
+namespace spbpm {
+
+/// Writes float32 channels R, G, B (the beauty) plus one channel per `extra`,
+/// named as given, ZIP-compressed, atomically. Each extra plane must hold
+/// width * height values and no two channels may share a name.
+/// Throws std::runtime_error naming `path` and the reason.
+void writeExr(const std::string& path, const FloatImage& beauty,
+              const std::vector<NamedChannel>& extra = {});
+
+/// Reads channels R, G and B (converted to float) of a scanline or tiled EXR.
+/// Throws std::runtime_error naming `path` and the reason, for a missing,
+/// unreadable or corrupt file or one without all of R, G and B.
+FloatImage readExr(const std::string& path);
+
+}  // namespace spbpm

@@ -1,0 +1,74 @@
+#include "output/png.h"
+
+#include <OpenColorIO/OpenColorIO.h>
+#include <png.h>
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "output/atomic_file.h"
+
+namespace OCIO = OCIO_NAMESPACE;
+
+namespace spbpm {
+
+namespace {
+
+uint8_t toByte(float v) {
+    if (!(v > 0)) return 0;  // also NaN
+    if (v >= 1) return 255;
+    return uint8_t(std::lround(v * 255.0f));
+}
+
+}  // namespace
+
+FloatImage linearToDisplay(const FloatImage& linear, const std::string& ocioConfigPath) {
+    try {
+        OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(ocioConfigPath.c_str());
+        config->validate();
+        const char* display = config->getDefaultDisplay();
+        OCIO::DisplayViewTransformRcPtr transform = OCIO::DisplayViewTransform::Create();
+        transform->setSrc(OCIO::ROLE_SCENE_LINEAR);
+        transform->setDisplay(display);
+        transform->setView(config->getDefaultView(display));
+
+        FloatImage out = linear;
+        if (out.pixels.empty()) return out;
+        // Rgb is three packed floats, so the pixels are an interleaved RGB buffer.
+        static_assert(sizeof(Rgb) == 3 * sizeof(float));
+        OCIO::PackedImageDesc desc(&out.pixels[0].r, out.width, out.height, 3);
+        config->getProcessor(transform)->getDefaultCPUProcessor()->apply(desc);
+        return out;
+    } catch (const OCIO::Exception& e) {
+        throw std::runtime_error("OpenColorIO config '" + ocioConfigPath + "': " + e.what());
+    }
+}
+
+void writePng(const std::string& path, const FloatImage& linear, const std::string& ocioConfigPath) {
+    try {
+        if (linear.width <= 0 || linear.height <= 0 ||
+            linear.pixels.size() != size_t(linear.width) * linear.height)
+            throw std::runtime_error("image is empty or its pixel count does not match its size");
+        const FloatImage display = linearToDisplay(linear, ocioConfigPath);
+        std::vector<uint8_t> bytes;
+        bytes.reserve(display.pixels.size() * 3);
+        for (const Rgb& p : display.pixels)
+            for (int c = 0; c < 3; ++c) bytes.push_back(toByte(p[c]));
+
+        writeFileAtomically(path, [&](const std::string& tmpPath) {
+            png_image image{};
+            image.version = PNG_IMAGE_VERSION;
+            image.width = png_uint_32(display.width);
+            image.height = png_uint_32(display.height);
+            image.format = PNG_FORMAT_RGB;  // 8-bit, tagged sRGB
+            if (!png_image_write_to_file(&image, tmpPath.c_str(), 0, bytes.data(), 0, nullptr))
+                throw std::runtime_error(image.message);
+        });
+    } catch (const std::exception& e) {
+        throw std::runtime_error("cannot write PNG '" + path + "': " + e.what());
+    }
+}
+
+}  // namespace spbpm

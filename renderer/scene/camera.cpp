@@ -1,0 +1,53 @@
+#include "scene/camera.h"
+#include <cmath>
+#include "scene/scene_node.h"
+
+namespace spbpm {
+
+Camera::Camera(const Transform& cameraToWorld, float fovDegrees, char fovAxis, int width, int height)
+    : toWorld_(cameraToWorld), origin_(cameraToWorld.point({0, 0, 0})),
+      invWidth_(1.0f / width), invHeight_(1.0f / height) {
+    float tanHalf = std::tan(fovDegrees * float(M_PI) / 360);
+    float aspect = float(width) / float(height);
+    bool alongX = fovAxis == 'x' || (fovAxis == 's' && width <= height) || (fovAxis == 'l' && width >= height);
+    tanHalfX_ = alongX ? tanHalf : tanHalf * aspect;
+    tanHalfY_ = alongX ? tanHalf / aspect : tanHalf;
+    pixelAngle_ = 2 * tanHalfX_ / float(width);
+}
+
+Camera Camera::create(const SceneNode& node, int width, int height) {
+    std::string type = node.getString("type", "perspective");
+    if (type != "perspective") node.failAt("type", "unknown camera type '" + type + "' (perspective)");
+    auto fov = float(node.getNumberIn("fov", 39.3077, 1e-3, 179.9));
+    std::string axis = node.getString("fov_axis", "x");
+    char axisCode;
+    if (axis == "x") axisCode = 'x';
+    else if (axis == "y") axisCode = 'y';
+    else if (axis == "smaller") axisCode = 's';
+    else if (axis == "larger") axisCode = 'l';
+    else node.failAt("fov_axis", "must be x, y, smaller or larger, got '" + axis + "'");
+
+    Transform toWorld;
+    if (auto lookAt = node.optionalChild("look_at")) {
+        Vec3 origin = lookAt->getVec3("origin"), target = lookAt->getVec3("target"), up = lookAt->getVec3("up", {0, 1, 0});
+        lookAt->finish();
+        try {
+            toWorld = Transform::lookAt(origin, target, up);
+        } catch (const std::invalid_argument& e) {
+            lookAt->fail(e.what());
+        }
+    } else {
+        toWorld = node.getTransform("transform");
+    }
+    if (node.has("medium")) node.failAt("medium", "participating media are not supported by this version of spbpm");
+    node.finish();
+    return Camera(toWorld, fov, axisCode, width, height);
+}
+
+Ray Camera::generateRay(float x, float y) const {
+    // local frame: +x right, +y up, +z forward
+    Vec3 local{(2 * x * invWidth_ - 1) * tanHalfX_, (1 - 2 * y * invHeight_) * tanHalfY_, 1};
+    return Ray{origin_, normalize(toWorld_.vector(local))};
+}
+
+}  // namespace spbpm

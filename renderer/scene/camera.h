@@ -1,0 +1,36 @@
+// The perspective camera of the spec: pixel (0, 0) is the top-left pixel, the
+// image's right is normalize(target - origin) x up, and each camera sample is
+// uniform within its pixel (a box filter).
+#pragma once
+#include "core/transform.h"
+#include "geometry/geometry.h"
+
+namespace spbpm {
+
+class SceneNode;
+
+class Camera {
+public:
+    Camera() = default;
+    Camera(const Transform& cameraToWorld, float fovDegrees, char fovAxis, int width, int height);
+    static Camera create(const SceneNode& node, int width, int height);
+
+    /// The ray through film position (x, y) in pixels, (0, 0) the top-left corner.
+    Ray generateRay(float x, float y) const;
+    Vec3 position() const { return origin_; }
+    /// The angle one pixel subtends at the image centre, in radians: the footprint
+    /// of a pixel at distance d is about d * pixelAngle().
+    float pixelAngle() const { return pixelAngle_; }
+    int medium() const { return medium_; }
+    void setMedium(int medium) { medium_ = medium; }
+
+private:
+    Transform toWorld_;
+    Vec3 origin_;
+    float tanHalfX_ = 1, tanHalfY_ = 1;
+    float invWidth_ = 1, invHeight_ = 1;
+    float pixelAngle_ = 0;
+    int medium_ = -1;
+};
+
+}  // namespace spbpm

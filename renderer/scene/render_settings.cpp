@@ -1,0 +1,25 @@
+#include "scene/render_settings.h"
+#include <cmath>
+#include "scene/scene_node.h"
+
+namespace spbpm {
+
+void RenderSettings::read(const SceneNode& node) {
+    integrator = node.getString("integrator", integrator);
+    if (integrator != "spbpm" && integrator != "pt") node.failAt("integrator", "must be spbpm or pt, got '" + integrator + "'");
+    method = node.getString("method", method);
+    if (method != "sync" && method != "async" && method != "semisync")
+        node.failAt("method", "must be sync, async or semisync, got '" + method + "'");
+    threads = node.getInt("threads", threads, 0, 4096);
+    if (node.has("accuracy")) accuracy = node.getNumberIn("accuracy", 0, 1e-6, 10);
+    timeLimit = node.getNumberIn("time_limit", timeLimit, 0, 1e9);
+    if (node.has("iterations")) iterations = node.getInt("iterations", 1, 1, 2000000000);
+    maxDepth = node.getInt("max_depth", maxDepth, 1, 100000);
+    seed = uint64_t(node.getNumberIn("seed", double(seed), 0, 9007199254740992.0));
+    forwardRaysPerPixel = node.getNumberIn("forward_rays_per_pixel", forwardRaysPerPixel, 1e-3, 1e4);
+    alpha = node.getNumberIn("alpha", alpha, 0.01, 0.99);
+    initialRadiusPixels = node.getNumberIn("initial_radius", initialRadiusPixels, 1e-3, 1e3);
+    node.finish();
+}
+
+}  // namespace spbpm

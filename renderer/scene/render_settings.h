@@ -1,0 +1,31 @@
+// The `render:` block of a scene; each key can also be set on the command line,
+// and the command line wins.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace spbpm {
+
+class SceneNode;
+
+struct RenderSettings {
+    std::string integrator = "spbpm";  // spbpm | pt
+    std::string method = "semisync";   // sync | async | semisync
+    int threads = 0;                   // 0 = every core
+    std::optional<double> accuracy;    // stop once the estimated error is at or below this
+    double timeLimit = 600;            // seconds
+    std::optional<int64_t> iterations; // stop after this many iterations (or pt samples per pixel)
+    int maxDepth = 64;
+    uint64_t seed = 1;
+
+    // SPBPM's own settings (extensions of the spec)
+    double forwardRaysPerPixel = 2.0;  // forward rays per iteration, per pixel of the image
+    double alpha = 2.0 / 3.0;          // radius reduction of probabilistic PPM
+    double initialRadiusPixels = 1.5;  // r_1 in pixel footprints at the backward photon
+
+    /// Reads the keys present in node into *this (leaving the others as they are).
+    void read(const SceneNode& node);
+};
+
+}  // namespace spbpm

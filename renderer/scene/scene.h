@@ -1,0 +1,51 @@
+// Everything a render needs, built from a scene file: camera and film, the
+// materials, shapes and their Embree geometry, the lights and their sampler, and
+// the render settings.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+#include "geometry/geometry.h"
+#include "geometry/shape.h"
+#include "lights/area_light.h"
+#include "lights/infinite_lights.h"
+#include "lights/light_sampler.h"
+#include "materials/material.h"
+#include "scene/camera.h"
+#include "scene/render_settings.h"
+
+namespace spbpm {
+
+struct Film {
+    int width = 256, height = 256;
+    int pixelCount() const { return width * height; }
+};
+
+class Scene {
+public:
+    /// Loads and validates a scene file; throws SceneError naming file, line and key.
+    static std::unique_ptr<Scene> load(const std::string& path);
+    /// The same from text (tests); fileName is used in messages and for relative paths.
+    static std::unique_ptr<Scene> fromText(const std::string& text, const std::string& fileName);
+
+    Film film;
+    Camera camera;
+    RenderSettings settings;
+    std::vector<std::unique_ptr<Material>> materials;
+    std::vector<Shape> shapes;
+    std::vector<std::unique_ptr<Light>> lights;  // area lights included
+    /// The constant environments among the lights (radiance seen by escaping rays).
+    std::vector<const ConstantEnvironment*> environments;
+    LightSampler lightSampler;
+    std::unique_ptr<Geometry> geometry;
+    SceneSphere sphere;
+
+    /// Radiance from every environment in direction w (escaping rays).
+    Rgb environmentRadiance() const;
+
+private:
+    Scene() = default;
+    void finalize();
+};
+
+}  // namespace spbpm

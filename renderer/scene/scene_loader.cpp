@@ -1,0 +1,124 @@
+// Scene::load: the scene file's top-level sections, each object built by its
+// registered factory from its own description.
+#include <map>
+#include "materials/diffuse.h"
+#include "scene/scene.h"
+#include "scene/scene_node.h"
+
+namespace spbpm {
+namespace {
+
+using MaterialTable = std::map<std::string, const Material*>;
+
+void checkTopLevelKeys(const SceneNode& root) {
+    for (const char* later : {"media"}) {
+        if (root.has(later)) root.failAt(later, "participating media are not supported by this version of spbpm");
+    }
+    root.finish();
+}
+
+Film readFilm(const SceneNode& node) {
+    Film film;
+    film.width = node.getInt("width", film.width, 1, 65536);
+    film.height = node.getInt("height", film.height, 1, 65536);
+    node.finish();
+    return film;
+}
+
+std::string typeOf(const SceneNode& node) { return node.getString("type"); }
+
+MaterialTable readMaterials(const SceneNode& section, std::vector<std::unique_ptr<Material>>& out) {
+    MaterialTable table;
+    for (const auto& [name, node] : section.entries()) {
+        std::string type = typeOf(node);
+        MaterialFactory factory = findMaterialFactory(type);
+        if (!factory) node.failAt("type", "unknown material type '" + type + "' (diffuse, dielectric, conductor, null)");
+        out.push_back(factory(node));
+        table[name] = out.back().get();
+    }
+    return table;
+}
+
+Shape readShape(const SceneNode& node, const MaterialTable& materials, const Material* fallback) {
+    Shape shape;
+    std::string type = typeOf(node);
+    ShapeFactory factory = findShapeFactory(type);
+    if (!factory) node.failAt("type", "unknown shape type '" + type + "' (rectangle, cube, sphere, disk, obj)");
+    shape.name = node.getString("name", type + " at line " + std::to_string(node.location().line));
+    shape.material = fallback;
+    if (node.has("material")) {
+        std::string name = node.getString("material");
+        auto it = materials.find(name);
+        if (it == materials.end()) node.failAt("material", "no material is named '" + name + "'");
+        shape.material = it->second;
+    }
+    shape.emission = node.getRgbIn("emission", Rgb(0), 0, INFINITY);
+    shape.twoSided = node.getBool("two_sided", false);
+    for (const char* key : {"interior", "exterior"})
+        if (node.has(key)) node.failAt(key, "participating media are not supported by this version of spbpm");
+    factory(node, shape);
+    node.finish();
+    return shape;
+}
+
+}  // namespace
+
+std::unique_ptr<Scene> Scene::load(const std::string& path) { return fromText("", path); }
+
+std::unique_ptr<Scene> Scene::fromText(const std::string& text, const std::string& fileName) {
+    SceneNode root = text.empty() ? SceneNode::loadFile(fileName) : SceneNode::parse(text, fileName);
+    std::unique_ptr<Scene> scene(new Scene());
+    if (auto film = root.optionalChild("film")) scene->film = readFilm(*film);
+    scene->camera = Camera::create(root.child("camera"), scene->film.width, scene->film.height);
+    if (auto render = root.optionalChild("render")) scene->settings.read(*render);
+
+    MaterialTable materials;
+    if (auto section = root.optionalChild("materials")) materials = readMaterials(*section, scene->materials);
+    scene->materials.push_back(std::make_unique<Diffuse>(Rgb(0.5f)));  // for shapes that name none
+    const Material* fallback = scene->materials.back().get();
+
+    SceneNode shapes = root.child("shapes");
+    for (const SceneNode& node : shapes.elements()) scene->shapes.push_back(readShape(node, materials, fallback));
+    if (scene->shapes.empty()) shapes.fail("a scene needs at least one shape");
+
+    if (auto section = root.optionalChild("lights")) {
+        for (const SceneNode& node : section->elements()) {
+            std::string type = typeOf(node);
+            LightFactory factory = findLightFactory(type);
+            if (!factory) node.failAt("type", "unknown light type '" + type + "' (point, spot, directional, constant)");
+            scene->lights.push_back(factory(node));
+        }
+    }
+    checkTopLevelKeys(root);
+    scene->finalize();
+    return scene;
+}
+
+void Scene::finalize() {
+    for (Shape& shape : shapes) {
+        shape.prepareSampling();
+        if (shape.isEmitter()) {
+            lights.push_back(std::make_unique<AreaLight>(shape));
+            shape.light = static_cast<const AreaLight*>(lights.back().get());
+        }
+    }
+    geometry = std::make_unique<Geometry>(shapes);
+    Bounds3 b = geometry->bounds();
+    sphere.center = b.center();
+    sphere.radius = std::max(length(b.diagonal()) * 0.5f, 1e-6f) * 1.001f;
+    std::vector<const Light*> all;
+    for (auto& light : lights) {
+        light->setSceneSphere(sphere);
+        all.push_back(light.get());
+        if (auto* env = dynamic_cast<const ConstantEnvironment*>(light.get())) environments.push_back(env);
+    }
+    lightSampler = LightSampler(all);
+}
+
+Rgb Scene::environmentRadiance() const {
+    Rgb L;
+    for (const ConstantEnvironment* env : environments) L += env->Le();
+    return L;
+}
+
+}  // namespace spbpm

@@ -1,0 +1,88 @@
+// A YAML mapping from a scene file, read the way a scene object validates itself:
+// each typed getter checks type and range, remembers the key as used, and every
+// error names file, line, column and the key's full path. Once an object has read
+// what it knows, finish() rejects any key it did not read.
+#pragma once
+#include <yaml-cpp/yaml.h>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+#include "core/rgb.h"
+#include "core/transform.h"
+#include "core/vector.h"
+#include "scene/scene_error.h"
+
+namespace spbpm {
+
+class SceneNode {
+public:
+    /// Parses a whole file; YAML syntax errors become SceneErrors with their position.
+    static SceneNode loadFile(const std::string& path);
+    static SceneNode parse(const std::string& text, const std::string& fileName);
+
+    SceneNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);
+
+    const std::string& file() const { return *file_; }
+    const std::string& path() const { return path_; }
+    SourceLocation location() const;
+    /// The folder of the scene file, for resolving relative paths ("" for the cwd).
+    std::string directory() const;
+    std::string resolvePath(const std::string& relative) const;
+
+    bool isMap() const { return node_.IsMap(); }
+    bool isSequence() const { return node_.IsSequence(); }
+    bool has(const std::string& key) const;
+
+    /// The value under key, which must exist; marks it used.
+    SceneNode child(const std::string& key) const;
+    std::optional<SceneNode> optionalChild(const std::string& key) const;
+    /// The elements of a sequence.
+    std::vector<SceneNode> elements() const;
+    /// The (key, value) pairs of a mapping, in file order, all marked used.
+    std::vector<std::pair<std::string, SceneNode>> entries() const;
+
+    // Typed values of this node itself.
+    std::string asString() const;
+    double asNumber() const;
+    bool asBool() const;
+    Vec3 asVec3() const;
+    /// A colour: [r, g, b] or a single number v meaning [v, v, v].
+    Rgb asRgb() const;
+    Transform asTransform() const;
+
+    // Typed values under a key, with a default when absent.
+    std::string getString(const std::string& key) const;
+    std::string getString(const std::string& key, const std::string& fallback) const;
+    double getNumber(const std::string& key) const;
+    double getNumber(const std::string& key, double fallback) const;
+    /// A number that must lie in [lo, hi]; open ends via the bounds' own meaning.
+    double getNumberIn(const std::string& key, double fallback, double lo, double hi) const;
+    int getInt(const std::string& key, int fallback, int lo, int hi) const;
+    bool getBool(const std::string& key, bool fallback) const;
+    Vec3 getVec3(const std::string& key) const;
+    Vec3 getVec3(const std::string& key, Vec3 fallback) const;
+    Rgb getRgb(const std::string& key) const;
+    Rgb getRgb(const std::string& key, Rgb fallback) const;
+    /// A colour whose components must lie in [lo, hi].
+    Rgb getRgbIn(const std::string& key, Rgb fallback, float lo, float hi) const;
+    Transform getTransform(const std::string& key) const;  // identity when absent
+
+    /// Rejects every key of this mapping that no getter has read.
+    void finish() const;
+    /// Throws a SceneError at this node (or at its key, when given).
+    [[noreturn]] void fail(const std::string& reason) const;
+    [[noreturn]] void failAt(const std::string& key, const std::string& reason) const;
+
+private:
+    std::string childPath(const std::string& key) const;
+    void requireMap() const;
+
+    YAML::Node node_;
+    std::shared_ptr<const std::string> file_;
+    std::string path_;
+    std::shared_ptr<std::set<std::string>> used_ = std::make_shared<std::set<std::string>>();
+};
+
+}  // namespace spbpm
