@@ -1,1 +1,17 @@
+# The test suite: Catch2 v2 cases, each registered with ctest.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
 
+add_library(spbpm_test_main OBJECT main.cpp)
+target_link_libraries(spbpm_test_main PUBLIC Catch2::Catch2)
+
+add_executable(spbpm_tests
+  test_output.cpp
+  test_furnaces.cpp
+  test_cornell_agreement.cpp
+)
+target_link_libraries(spbpm_tests PRIVATE spbpm_test_main spbpm_renderer Catch2::Catch2
+  OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO)
+target_compile_definitions(spbpm_tests PRIVATE
+  SPBPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+catch_discover_tests(spbpm_tests)

@@ -29,6 +29,7 @@ int BackwardPhotonMap::cellCoordinate(float x, int axis) const {
 void BackwardPhotonMap::clear() {
     photons_.clear();
     entries_.clear();
+    entryPhoton_.clear();
     cellStart_.clear();
     forwardRays_.store(0);
 }
@@ -93,11 +94,14 @@ void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
     for (size_t h = 0; h < slots; ++h) cellStart_[h + 1] = cellStart_[h] + count[h].load(std::memory_order_relaxed);
     // Pass 2: fill, each slot from its end downwards.
     entries_.resize(cellStart_[slots]);
+    entryPhoton_.resize(cellStart_[slots]);
     for (size_t h = 0; h < slots; ++h) count[h].store(cellStart_[h + 1], std::memory_order_relaxed);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i)
             forEachCell(cellsOf(photons_[i]), [&](size_t h) {
-                entries_[count[h].fetch_sub(1, std::memory_order_relaxed) - 1] = uint32_t(i);
+                uint32_t k = count[h].fetch_sub(1, std::memory_order_relaxed) - 1;
+                entries_[k] = {photons_[i].p, photons_[i].radius2};
+                entryPhoton_[k] = uint32_t(i);
             });
     });
 }
@@ -106,9 +110,9 @@ void BackwardPhotonMap::deposit(const ForwardHit& hit, int maxDepth, RayCounts& 
     if (photons_.empty()) return;
     size_t h = cellHash(cellCoordinate(hit.p.x, 0), cellCoordinate(hit.p.y, 1), cellCoordinate(hit.p.z, 2));
     for (uint32_t k = cellStart_[h]; k < cellStart_[h + 1]; ++k) {
-        uint32_t i = entries_[k];
+        if (lengthSquared(entries_[k].p - hit.p) >= entries_[k].radius2) continue;
+        uint32_t i = entryPhoton_[k];
         const BackwardPhoton& ph = photons_[i];
-        if (lengthSquared(ph.p - hit.p) >= ph.radius2) continue;
         if (dot(ph.ng, hit.n) <= 0) continue;  // the far side of a surface
         if (ph.segments + hit.segments > maxDepth) continue;
         Rgb f = ph.material->eval(ph.surface(), ph.wo, hit.wi);

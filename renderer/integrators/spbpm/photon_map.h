@@ -55,13 +55,19 @@ private:
     std::atomic<uint64_t> forwardRays_{0};
 
     // The grid: cells of side cellSize_, hashed into cellStart_.size() - 1 slots;
-    // slot h holds entries_[cellStart_[h] .. cellStart_[h + 1]), the photons whose
-    // radius overlaps a cell hashed to h.
+    // slot h holds entries [cellStart_[h], cellStart_[h + 1]), the photons whose
+    // radius overlaps a cell hashed to h. Each entry repeats the photon's position
+    // and radius, so the distance test reads one contiguous run of memory.
+    struct Entry {
+        Vec3 p;
+        float radius2;
+    };
     Vec3 origin_;
     float invCellSize_ = 1;
     size_t hashMask_ = 0;
     std::vector<uint32_t> cellStart_;
-    std::vector<uint32_t> entries_;
+    std::vector<Entry> entries_;
+    std::vector<uint32_t> entryPhoton_;  // the photon of each entry
 };
 
 }  // namespace spbpm
