@@ -7,6 +7,8 @@ target_link_libraries(spbpm_test_main PUBLIC Catch2::Catch2)
 
 add_executable(spbpm_tests
   test_output.cpp
+  test_sampling.cpp
+  test_scene_loading.cpp
   test_furnaces.cpp
   test_cornell_agreement.cpp
 )

@@ -74,8 +74,12 @@ std::optional<EmissionSample> SpotLight::sampleEmission(Vec2, Vec2 uDirection, f
 }
 
 Rgb SpotLight::power() const {
-    // integral of the falloff over the sphere, approximated by the middle of the ramp
-    return intensity_ * (2 * kPi * (1 - std::cos((cutoff_ + beamWidth_) / 2)));
+    // The integral of the falloff over the sphere: 2 pi (1 - (sin c - sin b) / (c - b)),
+    // written as 2 pi (1 - cos((c + b) / 2) sinc((c - b) / 2)) so that c = b is no
+    // special case.
+    double half = (double(cutoff_) - beamWidth_) / 2;
+    double sinc = half > 0 ? std::sin(half) / half : 1;
+    return intensity_ * float(2 * M_PI * (1 - std::cos((double(cutoff_) + beamWidth_) / 2) * sinc));
 }
 
 }  // namespace spbpm

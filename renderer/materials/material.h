@@ -26,6 +26,8 @@ struct BsdfSample {
 
 class Material {
 public:
+    /// Diffuse: Lambertian, f the same for every wi in the hemisphere of wo (the
+    /// photon map relies on it); Specular: delta lobes only; Null: no surface.
     enum class Kind { Diffuse, Specular, Null };
 
     virtual ~Material() = default;

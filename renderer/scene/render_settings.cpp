@@ -15,7 +15,9 @@ void RenderSettings::read(const SceneNode& node) {
     timeLimit = node.getNumberIn("time_limit", timeLimit, 0, 1e9);
     if (node.has("iterations")) iterations = node.getInt("iterations", 1, 1, 2000000000);
     maxDepth = node.getInt("max_depth", maxDepth, 1, 100000);
-    seed = uint64_t(node.getNumberIn("seed", double(seed), 0, 9007199254740992.0));
+    double seedValue = node.getNumberIn("seed", double(seed), 0, 9007199254740992.0);
+    if (seedValue != std::floor(seedValue)) node.failAt("seed", "expected a whole number");
+    seed = uint64_t(seedValue);
     forwardRaysPerPixel = node.getNumberIn("forward_rays_per_pixel", forwardRaysPerPixel, 1e-3, 1e4);
     alpha = node.getNumberIn("alpha", alpha, 0.01, 0.99);
     initialRadiusPixels = node.getNumberIn("initial_radius", initialRadiusPixels, 1e-3, 1e3);

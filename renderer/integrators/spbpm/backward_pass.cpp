@@ -44,7 +44,7 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, Backw
             photon.ns = faceForward(hit->ns, wo);
             photon.wo = wo;
             photon.beta = beta;
-            photon.material = &material;
+            photon.f = material.eval(*hit, wo, photon.ns);  // Kind::Diffuse is Lambertian
             photon.radius2 = footprint * footprint * radius2Factor;
             photon.pixel = pixel;
             photon.segments = uint16_t(std::min(segments, 65535));

@@ -8,27 +8,17 @@
 
 namespace spbpm {
 
-class Material;
-
 struct BackwardPhoton {
     Vec3 p;
     Vec3 ng, ns;          // geometric and shading normals, both on the side of wo
     Vec3 wo;              // towards the previous vertex of the backward path
     Rgb beta;             // backward-path throughput: importance / pdf up to here
-    const Material* material = nullptr;
+    Rgb f;                // the BSDF value: photons sit on Lambertian surfaces only, where
+                          // f is the same for every direction in the hemisphere of wo
     float radius2 = 0;    // this iteration's squared radius
     uint32_t pixel = 0;     // film pixel
     uint32_t slot = 0;      // position of that pixel in the iteration's list of traced pixels
     uint16_t segments = 0;  // path segments from the camera to here
-
-    /// The surface as a hit record, for evaluating the material.
-    SurfaceHit surface() const {
-        SurfaceHit h;
-        h.p = p;
-        h.ng = ng;
-        h.ns = ns;
-        return h;
-    }
 };
 
 }  // namespace spbpm

@@ -3,7 +3,6 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/parallel_scan.h>
 #include <cmath>
-#include "materials/material.h"
 
 namespace spbpm {
 namespace {
@@ -12,7 +11,7 @@ struct CellRange {
     int lo[3], hi[3];
 };
 
-void atomicAdd(std::atomic<double>& a, double v) { a.fetch_add(v, std::memory_order_relaxed); }
+constexpr double kCellRadii = 3;
 
 }  // namespace
 
@@ -26,22 +25,20 @@ int BackwardPhotonMap::cellCoordinate(float x, int axis) const {
     return int(std::clamp(std::floor((x - origin_[axis]) * invCellSize_), -1e9f, 1e9f));
 }
 
-void BackwardPhotonMap::clear() {
-    photons_.clear();
-    entries_.clear();
-    entryPhoton_.clear();
-    cellStart_.clear();
-    forwardRays_.store(0);
-}
-
 void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
     photons_ = std::move(photons);
     forwardRays_.store(0);
     const size_t n = photons_.size();
-    flux_.reset(new AtomicRgb[n]);
+    targets_.reset(new Target[n]);
+    for (size_t i = 0; i < n; ++i) {
+        targets_[i].ng = photons_[i].ng;
+        targets_[i].ns = photons_[i].ns;
+        targets_[i].segments = photons_[i].segments;
+    }
     if (n == 0) return;
 
-    // Cells twice the mean radius: a photon overlaps about 2^3 cells.
+    // Cells kCellRadii mean radii wide: a photon overlaps (1 + 2 / kCellRadii)^3
+    // cells on average, and a query scans the photons of one cell.
     struct Extent {
         Bounds3 bounds;
         double radiusSum = 0;
@@ -60,7 +57,7 @@ void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
             a.radiusSum += b.radiusSum;
             return a;
         });
-    float cellSize = float(2 * e.radiusSum / double(n));
+    float cellSize = float(kCellRadii * e.radiusSum / double(n));
     origin_ = e.bounds.lower;
     invCellSize_ = 1 / cellSize;
 
@@ -80,7 +77,7 @@ void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
     };
 
     size_t slots = 1;
-    while (slots < 4 * n) slots <<= 1;
+    while (slots < 2 * n) slots <<= 1;
     hashMask_ = slots - 1;
 
     // Pass 1: count the entries of each slot.
@@ -94,44 +91,69 @@ void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
     for (size_t h = 0; h < slots; ++h) cellStart_[h + 1] = cellStart_[h] + count[h].load(std::memory_order_relaxed);
     // Pass 2: fill, each slot from its end downwards.
     entries_.resize(cellStart_[slots]);
-    entryPhoton_.resize(cellStart_[slots]);
     for (size_t h = 0; h < slots; ++h) count[h].store(cellStart_[h + 1], std::memory_order_relaxed);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i)
             forEachCell(cellsOf(photons_[i]), [&](size_t h) {
-                uint32_t k = count[h].fetch_sub(1, std::memory_order_relaxed) - 1;
-                entries_[k] = {photons_[i].p, photons_[i].radius2};
-                entryPhoton_[k] = uint32_t(i);
+                entries_[count[h].fetch_sub(1, std::memory_order_relaxed) - 1] = {photons_[i].p, photons_[i].radius2,
+                                                                                  uint32_t(i)};
             });
     });
 }
 
-void BackwardPhotonMap::deposit(const ForwardHit& hit, int maxDepth, RayCounts& counts) {
+size_t BackwardPhotonMap::slotOf(Vec3 p) const {
+    return cellHash(cellCoordinate(p.x, 0), cellCoordinate(p.y, 1), cellCoordinate(p.z, 2));
+}
+
+void BackwardPhotonMap::deposit(std::span<const ForwardHit> hits, int maxDepth, RayCounts& counts) {
     if (photons_.empty()) return;
-    size_t h = cellHash(cellCoordinate(hit.p.x, 0), cellCoordinate(hit.p.y, 1), cellCoordinate(hit.p.z, 2));
-    for (uint32_t k = cellStart_[h]; k < cellStart_[h + 1]; ++k) {
-        if (lengthSquared(entries_[k].p - hit.p) >= entries_[k].radius2) continue;
-        uint32_t i = entryPhoton_[k];
-        const BackwardPhoton& ph = photons_[i];
-        if (dot(ph.ng, hit.n) <= 0) continue;  // the far side of a surface
-        if (ph.segments + hit.segments > maxDepth) continue;
-        Rgb f = ph.material->eval(ph.surface(), ph.wo, hit.wi);
-        Rgb contribution = hit.flux * f;
-        if (contribution.isBlack()) continue;
-        if (!contribution.isFinite()) {
-            ++counts.rejectedSamples;
-            continue;
+    constexpr size_t kAhead = 8;  // hits between prefetching a slot and using it
+    const size_t n = hits.size();
+    size_t slots[2 * kAhead];     // ring of the slots of hits k .. k + 2 kAhead - 1
+    for (size_t k = 0; k < std::min(n, 2 * kAhead); ++k) {
+        slots[k] = slotOf(hits[k].p);
+        __builtin_prefetch(&cellStart_[slots[k]]);
+    }
+    for (size_t k = 0; k < n; ++k) {
+        if (k + kAhead < n) {  // its slot's start is in cache by now: fetch its entries
+            const Entry* first = entries_.data() + cellStart_[slots[(k + kAhead) % (2 * kAhead)]];
+            __builtin_prefetch(first);
+            __builtin_prefetch(first + 3);
         }
-        atomicAdd(flux_[i].r, contribution.r);
-        atomicAdd(flux_[i].g, contribution.g);
-        atomicAdd(flux_[i].b, contribution.b);
+        size_t slot = slots[k % (2 * kAhead)];
+        if (k + 2 * kAhead < n) {
+            size_t next = slotOf(hits[k + 2 * kAhead].p);
+            slots[k % (2 * kAhead)] = next;
+            __builtin_prefetch(&cellStart_[next]);
+        }
+        depositOne(hits[k], slot, maxDepth, counts);
+    }
+}
+
+void BackwardPhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDepth, RayCounts& counts) {
+    if (!hit.flux.isFinite()) {
+        ++counts.rejectedSamples;
+        return;
+    }
+    for (uint32_t k = cellStart_[slot]; k < cellStart_[slot + 1]; ++k) {
+        const Entry& e = entries_[k];
+        if (lengthSquared(e.p - hit.p) >= e.radius2) continue;
+        Target& t = targets_[e.photon];
+        // The same side of the same surface: normals not opposed, and the forward
+        // ray arriving in the photon's hemisphere (geometric and shading).
+        if (dot(t.ng, hit.n) <= 0 || dot(t.ng, hit.wi) <= 0 || dot(t.ns, hit.wi) <= 0) continue;
+        if (int(t.segments) + hit.segments > maxDepth) continue;
+        t.flux[0].fetch_add(hit.flux.r, std::memory_order_relaxed);
+        t.flux[1].fetch_add(hit.flux.g, std::memory_order_relaxed);
+        t.flux[2].fetch_add(hit.flux.b, std::memory_order_relaxed);
         ++counts.deposits;
     }
 }
 
 Rgb BackwardPhotonMap::flux(size_t i) const {
-    return {float(flux_[i].r.load(std::memory_order_relaxed)), float(flux_[i].g.load(std::memory_order_relaxed)),
-            float(flux_[i].b.load(std::memory_order_relaxed))};
+    const Target& t = targets_[i];
+    return {float(t.flux[0].load(std::memory_order_relaxed)), float(t.flux[1].load(std::memory_order_relaxed)),
+            float(t.flux[2].load(std::memory_order_relaxed))};
 }
 
 }  // namespace spbpm

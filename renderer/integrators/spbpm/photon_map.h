@@ -2,10 +2,13 @@
 // grid over them (the paper's "voxelization"), the flux that forward rays add to
 // each, and the count of forward rays processed against the map, which
 // normalizes its estimate:
-//   Lphot(v) = beta_v / (N pi r_v^2) * sum_j Phi_j f(x_v, w_o, w_j),  |x_v - y_j| < r_v.
+//   Lphot(v) = beta_v f_v / (N pi r_v^2) * sum_j Phi_j,  |x_v - y_j| < r_v,
+// where f_v is the photon's (Lambertian) BSDF value, the same for every arriving
+// direction in its hemisphere, so only the flux needs summing.
 #pragma once
 #include <atomic>
 #include <memory>
+#include <span>
 #include <vector>
 #include "core/rgb.h"
 #include "integrators/common/render_stats.h"
@@ -27,47 +30,55 @@ class BackwardPhotonMap {
 public:
     /// Takes this iteration's photons and builds the grid over them in parallel.
     void build(std::vector<BackwardPhoton> photons);
-    void clear();
 
     const std::vector<BackwardPhoton>& photons() const { return photons_; }
     bool empty() const { return photons_.empty(); }
 
-    /// Adds Phi f to every backward photon within its radius of the hit whose path
-    /// joined to this one stays within maxDepth segments; counts the deposits (and any
-    /// non-finite contribution, which is dropped). Thread-safe: the flux sums are atomic.
-    void deposit(const ForwardHit& hit, int maxDepth, RayCounts& counts);
+    /// Adds Phi to every backward photon within its radius of the hit, on the same
+    /// side of the same surface, whose path joined to this one stays within maxDepth
+    /// segments; counts the deposits (and drops and counts a non-finite flux).
+    /// Thread-safe: the flux sums are atomic. A batch of hits is processed as a
+    /// pipeline that prefetches each hit's grid cell a few hits ahead, since the
+    /// grid lookups, not the arithmetic, are what a deposit waits for.
+    void deposit(std::span<const ForwardHit> hits, int maxDepth, RayCounts& counts);
     /// Counts forward rays processed against the map, whether they deposited or not.
     void countForwardRays(uint64_t n) { forwardRays_.fetch_add(n, std::memory_order_relaxed); }
     uint64_t forwardRays() const { return forwardRays_.load(std::memory_order_relaxed); }
 
-    /// sum_j Phi_j f for photon i (not yet divided by N pi r^2, nor times beta).
+    /// sum_j Phi_j for photon i.
     Rgb flux(size_t i) const;
 
 private:
-    struct AtomicRgb {
-        std::atomic<double> r{0}, g{0}, b{0};
+    /// What a deposit reads and writes of one photon, in one cache line.
+    struct alignas(64) Target {
+        Vec3 ng, ns;
+        uint32_t segments = 0;
+        std::atomic<double> flux[3] = {0, 0, 0};
     };
-    size_t cellHash(int x, int y, int z) const;
-    int cellCoordinate(float x, int axis) const;
-
-    std::vector<BackwardPhoton> photons_;
-    std::unique_ptr<AtomicRgb[]> flux_;
-    std::atomic<uint64_t> forwardRays_{0};
-
-    // The grid: cells of side cellSize_, hashed into cellStart_.size() - 1 slots;
-    // slot h holds entries [cellStart_[h], cellStart_[h + 1]), the photons whose
-    // radius overlaps a cell hashed to h. Each entry repeats the photon's position
-    // and radius, so the distance test reads one contiguous run of memory.
+    /// A grid entry repeats the photon's position and radius, so the distance test
+    /// reads one contiguous run of memory.
     struct Entry {
         Vec3 p;
         float radius2;
+        uint32_t photon;
     };
+    size_t cellHash(int x, int y, int z) const;
+    int cellCoordinate(float x, int axis) const;
+    size_t slotOf(Vec3 p) const;
+    void depositOne(const ForwardHit& hit, size_t slot, int maxDepth, RayCounts& counts);
+
+    std::vector<BackwardPhoton> photons_;
+    std::unique_ptr<Target[]> targets_;
+    std::atomic<uint64_t> forwardRays_{0};
+
+    // The grid: cells of side 1 / invCellSize_, hashed into cellStart_.size() - 1
+    // slots; slot h holds entries_[cellStart_[h] .. cellStart_[h + 1]), the photons
+    // whose radius overlaps a cell hashed to h.
     Vec3 origin_;
     float invCellSize_ = 1;
     size_t hashMask_ = 0;
     std::vector<uint32_t> cellStart_;
     std::vector<Entry> entries_;
-    std::vector<uint32_t> entryPhoton_;  // the photon of each entry
 };
 
 }  // namespace spbpm

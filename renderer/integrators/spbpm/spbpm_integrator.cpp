@@ -31,29 +31,31 @@ void SpbpmIntegrator::iterate(int64_t index, FilmAccumulator& film, RayCounts& c
     time.mapBuild += timer.seconds();
     timer.reset();
 
-    // 3. Forward rays from the lights, depositing into the map.
+    // 3. Forward rays from the lights, depositing into the map, a batch at a time.
     tbb::combinable<RayCounts> local;
+    tbb::combinable<std::vector<ForwardHit>> batches;
     tbb::parallel_for(tbb::blocked_range<uint64_t>(0, forwardRaysPerIteration_, 1024),
                       [&](const tbb::blocked_range<uint64_t>& r) {
                           RayCounts& c = local.local();
+                          std::vector<ForwardHit>& hits = batches.local();
+                          hits.clear();
                           for (uint64_t k = r.begin(); k != r.end(); ++k)
-                              forward_.trace(index, k, c, [&](const ForwardHit& hit) {
-                                  map_.deposit(hit, settings_.maxDepth, c);
-                              });
+                              forward_.trace(index, k, c, [&](const ForwardHit& hit) { hits.push_back(hit); });
+                          map_.deposit(hits, settings_.maxDepth, c);
                       });
     local.combine_each([&](const RayCounts& c) { counts += c; });
     map_.countForwardRays(forwardRaysPerIteration_);
     time.forward += timer.seconds();
     timer.reset();
 
-    // 4. Image forming: L = Le_seen + Ld + beta / (N pi r^2) * sum Phi f.
+    // 4. Image forming: L = Le_seen + Ld + beta f / (N pi r^2) * sum Phi.
     std::vector<Rgb>& L = backward.direct;
     const auto& photons = map_.photons();
     const double n = double(map_.forwardRays());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, photons.size()), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t j = r.begin(); j != r.end(); ++j) {
             const BackwardPhoton& ph = photons[j];
-            L[ph.slot] += ph.beta * map_.flux(j) * float(1.0 / (n * M_PI * double(ph.radius2)));
+            L[ph.slot] += ph.beta * ph.f * map_.flux(j) * float(1.0 / (n * M_PI * double(ph.radius2)));
         }
     });
     tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels_.size()), [&](const tbb::blocked_range<size_t>& r) {
