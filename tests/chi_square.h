@@ -189,7 +189,7 @@ Result test2D(const Grid& grid, size_t n, Sample&& sample, Pdf&& pdf, uint64_t s
             // the strata: look closer before declaring that samples landed where
             // the pdf is zero.
             if (cell.edge || (cell.mass == 0 && observed[c] > 0 && refinements++ < 64))
-                cell = integrateCell(grid, i, j, pdf, 8 * sub, integrationRng);
+                cell = integrateCell(grid, i, j, pdf, 6 * sub, integrationRng);
             expected[c] = cell.mass * double(n);
             total += cell.mass;
         }

@@ -104,8 +104,9 @@ std::optional<SurfaceHit> intersect(const Shape& shape, Vec3 o, Vec3 w) {
     double best = INFINITY;
     Vec3 bestN;
     if (const auto* sp = std::get_if<Sphere>(&shape.geometry)) {
-        Vec3 oc = o - sp->center;
-        double b = dot(oc, w), c = double(dot(oc, oc)) - double(sp->radius) * sp->radius;
+        double oc[3] = {double(o.x) - sp->center.x, double(o.y) - sp->center.y, double(o.z) - sp->center.z};
+        double b = oc[0] * w.x + oc[1] * w.y + oc[2] * w.z;
+        double c = oc[0] * oc[0] + oc[1] * oc[1] + oc[2] * oc[2] - double(sp->radius) * sp->radius;
         double disc = b * b - c;
         if (disc < 0) return std::nullopt;
         double t0 = -b - std::sqrt(disc), t1 = -b + std::sqrt(disc);
@@ -183,7 +184,7 @@ std::pair<Frame, double> viewCone(const Shape& shape, Vec3 ref) {
 // The chi-square helper itself
 // =================================================================================
 
-TEST_CASE("chi2: the incomplete gamma function gives known chi-square p-values", "[sampling][chi2]") {
+TEST_CASE("sampling: chi2: the incomplete gamma function gives known chi-square p-values", "[sampling][chi2]") {
     // dof 2: p = exp(-x/2)
     for (double x : {0.1, 1.0, 5.0, 20.0}) CHECK(near(chi2::pValue(x, 2), std::exp(-x / 2), 1e-10));
     // tabulated critical values
@@ -204,7 +205,7 @@ TEST_CASE("chi2: the incomplete gamma function gives known chi-square p-values",
     CHECK(near(chi2::sidakAlpha(0.01, 1), 0.01, 1e-12));
 }
 
-TEST_CASE("chi2: the helper accepts a correct pdf and rejects wrong ones", "[sampling][chi2]") {
+TEST_CASE("sampling: chi2: the helper accepts a correct pdf and rejects wrong ones", "[sampling][chi2]") {
     auto uniformHemisphere = [](Rng& rng) -> std::optional<Vec3> { return sampleUniformCone(u2(rng), 0); };
     SECTION("uniform hemisphere samples against the uniform pdf are accepted") {
         REQUIRE_CHI2(chi2::testDirections(kSamples, Frame(Vec3(0, 0, 1)), -1, uniformHemisphere,
@@ -249,7 +250,7 @@ TEST_CASE("chi2: the helper accepts a correct pdf and rejects wrong ones", "[sam
 // Warps
 // =================================================================================
 
-TEST_CASE("warp: uniform disk has area density 1/pi", "[sampling][warp]") {
+TEST_CASE("sampling: warp: uniform disk has area density 1/pi", "[sampling][warp]") {
     size_t outside = 0;
     auto r = chi2::test2D(
         chi2::Grid{-1, 1, -1, 1, 30, 30}, kSamples,
@@ -264,7 +265,7 @@ TEST_CASE("warp: uniform disk has area density 1/pi", "[sampling][warp]") {
     CHECK(sampleUniformDisk({0.5f, 0.5f}).x == 0);
 }
 
-TEST_CASE("warp: cosine hemisphere matches cosineHemispherePdf", "[sampling][warp]") {
+TEST_CASE("sampling: warp: cosine hemisphere matches cosineHemispherePdf", "[sampling][warp]") {
     REQUIRE_CHI2(chi2::testDirections(
         kSamples, Frame(Vec3(0, 0, 1)), -1,
         [](Rng& rng) -> std::optional<Vec3> { return sampleCosineHemisphere(u2(rng)); },
@@ -273,7 +274,7 @@ TEST_CASE("warp: cosine hemisphere matches cosineHemispherePdf", "[sampling][war
     CHECK(near(cosineHemispherePdf(1), 1 / kPiD, 1e-6));
 }
 
-TEST_CASE("warp: uniform sphere matches uniformSpherePdf", "[sampling][warp]") {
+TEST_CASE("sampling: warp: uniform sphere matches uniformSpherePdf", "[sampling][warp]") {
     REQUIRE_CHI2(chi2::testDirections(
         kSamples, Frame(normalize(Vec3(0.3f, -0.5f, 0.8f))), -1,
         [](Rng& rng) -> std::optional<Vec3> { return sampleUniformSphere(u2(rng)); },
@@ -281,7 +282,7 @@ TEST_CASE("warp: uniform sphere matches uniformSpherePdf", "[sampling][warp]") {
     CHECK(near(uniformSpherePdf(), 1 / (4 * kPiD), 1e-6));
 }
 
-TEST_CASE("warp: uniform cone matches uniformConePdf", "[sampling][warp]") {
+TEST_CASE("sampling: warp: uniform cone matches uniformConePdf", "[sampling][warp]") {
     for (float cosMax : {0.995f, 0.8f, 0.2f, -0.6f}) {
         INFO("cosThetaMax = " << cosMax);
         double zMin = std::max(-1.0, cosMax - 0.05 * (1 - cosMax));
@@ -293,7 +294,7 @@ TEST_CASE("warp: uniform cone matches uniformConePdf", "[sampling][warp]") {
     }
 }
 
-TEST_CASE("warp: uniform triangle gives barycentrics uniform in area", "[sampling][warp]") {
+TEST_CASE("sampling: warp: uniform triangle gives barycentrics uniform in area", "[sampling][warp]") {
     size_t invalid = 0;
     auto r = chi2::test2D(
         chi2::Grid{0, 1, 0, 1, 25, 25}, kSamples,
@@ -307,7 +308,7 @@ TEST_CASE("warp: uniform triangle gives barycentrics uniform in area", "[samplin
     CHECK(invalid == 0);
 }
 
-TEST_CASE("warp: the orthonormal frame is orthonormal and right-handed", "[sampling][warp]") {
+TEST_CASE("sampling: warp: the orthonormal frame is orthonormal and right-handed", "[sampling][warp]") {
     Rng rng(3);
     std::vector<Vec3> normals = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {0, -1, 0}, normalize(Vec3(1e-7f, 0, -1))};
     for (int i = 0; i < 1000; ++i) normals.push_back(sampleUniformSphere(u2(rng)));
@@ -324,7 +325,7 @@ TEST_CASE("warp: the orthonormal frame is orthonormal and right-handed", "[sampl
     CHECK(bad == 0);
 }
 
-TEST_CASE("distribution1d: frequencies match probability(i), zero weights never drawn", "[sampling][distribution]") {
+TEST_CASE("sampling: distribution1d: frequencies match probability(i), zero weights never drawn", "[sampling][distribution]") {
     std::vector<double> weights = {0, 3, 0.5, 0, 0, 7, 1e-3, 2, 0};
     Distribution1D dist(weights);
     double total = 0;
@@ -379,7 +380,7 @@ TEST_CASE("distribution1d: frequencies match probability(i), zero weights never 
 // Diffuse
 // =================================================================================
 
-TEST_CASE("diffuse: sample() directions follow pdf() and the weight is f |cos| / pdf", "[sampling][diffuse]") {
+TEST_CASE("sampling: diffuse: sample() directions follow pdf() and the weight is f |cos| / pdf", "[sampling][diffuse]") {
     Diffuse mat(Rgb(0.8f, 0.5f, 0.2f));
     Vec3 ng = normalize(Vec3(0.2f, -0.3f, 0.9f));
     struct Case {
@@ -416,7 +417,7 @@ TEST_CASE("diffuse: sample() directions follow pdf() and the weight is f |cos| /
     }
 }
 
-TEST_CASE("diffuse: eval is rho/pi on the side of wo, zero across the geometric normal, reciprocal",
+TEST_CASE("sampling: diffuse: eval is rho/pi on the side of wo, zero across the geometric normal, reciprocal",
           "[sampling][diffuse]") {
     Rgb rho(0.8f, 0.5f, 0.2f);
     Diffuse mat(rho);
@@ -462,7 +463,7 @@ double sinAngle(Vec3 w, Vec3 n) { return length(cross(w, n)); }
 
 }  // namespace
 
-TEST_CASE("fresnel: normal incidence, reciprocity, Brewster, total internal reflection", "[sampling][dielectric]") {
+TEST_CASE("sampling: fresnel: normal incidence, reciprocity, Brewster, total internal reflection", "[sampling][dielectric]") {
     for (float eta : {1.33f, 1.5f, 2.4f}) {
         INFO("eta = " << eta);
         double r0 = std::pow((eta - 1.0) / (eta + 1.0), 2);
@@ -487,7 +488,7 @@ TEST_CASE("fresnel: normal incidence, reciprocity, Brewster, total internal refl
     }
 }
 
-TEST_CASE("dielectric: reflection is picked with probability F, refraction obeys Snell", "[sampling][dielectric]") {
+TEST_CASE("sampling: dielectric: reflection is picked with probability F, refraction obeys Snell", "[sampling][dielectric]") {
     const float eta = 1.5f;
     Dielectric glass(eta, 1.0f);
     SurfaceHit hit = makeHit(Vec3(0, 1, 0), Vec3(-0.2f, 0.4f, 0.9f), Vec3(-0.2f, 0.4f, 0.9f));
@@ -547,7 +548,7 @@ TEST_CASE("dielectric: reflection is picked with probability F, refraction obeys
     }
 }
 
-TEST_CASE("dielectric: total internal reflection beyond the critical angle", "[sampling][dielectric]") {
+TEST_CASE("sampling: dielectric: total internal reflection beyond the critical angle", "[sampling][dielectric]") {
     const float eta = 1.5f;
     Dielectric glass(eta, 1.0f);
     Vec3 n = normalize(Vec3(0.3f, 0.1f, -0.8f));
@@ -569,7 +570,7 @@ TEST_CASE("dielectric: total internal reflection beyond the critical angle", "[s
     }
 }
 
-TEST_CASE("dielectric: expected weight over wo and the lobe choice is 1 for importance", "[sampling][dielectric]") {
+TEST_CASE("sampling: dielectric: expected weight over wo and the lobe choice is 1 for importance", "[sampling][dielectric]") {
     Dielectric glass(1.5f, 1.0f);
     Vec3 n = normalize(Vec3(0.5f, 0.5f, 0.7f));
     SurfaceHit hit = makeHit(Vec3(0, 0, 0), n, n);
@@ -593,7 +594,7 @@ TEST_CASE("dielectric: expected weight over wo and the lobe choice is 1 for impo
     CHECK(near(sumRadianceTimesEta2 / draws, 1, 1e-4));
 }
 
-TEST_CASE("dielectric: eta 1 passes straight through with weight 1", "[sampling][dielectric]") {
+TEST_CASE("sampling: dielectric: eta 1 passes straight through with weight 1", "[sampling][dielectric]") {
     Dielectric matched(1.33f, 1.33f);
     Vec3 n = normalize(Vec3(0.1f, -0.2f, 1));
     SurfaceHit hit = makeHit(Vec3(0, 0, 0), n, n);
@@ -613,7 +614,7 @@ TEST_CASE("dielectric: eta 1 passes straight through with weight 1", "[sampling]
     CHECK(bad == 0);
 }
 
-TEST_CASE("conductor: mirror direction, weight = reflectance", "[sampling][conductor]") {
+TEST_CASE("sampling: conductor: mirror direction, weight = reflectance", "[sampling][conductor]") {
     Rgb rho(0.9f, 0.6f, 0.3f);
     Conductor metal(rho);
     Vec3 n = normalize(Vec3(-0.4f, 0.2f, 0.8f));
@@ -640,7 +641,7 @@ TEST_CASE("conductor: mirror direction, weight = reflectance", "[sampling][condu
 // Area lights
 // =================================================================================
 
-TEST_CASE("area light: sampleLi's pdf equals pdfLi and its directions follow it", "[sampling][lights]") {
+TEST_CASE("sampling: area light: sampleLi's pdf equals pdfLi and its directions follow it", "[sampling][lights]") {
     const Rgb Le(2, 3, 4);
     struct Case {
         const char* name;
@@ -673,9 +674,14 @@ TEST_CASE("area light: sampleLi's pdf equals pdfLi and its directions follow it"
             if (!near(ls->pdf, light.pdfLi(c.ref, *h), 2e-3)) ++badPdf;
             if (!near(ls->pdf, expectedLiPdf(c.shape, light, c.ref, ls->wi), 2e-3)) ++badPdf;
             // the shadow ray ends just short of the light, on the side of ref
-            float off = c.shape.offsetScale();
-            if (!(length(ls->target - h->p) < 2 * off + 1e-4f) || dot(ls->target - h->p, ls->wi) > 1e-5f || ls->infinite)
-                { ++badTarget; if (badTarget < 5) printf("len %g off %g dot %g cos %g\n", length(ls->target - h->p), off, dot(ls->target - h->p, ls->wi), dot(h->ng, ls->wi)); }
+            // (its signed distance from the surface is the shape's offset, towards ref)
+            double off = c.shape.offsetScale();
+            double height;
+            if (const auto* sp = std::get_if<Sphere>(&c.shape.geometry))
+                height = length(ls->target - sp->center) - double(sp->radius);
+            else
+                height = dot(ls->target - h->p, h->ng) * (dot(c.ref - h->p, h->ng) > 0 ? 1 : -1);
+            if (!near(height, off, 0.1, 5e-7) || length(ls->target - h->p) > 1e-4f || ls->infinite) ++badTarget;
             if (!near(ls->Li, Le, 1e-7) || ls->delta || !near(light.Le(*h, -ls->wi), Le, 1e-7)) ++badLi;
             return ls->wi;
         };
@@ -688,7 +694,7 @@ TEST_CASE("area light: sampleLi's pdf equals pdfLi and its directions follow it"
     }
 }
 
-TEST_CASE("area light: a one-sided light seen from behind gives nothing", "[sampling][lights]") {
+TEST_CASE("sampling: area light: a one-sided light seen from behind gives nothing", "[sampling][lights]") {
     Shape shape = makeParallelogram(Vec3(-1, -0.5f, 0), Vec3(2, 0, 0), Vec3(0, 1.5f, 0), Rgb(1), false);
     AreaLight light(shape);
     Rng rng(37);
@@ -700,7 +706,7 @@ TEST_CASE("area light: a one-sided light seen from behind gives nothing", "[samp
     CHECK(!light.Le(h, Vec3(0, 0, 1)).isBlack());
 }
 
-TEST_CASE("area light: sampleEmission starts on the surface, cosine about the normal, flux Le pi A",
+TEST_CASE("sampling: area light: sampleEmission starts on the surface, cosine about the normal, flux Le pi A",
           "[sampling][lights]") {
     const Rgb Le(1, 2, 0.5f);
     SECTION("rectangle, one-sided and two-sided") {
@@ -795,7 +801,7 @@ TEST_CASE("area light: sampleEmission starts on the surface, cosine about the no
 // Point and spot lights
 // =================================================================================
 
-TEST_CASE("point light: emission uniform on the sphere with flux I 4 pi", "[sampling][lights]") {
+TEST_CASE("sampling: point light: emission uniform on the sphere with flux I 4 pi", "[sampling][lights]") {
     Vec3 pos(1, -2, 0.5f);
     Rgb I(3, 2, 1);
     PointLight light(pos, I);
@@ -823,7 +829,7 @@ TEST_CASE("point light: emission uniform on the sphere with flux I 4 pi", "[samp
     CHECK(near(ls->target, pos, 0));
 }
 
-TEST_CASE("spot light: emission uniform in the cutoff cone, linear falloff, power", "[sampling][lights]") {
+TEST_CASE("sampling: spot light: emission uniform in the cutoff cone, linear falloff, power", "[sampling][lights]") {
     Vec3 pos(0.5f, 1, -1), target(1, -1, 2);
     Vec3 axis = normalize(target - pos);
     Rgb I(2, 1, 4);
@@ -912,7 +918,7 @@ double unitDiskPdf(double x, double y) { return x * x + y * y < 1 ? 1 / kPiD : 0
 
 }  // namespace
 
-TEST_CASE("directional light: origins on the disk behind the scene, flux E pi R^2", "[sampling][lights]") {
+TEST_CASE("sampling: directional light: origins on the disk behind the scene, flux E pi R^2", "[sampling][lights]") {
     SceneSphere sphere{Vec3(1, 2, -1), 3.5f};
     Rgb E(0.5f, 1, 2);
     Vec3 dir = normalize(Vec3(0.3f, -1, 0.2f));
@@ -940,7 +946,7 @@ TEST_CASE("directional light: origins on the disk behind the scene, flux E pi R^
     CHECK((ls->delta && ls->infinite && ls->pdf == 1));
 }
 
-TEST_CASE("constant environment: uniform directions, disk origins, flux L 4 pi pi R^2", "[sampling][lights]") {
+TEST_CASE("sampling: constant environment: uniform directions, disk origins, flux L 4 pi pi R^2", "[sampling][lights]") {
     SceneSphere sphere{Vec3(-1, 0.5f, 2), 2.0f};
     Rgb L(0.25f, 0.5f, 1);
     ConstantEnvironment env(L);
@@ -994,7 +1000,7 @@ TEST_CASE("constant environment: uniform directions, disk origins, flux L 4 pi p
 // Light selection
 // =================================================================================
 
-TEST_CASE("light sampler: picks lights in proportion to the luminance of power()", "[sampling][lights]") {
+TEST_CASE("sampling: light sampler: picks lights in proportion to the luminance of power()", "[sampling][lights]") {
     PointLight a(Vec3(0, 0, 0), Rgb(1, 1, 1));
     PointLight b(Vec3(1, 0, 0), Rgb(2, 0, 0));  // red: luminance weighs it low
     PointLight black(Vec3(2, 0, 0), Rgb(0));

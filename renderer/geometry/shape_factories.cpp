@@ -48,8 +48,8 @@ void cube(const SceneNode& node, Shape& shape) {
     shape.geometry = transformed(std::move(mesh), node.getTransform("transform"));
 }
 
-/// The unit disk in z = 0, front +z, as a fan of 256 triangles: its area is within
-/// 1e-4 of pi, well below any render's noise.
+/// The unit disk in z = 0, front +z, as a fan of 256 triangles: its area is pi to
+/// within 1e-4 (relative), well below any render's noise.
 void disk(const SceneNode& node, Shape& shape) {
     constexpr int kSegments = 256;
     TriangleMesh mesh;

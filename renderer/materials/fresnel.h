@@ -15,9 +15,11 @@ inline float fresnelDielectric(float cosThetaI, float eta) {
         eta = 1 / eta;
         cosThetaI = -cosThetaI;
     }
-    float sin2ThetaT = (1 - cosThetaI * cosThetaI) / (eta * eta);
-    if (sin2ThetaT >= 1) return 1;  // total internal reflection
-    float cosThetaT = std::sqrt(std::max(0.0f, 1 - sin2ThetaT));
+    // cos^2 theta_t = 1 - sin^2 theta_i / eta^2, written so that eta = 1 gives
+    // cos theta_t = cos theta_i exactly, even at grazing angles
+    float cos2ThetaT = (eta * eta - 1 + cosThetaI * cosThetaI) / (eta * eta);
+    if (cos2ThetaT <= 0) return 1;  // total internal reflection
+    float cosThetaT = std::sqrt(cos2ThetaT);
     float rParallel = (eta * cosThetaI - cosThetaT) / (eta * cosThetaI + cosThetaT);
     float rPerpendicular = (cosThetaI - eta * cosThetaT) / (cosThetaI + eta * cosThetaT);
     return (rParallel * rParallel + rPerpendicular * rPerpendicular) / 2;
@@ -38,9 +40,9 @@ inline std::optional<Refraction> refract(Vec3 wi, Vec3 n, float eta) {
         cosThetaI = -cosThetaI;
         n = -n;
     }
-    float sin2ThetaT = std::max(0.0f, 1 - cosThetaI * cosThetaI) / (eta * eta);
-    if (sin2ThetaT >= 1) return std::nullopt;
-    float cosThetaT = std::sqrt(1 - sin2ThetaT);
+    float cos2ThetaT = (eta * eta - 1 + cosThetaI * cosThetaI) / (eta * eta);  // as in fresnelDielectric
+    if (cos2ThetaT <= 0) return std::nullopt;
+    float cosThetaT = std::sqrt(cos2ThetaT);
     return Refraction{normalize(-wi / eta + (cosThetaI / eta - cosThetaT) * n), eta};
 }
 

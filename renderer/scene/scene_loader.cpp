@@ -11,10 +11,8 @@ namespace {
 using MaterialTable = std::map<std::string, const Material*>;
 
 void checkTopLevelKeys(const SceneNode& root) {
-    for (const char* later : {"media"}) {
-        if (root.has(later)) root.failAt(later, "participating media are not supported by this version of spbpm");
-    }
-    root.finish();
+    root.allowOnly({"camera", "film", "materials", "shapes", "lights", "media", "render"});
+    if (root.has("media")) root.failAt("media", "participating media are not supported by this version of spbpm");
 }
 
 Film readFilm(const SceneNode& node) {
@@ -67,6 +65,7 @@ std::unique_ptr<Scene> Scene::load(const std::string& path) { return fromText(""
 
 std::unique_ptr<Scene> Scene::fromText(const std::string& text, const std::string& fileName) {
     SceneNode root = text.empty() ? SceneNode::loadFile(fileName) : SceneNode::parse(text, fileName);
+    checkTopLevelKeys(root);
     std::unique_ptr<Scene> scene(new Scene());
     if (auto film = root.optionalChild("film")) scene->film = readFilm(*film);
     scene->camera = Camera::create(root.child("camera"), scene->film.width, scene->film.height);
@@ -89,7 +88,6 @@ std::unique_ptr<Scene> Scene::fromText(const std::string& text, const std::strin
             scene->lights.push_back(factory(node));
         }
     }
-    checkTopLevelKeys(root);
     scene->finalize();
     return scene;
 }

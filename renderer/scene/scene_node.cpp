@@ -1,4 +1,5 @@
 #include "scene/scene_node.h"
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -236,6 +237,15 @@ void SceneNode::finish() const {
     for (auto it = node_.begin(); it != node_.end(); ++it) {
         std::string key = it->first.Scalar();
         if (!used_->count(key))
+            throw SceneError(locationOf(it->first.Mark(), *file_), childPath(key), "unknown key");
+    }
+}
+
+void SceneNode::allowOnly(std::initializer_list<std::string> known) const {
+    requireMap();
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+        std::string key = it->first.Scalar();
+        if (std::find(known.begin(), known.end(), key) == known.end())
             throw SceneError(locationOf(it->first.Mark(), *file_), childPath(key), "unknown key");
     }
 }

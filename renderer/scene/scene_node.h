@@ -71,6 +71,8 @@ public:
 
     /// Rejects every key of this mapping that no getter has read.
     void finish() const;
+    /// Rejects, up front, every key of this mapping that is not one of `known`.
+    void allowOnly(std::initializer_list<std::string> known) const;
     /// Throws a SceneError at this node (or at its key, when given).
     [[noreturn]] void fail(const std::string& reason) const;
     [[noreturn]] void failAt(const std::string& key, const std::string& reason) const;

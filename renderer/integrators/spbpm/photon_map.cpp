@@ -12,6 +12,10 @@ struct CellRange {
 };
 
 constexpr double kCellRadii = 3;
+/// The kernel's support is the disk of radius r in the photon's tangent plane,
+/// thickened to +-0.1 r: planar surfaces keep the whole disk, and a surface of
+/// curvature radius R keeps it while r < 0.2 R.
+constexpr float kSlabThickness2 = 0.1f * 0.1f;
 
 }  // namespace
 
@@ -139,9 +143,13 @@ void BackwardPhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDe
         const Entry& e = entries_[k];
         if (lengthSquared(e.p - hit.p) >= e.radius2) continue;
         Target& t = targets_[e.photon];
-        // The same side of the same surface: normals not opposed, and the forward
-        // ray arriving in the photon's hemisphere (geometric and shading).
+        // The same side of the same surface: normals not opposed, the forward ray
+        // arriving in the photon's hemisphere (geometric and shading), and the hit
+        // within a thin slab around the photon's tangent plane, so that a parallel
+        // surface just behind or in front (a light under a ceiling) does not leak in.
         if (dot(t.ng, hit.n) <= 0 || dot(t.ng, hit.wi) <= 0 || dot(t.ns, hit.wi) <= 0) continue;
+        float height = dot(hit.p - e.p, t.ng);
+        if (height * height >= kSlabThickness2 * e.radius2) continue;
         if (int(t.segments) + hit.segments > maxDepth) continue;
         t.flux[0].fetch_add(hit.flux.r, std::memory_order_relaxed);
         t.flux[1].fetch_add(hit.flux.g, std::memory_order_relaxed);
