@@ -1,4 +1,4 @@
-// Tests of renderer/scene (the scene-file contract of shared/spec/scene-format.md):
+// Tests of renderer/scene (the scene-file contract of docs/scene-format.md):
 // loader errors with file:line:col and key path, transforms, shapes and their front
 // normals, the camera, the render settings, and the project's own scene files.
 #include <catch2/catch.hpp>
@@ -177,6 +177,14 @@ TEST_CASE("an unknown top-level key names its position", "[scene][errors]") {
         "lighting: []",
     }));
     REQUIRE_THAT(e, Contains("/tmp/some/scene.yaml:4:1: lighting: unknown key"));
+
+    // a misspelt required key is reported as what it is, not as the missing one
+    e = errorOf(lines({
+        "camera: {look_at: {origin: [0, 0, 3.9], target: [0, 0, 0]}}",
+        "shapez:",
+        "  - {type: rectangle}",
+    }));
+    REQUIRE_THAT(e, Contains("/tmp/some/scene.yaml:2:1: shapez: unknown key"));
 }
 
 TEST_CASE("an unknown key inside a material, shape, camera, light, film or render block", "[scene][errors]") {

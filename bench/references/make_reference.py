@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Render an independent reference image of an spbpm scene with Mitsuba 3.
 
-Reads one of our scene files (shared/spec/scene-format.md), converts it to a
+Reads one of our scene files (docs/scene-format.md), converts it to a
 Mitsuba 3 scene dict, renders it in several independent passes (different
 seeds), and writes
 
@@ -354,7 +354,7 @@ def main():
     ap.add_argument("--variant", default="llvm_ad_rgb", help="Mitsuba variant (falls back to scalar_rgb)")
     ap.add_argument("--threads", type=int, default=1, help="render threads (0 = every core)")
     ap.add_argument("--max-depth", type=int, default=None,
-                    help="Mitsuba max_depth (default: the scene's render.max_depth + 1, see below)")
+                    help="Mitsuba max_depth (default: the scene's render.max_depth, see below)")
     ap.add_argument("--work-dir", default=None,
                     help="where finished passes are kept (default: $TMPDIR/spbpm-make-reference/NAME)")
     ap.add_argument("--png", default=None, help="also write an sRGB preview PNG here")
@@ -364,12 +364,11 @@ def main():
         scene = yaml.safe_load(f)
     render_cfg = scene.get("render", {}) or {}
     seed = args.seed if args.seed is not None else int(render_cfg.get("seed", 1))
-    # Our max_depth counts scattering events (bounces) on a path from the
-    # camera; Mitsuba's max_depth counts path segments ("1 = only emitters
-    # seen directly, 2 = direct lighting"), i.e. bounces + 1. So a path of at
-    # most 64 bounces is Mitsuba's max_depth 65. (At 64 bounces the two differ
-    # by far less than the noise anyway: the walls' albedo^64 < 1e-9.)
-    mdepth = args.max_depth if args.max_depth is not None else int(render_cfg.get("max_depth", 64)) + 1
+    # Our max_depth counts path segments, exactly as Mitsuba's does ("1 = only
+    # emitters seen directly, 2 = direct lighting"), so the value passes through.
+    # (The references checked in were made with 65, one more bounce than that:
+    # the walls' albedo^64 < 1e-9 makes the difference far smaller than the noise.)
+    mdepth = args.max_depth if args.max_depth is not None else int(render_cfg.get("max_depth", 64))
 
     if not os.environ.get("DRJIT_LIBLLVM_PATH") and os.path.exists(LLVM_DEFAULT):
         os.environ["DRJIT_LIBLLVM_PATH"] = LLVM_DEFAULT

@@ -19,7 +19,7 @@ struct RenderOptions {
     std::string scene, output;
     std::optional<double> timeLimit, accuracy;
     std::optional<int64_t> iterations;
-    std::optional<int> threads;
+    std::optional<int> threads, maxDepth;
     std::optional<std::string> method, integrator;
     std::optional<uint64_t> seed;
     bool quiet = false;
@@ -46,12 +46,12 @@ std::string si(double v) {
 /// The one-line progress display, redrawn in place on a terminal.
 void showProgress(const RenderStats& s) {
     double t = std::max(s.seconds, 1e-9);
+    char error[32] = "-";
+    if (std::isfinite(s.estimatedError) && s.estimatedError > 0)
+        std::snprintf(error, sizeof error, "%.2f%%", 100 * s.estimatedError);
     std::fprintf(stderr, "\r%s  it %lld  %.1fs  %s rays/s (%s fwd/s)  err %s   ", s.integrator.c_str(),
                  (long long)s.iterations, s.seconds, si(double(s.counts.totalRays()) / t).c_str(),
-                 si(double(s.counts.forwardRays) / t).c_str(),
-                 std::isfinite(s.estimatedError) && s.estimatedError > 0
-                     ? (std::to_string(s.estimatedError * 100).substr(0, 5) + "%").c_str()
-                     : "-");
+                 si(double(s.counts.forwardRays) / t).c_str(), error);
     std::fflush(stderr);
 }
 
@@ -65,6 +65,7 @@ int runRender(const RenderOptions& o) {
     if (o.method) settings.method = *o.method;
     if (o.integrator) settings.integrator = *o.integrator;
     if (o.seed) settings.seed = *o.seed;
+    if (o.maxDepth) settings.maxDepth = *o.maxDepth;
 
     FilmAccumulator film(scene->film.width, scene->film.height);
     bool terminal = !o.quiet && isatty(STDERR_FILENO);
@@ -101,13 +102,18 @@ int main(int argc, char** argv) {
     CLI::App* render = app.add_subcommand("render", "Render a scene to OUT.exr, OUT.png and OUT.json");
     render->add_option("scene", r.scene, "Scene file (YAML)")->required();
     render->add_option("-o,--output", r.output, "Output EXR path")->required();
-    render->add_option("--time-limit", r.timeLimit, "Seconds; stop then whatever the accuracy");
-    render->add_option("--accuracy", r.accuracy, "Stop once the estimated relative error is at or below this");
-    render->add_option("--iterations", r.iterations, "Stop after this many iterations");
-    render->add_option("--threads", r.threads, "Threads (0 = every core)");
-    render->add_option("--method", r.method, "Parallelization: sync | async | semisync");
-    render->add_option("--integrator", r.integrator, "spbpm (default) | pt (plain path tracer)");
+    render->add_option("--time-limit", r.timeLimit, "Seconds; stop then whatever the accuracy")
+        ->check(CLI::Range(0.0, 1e9));
+    render->add_option("--accuracy", r.accuracy, "Stop once the estimated relative error is at or below this")
+        ->check(CLI::Range(1e-6, 10.0));
+    render->add_option("--iterations", r.iterations, "Stop after this many iterations")->check(CLI::PositiveNumber);
+    render->add_option("--threads", r.threads, "Threads (0 = every core)")->check(CLI::Range(0, 4096));
+    render->add_option("--method", r.method, "Parallelization: sync | async | semisync")
+        ->check(CLI::IsMember({"sync", "async", "semisync"}));
+    render->add_option("--integrator", r.integrator, "spbpm (default) | pt (plain path tracer)")
+        ->check(CLI::IsMember({"spbpm", "pt"}));
     render->add_option("--seed", r.seed, "Random seed");
+    render->add_option("--max-depth", r.maxDepth, "Longest path, in segments")->check(CLI::Range(1, 100000));
     render->add_flag("-q,--quiet", r.quiet, "No progress line");
 
     std::string image, reference;
@@ -118,7 +124,9 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        if (e.get_exit_code() == 0) return app.exit(e);  // --help
+        std::fprintf(stderr, "spbpm: %s\n", e.what());   // one line, as for every other error
+        return 2;
     }
     try {
         if (*render) return runRender(r);

@@ -75,14 +75,14 @@ Transform Transform::lookAt(Vec3 origin, Vec3 target, Vec3 up) {
     Vec3 dir = target - origin;
     if (lengthSquared(dir) == 0) throw std::invalid_argument("look_at origin and target coincide");
     dir = normalize(dir);
-    Vec3 right = cross(dir, up);
-    if (lengthSquared(right) == 0) throw std::invalid_argument("look_at up is parallel to the view direction");
-    right = normalize(right);
-    Vec3 newUp = cross(right, dir);
-    // Columns: local x = right, y = up, z = forward.
+    Vec3 left = cross(up, dir);
+    if (lengthSquared(left) == 0) throw std::invalid_argument("look_at up is parallel to the view direction");
+    left = normalize(left);
+    Vec3 newUp = cross(dir, left);
+    // Columns: local x = left, y = up, z = forward.
     Matrix m = identity();
     for (int i = 0; i < 3; ++i) {
-        m[i][0] = right[i];
+        m[i][0] = left[i];
         m[i][1] = newUp[i];
         m[i][2] = dir[i];
         m[i][3] = origin[i];

@@ -19,8 +19,9 @@ public:
     /// Right-handed rotation by angleDegrees around axis (counter-clockwise looking
     /// down the axis towards the origin).
     static Transform rotate(Vec3 axis, double angleDegrees);
-    /// Camera-to-world: local +z looks from origin to target, local +x is the image's
-    /// right, normalize(target - origin) x up, and local +y is up projected.
+    /// Camera-to-world as Mitsuba's look_at: local +z looks from origin to target,
+    /// local +x is the image's left, up x normalize(target - origin), and local +y
+    /// is up projected.
     static Transform lookAt(Vec3 origin, Vec3 target, Vec3 up);
 
     Transform operator*(const Transform& rhs) const;

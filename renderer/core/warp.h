@@ -1,5 +1,5 @@
 // Sampling routines: each maps uniform numbers in [0,1)^2 to a distribution, and
-// each has its density beside it. tests/test_warp.cpp checks every pair by chi-square.
+// each has its density beside it. tests/test_sampling.cpp checks every pair by chi-square.
 #pragma once
 #include <cmath>
 #include "core/vector.h"

@@ -45,8 +45,8 @@ Camera Camera::create(const SceneNode& node, int width, int height) {
 }
 
 Ray Camera::generateRay(float x, float y) const {
-    // local frame: +x right, +y up, +z forward
-    Vec3 local{(2 * x * invWidth_ - 1) * tanHalfX_, (1 - 2 * y * invHeight_) * tanHalfY_, 1};
+    // Mitsuba's camera frame: +x left, +y up, +z forward
+    Vec3 local{(1 - 2 * x * invWidth_) * tanHalfX_, (1 - 2 * y * invHeight_) * tanHalfY_, 1};
     return Ray{origin_, normalize(toWorld_.vector(local))};
 }
 

@@ -1,6 +1,7 @@
 // The perspective camera of the spec: pixel (0, 0) is the top-left pixel, the
 // image's right is normalize(target - origin) x up, and each camera sample is
-// uniform within its pixel (a box filter).
+// uniform within its pixel (a box filter). Its `transform` is Mitsuba's to_world:
+// the camera looks down local +z with local +x to the image's left.
 #pragma once
 #include "core/transform.h"
 #include "geometry/geometry.h"

@@ -20,9 +20,9 @@ struct RenderSettings {
     uint64_t seed = 1;
 
     // SPBPM's own settings (extensions of the spec)
-    double forwardRaysPerPixel = 2.0;  // forward rays per iteration, per pixel of the image
+    double forwardRaysPerPixel = 4.0;  // forward rays per iteration, per pixel of the image
     double alpha = 2.0 / 3.0;          // radius reduction of probabilistic PPM
-    double initialRadiusPixels = 1.5;  // r_1 in pixel footprints at the backward photon
+    double initialRadiusPixels = 2.0;  // r_1 in pixel footprints at the backward photon
 
     /// Reads the keys present in node into *this (leaving the others as they are).
     void read(const SceneNode& node);

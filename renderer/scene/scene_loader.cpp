@@ -23,7 +23,12 @@ Film readFilm(const SceneNode& node) {
     return film;
 }
 
-std::string typeOf(const SceneNode& node) { return node.getString("type"); }
+/// The `type:` of an object; YAML reads a bare `null` as no value, which here can
+/// only mean the null material.
+std::string typeOf(const SceneNode& node) {
+    SceneNode type = node.child("type");
+    return type.isNull() ? "null" : type.asString();
+}
 
 MaterialTable readMaterials(const SceneNode& section, std::vector<std::unique_ptr<Material>>& out) {
     MaterialTable table;

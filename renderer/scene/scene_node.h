@@ -32,6 +32,7 @@ public:
     std::string resolvePath(const std::string& relative) const;
 
     bool isMap() const { return node_.IsMap(); }
+    bool isNull() const { return node_.IsNull(); }
     bool isSequence() const { return node_.IsSequence(); }
     bool has(const std::string& key) const;
 

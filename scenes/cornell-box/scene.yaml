@@ -1,6 +1,6 @@
 # The classic Cornell box, with the numbers of Mitsuba 3's mi.cornell_box():
 # an open-fronted box [-1,1]^3, a small rectangular light just below the
-# ceiling, two white diffuse boxes. Follows shared/spec/scene-format.md.
+# ceiling, two white diffuse boxes. Follows docs/scene-format.md.
 # Reference image: tests/references/cornell-box.exr (see bench/references/).
 
 camera:

@@ -2,7 +2,7 @@
 # smooth glass sphere and a mirror sphere instead of the two boxes. Both spheres
 # rest on the floor; the glass sphere focuses the light into a bright caustic
 # on the floor beneath it (specular-diffuse-specular light paths).
-# Follows shared/spec/scene-format.md.
+# Follows docs/scene-format.md.
 # Reference image: tests/references/cornell-caustics.exr (see bench/references/).
 
 camera:

@@ -2,14 +2,11 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/parallel_scan.h>
+#include <algorithm>
 #include <cmath>
 
 namespace spbpm {
 namespace {
-
-struct CellRange {
-    int lo[3], hi[3];
-};
 
 constexpr double kCellRadii = 3;
 /// The kernel's support is the disk of radius r in the photon's tangent plane,
@@ -65,30 +62,35 @@ void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
     origin_ = e.bounds.lower;
     invCellSize_ = 1 / cellSize;
 
-    auto cellsOf = [&](const BackwardPhoton& ph) {
-        float r = std::sqrt(ph.radius2);
-        CellRange c;
-        for (int a = 0; a < 3; ++a) {
-            c.lo[a] = cellCoordinate(ph.p[a] - r, a);
-            c.hi[a] = cellCoordinate(ph.p[a] + r, a);
-        }
-        return c;
-    };
-    auto forEachCell = [&](const CellRange& c, auto&& f) {
-        for (int z = c.lo[2]; z <= c.hi[2]; ++z)
-            for (int y = c.lo[1]; y <= c.hi[1]; ++y)
-                for (int x = c.lo[0]; x <= c.hi[0]; ++x) f(cellHash(x, y, z));
-    };
-
     size_t slots = 1;
     while (slots < 2 * n) slots <<= 1;
     hashMask_ = slots - 1;
 
+    // The slots of the cells a photon's radius overlaps, each once: two of its
+    // cells may hash to the same slot, and the photon must not sit there twice.
+    auto slotsOf = [&](const BackwardPhoton& ph, std::vector<size_t>& out) {
+        float r = std::sqrt(ph.radius2);
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = cellCoordinate(ph.p[a] - r, a);
+            hi[a] = cellCoordinate(ph.p[a] + r, a);
+        }
+        out.clear();
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x) out.push_back(cellHash(x, y, z));
+        std::sort(out.begin(), out.end());
+        out.erase(std::unique(out.begin(), out.end()), out.end());
+    };
+
     // Pass 1: count the entries of each slot.
     std::vector<std::atomic<uint32_t>> count(slots);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i)
-            forEachCell(cellsOf(photons_[i]), [&](size_t h) { count[h].fetch_add(1, std::memory_order_relaxed); });
+        std::vector<size_t> cells;
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            slotsOf(photons_[i], cells);
+            for (size_t h : cells) count[h].fetch_add(1, std::memory_order_relaxed);
+        }
     });
     // Exclusive prefix sum into cellStart_.
     cellStart_.assign(slots + 1, 0);
@@ -97,11 +99,13 @@ void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
     entries_.resize(cellStart_[slots]);
     for (size_t h = 0; h < slots; ++h) count[h].store(cellStart_[h + 1], std::memory_order_relaxed);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i)
-            forEachCell(cellsOf(photons_[i]), [&](size_t h) {
+        std::vector<size_t> cells;
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            slotsOf(photons_[i], cells);
+            for (size_t h : cells)
                 entries_[count[h].fetch_sub(1, std::memory_order_relaxed) - 1] = {photons_[i].p, photons_[i].radius2,
                                                                                   uint32_t(i)};
-            });
+        }
     });
 }
 

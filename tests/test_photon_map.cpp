@@ -1,0 +1,84 @@
+// The backward photon map on its own: which forward-ray hits deposit into which
+// backward photons, and the progressive radius sequence.
+#include <catch2/catch.hpp>
+#include "core/random.h"
+#include "integrators/spbpm/photon_map.h"
+#include "integrators/spbpm/radius_schedule.h"
+
+using namespace spbpm;
+
+namespace {
+
+BackwardPhoton photonAt(Vec3 p, Vec3 n, float radius, uint16_t segments = 1) {
+    BackwardPhoton ph;
+    ph.p = p;
+    ph.ng = ph.ns = n;
+    ph.wo = n;
+    ph.beta = Rgb(1);
+    ph.f = Rgb(1);
+    ph.radius2 = radius * radius;
+    ph.segments = segments;
+    return ph;
+}
+
+ForwardHit hitAt(Vec3 p, Vec3 n, int segments = 2) { return ForwardHit{p, n, n, Rgb(1), segments}; }
+
+}  // namespace
+
+TEST_CASE("photon map: a hit deposits into exactly the photons within their radius", "[photonmap]") {
+    // a random cloud of photons on the plane z = 0 with random radii, and random hits
+    Rng rng(7, 1);
+    std::vector<BackwardPhoton> photons;
+    for (int i = 0; i < 2000; ++i)
+        photons.push_back(photonAt({rng.uniform(), rng.uniform(), 0}, {0, 0, 1}, 0.01f + 0.05f * rng.uniform()));
+    BackwardPhotonMap map;
+    map.build(photons);
+    std::vector<ForwardHit> hits;
+    for (int j = 0; j < 3000; ++j) hits.push_back(hitAt({1.2f * rng.uniform() - 0.1f, 1.2f * rng.uniform() - 0.1f, 0}, {0, 0, 1}));
+    RayCounts counts;
+    map.deposit(hits, 64, counts);
+    uint64_t expectedDeposits = 0;
+    for (size_t i = 0; i < photons.size(); ++i) {
+        int inside = 0;
+        for (const ForwardHit& h : hits) inside += lengthSquared(h.p - photons[i].p) < photons[i].radius2;
+        expectedDeposits += uint64_t(inside);
+        REQUIRE(map.flux(i).r == Approx(double(inside)));
+    }
+    CHECK(counts.deposits == expectedDeposits);
+}
+
+TEST_CASE("photon map: the far side, a parallel surface nearby and long paths do not deposit", "[photonmap]") {
+    BackwardPhotonMap map;
+    map.build({photonAt({0, 0, 0}, {0, 0, 1}, 0.1f, 3)});
+    RayCounts counts;
+    std::vector<ForwardHit> hits = {
+        hitAt({0.01f, 0, 0}, {0, 0, -1}),     // the other side of the surface
+        hitAt({0.01f, 0, 0.05f}, {0, 0, 1}),  // a parallel surface 0.5 r in front
+        hitAt({0.01f, 0, 0}, {1, 0, 0}),      // a perpendicular surface (a corner)
+        hitAt({0.01f, 0, 0}, {0, 0, 1}, 62),  // 3 + 62 segments > max depth 64
+        hitAt({0.01f, 0, 0.005f}, {0, 0, 1}), // within the slab: deposits
+    };
+    map.deposit(hits, 64, counts);
+    CHECK(counts.deposits == 1);
+    CHECK(map.flux(0).r == Approx(1.0));
+}
+
+TEST_CASE("photon map: a non-finite flux is counted and kept out", "[photonmap]") {
+    BackwardPhotonMap map;
+    map.build({photonAt({0, 0, 0}, {0, 0, 1}, 0.1f)});
+    RayCounts counts;
+    std::vector<ForwardHit> hits = {ForwardHit{{0, 0, 0}, {0, 0, 1}, {0, 0, 1}, Rgb(NAN), 2}};
+    map.deposit(hits, 64, counts);
+    CHECK(counts.rejectedSamples == 1);
+    CHECK(map.flux(0).r == 0.0);
+}
+
+TEST_CASE("radius schedule: closed form equals the product of probabilistic PPM", "[photonmap]") {
+    for (double alpha : {0.5, 2.0 / 3.0, 0.9}) {
+        double product = 1;
+        for (int i = 1; i <= 5000; ++i) {
+            REQUIRE(radiusSquaredFactor(i, alpha) == Approx(product).epsilon(1e-9));
+            product *= (i + alpha) / (i + 1);
+        }
+    }
+}
