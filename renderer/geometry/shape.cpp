@@ -35,12 +35,9 @@ double Shape::area() const {
                       geometry);
 }
 
-float Shape::offsetScale() const {
-    Bounds3 b = bounds();
-    return kRelativeOffset * std::max(magnitude(b.lower), magnitude(b.upper));
-}
-
 void Shape::prepareSampling() {
+    Bounds3 b = bounds();
+    offsetScale_ = kRelativeOffset * std::max(magnitude(b.lower), magnitude(b.upper));
     if (auto* m = std::get_if<TriangleMesh>(&geometry)) {
         std::vector<double> areas(m->triangleCount());
         for (size_t i = 0; i < areas.size(); ++i) areas[i] = triangleArea(*m, i);

@@ -46,14 +46,16 @@ struct Shape {
     Bounds3 bounds() const;
     double area() const;
     /// The step that leaves any point of this shape's surface (see offsetOrigin).
-    float offsetScale() const;
+    float offsetScale() const { return offsetScale_; }
     /// Uniform by area: pdf = 1 / area().
     SurfacePoint sampleArea(Vec2 u, float uPrimitive) const;
-    /// Prepares area sampling (the triangle distribution); call once geometry is final.
+    /// Prepares area sampling (the triangle distribution) and the offset scale;
+    /// call once the geometry is final.
     void prepareSampling();
 
 private:
     Distribution1D triangleAreas_;
+    float offsetScale_ = 0;
 };
 
 using ShapeFactory = void (*)(const SceneNode& node, Shape& shape);
