@@ -3,13 +3,31 @@
 // spread of their per-iteration means gives each region mean its standard error.
 #pragma once
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 #include "integrators/integrator.h"
 #include "scene/scene.h"
 
 namespace spbpm::test {
+
+/// One of the project's scene files (path relative to the source tree) with its
+/// text edited by each (pattern, replacement) pair and its film resized to size^2.
+inline std::unique_ptr<Scene> loadProjectScene(const std::string& relative, int size,
+                                               const std::vector<std::pair<std::string, std::string>>& edits = {}) {
+    std::string path = std::string(SPBPM_SOURCE_DIR) + "/" + relative;
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    for (const auto& [pattern, replacement] : edits) yaml = std::regex_replace(yaml, std::regex(pattern), replacement);
+    yaml = std::regex_replace(yaml, std::regex("width: 256"), "width: " + std::to_string(size));
+    yaml = std::regex_replace(yaml, std::regex("height: 256"), "height: " + std::to_string(size));
+    return Scene::fromText(yaml, path);
+}
 
 struct Estimate {
     double mean = 0, standardError = 0;

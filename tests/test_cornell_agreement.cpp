@@ -1,30 +1,12 @@
 // SPBPM against the plain path tracer on the project's Cornell box: the same
 // scene code, two independent estimators; their means must agree within noise.
 #include <catch2/catch.hpp>
-#include <fstream>
-#include <regex>
-#include <sstream>
 #include "render_check.h"
 
 using namespace spbpm;
 
-namespace {
-
-/// The project's scene file at a smaller film size.
-std::unique_ptr<Scene> loadAtSize(const std::string& relative, int size) {
-    std::string path = std::string(SPBPM_SOURCE_DIR) + "/" + relative;
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string yaml = std::regex_replace(text.str(), std::regex("width: 256"), "width: " + std::to_string(size));
-    yaml = std::regex_replace(yaml, std::regex("height: 256"), "height: " + std::to_string(size));
-    return Scene::fromText(yaml, path);
-}
-
-}  // namespace
-
 TEST_CASE("SPBPM and the path tracer agree on the Cornell box", "[agreement]") {
-    auto scene = loadAtSize("scenes/cornell-box/scene.yaml", 64);
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 64);
     RenderSettings pt = scene->settings, photon = scene->settings;
     pt.integrator = "pt";
     photon.integrator = "spbpm";

@@ -3,8 +3,6 @@
 // the unit of length). Self-intersection acne would darken it; light leaking
 // through corners would brighten it.
 #include <catch2/catch.hpp>
-#include <fstream>
-#include <regex>
 #include <sstream>
 #include "render_check.h"
 
@@ -13,19 +11,11 @@ using namespace spbpm;
 namespace {
 
 std::unique_ptr<Scene> cornellBoxScaledBy(double s, int size) {
-    std::string path = std::string(SPBPM_SOURCE_DIR) + "/scenes/cornell-box/scene.yaml";
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::ostringstream scale;
-    scale << s;
-    std::string yaml = std::regex_replace(text.str(), std::regex("transform: \\["), "transform: [{scale: " + scale.str() + "}, ");
-    std::ostringstream origin;
+    std::ostringstream scale, origin;
+    scale << "transform: [{scale: " << s << "}, ";
     origin << "origin: [0, 0, " << 3.9 * s << "]";
-    yaml = std::regex_replace(yaml, std::regex("origin: \\[0, 0, 3.9\\]"), origin.str());
-    yaml = std::regex_replace(yaml, std::regex("width: 256"), "width: " + std::to_string(size));
-    yaml = std::regex_replace(yaml, std::regex("height: 256"), "height: " + std::to_string(size));
-    return Scene::fromText(yaml, path);
+    return test::loadProjectScene("scenes/cornell-box/scene.yaml", size,
+                                  {{"transform: \\[", scale.str()}, {"origin: \\[0, 0, 3.9\\]", origin.str()}});
 }
 
 }  // namespace

@@ -131,7 +131,7 @@ def bsdf_dict(name, m):
         check_keys(m, ["type", "ior", "ext_ior"], what)
         # Smooth dielectric; is two-sided by nature in Mitsuba.
         return {"type": "dielectric",
-                "int_ior": float(m.get("ior", 1.5)),
+                "int_ior": float(m.get("ior", 1.5046)),  # default as docs/scene-format.md (and Mitsuba)
                 "ext_ior": float(m.get("ext_ior", 1.0))}
     if t == "conductor":
         check_keys(m, ["type", "reflectance"], what)

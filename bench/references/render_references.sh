@@ -8,11 +8,13 @@
 set -e
 export DRJIT_LIBLLVM_PATH=${DRJIT_LIBLLVM_PATH:-/usr/lib/x86_64-linux-gnu/libLLVM-19.so}
 PY=${PYTHON:-python3}
+# --max-depth 65: how the checked-in references were made (one segment more
+# than the scenes' 64; the difference is far below the noise).
 # Cornell box: 40 x 1024 spp (about 24 min on one core), estimated error ~0.65 %.
 nice -n 19 $PY bench/references/make_reference.py scenes/cornell-box/scene.yaml \
-    -o tests/references/cornell-box.exr --spp-per-pass 1024 --passes 40 --threads 1 \
+    -o tests/references/cornell-box.exr --spp-per-pass 1024 --passes 40 --threads 1 --max-depth 65 \
     --png "${TMPDIR:-/tmp}/spbpm-refs-cornell-box.png"
 # Caustics: 60 x 1024 spp (about 50 min on one core), estimated error ~1.2 %.
 nice -n 19 $PY bench/references/make_reference.py scenes/cornell-caustics/scene.yaml \
-    -o tests/references/cornell-caustics.exr --spp-per-pass 1024 --passes 60 --threads 1 \
+    -o tests/references/cornell-caustics.exr --spp-per-pass 1024 --passes 60 --threads 1 --max-depth 65 \
     --png "${TMPDIR:-/tmp}/spbpm-refs-cornell-caustics.png"
