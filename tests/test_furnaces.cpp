@@ -31,6 +31,18 @@ lights:
   - {type: constant, radiance: 1}
 )";
 
+/// The same inside a null-material box: no surface at all, so nothing may change.
+const char* kSphereUnderSkyInNullBox = R"(
+camera: {fov: 30, look_at: {origin: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 0]}}
+film: {width: 16, height: 16}
+materials: {grey: {type: diffuse, reflectance: 0.6}, nothing: {type: null}}
+shapes:
+  - {type: sphere, center: [0, 0, 0], radius: 1, material: grey}
+  - {type: cube, transform: [{scale: 2}], material: nothing}
+lights:
+  - {type: constant, radiance: 1}
+)";
+
 std::unique_ptr<Scene> load(const char* text) { return Scene::fromText(text, "/tmp/spbpm-tests/furnace.yaml"); }
 
 }  // namespace
@@ -48,15 +60,17 @@ TEST_CASE("closed emitting sphere: radiance is Le / (1 - rho) for every integrat
 }
 
 TEST_CASE("convex diffuse sphere under a constant sky: radiance is rho L", "[furnace]") {
-    auto scene = load(kSphereUnderSky);
     // the pixels well inside the sphere's silhouette (radius 1 at distance 5 spans 6 pixels of 8 at fov 30)
     auto inside = [](int x, int y) { return (x - 7.5) * (x - 7.5) + (y - 7.5) * (y - 7.5) < 4.0 * 4.0; };
-    for (const char* integrator : {"pt", "spbpm"}) {
-        RenderSettings s = scene->settings;
-        s.integrator = integrator;
-        auto result = test::renderBlocks(*scene, s, 256, 16, inside);
-        INFO(integrator << ": mean " << result.whole.mean << " +- " << result.whole.standardError);
-        CHECK(test::sigmas(result.whole, 0.6) < 4);
-        CHECK(result.whole.standardError < 0.005 * 0.6);
+    for (const char* text : {kSphereUnderSky, kSphereUnderSkyInNullBox}) {
+        auto scene = load(text);
+        for (const char* integrator : {"pt", "spbpm"}) {
+            RenderSettings s = scene->settings;
+            s.integrator = integrator;
+            auto result = test::renderBlocks(*scene, s, 256, 16, inside);
+            INFO(integrator << ": mean " << result.whole.mean << " +- " << result.whole.standardError);
+            CHECK(test::sigmas(result.whole, 0.6) < 4);
+            CHECK(result.whole.standardError < 0.005 * 0.6);
+        }
     }
 }

@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
     render->add_option("--integrator", r.integrator, "spbpm (default) | pt (plain path tracer)")
         ->check(CLI::IsMember({"spbpm", "pt"}));
     render->add_option("--seed", r.seed, "Random seed");
-    render->add_option("--max-depth", r.maxDepth, "Longest path, in segments")->check(CLI::Range(1, 100000));
+    render->add_option("--max-depth", r.maxDepth, "Longest path, in segments")->check(CLI::Range(1, 65535));
     render->add_flag("-q,--quiet", r.quiet, "No progress line");
 
     std::string image, reference;

@@ -87,6 +87,24 @@ std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
     return hit;
 }
 
+std::optional<SurfaceHit> Geometry::intersectSurface(Ray ray, uint64_t& rays) const {
+    constexpr int kMaxNullCrossings = 1024;  // a guard: no real scene nests this many
+    float travelled = 0;
+    for (int crossing = 0; crossing <= kMaxNullCrossings; ++crossing) {
+        auto hit = intersect(ray);
+        ++rays;
+        if (!hit) return std::nullopt;
+        travelled += hit->t;
+        if (!hit->shape->material->isNull()) {
+            hit->t = travelled;
+            return hit;
+        }
+        ray.o = offsetOrigin(*hit, ray.d);
+        ray.tMax -= hit->t;
+    }
+    return std::nullopt;
+}
+
 bool Geometry::occluded(const Ray& ray) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);

@@ -23,6 +23,10 @@ public:
     Geometry& operator=(const Geometry&) = delete;
 
     std::optional<SurfaceHit> intersect(const Ray& ray) const;
+    /// The first hit on a surface that scatters, passing through null surfaces as
+    /// shadow rays do; t is measured from ray.o. Empty when the ray escapes (or
+    /// crosses an implausible number of null surfaces). rays counts the casts.
+    std::optional<SurfaceHit> intersectSurface(Ray ray, uint64_t& rays) const;
     /// True when anything but a null surface lies on the ray in (0, tMax).
     bool occluded(const Ray& ray) const;
     /// A shadow ray between two points, each already offset from its surface.

@@ -14,7 +14,7 @@ void RenderSettings::read(const SceneNode& node) {
     if (node.has("accuracy")) accuracy = node.getNumberIn("accuracy", 0, 1e-6, 10);
     timeLimit = node.getNumberIn("time_limit", timeLimit, 0, 1e9);
     if (node.has("iterations")) iterations = node.getInt("iterations", 1, 1, 2000000000);
-    maxDepth = node.getInt("max_depth", maxDepth, 1, 100000);
+    maxDepth = node.getInt("max_depth", maxDepth, 1, 65535);
     double seedValue = node.getNumberIn("seed", double(seed), 0, 9007199254740992.0);
     if (seedValue != std::floor(seedValue)) node.failAt("seed", "expected a whole number");
     seed = uint64_t(seedValue);

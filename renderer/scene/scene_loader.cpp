@@ -56,6 +56,8 @@ Shape readShape(const SceneNode& node, const MaterialTable& materials, const Mat
         shape.material = it->second;
     }
     shape.emission = node.getRgbIn("emission", Rgb(0), 0, INFINITY);
+    if (shape.isEmitter() && shape.material->isNull())
+        node.failAt("emission", "a shape with the null material has no surface to emit from");
     shape.twoSided = node.getBool("two_sided", false);
     for (const char* key : {"interior", "exterior"})
         if (node.has(key)) node.failAt(key, "participating media are not supported by this version of spbpm");

@@ -13,17 +13,12 @@ Rgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
     float bsdfPdf = 0;
     Vec3 from = ray.o;
     // max_depth counts path segments, as Mitsuba's does: 1 shows only emitters.
-    for (int segments = 1; segments <= settings_.maxDepth;) {
-        auto hit = scene_.geometry->intersect(ray);
-        ++counts.backwardRays;
+    for (int segments = 1; segments <= settings_.maxDepth; ++segments) {
+        auto hit = scene_.geometry->intersectSurface(ray, counts.backwardRays);
         L += beta * emissionSeen(scene_, from, ray.d, hit, bsdfPdf, specular);
         if (!hit) break;
         const Material& material = *hit->shape->material;
         Vec3 wo = -ray.d;
-        if (material.isNull()) {  // not a scattering event: the ray goes on unchanged
-            ray.o = offsetOrigin(*hit, ray.d);
-            continue;
-        }
         if (segments == settings_.maxDepth) break;
         if (!material.isSpecular()) L += beta * sampleDirectLight(scene_, *hit, wo, rng, counts.backwardRays);
         auto s = material.sample(*hit, wo, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Radiance);
@@ -33,8 +28,7 @@ Rgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
         bsdfPdf = s->pdf;
         from = hit->p;
         ray = Ray{offsetOrigin(*hit, s->wi), s->wi};
-        ++segments;
-        if (segments > 4) {  // Russian roulette on the throughput
+        if (segments >= 4) {  // Russian roulette on the throughput
             float survive = std::min(1.0f, beta.maxValue());
             if (rng.uniform() >= survive) break;
             beta *= 1 / survive;

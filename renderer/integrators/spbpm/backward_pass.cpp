@@ -13,9 +13,8 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, Backw
     Rgb L, beta(1);
     double pathLength = 0;  // for the pixel footprint at the backward photon
     found = false;
-    for (int segments = 1; segments <= settings_.maxDepth;) {
-        auto hit = scene_.geometry->intersect(ray);
-        ++counts.backwardRays;
+    for (int segments = 1; segments <= settings_.maxDepth; ++segments) {
+        auto hit = scene_.geometry->intersectSurface(ray, counts.backwardRays);
         // Everything before the first non-specular vertex is a specular chain from
         // the camera: emission seen on it takes full weight.
         L += beta * emissionSeen(scene_, ray.o, ray.d, hit, 0, true);
@@ -23,18 +22,13 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, Backw
         pathLength += double(hit->t);
         const Material& material = *hit->shape->material;
         Vec3 wo = -ray.d;
-        if (material.isNull()) {
-            ray.o = offsetOrigin(*hit, ray.d);
-            continue;
-        }
         if (segments == settings_.maxDepth) break;
         if (!material.isSpecular()) {
             // Ld: light sampling, then one BSDF-sampled ray for the other MIS half.
             Rgb direct = sampleDirectLight(scene_, *hit, wo, rng, counts.backwardRays);
             if (auto s = material.sample(*hit, wo, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Radiance)) {
                 Ray bsdfRay{offsetOrigin(*hit, s->wi), s->wi};
-                auto next = scene_.geometry->intersect(bsdfRay);
-                ++counts.backwardRays;
+                auto next = scene_.geometry->intersectSurface(bsdfRay, counts.backwardRays);
                 direct += s->weight * emissionSeen(scene_, hit->p, s->wi, next, s->pdf, false);
             }
             L += beta * direct;
@@ -44,10 +38,10 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, Backw
             photon.ns = faceForward(hit->ns, wo);
             photon.wo = wo;
             photon.beta = beta;
-            photon.f = material.eval(*hit, wo, photon.ns);  // Kind::Diffuse is Lambertian
+            photon.f = material.eval(*hit, wo, wo);  // Kind::Diffuse is Lambertian: any wi of the hemisphere
             photon.radius2 = footprint * footprint * radius2Factor;
             photon.pixel = pixel;
-            photon.segments = uint16_t(std::min(segments, 65535));
+            photon.segments = uint16_t(segments);  // max_depth is at most 65535
             found = photon.radius2 > 0;
             break;
         }
@@ -55,7 +49,6 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, Backw
         if (!s) break;
         beta *= s->weight;
         ray = Ray{offsetOrigin(*hit, s->wi), s->wi};
-        ++segments;
     }
     return L;
 }

@@ -19,16 +19,11 @@ void ForwardPass::trace(int64_t index, uint64_t rayIndex, RayCounts& counts, Dep
     Rgb flux = e->flux / pick;  // Phi_0 = Le |cos| / (P(light) p(y_0) p(w_0))
     Ray ray{e->o, e->d};
     int scatterings = 0;
-    for (int segments = 1; segments < settings_.maxDepth;) {
-        auto hit = scene_.geometry->intersect(ray);
-        ++counts.forwardSegments;
+    for (int segments = 1; segments < settings_.maxDepth; ++segments) {
+        auto hit = scene_.geometry->intersectSurface(ray, counts.forwardSegments);
         if (!hit) return;
         const Material& material = *hit->shape->material;
         Vec3 wi = -ray.d;
-        if (material.isNull()) {
-            ray.o = offsetOrigin(*hit, ray.d);
-            continue;
-        }
         if (!material.isSpecular() && scatterings > 0)
             deposit(ForwardHit{hit->p, faceForward(hit->ng, wi), wi, flux, segments});
         auto s = material.sample(*hit, wi, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Importance);
@@ -44,7 +39,6 @@ void ForwardPass::trace(int64_t index, uint64_t rayIndex, RayCounts& counts, Dep
         flux = next / survive;
         ray = Ray{offsetOrigin(*hit, s->wi), s->wi};
         ++scatterings;
-        ++segments;
     }
 }
 

@@ -4,11 +4,13 @@
 #include <tbb/parallel_scan.h>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace spbpm {
 namespace {
 
 constexpr double kCellRadii = 3;
+constexpr float kMaxCellsAcross = 16;
 /// The kernel's support is the disk of radius r in the photon's tangent plane,
 /// thickened to +-0.1 r: planar surfaces keep the whole disk, and a surface of
 /// curvature radius R keeps it while r < 0.2 R.
@@ -43,22 +45,28 @@ void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
     struct Extent {
         Bounds3 bounds;
         double radiusSum = 0;
+        float maxRadius = 0;
     };
     Extent e = tbb::parallel_reduce(
         tbb::blocked_range<size_t>(0, n), Extent{},
         [&](const tbb::blocked_range<size_t>& r, Extent acc) {
             for (size_t i = r.begin(); i != r.end(); ++i) {
+                float r = std::sqrt(photons_[i].radius2);
                 acc.bounds.extend(photons_[i].p);
-                acc.radiusSum += std::sqrt(photons_[i].radius2);
+                acc.radiusSum += r;
+                acc.maxRadius = std::max(acc.maxRadius, r);
             }
             return acc;
         },
         [](Extent a, const Extent& b) {
             a.bounds.extend(b.bounds);
             a.radiusSum += b.radiusSum;
+            a.maxRadius = std::max(a.maxRadius, b.maxRadius);
             return a;
         });
-    float cellSize = float(kCellRadii * e.radiusSum / double(n));
+    // ... but never so small that the largest photon spans more than kMaxCellsAcross
+    // cells per axis, so a few huge radii (a floor to the horizon) stay cheap.
+    float cellSize = std::max(float(kCellRadii * e.radiusSum / double(n)), 2 * e.maxRadius / kMaxCellsAcross);
     origin_ = e.bounds.lower;
     invCellSize_ = 1 / cellSize;
 
@@ -94,7 +102,12 @@ void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
     });
     // Exclusive prefix sum into cellStart_.
     cellStart_.assign(slots + 1, 0);
-    for (size_t h = 0; h < slots; ++h) cellStart_[h + 1] = cellStart_[h] + count[h].load(std::memory_order_relaxed);
+    uint64_t total = 0;
+    for (size_t h = 0; h < slots; ++h) {
+        total += count[h].load(std::memory_order_relaxed);
+        if (total > UINT32_MAX) throw std::runtime_error("the backward photon map has more than 2^32 grid entries");
+        cellStart_[h + 1] = uint32_t(total);
+    }
     // Pass 2: fill, each slot from its end downwards.
     entries_.resize(cellStart_[slots]);
     for (size_t h = 0; h < slots; ++h) count[h].store(cellStart_[h + 1], std::memory_order_relaxed);
@@ -113,8 +126,19 @@ size_t BackwardPhotonMap::slotOf(Vec3 p) const {
     return cellHash(cellCoordinate(p.x, 0), cellCoordinate(p.y, 1), cellCoordinate(p.z, 2));
 }
 
-void BackwardPhotonMap::deposit(std::span<const ForwardHit> hits, int maxDepth, RayCounts& counts) {
+void BackwardPhotonMap::deposit(std::span<const ForwardHit> batch, int maxDepth, RayCounts& counts) {
     if (photons_.empty()) return;
+    // A non-finite hit is counted and dropped before anything hashes its position.
+    std::span<const ForwardHit> hits = batch;
+    std::vector<ForwardHit> finite;
+    auto isFinite = [](const ForwardHit& h) { return h.flux.isFinite() && spbpm::isFinite(h.p); };
+    if (!std::all_of(batch.begin(), batch.end(), isFinite)) {
+        for (const ForwardHit& h : batch) {
+            if (isFinite(h)) finite.push_back(h);
+            else ++counts.rejectedSamples;
+        }
+        hits = finite;
+    }
     constexpr size_t kAhead = 8;  // hits between prefetching a slot and using it
     const size_t n = hits.size();
     size_t slots[2 * kAhead];     // ring of the slots of hits k .. k + 2 kAhead - 1
@@ -139,10 +163,6 @@ void BackwardPhotonMap::deposit(std::span<const ForwardHit> hits, int maxDepth, 
 }
 
 void BackwardPhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDepth, RayCounts& counts) {
-    if (!hit.flux.isFinite()) {
-        ++counts.rejectedSamples;
-        return;
-    }
     for (uint32_t k = cellStart_[slot]; k < cellStart_[slot + 1]; ++k) {
         const Entry& e = entries_[k];
         if (lengthSquared(e.p - hit.p) >= e.radius2) continue;
@@ -151,13 +171,18 @@ void BackwardPhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDe
         // arriving in the photon's hemisphere (geometric and shading), and the hit
         // within a thin slab around the photon's tangent plane, so that a parallel
         // surface just behind or in front (a light under a ceiling) does not leak in.
-        if (dot(t.ng, hit.n) <= 0 || dot(t.ng, hit.wi) <= 0 || dot(t.ns, hit.wi) <= 0) continue;
+        // (Written as !(x > 0) so that a NaN normal fails too.)
+        float cosGeometric = dot(t.ng, hit.wi), cosShading = dot(t.ns, hit.wi);
+        if (!(dot(t.ng, hit.n) > 0) || !(cosGeometric > 0) || !(cosShading > 0)) continue;
         float height = dot(hit.p - e.p, t.ng);
-        if (height * height >= kSlabThickness2 * e.radius2) continue;
+        if (!(height * height < kSlabThickness2 * e.radius2)) continue;
         if (int(t.segments) + hit.segments > maxDepth) continue;
-        t.flux[0].fetch_add(hit.flux.r, std::memory_order_relaxed);
-        t.flux[1].fetch_add(hit.flux.g, std::memory_order_relaxed);
-        t.flux[2].fetch_add(hit.flux.b, std::memory_order_relaxed);
+        // The flux arrived through the geometric surface; the BSDF integrates
+        // against the shading cosine: L = f Phi |w . ns| / |w . ng| / (N pi r^2).
+        Rgb flux = hit.flux * (cosShading / cosGeometric);
+        t.flux[0].fetch_add(flux.r, std::memory_order_relaxed);
+        t.flux[1].fetch_add(flux.g, std::memory_order_relaxed);
+        t.flux[2].fetch_add(flux.b, std::memory_order_relaxed);
         ++counts.deposits;
     }
 }

@@ -58,9 +58,17 @@ void SpbpmIntegrator::iterate(int64_t index, FilmAccumulator& film, RayCounts& c
             L[ph.slot] += ph.beta * ph.f * map_.flux(j) * float(1.0 / (n * M_PI * double(ph.radius2)));
         }
     });
+    std::atomic<uint64_t> rejected{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels_.size()), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i) film.add(pixels_[i], index, L[i]);
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            if (!L[i].isFinite()) {  // no NaN or Inf reaches a pixel
+                rejected.fetch_add(1, std::memory_order_relaxed);
+                L[i] = Rgb(0);
+            }
+            film.add(pixels_[i], index, L[i]);
+        }
     });
+    counts.rejectedSamples += rejected.load();
     film.endIteration();
     time.imageForming += timer.seconds();
 }
