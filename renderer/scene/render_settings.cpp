@@ -21,6 +21,7 @@ void RenderSettings::read(const SceneNode& node) {
     forwardRaysPerPixel = node.getNumberIn("forward_rays_per_pixel", forwardRaysPerPixel, 1e-3, 1e4);
     alpha = node.getNumberIn("alpha", alpha, 0.01, 0.99);
     initialRadiusPixels = node.getNumberIn("initial_radius", initialRadiusPixels, 1e-3, 1e3);
+    edgeProbes = node.getInt("edge_probes", edgeProbes, 0, 64);
     node.finish();
 }
 

@@ -16,6 +16,7 @@ struct BackwardPhoton {
     Rgb f;                // the BSDF value: photons sit on Lambertian surfaces only, where
                           // f is the same for every direction in the hemisphere of wo
     float radius2 = 0;    // this iteration's squared radius
+    float kernelArea = 0; // the area of the surface within the radius (pi r^2 away from edges)
     uint32_t pixel = 0;     // film pixel
     uint32_t slot = 0;      // position of that pixel in the iteration's list of traced pixels
     uint16_t segments = 0;  // path segments from the camera to here

@@ -48,14 +48,15 @@ void SpbpmIntegrator::iterate(int64_t index, FilmAccumulator& film, RayCounts& c
     time.forward += timer.seconds();
     timer.reset();
 
-    // 4. Image forming: L = Le_seen + Ld + beta f / (N pi r^2) * sum Phi.
+    // 4. Image forming: L = Le_seen + Ld + beta f / (N A) * sum Phi, with A the
+    //    kernel's area on the surface (pi r^2 away from edges).
     std::vector<Rgb>& L = backward.direct;
     const auto& photons = map_.photons();
     const double n = double(map_.forwardRays());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, photons.size()), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t j = r.begin(); j != r.end(); ++j) {
             const BackwardPhoton& ph = photons[j];
-            L[ph.slot] += ph.beta * ph.f * map_.flux(j) * float(1.0 / (n * M_PI * double(ph.radius2)));
+            L[ph.slot] += ph.beta * ph.f * map_.flux(j) * float(1.0 / (n * double(ph.kernelArea)));
         }
     });
     std::atomic<uint64_t> rejected{0};
