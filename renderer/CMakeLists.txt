@@ -21,6 +21,7 @@ add_library(spbpm_renderer STATIC
   integrators/common/film_accumulator.cpp
   integrators/path/path_tracer.cpp
   integrators/spbpm/backward_pass.cpp
+  integrators/spbpm/kernel_area.cpp
   integrators/spbpm/photon_map.cpp
   integrators/spbpm/spbpm_integrator.cpp
   integrators/render_loop.cpp

@@ -1,9 +1,9 @@
 #include "integrators/spbpm/backward_pass.h"
-#include <cmath>
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 #include "integrators/common/direct_light.h"
 #include "integrators/integrator.h"
+#include "integrators/spbpm/kernel_area.h"
 
 namespace spbpm {
 
@@ -43,7 +43,7 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, Backw
             photon.radius2 = footprint * footprint * radius2Factor;
             photon.pixel = pixel;
             photon.segments = uint16_t(segments);  // max_depth is at most 65535
-            photon.kernelArea = kernelArea(photon, rng, counts);
+            photon.kernelArea = kernelArea(*scene_.geometry, photon, settings_.edgeProbes, rng, counts.backwardRays);
             found = photon.radius2 > 0;
             break;
         }
@@ -53,39 +53,6 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, Backw
         ray = Ray{offsetOrigin(*hit, s->wi), s->wi};
     }
     return L;
-}
-
-namespace {
-constexpr float kCos30 = 0.8660254f;
-}  // namespace
-
-float BackwardPass::kernelArea(const BackwardPhoton& photon, Rng& rng, RayCounts& counts) const {
-    const float r2 = photon.radius2, r = std::sqrt(r2);
-    const int directions = settings_.edgeProbes;
-    if (directions == 0 || !(r > 0)) return float(M_PI) * r2;
-    // Two probes per direction, in the middle of the deposit slab: 0.05 r above the
-    // surface a wall ends the disk (a concave edge); 0.05 r below it, inside a
-    // solid, the solid's side ends it (a convex edge). What a probe finds counts
-    // only if it is turned more than 30 degrees from the photon's surface: a
-    // curved surface meeting its own tangent plane (a probe inside a sphere) does
-    // not end the disk.
-    Frame frame(photon.ng);
-    const Vec3 lift = photon.ng * (0.05f * r);
-    float phase = rng.uniform();
-    double sum = 0;
-    for (int k = 0; k < directions; ++k) {
-        float phi = 2 * float(M_PI) * (float(k) + phase) / float(directions);
-        Vec3 d = frame.toWorld({std::cos(phi), std::sin(phi), 0});
-        float reach = r;
-        for (Vec3 origin : {photon.p + lift, photon.p - lift})
-            if (auto hit = scene_.geometry->intersectSurface(Ray{origin, d, reach}, counts.backwardRays))
-                if (std::abs(dot(hit->ng, photon.ng)) < kCos30) reach = hit->t;
-        sum += double(reach) * reach;
-    }
-    // 2 pi / directions per direction, times 1/2; never below a tenth of the disk,
-    // so that a photon deep in a corner cannot divide by (almost) nothing.
-    double area = M_PI * sum / directions;
-    return float(std::max(area, 0.1 * M_PI * r2));
 }
 
 BackwardPass::Result BackwardPass::trace(const std::vector<uint32_t>& pixels, int64_t index, double radius2Factor,

@@ -25,14 +25,6 @@ public:
     Result trace(const std::vector<uint32_t>& pixels, int64_t index, double radius2Factor, RayCounts& counts) const;
 
 private:
-    /// The area of the photon's surface within its radius. Away from edges it is
-    /// pi r^2; where a wall cuts the disk (a concave edge) or the surface ends (a
-    /// convex edge of a solid), photons can only land on the part that is there, and
-    /// dividing by pi r^2 would darken every edge. Probe rays along the tangent
-    /// plane find the distance d(theta) to the disk's end, and
-    ///   A = 1/2 integral min(r, d(theta))^2 dtheta
-    /// is estimated from edge_probes directions at a random rotation.
-    float kernelArea(const BackwardPhoton& photon, Rng& rng, RayCounts& counts) const;
     /// One backward path: returns Le_seen + Ld and fills photon when it found one.
     Rgb tracePath(uint32_t pixel, Rng& rng, float radius2Factor, BackwardPhoton& photon, bool& found,
                   RayCounts& counts) const;
