@@ -1,7 +1,7 @@
 // The shape registry: each `type:` builds its world-space geometry from its keys.
 #include <tiny_obj_loader.h>
 #include <cmath>
-#include <map>
+#include "core/registry.h"
 #include "core/transform.h"
 #include "geometry/shape.h"
 #include "scene/scene_node.h"
@@ -116,11 +116,10 @@ void obj(const SceneNode& node, Shape& shape) {
 }  // namespace
 
 ShapeFactory findShapeFactory(const std::string& type) {
-    static const std::map<std::string, ShapeFactory> registry = {
+    static const Registry<ShapeFactory> registry = {
         {"rectangle", &rectangle}, {"cube", &cube}, {"disk", &disk}, {"sphere", &sphere}, {"obj", &obj},
     };
-    auto it = registry.find(type);
-    return it == registry.end() ? nullptr : it->second;
+    return findFactory(registry, type);
 }
 
 }  // namespace spbpm

@@ -1,6 +1,5 @@
 // The material registry: `type:` names to constructors.
-#include <map>
-#include <string>
+#include "core/registry.h"
 #include "materials/conductor.h"
 #include "materials/dielectric.h"
 #include "materials/diffuse.h"
@@ -15,14 +14,13 @@ std::unique_ptr<Material> NullMaterial::create(const SceneNode& node) {
 }
 
 MaterialFactory findMaterialFactory(const std::string& type) {
-    static const std::map<std::string, MaterialFactory> registry = {
+    static const Registry<MaterialFactory> registry = {
         {"diffuse", &Diffuse::create},
         {"dielectric", &Dielectric::create},
         {"conductor", &Conductor::create},
         {"null", &NullMaterial::create},
     };
-    auto it = registry.find(type);
-    return it == registry.end() ? nullptr : it->second;
+    return findFactory(registry, type);
 }
 
 }  // namespace spbpm

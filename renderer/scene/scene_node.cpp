@@ -23,6 +23,14 @@ std::string describe(const YAML::Node& n) {
     }
 }
 
+/// Fails at node unless lo <= v <= hi; `what` names the value ("" or "each component ").
+void requireRange(const SceneNode& node, double v, double lo, double hi, const char* what) {
+    if (v >= lo && v <= hi) return;
+    std::ostringstream s;
+    s << what << "must lie in [" << lo << ", " << hi << "], got " << v;
+    node.fail(s.str());
+}
+
 }  // namespace
 
 SceneNode SceneNode::loadFile(const std::string& path) {
@@ -182,11 +190,7 @@ double SceneNode::getNumberIn(const std::string& key, double fallback, double lo
     auto c = optionalChild(key);
     if (!c) return fallback;
     double v = c->asNumber();
-    if (v < lo || v > hi) {
-        std::ostringstream s;
-        s << "must lie in [" << lo << ", " << hi << "], got " << v;
-        c->fail(s.str());
-    }
+    requireRange(*c, v, lo, hi, "");
     return v;
 }
 
@@ -217,13 +221,7 @@ Rgb SceneNode::getRgbIn(const std::string& key, Rgb fallback, float lo, float hi
     auto c = optionalChild(key);
     if (!c) return fallback;
     Rgb v = c->asRgb();
-    for (int i = 0; i < 3; ++i) {
-        if (v[i] < lo || v[i] > hi) {
-            std::ostringstream s;
-            s << "each component must lie in [" << lo << ", " << hi << "], got " << v[i];
-            c->fail(s.str());
-        }
-    }
+    for (int i = 0; i < 3; ++i) requireRange(*c, v[i], lo, hi, "each component ");
     return v;
 }
 
