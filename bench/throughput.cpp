@@ -4,7 +4,7 @@
 //
 // Prints, in one run and on the same scene: the raw Embree ceiling (incoherent
 // rtcIntersect1 rays between random points of the scene), then SPBPM's forward
-// and backward rays per second with the time split of its four steps, then the
+// and backward rays per second with the time split of its steps, then the
 // path tracer's rays per second.
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -55,10 +55,11 @@ void report(const char* name, const RenderStats& s) {
                     double(c.forwardRays) / t / 1e6, double(c.forwardSegments) / t / 1e6,
                     double(c.deposits) / double(c.forwardRays));
         const TimeSplit& ts = s.time;
-        double sum = ts.backward + ts.mapBuild + ts.forward + ts.imageForming;
-        std::printf("       time split: backward paths %4.1f%%, map build %4.1f%%, forward rays %4.1f%%, image forming %4.1f%%\n",
+        double sum = ts.backward + ts.mapBuild + ts.forward + ts.deposits + ts.imageForming;
+        std::printf("       time split: backward paths %4.1f%%, map build %4.1f%%, forward rays %4.1f%%, "
+                    "deposits %4.1f%%, image forming %4.1f%%\n",
                     100 * ts.backward / sum, 100 * ts.mapBuild / sum, 100 * ts.forward / sum,
-                    100 * ts.imageForming / sum);
+                    100 * ts.deposits / sum, 100 * ts.imageForming / sum);
     }
 }
 

@@ -24,7 +24,8 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"deposits", c.deposits},
         {"rejected_samples", c.rejectedSamples},
         {"time_split", {{"backward", s.time.backward}, {"map_build", s.time.mapBuild},
-                        {"forward", s.time.forward}, {"image_forming", s.time.imageForming}}},
+                        {"forward", s.time.forward}, {"deposits", s.time.deposits},
+                        {"image_forming", s.time.imageForming}}},
     };
     return j.dump(2) + "\n";
 }

@@ -26,9 +26,11 @@ struct RayCounts {
     uint64_t totalRays() const { return backwardRays + forwardSegments; }
 };
 
-/// Wall-clock seconds spent in each step of the method.
+/// Wall-clock seconds spent in each step of the method; forward is the tracing of
+/// forward rays and deposits the adding of their flux to the map (the forward
+/// step's wall time split between the two by the thread time each took).
 struct TimeSplit {
-    double backward = 0, mapBuild = 0, forward = 0, imageForming = 0;
+    double backward = 0, mapBuild = 0, forward = 0, deposits = 0, imageForming = 0;
 };
 
 struct RenderStats {

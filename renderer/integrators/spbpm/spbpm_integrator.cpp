@@ -32,20 +32,35 @@ void SpbpmIntegrator::iterate(int64_t index, FilmAccumulator& film, RayCounts& c
     timer.reset();
 
     // 3. Forward rays from the lights, depositing into the map, a batch at a time.
+    struct ThreadTime {
+        double tracing = 0, depositing = 0;
+    };
     tbb::combinable<RayCounts> local;
     tbb::combinable<std::vector<ForwardHit>> batches;
+    tbb::combinable<ThreadTime> threadTime;
     tbb::parallel_for(tbb::blocked_range<uint64_t>(0, forwardRaysPerIteration_, 1024),
                       [&](const tbb::blocked_range<uint64_t>& r) {
                           RayCounts& c = local.local();
                           std::vector<ForwardHit>& hits = batches.local();
+                          ThreadTime& t = threadTime.local();
+                          Timer step;
                           hits.clear();
                           for (uint64_t k = r.begin(); k != r.end(); ++k)
                               forward_.trace(index, k, c, [&](const ForwardHit& hit) { hits.push_back(hit); });
+                          t.tracing += step.seconds();
+                          step.reset();
                           map_.deposit(hits, settings_.maxDepth, c);
+                          t.depositing += step.seconds();
                       });
     local.combine_each([&](const RayCounts& c) { counts += c; });
     map_.countForwardRays(forwardRaysPerIteration_);
-    time.forward += timer.seconds();
+    ThreadTime total = threadTime.combine([](ThreadTime a, const ThreadTime& b) {
+        return ThreadTime{a.tracing + b.tracing, a.depositing + b.depositing};
+    });
+    double forwardWall = timer.seconds();
+    double depositShare = total.depositing / std::max(total.tracing + total.depositing, 1e-30);
+    time.forward += forwardWall * (1 - depositShare);
+    time.deposits += forwardWall * depositShare;
     timer.reset();
 
     // 4. Image forming: L = Le_seen + Ld + beta f / (N A) * sum Phi, with A the
