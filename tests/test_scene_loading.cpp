@@ -504,6 +504,16 @@ TEST_CASE("negative emission is an error", "[scene][errors]") {
     REQUIRE_THAT(e, Contains("scene.yaml:5:51: lights[0].intensity: each component must lie in [0, inf], got -2"));
 }
 
+TEST_CASE("the null material cannot emit, and a bare `type: null` means it", "[scene][errors]") {
+    std::string e = errorOf(lines({kCamera.c_str(), "materials: {nothing: {type: null}}", "shapes:",
+                                   "  - {type: rectangle, material: nothing, emission: 1}"}));
+    REQUIRE_THAT(e, Contains("scene.yaml:4:52: shapes[0].emission: a shape with the null material has no surface to emit from"));
+    auto scene = Scene::fromText(lines({kCamera.c_str(), "materials: {nothing: {type: null}}", "shapes:",
+                                        "  - {type: rectangle, material: nothing}"}),
+                                 kScenePath);
+    REQUIRE(scene->shapes[0].material->isNull());
+}
+
 TEST_CASE("media are rejected with a clear error", "[scene][errors]") {
     SECTION("a media: section") {
         std::string e = errorOf(lines({
