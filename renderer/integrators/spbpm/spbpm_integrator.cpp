@@ -31,10 +31,48 @@ void SpbpmIntegrator::iterate(int64_t index, FilmAccumulator& film, RayCounts& c
     time.mapBuild += timer.seconds();
     timer.reset();
 
-    // 3. Forward rays from the lights, depositing into the map, a batch at a time.
+    // 3. Forward rays from the lights, depositing into the map.
+    traceForwardRays(index, counts, time);
+    timer.reset();
+
+    // 4. Image forming.
+    formImage(index, backward.direct, film, counts);
+    film.endIteration();
+    time.imageForming += timer.seconds();
+}
+
+/// L = Le_seen + Ld + beta f / (N A) * sum Phi for each traced pixel, with A the
+/// kernel's area on the surface (pi r^2 away from edges); L holds Le_seen + Ld.
+void SpbpmIntegrator::formImage(int64_t index, std::vector<Rgb>& L, FilmAccumulator& film, RayCounts& counts) const {
+    const auto& photons = map_.photons();
+    const double n = double(map_.forwardRays());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, photons.size()), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t j = r.begin(); j != r.end(); ++j) {
+            const BackwardPhoton& ph = photons[j];
+            L[ph.slot] += ph.beta * ph.f * map_.flux(j) * float(1.0 / (n * double(ph.kernelArea)));
+        }
+    });
+    std::atomic<uint64_t> rejected{0};
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels_.size()), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            if (!L[i].isFinite()) {  // no NaN or Inf reaches a pixel
+                rejected.fetch_add(1, std::memory_order_relaxed);
+                L[i] = Rgb(0);
+            }
+            film.add(pixels_[i], index, L[i]);
+        }
+    });
+    counts.rejectedSamples += rejected.load();
+}
+
+void SpbpmIntegrator::traceForwardRays(int64_t index, RayCounts& counts, TimeSplit& time) {
+    // A batch of forward rays per task: trace them all, then deposit their hits
+    // (the map's prefetching pipeline wants a batch). The step's wall time is split
+    // between tracing and depositing by the thread time each took.
     struct ThreadTime {
         double tracing = 0, depositing = 0;
     };
+    Timer timer;
     tbb::combinable<RayCounts> local;
     tbb::combinable<std::vector<ForwardHit>> batches;
     tbb::combinable<ThreadTime> threadTime;
@@ -57,36 +95,10 @@ void SpbpmIntegrator::iterate(int64_t index, FilmAccumulator& film, RayCounts& c
     ThreadTime total = threadTime.combine([](ThreadTime a, const ThreadTime& b) {
         return ThreadTime{a.tracing + b.tracing, a.depositing + b.depositing};
     });
-    double forwardWall = timer.seconds();
+    double wall = timer.seconds();
     double depositShare = total.depositing / std::max(total.tracing + total.depositing, 1e-30);
-    time.forward += forwardWall * (1 - depositShare);
-    time.deposits += forwardWall * depositShare;
-    timer.reset();
-
-    // 4. Image forming: L = Le_seen + Ld + beta f / (N A) * sum Phi, with A the
-    //    kernel's area on the surface (pi r^2 away from edges).
-    std::vector<Rgb>& L = backward.direct;
-    const auto& photons = map_.photons();
-    const double n = double(map_.forwardRays());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, photons.size()), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t j = r.begin(); j != r.end(); ++j) {
-            const BackwardPhoton& ph = photons[j];
-            L[ph.slot] += ph.beta * ph.f * map_.flux(j) * float(1.0 / (n * double(ph.kernelArea)));
-        }
-    });
-    std::atomic<uint64_t> rejected{0};
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels_.size()), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i) {
-            if (!L[i].isFinite()) {  // no NaN or Inf reaches a pixel
-                rejected.fetch_add(1, std::memory_order_relaxed);
-                L[i] = Rgb(0);
-            }
-            film.add(pixels_[i], index, L[i]);
-        }
-    });
-    counts.rejectedSamples += rejected.load();
-    film.endIteration();
-    time.imageForming += timer.seconds();
+    time.forward += wall * (1 - depositShare);
+    time.deposits += wall * depositShare;
 }
 
 std::unique_ptr<Integrator> makeIntegrator(const Scene& scene, const RenderSettings& settings) {

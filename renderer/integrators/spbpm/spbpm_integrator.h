@@ -14,6 +14,9 @@ public:
     void iterate(int64_t index, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
 
 private:
+    void traceForwardRays(int64_t index, RayCounts& counts, TimeSplit& time);
+    void formImage(int64_t index, std::vector<Rgb>& L, FilmAccumulator& film, RayCounts& counts) const;
+
     const Scene& scene_;
     const RenderSettings& settings_;
     BackwardPass backward_;
