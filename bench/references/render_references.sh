@@ -14,7 +14,7 @@ PY=${PYTHON:-python3}
 nice -n 19 $PY bench/references/make_reference.py scenes/cornell-box/scene.yaml \
     -o tests/references/cornell-box.exr --spp-per-pass 1024 --passes 40 --threads 1 --max-depth 65 \
     --png "${TMPDIR:-/tmp}/spbpm-refs-cornell-box.png"
-# Caustics: 60 x 1024 spp (about 50 min on one core), estimated error ~1.2 %.
+# Caustics: 40 x 1024 spp (about 19 min on two threads), estimated error ~1.7 %.
 nice -n 19 $PY bench/references/make_reference.py scenes/cornell-caustics/scene.yaml \
-    -o tests/references/cornell-caustics.exr --spp-per-pass 1024 --passes 60 --threads 1 --max-depth 65 \
+    -o tests/references/cornell-caustics.exr --spp-per-pass 1024 --passes 40 --threads 2 \
     --png "${TMPDIR:-/tmp}/spbpm-refs-cornell-caustics.png"
