@@ -14,6 +14,7 @@ add_executable(spbpm_tests
   test_photon_map.cpp
   test_scale_invariance.cpp
   test_kernel_area.cpp
+  test_light_types.cpp
 )
 target_link_libraries(spbpm_tests PRIVATE spbpm_test_main spbpm_renderer Catch2::Catch2
   OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO)
