@@ -55,7 +55,23 @@ void showProgress(const RenderStats& s) {
     std::fflush(stderr);
 }
 
+/// Makes the output's folder and checks it can be written to, before any time is
+/// spent rendering: a render must not be lost to a typo in -o.
+void prepareOutput(const std::string& output) {
+    std::filesystem::path folder = std::filesystem::absolute(output).parent_path();
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    std::string probe = (folder / (".spbpm-write-test." + std::to_string(getpid()))).string();
+    if (FILE* f = std::fopen(probe.c_str(), "w")) {
+        std::fclose(f);
+        std::remove(probe.c_str());
+        return;
+    }
+    throw std::runtime_error("cannot write to the output folder '" + folder.string() + "'");
+}
+
 int runRender(const RenderOptions& o) {
+    prepareOutput(o.output);
     auto scene = Scene::load(o.scene);
     RenderSettings settings = scene->settings;
     if (o.timeLimit) settings.timeLimit = *o.timeLimit;
