@@ -16,6 +16,8 @@
 
 namespace spbpm {
 
+class SceneNode;
+
 struct Film {
     int width = 256, height = 256;
     int pixelCount() const { return width * height; }
@@ -45,6 +47,7 @@ public:
 
 private:
     Scene() = default;
+    static std::unique_ptr<Scene> build(const SceneNode& root);
     void finalize();
 };
 

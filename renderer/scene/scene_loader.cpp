@@ -68,10 +68,13 @@ Shape readShape(const SceneNode& node, const MaterialTable& materials, const Mat
 
 }  // namespace
 
-std::unique_ptr<Scene> Scene::load(const std::string& path) { return fromText("", path); }
+std::unique_ptr<Scene> Scene::load(const std::string& path) { return build(SceneNode::loadFile(path)); }
 
 std::unique_ptr<Scene> Scene::fromText(const std::string& text, const std::string& fileName) {
-    SceneNode root = text.empty() ? SceneNode::loadFile(fileName) : SceneNode::parse(text, fileName);
+    return build(SceneNode::parse(text, fileName));
+}
+
+std::unique_ptr<Scene> Scene::build(const SceneNode& root) {
     checkTopLevelKeys(root);
     std::unique_ptr<Scene> scene(new Scene());
     if (auto film = root.optionalChild("film")) scene->film = readFilm(*film);
