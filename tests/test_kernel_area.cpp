@@ -1,6 +1,6 @@
 // The kernel's area on the surface, measured by probe rays: the exact truncated
 // disk near a wall (concave edge) and near the side of a solid (convex edge),
-// pi r^2 on an open plane and inside a sphere.
+// close to it where an open sheet ends (a free edge, placed by bisection), pi r^2 on an open plane and inside a sphere.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include "integrators/spbpm/kernel_area.h"
@@ -54,6 +54,9 @@ TEST_CASE("kernel area: pi r^2 on an open plane, the truncated disk at edges", "
         CHECK(meanArea(*scene, {0.9f, 0, 0}, {0, 0, 1}, r, directions) == Approx(truncatedDisk(r, 0.1)).epsilon(0.01));
         // on the cube's top face (z = 2), 0.1 from its side at x = -1 (a convex edge)
         CHECK(meanArea(*scene, {-1.1f, 0, 2}, {0, 0, 1}, r, directions) == Approx(truncatedDisk(r, 0.1)).epsilon(0.01));
+        // 0.1 from the floor's free edge at y = 4 (bisection places the end to an
+        // eighth of the reach in the directions that pass it: within 3 % of the area)
+        CHECK(meanArea(*scene, {0, 3.9f, 0}, {0, 0, 1}, r, directions) == Approx(truncatedDisk(r, 0.1)).epsilon(0.03));
         // inside the sphere, seen from its centre: its own curvature does not cut the disk
         CHECK(meanArea(*scene, {0, 0, 9}, {0, 0, 1}, r, directions) == Approx(M_PI * r * r).epsilon(1e-5));
     }

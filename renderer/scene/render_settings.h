@@ -23,7 +23,7 @@ struct RenderSettings {
     double forwardRaysPerPixel = 4.0;  // forward rays per iteration, per pixel of the image
     double alpha = 2.0 / 3.0;          // radius reduction of probabilistic PPM
     double initialRadiusPixels = 3.0;  // r_1 in pixel footprints at the backward photon
-    int edgeProbes = 3;                // directions probed for the kernel's area at each backward photon
+    int edgeProbes = 2;                // directions probed for the kernel's area at each backward photon
 
     /// Reads the keys present in node into *this (leaving the others as they are).
     void read(const SceneNode& node);

@@ -1,8 +1,8 @@
 // The area of a backward photon's surface within its radius: the kernel's
 // normalization. Away from edges it is pi r^2; where a wall cuts the disk (a
-// concave edge) or the surface ends (a convex edge of a solid), forward rays can
-// only land on the part that is there, and dividing by pi r^2 would darken every
-// edge of the image. Probe rays along the tangent plane find the distance
+// concave edge), a solid's side does (a convex edge) or an open sheet just ends
+// (a free edge), forward rays can only land on the part that is there, and
+// dividing by pi r^2 would darken every edge of the image. Probe rays along the tangent plane find the distance
 // d(theta) to the end of the disk, and
 //   A = 1/2 integral_0^{2 pi} min(r, d(theta))^2 dtheta
 // is estimated from `directions` equally spaced directions at a random rotation.
