@@ -15,6 +15,7 @@ add_executable(spbpm_tests
   test_scale_invariance.cpp
   test_kernel_area.cpp
   test_light_types.cpp
+  test_stats_json.cpp
 )
 target_link_libraries(spbpm_tests PRIVATE spbpm_test_main spbpm_renderer Catch2::Catch2
   OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO)

@@ -10,6 +10,11 @@ namespace {
 /// The error estimate needs a few iterations in every bucket before it means much.
 constexpr int64_t kMinIterationsForAccuracy = 4 * FilmAccumulator::kBuckets;
 constexpr double kProgressInterval = 0.5;  // seconds
+constexpr double kHistoryInterval = 1.0;   // seconds
+
+HistoryPoint historyPoint(const RenderStats& s, double estimatedError) {
+    return {s.seconds, s.iterations, s.counts.forwardRays, s.counts.backwardPaths, estimatedError};
+}
 
 }  // namespace
 
@@ -24,7 +29,7 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
     stats.method = settings.method;
     stats.threads = threads;
     Timer clock;
-    double lastIteration = 0, lastReport = 0, lastErrorCheck = 0;
+    double lastIteration = 0, lastReport = 0, lastErrorCheck = 0, lastHistory = 0;
     while (true) {
         Timer iterationClock;
         integrator->iterate(film.iterations(), film, stats.counts, stats.time);
@@ -45,6 +50,10 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
         } else if (stats.seconds + lastIteration > settings.timeLimit) {
             stats.stopReason = "time_limit";  // another iteration would pass the limit
         }
+        if (stats.seconds - lastHistory >= kHistoryInterval && stats.stopReason.empty()) {
+            stats.history.push_back(historyPoint(stats, film.estimatedError()));
+            lastHistory = stats.seconds;
+        }
         if (progress && (!stats.stopReason.empty() || stats.seconds - lastReport >= kProgressInterval)) {
             if (!checkError && stats.iterations >= FilmAccumulator::kBuckets) stats.estimatedError = film.estimatedError();
             progress(stats);
@@ -53,6 +62,7 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
         if (!stats.stopReason.empty()) break;
     }
     stats.estimatedError = film.estimatedError();
+    stats.history.push_back(historyPoint(stats, stats.estimatedError));
     return stats;
 }
 

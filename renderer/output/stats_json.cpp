@@ -6,8 +6,19 @@
 
 namespace spbpm {
 
+namespace {
+
+/// JSON has no infinity: an estimate not yet available is null.
+nlohmann::json errorValue(double e) { return std::isfinite(e) ? nlohmann::json(e) : nlohmann::json(); }
+
+}  // namespace
+
 std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
     const RayCounts& c = s.counts;
+    nlohmann::json history = nlohmann::json::array();
+    for (const HistoryPoint& h : s.history)
+        history.push_back({{"seconds", h.seconds}, {"iterations", h.iterations}, {"forward_rays", h.forwardRays},
+                           {"backward_paths", h.backwardPaths}, {"estimated_error", errorValue(h.estimatedError)}});
     nlohmann::json j = {
         {"scene", scenePath},
         {"integrator", s.integrator},
@@ -17,8 +28,7 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"iterations", s.iterations},
         {"forward_rays", c.forwardRays},
         {"backward_paths", c.backwardPaths},
-        // JSON has no infinity: an estimate not yet available is null
-        {"estimated_error", std::isfinite(s.estimatedError) ? nlohmann::json(s.estimatedError) : nlohmann::json()},
+        {"estimated_error", errorValue(s.estimatedError)},
         {"stop_reason", s.stopReason},
         {"rays", {{"backward", c.backwardRays}, {"forward_segments", c.forwardSegments}, {"total", c.totalRays()}}},
         {"deposits", c.deposits},
@@ -26,6 +36,7 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"time_split", {{"backward", s.time.backward}, {"map_build", s.time.mapBuild},
                         {"forward", s.time.forward}, {"deposits", s.time.deposits},
                         {"image_forming", s.time.imageForming}}},
+        {"history", history},
     };
     return j.dump(2) + "\n";
 }

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace spbpm {
 
@@ -33,6 +34,14 @@ struct TimeSplit {
     double backward = 0, mapBuild = 0, forward = 0, deposits = 0, imageForming = 0;
 };
 
+/// One point of the convergence history, recorded about every second.
+struct HistoryPoint {
+    double seconds = 0;
+    int64_t iterations = 0;
+    uint64_t forwardRays = 0, backwardPaths = 0;
+    double estimatedError = 0;  // infinite until the estimate exists
+};
+
 struct RenderStats {
     std::string integrator, method, stopReason;
     int threads = 0;
@@ -41,6 +50,7 @@ struct RenderStats {
     double estimatedError = 0;
     RayCounts counts;
     TimeSplit time;
+    std::vector<HistoryPoint> history;
 };
 
 }  // namespace spbpm

@@ -1,0 +1,38 @@
+// OUT.json: the spec's fields, null for an estimate not yet available, and the
+// convergence history of a real (short) render.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include "integrators/render_loop.h"
+#include "output/stats_json.h"
+#include "render_check.h"
+
+using namespace spbpm;
+
+TEST_CASE("OUT.json has the spec's fields and the convergence history", "[output]") {
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32);
+    RenderSettings settings = scene->settings;
+    settings.iterations = 40;
+    FilmAccumulator film(scene->film.width, scene->film.height);
+    RenderStats stats = renderProgressively(*scene, settings, film);
+    auto j = nlohmann::json::parse(statsToJson(stats, "scene.yaml"));
+    for (const char* key : {"seconds", "iterations", "forward_rays", "backward_paths", "estimated_error", "method",
+                            "threads", "stop_reason", "history"})
+        CHECK(j.contains(key));
+    CHECK(j["iterations"] == 40);
+    CHECK(j["stop_reason"] == "iterations");
+    CHECK(j["forward_rays"].get<uint64_t>() == 40 * uint64_t(std::ceil(settings.forwardRaysPerPixel * 32 * 32)));
+    CHECK(j["backward_paths"] == 40 * 32 * 32);
+    CHECK(j["estimated_error"].is_number());
+    // the last history point is the end of the render; all are in order
+    const auto& h = j["history"];
+    REQUIRE(!h.empty());
+    CHECK(h.back()["iterations"] == 40);
+    for (size_t i = 1; i < h.size(); ++i) {
+        CHECK(h[i]["seconds"].get<double>() >= h[i - 1]["seconds"].get<double>());
+        CHECK(h[i]["iterations"].get<int64_t>() >= h[i - 1]["iterations"].get<int64_t>());
+    }
+
+    stats.estimatedError = INFINITY;  // before the estimate exists
+    CHECK(nlohmann::json::parse(statsToJson(stats, "scene.yaml"))["estimated_error"].is_null());
+}
