@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(SPBPM_SANITIZE "Build with a sanitizer: address (ASan+UBSan) or thread" "")
+set(SPBPM_SANITIZE "" CACHE STRING "Build with a sanitizer: address (ASan+UBSan) or thread")
 
 # Every dependency is a Debian 12 package (scripts/install-deps.sh).
 find_package(embree 3 REQUIRED)
