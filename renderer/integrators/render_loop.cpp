@@ -30,6 +30,16 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
     stats.threads = threads;
     Timer clock;
     double lastIteration = 0, lastReport = 0, lastErrorCheck = 0, lastHistory = 0;
+    // The error estimate reads the whole film: compute it at most once an iteration,
+    // for whichever of the stopping test, the history and the progress line asks.
+    int64_t errorIteration = -1;
+    auto currentError = [&] {
+        if (errorIteration != stats.iterations) {
+            stats.estimatedError = film.estimatedError();
+            errorIteration = stats.iterations;
+        }
+        return stats.estimatedError;
+    };
     while (true) {
         Timer iterationClock;
         integrator->iterate(film.iterations(), film, stats.counts, stats.time);
@@ -40,7 +50,7 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
         bool checkError = settings.accuracy && stats.iterations >= kMinIterationsForAccuracy &&
                           stats.seconds - lastErrorCheck >= kProgressInterval;
         if (checkError) {
-            stats.estimatedError = film.estimatedError();
+            currentError();
             lastErrorCheck = stats.seconds;
         }
         if (settings.iterations && stats.iterations >= *settings.iterations) {
@@ -51,18 +61,17 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
             stats.stopReason = "time_limit";  // another iteration would pass the limit
         }
         if (stats.seconds - lastHistory >= kHistoryInterval && stats.stopReason.empty()) {
-            stats.history.push_back(historyPoint(stats, film.estimatedError()));
+            stats.history.push_back(historyPoint(stats, currentError()));
             lastHistory = stats.seconds;
         }
         if (progress && (!stats.stopReason.empty() || stats.seconds - lastReport >= kProgressInterval)) {
-            if (!checkError && stats.iterations >= FilmAccumulator::kBuckets) stats.estimatedError = film.estimatedError();
+            currentError();
             progress(stats);
             lastReport = stats.seconds;
         }
         if (!stats.stopReason.empty()) break;
     }
-    stats.estimatedError = film.estimatedError();
-    stats.history.push_back(historyPoint(stats, stats.estimatedError));
+    stats.history.push_back(historyPoint(stats, currentError()));
     return stats;
 }
 
