@@ -13,7 +13,6 @@ BackwardPhoton photonAt(Vec3 p, Vec3 n, float radius, uint16_t segments = 1) {
     BackwardPhoton ph;
     ph.p = p;
     ph.ng = ph.ns = n;
-    ph.wo = n;
     ph.beta = Rgb(1);
     ph.f = Rgb(1);
     ph.radius2 = radius * radius;

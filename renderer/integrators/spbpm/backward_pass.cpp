@@ -37,11 +37,9 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, Backw
             photon.p = hit->p;
             photon.ng = faceForward(hit->ng, wo);
             photon.ns = faceForward(hit->ns, wo);
-            photon.wo = wo;
             photon.beta = beta;
             photon.f = material.eval(*hit, wo, wo);  // Kind::Diffuse is Lambertian: any wi of the hemisphere
             photon.radius2 = footprint * footprint * radius2Factor;
-            photon.pixel = pixel;
             photon.segments = uint16_t(segments);  // max_depth is at most 65535
             photon.kernelArea = kernelArea(*scene_.geometry, photon, settings_.edgeProbes, rng, counts.backwardRays);
             found = photon.radius2 > 0;

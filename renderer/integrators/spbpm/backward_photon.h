@@ -10,15 +10,13 @@ namespace spbpm {
 
 struct BackwardPhoton {
     Vec3 p;
-    Vec3 ng, ns;          // geometric and shading normals, both on the side of wo
-    Vec3 wo;              // towards the previous vertex of the backward path
+    Vec3 ng, ns;          // geometric and shading normals, both on the side the backward path came from
     Rgb beta;             // backward-path throughput: importance / pdf up to here
     Rgb f;                // the BSDF value: photons sit on Lambertian surfaces only, where
-                          // f is the same for every direction in the hemisphere of wo
+                          // f is the same for every direction in the hemisphere it faces
     float radius2 = 0;    // this iteration's squared radius
     float kernelArea = 0; // the area of the surface within the radius (pi r^2 away from edges)
-    uint32_t pixel = 0;     // film pixel
-    uint32_t slot = 0;      // position of that pixel in the iteration's list of traced pixels
+    uint32_t slot = 0;      // position of its pixel in the iteration's list of traced pixels
     uint16_t segments = 0;  // path segments from the camera to here
 };
 
