@@ -40,7 +40,6 @@ struct Shape {
     Rgb emission;            // radiance leaving the front side (both with twoSided)
     bool twoSided = false;
     const AreaLight* light = nullptr;  // set when emission is non-zero
-    int interior = -1, exterior = -1;  // media indices, -1 for none
 
     bool isEmitter() const { return !emission.isBlack(); }
     Bounds3 bounds() const;

@@ -22,8 +22,6 @@ public:
     /// The angle one pixel subtends at the image centre, in radians: the footprint
     /// of a pixel at distance d is about d * pixelAngle().
     float pixelAngle() const { return pixelAngle_; }
-    int medium() const { return medium_; }
-    void setMedium(int medium) { medium_ = medium; }
 
 private:
     Transform toWorld_;
@@ -31,7 +29,6 @@ private:
     float tanHalfX_ = 1, tanHalfY_ = 1;
     float invWidth_ = 1, invHeight_ = 1;
     float pixelAngle_ = 0;
-    int medium_ = -1;
 };
 
 }  // namespace spbpm
