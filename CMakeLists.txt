@@ -21,6 +21,9 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+# FindOpenVDB ships in OpenVDB's own folder on Debian (and needs Boost.Iostreams).
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
 find_package(PkgConfig REQUIRED)
 # OpenColorIO's CMake config on Debian 12 points at /include: take it through pkg-config.
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
@@ -39,6 +42,7 @@ endif()
 set(SPBPM_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/configs")
 
 add_subdirectory(renderer)
+add_subdirectory(media)
 add_subdirectory(bench)
 
 include(CTest)

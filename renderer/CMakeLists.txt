@@ -1,7 +1,15 @@
-# The renderer library: every step of the method, and the spbpm command on top.
-add_library(spbpm_renderer STATIC
+# spbpm_core: the vocabulary every module shares (vectors, colours, transforms,
+# random numbers, and the validating scene-file node). The media module builds
+# on it, and the renderer on both.
+add_library(spbpm_core STATIC
   core/transform.cpp
   scene/scene_node.cpp
+)
+target_include_directories(spbpm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(spbpm_core PUBLIC yaml-cpp)
+
+# The renderer library: every step of the method, and the spbpm command on top.
+add_library(spbpm_renderer STATIC
   scene/camera.cpp
   scene/render_settings.cpp
   scene/scene_loader.cpp
@@ -18,11 +26,13 @@ add_library(spbpm_renderer STATIC
   lights/light_sampler.cpp
   lights/registry.cpp
   integrators/common/direct_light.cpp
+  integrators/common/media_tracing.cpp
   integrators/common/film_accumulator.cpp
   integrators/path/path_tracer.cpp
   integrators/spbpm/backward_pass.cpp
   integrators/spbpm/kernel_area.cpp
   integrators/spbpm/photon_map.cpp
+  integrators/spbpm/volume_photon_map.cpp
   integrators/spbpm/spbpm_integrator.cpp
   integrators/render_loop.cpp
   output/accuracy.cpp
@@ -34,7 +44,7 @@ add_library(spbpm_renderer STATIC
 target_include_directories(spbpm_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(spbpm_renderer PUBLIC SPBPM_CONFIG_DIR="${SPBPM_CONFIG_DIR}")
 target_link_libraries(spbpm_renderer
-  PUBLIC embree TBB::tbb yaml-cpp Threads::Threads
+  PUBLIC spbpm_core spbpm_media embree TBB::tbb Threads::Threads
   PRIVATE tinyobjloader::tinyobjloader OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json)
 
 add_executable(spbpm app/main.cpp)

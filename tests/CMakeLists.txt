@@ -16,6 +16,7 @@ add_executable(spbpm_tests
   test_kernel_area.cpp
   test_light_types.cpp
   test_stats_json.cpp
+  test_media.cpp
 )
 target_link_libraries(spbpm_tests PRIVATE spbpm_test_main spbpm_renderer Catch2::Catch2
   OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO)

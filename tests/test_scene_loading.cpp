@@ -514,28 +514,70 @@ TEST_CASE("the null material cannot emit, and a bare `type: null` means it", "[s
     REQUIRE(scene->shapes[0].material->isNull());
 }
 
-TEST_CASE("media are rejected with a clear error", "[scene][errors]") {
-    SECTION("a media: section") {
-        std::string e = errorOf(lines({
-            kCamera.c_str(),
-            "shapes:",
-            "  - {type: rectangle}",
-            "media:",
-            "  fog: {type: homogeneous, sigma_t: 1}",
-        }));
-        REQUIRE_THAT(e, Contains("scene.yaml:5:3: media: participating media are not supported"));
-    }
-    SECTION("a shape's interior") {
+TEST_CASE("media load with their sides and the camera's medium", "[scene][media]") {
+    auto scene = Scene::fromText(lines({
+        "camera: {medium: air, look_at: {origin: [0, 0, 3.9], target: [0, 0, 0]}}",
+        "media:",
+        "  fog:  {type: homogeneous, sigma_t: [0.8, 0.8, 0.8], albedo: 0.85, phase: {type: hg, g: 0.3}}",
+        "  fog2: {type: homogeneous, sigma_a: [0.1, 0.2, 0.3], sigma_s: 0.5, scale: 2}",
+        "  air:  {type: homogeneous, sigma_t: 0.01}",
+        "materials: {bounds: {type: null}}",
+        "shapes:",
+        "  - {type: cube, material: bounds, interior: fog, exterior: air}",
+        "  - {type: sphere, radius: 0.1, material: bounds, interior: fog2}",
+        "  - {type: rectangle}",
+    }), kScenePath);
+    REQUIRE(scene->media.size() == 3);
+    const Medium& fog = *scene->media[0];
+    REQUIRE(fog.name() == "fog");
+    REQUIRE(fog.at({}).sigmaT.g == Approx(0.8f));
+    REQUIRE(fog.at({}).sigmaS.g == Approx(0.68f));
+    REQUIRE(fog.phase().g() == Approx(0.3f));
+    REQUIRE(fog.greyExtinction());
+    const Medium& fog2 = *scene->media[1];
+    REQUIRE(fog2.at({}).sigmaT.b == Approx(1.6f));  // (0.3 + 0.5) * 2
+    REQUIRE(fog2.at({}).sigmaS.r == Approx(1.0f));
+    REQUIRE(fog2.phase().g() == 0);  // isotropic by default
+    REQUIRE_FALSE(fog2.greyExtinction());
+    REQUIRE(scene->cameraMedium == scene->media[2].get());
+    REQUIRE(scene->shapes[0].interior == &fog);
+    REQUIRE(scene->shapes[0].exterior == scene->media[2].get());
+    REQUIRE(scene->shapes[1].isMediumBoundary);
+    REQUIRE(scene->shapes[1].exterior == nullptr);
+    REQUIRE_FALSE(scene->shapes[2].isMediumBoundary);
+    // Point location: inside the sphere, inside the cube, outside both.
+    REQUIRE(scene->mediumAt({0, 0, 0}) == &fog2);
+    REQUIRE(scene->mediumAt({0.5f, 0.5f, 0.5f}) == &fog);
+    REQUIRE(scene->mediumAt({2, 2, 2}) == scene->media[2].get());  // the cube's exterior
+}
+
+TEST_CASE("media errors name the file, line and key", "[scene][media][errors]") {
+    auto mediumError = [](const char* medium) {
+        return errorOf(lines({kCamera.c_str(), "shapes:", "  - {type: rectangle}", "media:", medium}));
+    };
+    REQUIRE_THAT(mediumError("  fog: {type: smoke}"), Contains("scene.yaml:5:15: media.fog.type: unknown medium type 'smoke'"));
+    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, sigma_t: 1, sigma_s: 1}"),
+                 Contains("media.fog.sigma_s: give either sigma_t and albedo, or sigma_a and sigma_s"));
+    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, albedo: 1.5}"), Contains("media.fog.albedo"));
+    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, sigma_t: -1}"), Contains("media.fog.sigma_t"));
+    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, phase: {type: hg, g: 1}}"),
+                 Contains("media.fog.phase.g: must lie in (-1, 1)"));
+    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, phase: {type: rayleigh}}"),
+                 Contains("media.fog.phase.type: unknown phase function type 'rayleigh'"));
+    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, density: 3}"), Contains("media.fog.density"));
+    REQUIRE_THAT(mediumError("  smoke: {type: vdb, file: missing.vdb}"),
+                 Contains("media.smoke.file: /tmp/some/missing.vdb"));
+    SECTION("a dangling interior") {
         std::string e = errorOf(lines({kCamera.c_str(), "shapes:", "  - {type: cube, interior: fog}"}));
-        REQUIRE_THAT(e, Contains("scene.yaml:3:28: shapes[0].interior: participating media are not supported"));
+        REQUIRE_THAT(e, Contains("scene.yaml:3:28: shapes[0].interior: no medium is named 'fog'"));
     }
-    SECTION("the camera's medium") {
+    SECTION("a dangling camera medium") {
         std::string e = errorOf(lines({
             "camera: {medium: fog, look_at: {origin: [0, 0, 3.9], target: [0, 0, 0]}}",
             "shapes:",
             "  - {type: rectangle}",
         }));
-        REQUIRE_THAT(e, Contains("scene.yaml:1:18: camera.medium: participating media are not supported"));
+        REQUIRE_THAT(e, Contains("scene.yaml:1:18: camera.medium: no medium is named 'fog'"));
     }
 }
 

@@ -88,7 +88,6 @@ std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
 }
 
 std::optional<SurfaceHit> Geometry::intersectSurface(Ray ray, uint64_t& rays) const {
-    constexpr int kMaxNullCrossings = 1024;  // a guard: no real scene nests this many
     float travelled = 0;
     for (int crossing = 0; crossing <= kMaxNullCrossings; ++crossing) {
         auto hit = intersect(ray);

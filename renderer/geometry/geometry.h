@@ -9,6 +9,9 @@
 
 namespace spbpm {
 
+/// A guard on the null surfaces one ray may cross: no real scene nests this many.
+inline constexpr int kMaxNullCrossings = 1024;
+
 struct Ray {
     Vec3 o, d;  // d need not be unit length: t is measured in units of |d|
     float tMax = INFINITY;
@@ -33,6 +36,8 @@ public:
     bool occluded(Vec3 from, Vec3 to) const { return occluded(Ray{from, to - from, 1.0f}); }
 
     Bounds3 bounds() const { return bounds_; }
+    /// The Embree device, for other acceleration structures (the volume photon map).
+    RTCDevice device() const { return device_; }
 
 private:
     SurfaceHit hitOnTriangles(const Shape& shape, uint32_t prim, float u, float v) const;

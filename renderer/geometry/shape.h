@@ -13,6 +13,7 @@
 namespace spbpm {
 
 class Material;
+class Medium;
 class AreaLight;
 class SceneNode;
 
@@ -40,6 +41,11 @@ struct Shape {
     Rgb emission;            // radiance leaving the front side (both with twoSided)
     bool twoSided = false;
     const AreaLight* light = nullptr;  // set when emission is non-zero
+    // A shape that names a medium on either side is a medium boundary: the front
+    // normal points into the exterior. nullptr is vacuum.
+    const Medium* interior = nullptr;
+    const Medium* exterior = nullptr;
+    bool isMediumBoundary = false;
 
     bool isEmitter() const { return !emission.isBlack(); }
     Bounds3 bounds() const;

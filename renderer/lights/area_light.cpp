@@ -52,4 +52,11 @@ Rgb AreaLight::power() const {
     return shape_.emission * float(kPi * shape_.area() * (shape_.twoSided ? 2 : 1));
 }
 
+/// A point of the surface stepped well off its front side (or any side for a
+/// two-sided light, whose both sides lie in the same medium unless it is a boundary).
+Vec3 AreaLight::referencePoint() const {
+    SurfacePoint s = shape_.sampleArea({0.5f, 0.5f}, 0.5f);
+    return s.p + s.n * (64 * shape_.offsetScale());
+}
+
 }  // namespace spbpm

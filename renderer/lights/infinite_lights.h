@@ -15,6 +15,8 @@ public:
     std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
     Rgb power() const override;
     void setSceneSphere(const SceneSphere& s) override { sphere_ = s; }
+    /// Forward rays start outside the scene's bounding sphere.
+    Vec3 referencePoint() const override { return sphere_.center + Vec3(2 * sphere_.radius, 0, 0); }
 
 private:
     Vec3 direction_;  // the direction light travels in
@@ -35,6 +37,8 @@ public:
     std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
     Rgb power() const override;
     void setSceneSphere(const SceneSphere& s) override { sphere_ = s; }
+    /// Forward rays start outside the scene's bounding sphere.
+    Vec3 referencePoint() const override { return sphere_.center + Vec3(2 * sphere_.radius, 0, 0); }
 
 private:
     Rgb radiance_;

@@ -10,6 +10,7 @@
 namespace spbpm {
 
 class SceneNode;
+class Medium;
 
 /// Incident light at a reference point from one sampled point (or direction) of a light.
 struct LightSample {
@@ -43,6 +44,12 @@ public:
     virtual Rgb power() const = 0;
     /// Lights at infinity learn the scene's extent once the geometry is known.
     virtual void setSceneSphere(const SceneSphere&) {}
+    /// A point from which this light's forward rays leave (for area lights, just
+    /// in front of the surface), to find the medium they start in.
+    virtual Vec3 referencePoint() const = 0;
+
+    /// The medium forward rays start in, found from referencePoint once the scene is built.
+    const Medium* medium = nullptr;
 };
 
 using LightFactory = std::unique_ptr<Light> (*)(const SceneNode&);

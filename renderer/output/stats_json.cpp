@@ -32,10 +32,12 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"stop_reason", s.stopReason},
         {"rays", {{"backward", c.backwardRays}, {"forward_segments", c.forwardSegments}, {"total", c.totalRays()}}},
         {"deposits", c.deposits},
+        {"beam_queries", c.beamQueries},
+        {"volume_deposits", c.volumeDeposits},
         {"rejected_samples", c.rejectedSamples},
         {"time_split", {{"backward", s.time.backward}, {"map_build", s.time.mapBuild},
                         {"forward", s.time.forward}, {"deposits", s.time.deposits},
-                        {"image_forming", s.time.imageForming}}},
+                        {"volume_deposits", s.time.volumeDeposits}, {"image_forming", s.time.imageForming}}},
         {"history", history},
     };
     return j.dump(2) + "\n";

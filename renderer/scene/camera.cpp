@@ -39,7 +39,6 @@ Camera Camera::create(const SceneNode& node, int width, int height) {
     } else {
         toWorld = node.getTransform("transform");
     }
-    if (node.has("medium")) node.failAt("medium", "participating media are not supported by this version of spbpm");
     node.finish();
     return Camera(toWorld, fov, axisCode, width, height);
 }

@@ -14,6 +14,7 @@ class Camera {
 public:
     Camera() = default;
     Camera(const Transform& cameraToWorld, float fovDegrees, char fovAxis, int width, int height);
+    /// Reads everything but `medium`, which the scene resolves (read it first).
     static Camera create(const SceneNode& node, int width, int height);
 
     /// The ray through film position (x, y) in pixels, (0, 0) the top-left corner.

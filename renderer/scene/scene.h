@@ -11,6 +11,7 @@
 #include "lights/infinite_lights.h"
 #include "lights/light_sampler.h"
 #include "materials/material.h"
+#include "media/medium.h"
 #include "scene/camera.h"
 #include "scene/render_settings.h"
 
@@ -41,6 +42,13 @@ public:
     LightSampler lightSampler;
     std::unique_ptr<Geometry> geometry;
     SceneSphere sphere;
+    std::vector<std::unique_ptr<Medium>> media;
+    const Medium* cameraMedium = nullptr;  // the camera's `medium`; nullptr is vacuum
+
+    bool hasMedia() const { return !media.empty(); }
+    /// The medium that contains p, by casting a ray from p to the first medium
+    /// boundary and reading which side of it p is on.
+    const Medium* mediumAt(Vec3 p) const;
 
     /// Radiance from every environment in direction w (escaping rays).
     Rgb environmentRadiance() const;
@@ -50,5 +58,12 @@ private:
     static std::unique_ptr<Scene> build(const SceneNode& root);
     void finalize();
 };
+
+/// The medium a ray is in after leaving `hit` in `direction`: a medium boundary
+/// switches to the side the ray enters; any other surface keeps `current`.
+inline const Medium* mediumAfter(const SurfaceHit& hit, Vec3 direction, const Medium* current) {
+    if (!hit.shape->isMediumBoundary) return current;
+    return dot(direction, hit.ng) < 0 ? hit.shape->interior : hit.shape->exterior;
+}
 
 }  // namespace spbpm

@@ -9,10 +9,10 @@ namespace spbpm {
 namespace {
 
 using MaterialTable = std::map<std::string, const Material*>;
+using MediumTable = std::map<std::string, const Medium*>;
 
 void checkTopLevelKeys(const SceneNode& root) {
     root.allowOnly({"camera", "film", "materials", "shapes", "lights", "media", "render"});
-    if (root.has("media")) root.failAt("media", "participating media are not supported by this version of spbpm");
 }
 
 Film readFilm(const SceneNode& node) {
@@ -42,7 +42,31 @@ MaterialTable readMaterials(const SceneNode& section, std::vector<std::unique_pt
     return table;
 }
 
-Shape readShape(const SceneNode& node, const MaterialTable& materials, const Material* fallback) {
+MediumTable readMedia(const SceneNode& section, std::vector<std::unique_ptr<Medium>>& out) {
+    MediumTable table;
+    for (const auto& [name, node] : section.entries()) {
+        out.push_back(createMedium(name, node));
+        table[name] = out.back().get();
+    }
+    return table;
+}
+
+/// The medium named under `key` (which must exist in the media section).
+const Medium* mediumNamed(const SceneNode& node, const std::string& key, const MediumTable& media) {
+    std::string name = node.getString(key);
+    auto it = media.find(name);
+    if (it == media.end()) node.failAt(key, "no medium is named '" + name + "'");
+    return it->second;
+}
+
+void readMediumSides(const SceneNode& node, const MediumTable& media, Shape& shape) {
+    if (node.has("interior")) shape.interior = mediumNamed(node, "interior", media);
+    if (node.has("exterior")) shape.exterior = mediumNamed(node, "exterior", media);
+    shape.isMediumBoundary = node.has("interior") || node.has("exterior");
+}
+
+Shape readShape(const SceneNode& node, const MaterialTable& materials, const MediumTable& media,
+                const Material* fallback) {
     Shape shape;
     std::string type = typeOf(node);
     ShapeFactory factory = findShapeFactory(type);
@@ -59,8 +83,7 @@ Shape readShape(const SceneNode& node, const MaterialTable& materials, const Mat
     if (shape.isEmitter() && shape.material->isNull())
         node.failAt("emission", "a shape with the null material has no surface to emit from");
     shape.twoSided = node.getBool("two_sided", false);
-    for (const char* key : {"interior", "exterior"})
-        if (node.has(key)) node.failAt(key, "participating media are not supported by this version of spbpm");
+    readMediumSides(node, media, shape);
     factory(node, shape);
     node.finish();
     return shape;
@@ -78,7 +101,11 @@ std::unique_ptr<Scene> Scene::build(const SceneNode& root) {
     checkTopLevelKeys(root);
     std::unique_ptr<Scene> scene(new Scene());
     if (auto film = root.optionalChild("film")) scene->film = readFilm(*film);
-    scene->camera = Camera::create(root.child("camera"), scene->film.width, scene->film.height);
+    MediumTable media;
+    if (auto section = root.optionalChild("media")) media = readMedia(*section, scene->media);
+    SceneNode camera = root.child("camera");
+    if (camera.has("medium")) scene->cameraMedium = mediumNamed(camera, "medium", media);
+    scene->camera = Camera::create(camera, scene->film.width, scene->film.height);
     if (auto render = root.optionalChild("render")) scene->settings.read(*render);
 
     MaterialTable materials;
@@ -87,7 +114,7 @@ std::unique_ptr<Scene> Scene::build(const SceneNode& root) {
     const Material* fallback = scene->materials.back().get();
 
     SceneNode shapes = root.child("shapes");
-    for (const SceneNode& node : shapes.elements()) scene->shapes.push_back(readShape(node, materials, fallback));
+    for (const SceneNode& node : shapes.elements()) scene->shapes.push_back(readShape(node, materials, media, fallback));
     if (scene->shapes.empty()) shapes.fail("a scene needs at least one shape");
 
     if (auto section = root.optionalChild("lights")) {
@@ -121,6 +148,24 @@ void Scene::finalize() {
         if (auto* env = dynamic_cast<const ConstantEnvironment*>(light.get())) environments.push_back(env);
     }
     lightSampler = LightSampler(all);
+    if (hasMedia())
+        for (auto& light : lights) light->medium = mediumAt(light->referencePoint());
+}
+
+/// A ray that escapes says nothing, so the opposite direction is tried too.
+const Medium* Scene::mediumAt(Vec3 p) const {
+    const Vec3 probe = normalize(Vec3(0.5733f, 0.5789f, 0.5797f));  // off the axes and diagonals
+    for (Vec3 d : {probe, -probe}) {
+        Ray ray{p, d};
+        for (int i = 0; i < kMaxNullCrossings; ++i) {
+            auto hit = geometry->intersect(ray);
+            if (!hit) break;
+            if (hit->shape->isMediumBoundary)  // leaving through the front: p is inside
+                return dot(ray.d, hit->ng) > 0 ? hit->shape->interior : hit->shape->exterior;
+            ray.o = offsetOrigin(*hit, ray.d);
+        }
+    }
+    return nullptr;
 }
 
 Rgb Scene::environmentRadiance() const {

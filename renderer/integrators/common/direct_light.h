@@ -1,20 +1,25 @@
-// Direct light at a non-specular surface vertex, the two halves of multiple
-// importance sampling (Veach 1997, power heuristic):
-//   Ld = f Li |cos| w_light / p_light      (a light sampled, a shadow ray traced)
-//      + f Le |cos| w_bsdf  / p_bsdf       (a BSDF direction sampled, its ray traced)
-// The path tracer and the backward pass share these two functions.
+// Direct light at a scattering vertex (surface or medium), the two halves of
+// multiple importance sampling (Veach 1997, power heuristic):
+//   Ld = f Li T w_light / p_light     (a light sampled, a shadow ray traced)
+//      + f Le T w_bsdf  / p_bsdf      (a BSDF or phase direction sampled, its ray traced)
+// with f including the cosine on surfaces, and T the transmittance of the media
+// on the way (1 without media). The path tracer and the backward pass share these.
 #pragma once
 #include <optional>
 #include "core/random.h"
 #include "core/rgb.h"
 #include "geometry/surface_hit.h"
+#include "integrators/common/scattering_vertex.h"
 #include "scene/scene.h"
 
 namespace spbpm {
 
-/// The light-sampling half: f Li |cos| w_light / p_light, shadow ray included.
-/// shadowRays counts the rays traced.
-Rgb sampleDirectLight(const Scene& scene, const SurfaceHit& hit, Vec3 wo, Rng& rng, uint64_t& shadowRays);
+/// The light-sampling half, shadow ray included; rays counts the rays traced.
+Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng, uint64_t& rays);
+
+/// Both halves: the light-sampling half, and one BSDF- or phase-sampled ray
+/// whose emission found (through the media) takes the other MIS weight.
+Rgb directLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng, uint64_t& rays);
 
 /// The BSDF-sampling half at the end of a sampled direction: the emission found
 /// there (hit, or the environment when hit is empty), weighted against the chance

@@ -13,6 +13,8 @@ struct RayCounts {
     uint64_t forwardRays = 0;    // forward rays emitted from the lights
     uint64_t forwardSegments = 0;  // rays cast along forward paths
     uint64_t deposits = 0;       // (forward hit, backward photon) connections
+    uint64_t beamQueries = 0;    // forward-ray pieces in media queried against the volume map
+    uint64_t volumeDeposits = 0; // (forward-ray piece, volume photon) connections
     uint64_t rejectedSamples = 0;  // NaN or Inf estimates kept out of the image
 
     RayCounts& operator+=(const RayCounts& o) {
@@ -21,6 +23,8 @@ struct RayCounts {
         forwardRays += o.forwardRays;
         forwardSegments += o.forwardSegments;
         deposits += o.deposits;
+        beamQueries += o.beamQueries;
+        volumeDeposits += o.volumeDeposits;
         rejectedSamples += o.rejectedSamples;
         return *this;
     }
@@ -31,7 +35,7 @@ struct RayCounts {
 /// forward rays and deposits the adding of their flux to the map (the forward
 /// step's wall time split between the two by the thread time each took).
 struct TimeSplit {
-    double backward = 0, mapBuild = 0, forward = 0, deposits = 0, imageForming = 0;
+    double backward = 0, mapBuild = 0, forward = 0, deposits = 0, volumeDeposits = 0, imageForming = 0;
 };
 
 /// One point of the convergence history, recorded about every second.

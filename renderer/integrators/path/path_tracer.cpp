@@ -3,6 +3,7 @@
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 #include "integrators/common/direct_light.h"
+#include "integrators/common/media_tracing.h"
 #include "integrators/common/timer.h"
 
 namespace spbpm {
@@ -12,22 +13,34 @@ Rgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
     bool specular = true;  // the camera counts as specular: emission seen directly takes full weight
     float bsdfPdf = 0;
     Vec3 from = ray.o;
+    const Medium* medium = scene_.cameraMedium;
     // max_depth counts path segments, as Mitsuba's does: 1 shows only emitters.
     for (int segments = 1; segments <= settings_.maxDepth; ++segments) {
-        auto hit = scene_.geometry->intersectSurface(ray, counts.backwardRays);
-        L += beta * emissionSeen(scene_, from, ray.d, hit, bsdfPdf, specular);
-        if (!hit) break;
-        const Material& material = *hit->shape->material;
+        // Delta tracking: reaching a surface (or escaping) through a medium happens
+        // with the probability of the transmittance, so no T factor appears here.
+        Scattering event = nextScattering(scene_, ray, medium, rng, beta, counts.backwardRays);
+        ScatteringVertex vertex;
+        if (event.kind == Scattering::Kind::Medium) {
+            vertex = ScatteringVertex::inMedium(event.p, medium);
+        } else {
+            std::optional<SurfaceHit> hit;
+            if (event.kind == Scattering::Kind::Surface) hit = event.hit;
+            L += beta * emissionSeen(scene_, from, ray.d, hit, bsdfPdf, specular);
+            if (!hit) break;
+            vertex = ScatteringVertex::onSurface(event.hit, medium);
+        }
+        if (segments == settings_.maxDepth || beta.isBlack()) break;
         Vec3 wo = -ray.d;
-        if (segments == settings_.maxDepth) break;
-        if (!material.isSpecular()) L += beta * sampleDirectLight(scene_, *hit, wo, rng, counts.backwardRays);
-        auto s = material.sample(*hit, wo, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Radiance);
+        bool diffuse = !vertex.hit || !vertex.hit->shape->material->isSpecular();
+        if (diffuse) L += beta * sampleDirectLight(scene_, vertex, wo, rng, counts.backwardRays);
+        auto s = vertex.sample(wo, rng, Transport::Radiance);
         if (!s) break;
         beta *= s->weight;
         specular = s->specular;
         bsdfPdf = s->pdf;
-        from = hit->p;
-        ray = Ray{offsetOrigin(*hit, s->wi), s->wi};
+        from = vertex.position();
+        medium = vertex.mediumToward(s->wi);
+        ray = Ray{vertex.origin(s->wi), s->wi};
         if (segments >= 4) {  // Russian roulette on the throughput
             float survive = std::min(1.0f, beta.maxValue());
             if (rng.uniform() >= survive) break;

@@ -1,12 +1,14 @@
 // Step 1 of an iteration: backward paths from the camera. Each goes through
-// specular bounces to its first non-specular vertex, adding the emission seen on
-// the way and the direct light there (MIS of light and BSDF sampling), and leaves
-// a backward photon at that vertex.
+// specular bounces (and null surfaces, and media without a collision) to its first
+// non-specular vertex: a diffuse surface, or a real collision in a medium. It adds
+// the emission seen on the way and the direct light there (MIS of light and BSDF
+// or phase sampling), and leaves a surface or a volume backward photon there.
 #pragma once
 #include <vector>
 #include "core/random.h"
 #include "integrators/common/render_stats.h"
 #include "integrators/spbpm/backward_photon.h"
+#include "integrators/spbpm/volume_photon.h"
 #include "scene/scene.h"
 
 namespace spbpm {
@@ -17,7 +19,8 @@ public:
 
     struct Result {
         std::vector<Rgb> direct;               // per traced pixel: Le_seen + Ld, in `pixels` order
-        std::vector<BackwardPhoton> photons;   // at most one per traced pixel
+        std::vector<BackwardPhoton> photons;   // surface photons
+        std::vector<VolumePhoton> volumePhotons;  // at most one photon of either kind per traced pixel
     };
 
     /// Traces one backward path for each of `pixels` (indices into the film) in
@@ -25,9 +28,14 @@ public:
     Result trace(const std::vector<uint32_t>& pixels, int64_t index, double radius2Factor, RayCounts& counts) const;
 
 private:
-    /// One backward path: returns Le_seen + Ld and fills photon when it found one.
-    Rgb tracePath(uint32_t pixel, Rng& rng, float radius2Factor, BackwardPhoton& photon, bool& found,
-                  RayCounts& counts) const;
+    /// Where a backward path ended: at a surface photon, a volume photon, or neither.
+    struct PathEnd {
+        enum class Kind { None, Surface, Volume } kind = Kind::None;
+        BackwardPhoton surface;
+        VolumePhoton volume;
+    };
+    /// One backward path: returns Le_seen + Ld and says where it ended.
+    Rgb tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const;
 
     const Scene& scene_;
     const RenderSettings& settings_;

@@ -1,12 +1,14 @@
 // Step 3 of an iteration: forward rays from the lights. Each leaves a light chosen
-// in proportion to power, scatters by BSDF sampling with Russian roulette, and at
-// every non-specular hit after at least one scattering event offers its flux to
-// the backward photon maps. The first hit from the light is direct light, which
-// the backward paths already have.
+// in proportion to power, scatters by BSDF or phase sampling with Russian
+// roulette, and after at least one scattering event offers its flux to the
+// backward photon maps: at every non-specular surface hit to the surface map, and
+// along every stretch inside a medium to the volume map. The first segment from
+// the light is direct light, which the backward paths already have.
 #pragma once
 #include <functional>
 #include "integrators/common/render_stats.h"
 #include "integrators/spbpm/photon_map.h"
+#include "integrators/spbpm/volume_photon_map.h"
 #include "scene/scene.h"
 
 namespace spbpm {
@@ -16,9 +18,9 @@ public:
     ForwardPass(const Scene& scene, const RenderSettings& settings) : scene_(scene), settings_(settings) {}
 
     /// Traces forward ray `rayIndex` of iteration `index`, calling deposit for each of
-    /// its depositing hits.
-    template <typename Deposit>
-    void trace(int64_t index, uint64_t rayIndex, RayCounts& counts, Deposit&& deposit) const;
+    /// its depositing surface hits and depositBeam for each depositing piece in a medium.
+    template <typename Deposit, typename DepositBeam>
+    void trace(int64_t index, uint64_t rayIndex, RayCounts& counts, Deposit&& deposit, DepositBeam&& depositBeam) const;
 
 private:
     const Scene& scene_;

@@ -1,5 +1,6 @@
 // ForwardPass::trace, inline so that the deposit call compiles into the loop.
 #pragma once
+#include "integrators/common/media_tracing.h"
 #include "integrators/integrator.h"
 
 namespace spbpm {
@@ -7,8 +8,9 @@ namespace spbpm {
 /// Forward-ray random streams sit above every pixel stream of the same iteration.
 inline constexpr uint64_t kForwardStreamBase = uint64_t(1) << 40;
 
-template <typename Deposit>
-void ForwardPass::trace(int64_t index, uint64_t rayIndex, RayCounts& counts, Deposit&& deposit) const {
+template <typename Deposit, typename DepositBeam>
+void ForwardPass::trace(int64_t index, uint64_t rayIndex, RayCounts& counts, Deposit&& deposit,
+                        DepositBeam&& depositBeam) const {
     ++counts.forwardRays;
     if (scene_.lightSampler.empty()) return;
     Rng rng = rngFor(settings_.seed, index, kForwardStreamBase + rayIndex);
@@ -18,26 +20,46 @@ void ForwardPass::trace(int64_t index, uint64_t rayIndex, RayCounts& counts, Dep
     if (!e) return;
     Rgb flux = e->flux / pick;  // Phi_0 = Le |cos| / (P(light) p(y_0) p(w_0))
     Ray ray{e->o, e->d};
+    const Medium* medium = light->medium;
     int scatterings = 0;
     for (int segments = 1; segments < settings_.maxDepth; ++segments) {
-        auto hit = scene_.geometry->intersectSurface(ray, counts.forwardSegments);
-        if (!hit) return;
-        const Material& material = *hit->shape->material;
+        const Rgb before = flux;
+        // The pieces of this segment inside media go to the volume photons once the
+        // ray has scattered: the first segment from the light is direct light.
+        Scattering event = nextScattering(scene_, ray, medium, rng, flux, counts.forwardSegments,
+                                          [&](const MediumPiece& piece) {
+                                              if (scatterings > 0 && piece.length > 0)
+                                                  depositBeam(ForwardBeam{piece.a, piece.w, piece.length, piece.beta, segments});
+                                          });
+        if (event.kind == Scattering::Kind::Escaped) return;
         Vec3 wi = -ray.d;
-        if (!material.isSpecular() && scatterings > 0)
-            deposit(ForwardHit{hit->p, faceForward(hit->ng, wi), wi, flux, segments});
-        auto s = material.sample(*hit, wi, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Importance);
-        if (!s) return;
-        // Flux transport with shading normals needs the adjoint correction
-        // |wi . ns| |wo . ng| / (|wi . ng| |wo . ns|) (Veach 1997, 5.3).
-        float correction = std::abs(dot(wi, hit->ns) * dot(s->wi, hit->ng)) /
-                           std::abs(dot(wi, hit->ng) * dot(s->wi, hit->ns));
-        Rgb next = flux * s->weight * (std::isfinite(correction) ? correction : 0.0f);
-        // Russian roulette that keeps the flux of surviving rays about constant.
-        float survive = std::min(1.0f, luminance(next) / std::max(luminance(flux), 1e-30f));
+        Rgb next;
+        Vec3 wo;
+        if (event.kind == Scattering::Kind::Medium) {
+            // flux already holds the albedo; the phase function is sampled exactly.
+            wo = event.medium->phase().sample(wi, {rng.uniform(), rng.uniform()});
+            next = flux;
+            ray = Ray{event.p, wo};
+        } else {
+            const SurfaceHit& hit = event.hit;
+            const Material& material = *hit.shape->material;
+            if (!material.isSpecular() && scatterings > 0)
+                deposit(ForwardHit{hit.p, faceForward(hit.ng, wi), wi, flux, segments});
+            auto s = material.sample(hit, wi, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Importance);
+            if (!s) return;
+            // Flux transport with shading normals needs the adjoint correction
+            // |wi . ns| |wo . ng| / (|wi . ng| |wo . ns|) (Veach 1997, 5.3).
+            wo = s->wi;
+            float correction = std::abs(dot(wi, hit.ns) * dot(wo, hit.ng)) / std::abs(dot(wi, hit.ng) * dot(wo, hit.ns));
+            next = flux * s->weight * (std::isfinite(correction) ? correction : 0.0f);
+            medium = mediumAfter(hit, wo, medium);
+            ray = Ray{offsetOrigin(hit, wo), wo};
+        }
+        // Russian roulette that keeps the flux of surviving rays about constant
+        // (over the whole step: tracking weights, albedo or BSDF).
+        float survive = std::min(1.0f, luminance(next) / std::max(luminance(before), 1e-30f));
         if (!(survive > 0) || rng.uniform() >= survive) return;
         flux = next / survive;
-        ray = Ray{offsetOrigin(*hit, s->wi), s->wi};
         ++scatterings;
     }
 }

@@ -15,6 +15,7 @@ SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const RenderSettings& setti
       pixels_(size_t(scene.film.pixelCount())),
       forwardRaysPerIteration_(uint64_t(std::ceil(settings.forwardRaysPerPixel * scene.film.pixelCount()))) {
     std::iota(pixels_.begin(), pixels_.end(), 0u);
+    if (scene.hasMedia()) volumeMap_ = std::make_unique<VolumePhotonMap>(scene.geometry->device());
 }
 
 void SpbpmIntegrator::iterate(int64_t index, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) {
@@ -26,8 +27,9 @@ void SpbpmIntegrator::iterate(int64_t index, FilmAccumulator& film, RayCounts& c
     time.backward += timer.seconds();
     timer.reset();
 
-    // 2. The backward photon map and its acceleration structure.
+    // 2. The backward photon maps and their acceleration structures.
     map_.build(std::move(backward.photons));
+    if (volumeMap_) volumeMap_->build(std::move(backward.volumePhotons));
     time.mapBuild += timer.seconds();
     timer.reset();
 
@@ -41,8 +43,9 @@ void SpbpmIntegrator::iterate(int64_t index, FilmAccumulator& film, RayCounts& c
     time.imageForming += timer.seconds();
 }
 
-/// L = Le_seen + Ld + beta f / (N A) * sum Phi for each traced pixel, with A the
-/// kernel's area on the surface (pi r^2 away from edges); L holds Le_seen + Ld.
+/// L = Le_seen + Ld + Lphot for each traced pixel, L holding Le_seen + Ld:
+/// a surface photon adds beta f / (N A) * sum Phi, with A the kernel's area on the
+/// surface (pi r^2 away from edges), a volume photon beta / (N pi r^2) * sum Phi f_p.
 void SpbpmIntegrator::formImage(int64_t index, std::vector<Rgb>& L, FilmAccumulator& film, RayCounts& counts) const {
     const auto& photons = map_.photons();
     const double n = double(map_.forwardRays());
@@ -52,6 +55,15 @@ void SpbpmIntegrator::formImage(int64_t index, std::vector<Rgb>& L, FilmAccumula
             L[ph.slot] += ph.beta * ph.f * map_.flux(j) * float(1.0 / (n * double(ph.kernelArea)));
         }
     });
+    if (volumeMap_) {
+        const auto& volume = volumeMap_->photons();
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, volume.size()), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t j = r.begin(); j != r.end(); ++j) {
+                const VolumePhoton& ph = volume[j];
+                L[ph.slot] += ph.beta * volumeMap_->flux(j) * float(1.0 / (n * double(kPi) * double(ph.radius2)));
+            }
+        });
+    }
     std::atomic<uint64_t> rejected{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels_.size()), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {
@@ -70,35 +82,43 @@ void SpbpmIntegrator::traceForwardRays(int64_t index, RayCounts& counts, TimeSpl
     // (the map's prefetching pipeline wants a batch). The step's wall time is split
     // between tracing and depositing by the thread time each took.
     struct ThreadTime {
-        double tracing = 0, depositing = 0;
+        double tracing = 0, depositing = 0, beams = 0;
     };
     Timer timer;
     tbb::combinable<RayCounts> local;
     tbb::combinable<std::vector<ForwardHit>> batches;
+    tbb::combinable<std::vector<ForwardBeam>> beamBatches;
     tbb::combinable<ThreadTime> threadTime;
     tbb::parallel_for(tbb::blocked_range<uint64_t>(0, forwardRaysPerIteration_, 1024),
                       [&](const tbb::blocked_range<uint64_t>& r) {
                           RayCounts& c = local.local();
                           std::vector<ForwardHit>& hits = batches.local();
+                          std::vector<ForwardBeam>& beams = beamBatches.local();
                           ThreadTime& t = threadTime.local();
                           Timer step;
                           hits.clear();
+                          beams.clear();
                           for (uint64_t k = r.begin(); k != r.end(); ++k)
-                              forward_.trace(index, k, c, [&](const ForwardHit& hit) { hits.push_back(hit); });
+                              forward_.trace(
+                                  index, k, c, [&](const ForwardHit& hit) { hits.push_back(hit); },
+                                  [&](const ForwardBeam& beam) { beams.push_back(beam); });
                           t.tracing += step.seconds();
                           step.reset();
                           map_.deposit(hits, settings_.maxDepth, c);
                           t.depositing += step.seconds();
+                          step.reset();
+                          if (volumeMap_) volumeMap_->deposit(beams, settings_.maxDepth, c);
+                          t.beams += step.seconds();
                       });
     local.combine_each([&](const RayCounts& c) { counts += c; });
     map_.countForwardRays(forwardRaysPerIteration_);
     ThreadTime total = threadTime.combine([](ThreadTime a, const ThreadTime& b) {
-        return ThreadTime{a.tracing + b.tracing, a.depositing + b.depositing};
+        return ThreadTime{a.tracing + b.tracing, a.depositing + b.depositing, a.beams + b.beams};
     });
-    double wall = timer.seconds();
-    double depositShare = total.depositing / std::max(total.tracing + total.depositing, 1e-30);
-    time.forward += wall * (1 - depositShare);
-    time.deposits += wall * depositShare;
+    double wall = timer.seconds() / std::max(total.tracing + total.depositing + total.beams, 1e-30);
+    time.forward += wall * total.tracing;
+    time.deposits += wall * total.depositing;
+    time.volumeDeposits += wall * total.beams;
 }
 
 std::unique_ptr<Integrator> makeIntegrator(const Scene& scene, const RenderSettings& settings) {

@@ -1,10 +1,13 @@
 // Stochastic progressive backward photon mapping: one iteration is the paper's
-// four steps, over the pixels of a mask (here the whole image).
+// four steps, over the pixels of a mask (here the whole image). The surface and
+// the volume backward photon maps sit side by side, both normalized by the same
+// count of forward rays.
 #pragma once
 #include "integrators/integrator.h"
 #include "integrators/spbpm/backward_pass.h"
 #include "integrators/spbpm/forward_pass.h"
 #include "integrators/spbpm/photon_map.h"
+#include "integrators/spbpm/volume_photon_map.h"
 
 namespace spbpm {
 
@@ -22,6 +25,7 @@ private:
     BackwardPass backward_;
     ForwardPass forward_;
     BackwardPhotonMap map_;
+    std::unique_ptr<VolumePhotonMap> volumeMap_;  // only in scenes with media
     std::vector<uint32_t> pixels_;
     uint64_t forwardRaysPerIteration_;
 };

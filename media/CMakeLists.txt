@@ -1,0 +1,18 @@
+# Participating media: phase functions, homogeneous and OpenVDB media, majorants
+# and tracking. The only module that includes OpenVDB (its headers are slow to
+# compile), and only in density_grid.cpp and the smoke generator.
+add_library(spbpm_media STATIC
+  phase_function.cpp
+  majorant.cpp
+  homogeneous_medium.cpp
+  grid_medium.cpp
+  registry.cpp
+  density_grid.cpp
+)
+target_include_directories(spbpm_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(spbpm_media PUBLIC spbpm_core PRIVATE OpenVDB::openvdb)
+
+# spbpm-make-smoke OUT.vdb [--seed N]: writes the procedural smoke cloud of
+# scenes/smoke/smoke.vdb.
+add_executable(spbpm-make-smoke tools/make_smoke.cpp)
+target_link_libraries(spbpm-make-smoke PRIVATE spbpm_media CLI11::CLI11)

@@ -1,0 +1,245 @@
+// DensityGrid: an OpenVDB float grid copied, at load, into a dense array over its
+// active voxels' bounding box padded by one voxel of zeros on every side. Trilinear
+// interpolation of that array is OpenVDB's box sampler with every inactive voxel
+// read as 0, and it falls to 0 across the padding, so the density is zero outside
+// the active voxels with no per-voxel test in the lookup. The array is never
+// written after load, so lookups are thread-safe.
+#include "media/density_grid.h"
+
+#include <openvdb/io/File.h>
+#include <openvdb/io/Stream.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Prune.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+namespace spbpm {
+namespace {
+
+/// The most voxels the padded dense copy may hold (1 GiB of floats).
+constexpr std::int64_t kMaxDenseVoxels = std::int64_t(1) << 28;
+
+void initializeOpenVdb() {
+    static std::once_flag once;
+    std::call_once(once, [] { openvdb::initialize(); });
+}
+
+std::runtime_error gridError(const std::string& path, const std::string& gridName, const std::string& reason) {
+    return std::runtime_error(path + ": grid '" + gridName + "': " + reason);
+}
+
+/// Reads the file's grids whole (no delayed loading) from a stream that throws on a
+/// short read: io::File would seek past a grid's data and read a truncated last
+/// grid without complaint.
+openvdb::GridPtrVecPtr readGrids(const std::string& path, const std::string& gridName) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw gridError(path, gridName, "no such file");
+    if (!std::filesystem::is_regular_file(path, ec)) throw gridError(path, gridName, "not a regular file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw gridError(path, gridName, "cannot open the file");
+    try {
+        in.exceptions(std::ios::failbit | std::ios::badbit);
+        openvdb::io::Stream stream(in, /*delayLoad=*/false);
+        return stream.getGrids();
+    } catch (const std::ios_base::failure&) {
+        throw gridError(path, gridName, "cannot read the file: it ends too soon (truncated?)");
+    } catch (const std::exception& e) {  // openvdb::Exception, or a corrupt size
+        throw gridError(path, gridName, std::string("cannot read the file: ") + e.what());
+    }
+}
+
+openvdb::FloatGrid::Ptr readFloatGrid(const std::string& path, const std::string& gridName) {
+    openvdb::GridPtrVecPtr grids = readGrids(path, gridName);
+    std::string namesPresent;
+    for (const openvdb::GridBase::Ptr& base : *grids) {
+        if (base->getName() != gridName) {
+            namesPresent += (namesPresent.empty() ? "'" : ", '") + base->getName() + "'";
+            continue;
+        }
+        auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
+        if (!grid) throw gridError(path, gridName, "it holds " + base->valueType() + " values, not float");
+        return grid;
+    }
+    throw gridError(path, gridName,
+                    "the file holds no grid of that name (its grids: " + (namesPresent.empty() ? "none" : namesPresent) + ")");
+}
+
+/// OpenVDB applies its 4x4 matrices to row vectors (p' = p M, translation in the last
+/// row); spbpm::Transform applies its own to column vectors (p' = M p). So M = transpose.
+Transform indexToWorldOf(const openvdb::FloatGrid& grid, const std::string& path, const std::string& gridName) {
+    const openvdb::math::Transform& xform = grid.transform();
+    if (!xform.isLinear())
+        throw gridError(path, gridName, "its index-to-world transform (" + xform.mapType() + ") is not affine");
+    openvdb::Mat4d m = xform.baseMap()->getAffineMap()->getMat4();
+    Transform::Matrix rows{};
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) rows[r][c] = m(c, r);
+    try {
+        return Transform(rows);
+    } catch (const std::invalid_argument&) {
+        throw gridError(path, gridName, "its index-to-world transform is singular");
+    }
+}
+
+}  // namespace
+
+namespace {
+
+/// A value that may not stand in a density grid: throws naming the voxel.
+void checkDensity(float v, const openvdb::Coord& ijk, const std::string& path, const std::string& gridName) {
+    if (std::isfinite(v) && v >= 0) return;
+    std::ostringstream reason;
+    reason << "voxel (" << ijk.x() << ", " << ijk.y() << ", " << ijk.z() << ") holds " << v
+           << "; densities must be finite and non-negative";
+    throw gridError(path, gridName, reason.str());
+}
+
+}  // namespace
+
+struct DensityGrid::Impl {
+    /// values[x + dims[0] * (y + dims[1] * z)] is the density at index origin + (x, y, z);
+    /// the box is the active bounding box grown by one voxel on every side, and every
+    /// entry that is not an active voxel is 0 (so the outermost layer is all 0).
+    IndexCoord origin{};
+    std::array<std::int64_t, 3> dims{};
+    std::vector<float> values;
+
+    std::int64_t offset(std::int64_t x, std::int64_t y, std::int64_t z) const {
+        return x + dims[0] * (y + dims[1] * z);
+    }
+
+    /// The dense copy of `grid`'s active voxels over `active`, their bounding box.
+    static std::unique_ptr<Impl> copy(const openvdb::FloatGrid& grid, const openvdb::CoordBBox& active,
+                                      const std::string& path, const std::string& gridName) {
+        auto impl = std::make_unique<Impl>();
+        if (active.empty()) return impl;
+        std::int64_t count = 1;
+        for (int a = 0; a < 3; ++a) {
+            impl->origin[a] = active.min()[a] - 1;
+            impl->dims[a] = std::int64_t(active.max()[a]) - active.min()[a] + 3;
+            count *= impl->dims[a];
+        }
+        if (count > kMaxDenseVoxels) {
+            std::ostringstream reason;
+            reason << "its active voxels' bounding box, padded by one voxel, spans " << impl->dims[0] << " x "
+                   << impl->dims[1] << " x " << impl->dims[2] << " voxels: more than 2^28, the most spbpm holds";
+            throw gridError(path, gridName, reason.str());
+        }
+        impl->values.assign(std::size_t(count), 0.0f);
+        const openvdb::Coord origin(impl->origin[0], impl->origin[1], impl->origin[2]);
+        // Active voxels and active tiles alike: each covers the voxels of its bounding box.
+        for (auto it = grid.cbeginValueOn(); it; ++it) {
+            openvdb::CoordBBox box;
+            it.getBoundingBox(box);
+            const float v = *it;
+            checkDensity(v, box.min(), path, gridName);
+            const openvdb::Coord lo = box.min() - origin, hi = box.max() - origin;
+            for (int z = lo.z(); z <= hi.z(); ++z)
+                for (int y = lo.y(); y <= hi.y(); ++y)
+                    for (int x = lo.x(); x <= hi.x(); ++x) impl->values[std::size_t(impl->offset(x, y, z))] = v;
+        }
+        return impl;
+    }
+};
+
+DensityGrid::DensityGrid(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+DensityGrid::~DensityGrid() = default;
+
+std::unique_ptr<DensityGrid> DensityGrid::load(const std::string& path, const std::string& gridName) {
+    initializeOpenVdb();
+    openvdb::FloatGrid::Ptr grid = readFloatGrid(path, gridName);
+    const Transform indexToWorld = indexToWorldOf(*grid, path, gridName);
+    const openvdb::CoordBBox active = grid->evalActiveVoxelBoundingBox();
+    std::unique_ptr<DensityGrid> result(new DensityGrid(Impl::copy(*grid, active, path, gridName)));
+    result->indexToWorld_ = indexToWorld;
+    result->lower_ = {0, 0, 0};
+    result->upper_ = {-1, -1, -1};  // empty, unless a voxel is active
+    if (!active.empty()) {
+        result->lower_ = {active.min().x(), active.min().y(), active.min().z()};
+        result->upper_ = {active.max().x(), active.max().y(), active.max().z()};
+    }
+    return result;
+}
+
+/// With i = floor(x) and f = x - i on each axis,
+/// density = sum over the 8 corners c in {0,1}^3 of v[i + c] * prod_a (c_a ? f_a : 1 - f_a).
+float DensityGrid::density(Vec3 indexPoint) const {
+    const Impl& g = *impl_;
+    float x = indexPoint.x - float(g.origin[0]);
+    float y = indexPoint.y - float(g.origin[1]);
+    float z = indexPoint.z - float(g.origin[2]);
+    // Corners i and i + 1 must both lie in the padded box; beyond it every corner is 0.
+    // (Written so that NaN also fails.)
+    if (!(x >= 0 && y >= 0 && z >= 0 && x < float(g.dims[0] - 1) && y < float(g.dims[1] - 1) &&
+          z < float(g.dims[2] - 1)))
+        return 0;
+    std::int64_t i = std::int64_t(x), j = std::int64_t(y), k = std::int64_t(z);
+    float fx = x - float(i), fy = y - float(j), fz = z - float(k);
+    const float* v = g.values.data() + g.offset(i, j, k);
+    const std::int64_t sy = g.dims[0], sz = g.dims[0] * g.dims[1];
+    auto lerp = [](float a, float b, float t) { return a + t * (b - a); };
+    float v00 = lerp(v[0], v[1], fx), v10 = lerp(v[sy], v[sy + 1], fx);
+    float v01 = lerp(v[sz], v[sz + 1], fx), v11 = lerp(v[sz + sy], v[sz + sy + 1], fx);
+    return lerp(lerp(v00, v10, fy), lerp(v01, v11, fy), fz);
+}
+
+/// Inactive voxels hold 0 in the dense copy and active ones are >= 0, so the largest
+/// entry over the box is the largest active value, or 0 where none is active.
+float DensityGrid::maxValue(IndexCoord lo, IndexCoord hi) const {
+    const Impl& g = *impl_;
+    std::array<std::int64_t, 3> from{}, to{};
+    for (int a = 0; a < 3; ++a) {
+        from[a] = std::max<std::int64_t>(lo[a], lower_[a]) - g.origin[a];
+        to[a] = std::min<std::int64_t>(hi[a], upper_[a]) - g.origin[a];
+        if (from[a] > to[a]) return 0;
+    }
+    float result = 0;
+    for (std::int64_t z = from[2]; z <= to[2]; ++z)
+        for (std::int64_t y = from[1]; y <= to[1]; ++y) {
+            const float* row = g.values.data() + g.offset(0, y, z);
+            result = std::max(result, *std::max_element(row + from[0], row + to[0] + 1));
+        }
+    return result;
+}
+
+void writeDensityGrid(const std::string& path, const std::string& gridName, IndexCoord origin, IndexCoord dims,
+                      const std::vector<float>& values, double voxelSize, Vec3 translation, bool keepZeros) {
+    if (dims[0] < 0 || dims[1] < 0 || dims[2] < 0 ||
+        values.size() != std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]))
+        throw std::invalid_argument(path + ": the values do not fill the given dimensions");
+    if (!(voxelSize > 0 && std::isfinite(voxelSize)))
+        throw std::invalid_argument(path + ": the voxel size must be positive");
+    initializeOpenVdb();
+    auto grid = openvdb::FloatGrid::create(/*background=*/0.0f);
+    grid->setName(gridName);
+    grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+    // World = voxelSize * index + translation.
+    openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(voxelSize);
+    xform->postTranslate(openvdb::Vec3d(translation.x, translation.y, translation.z));
+    grid->setTransform(xform);
+    auto access = grid->getAccessor();
+    std::size_t n = 0;
+    for (int z = 0; z < dims[2]; ++z)
+        for (int y = 0; y < dims[1]; ++y)
+            for (int x = 0; x < dims[0]; ++x, ++n)
+                if (values[n] != 0 || keepZeros)
+                    access.setValue(openvdb::Coord(origin[0] + x, origin[1] + y, origin[2] + z), values[n]);
+    // Constant blocks of 8^3 become tiles: the same grid, a smaller file.
+    openvdb::tools::prune(grid->tree());
+    try {
+        openvdb::io::File file(path);
+        file.write(openvdb::GridCPtrVec{grid});
+        file.close();
+    } catch (const openvdb::Exception& e) {
+        throw std::runtime_error(path + ": cannot write the grid '" + gridName + "': " + e.what());
+    }
+}
+
+}  // namespace spbpm

@@ -1,0 +1,70 @@
+#include "media/grid_medium.h"
+#include <stdexcept>
+#include "media/tracking.h"
+#include "scene/scene_node.h"
+
+namespace spbpm {
+
+GridMedium::GridMedium(std::string name, std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld, Rgb sigmaT,
+                       Rgb albedo, PhaseFunction phase)
+    : Medium(std::move(name), phase, sigmaT.r == sigmaT.g && sigmaT.g == sigmaT.b), grid_(std::move(grid)),
+      worldToIndex_(indexToWorld.inverse()), sigmaT_(sigmaT), sigmaS_(sigmaT * albedo) {
+    buildMajorants();
+}
+
+GridMedium::~GridMedium() = default;
+
+std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneNode& node) {
+    std::string file = node.resolvePath(node.getString("file"));
+    std::string gridName = node.getString("grid", "density");
+    Rgb sigmaT = node.getRgbIn("sigma_t", Rgb(1), 0, INFINITY) * float(node.getNumberIn("scale", 1, 0, INFINITY));
+    Rgb albedo = node.getRgbIn("albedo", Rgb(1), 0, 1);
+    Transform transform = node.getTransform("transform");
+    if (transform.determinant3() == 0) node.failAt("transform", "is singular");
+    PhaseFunction phase;
+    if (auto p = node.optionalChild("phase")) phase = PhaseFunction::create(*p);
+    node.finish();
+    std::unique_ptr<DensityGrid> grid;
+    try {
+        grid = DensityGrid::load(file, gridName);
+    } catch (const std::runtime_error& e) {
+        node.failAt("file", e.what());
+    }
+    Transform indexToWorld = transform * grid->indexToWorld();
+    return std::make_unique<GridMedium>(name, std::move(grid), indexToWorld, sigmaT, albedo, phase);
+}
+
+MediumCoefficients GridMedium::at(Vec3 p) const {
+    float density = grid_->density(worldToIndex_.point(p));
+    return {sigmaT_ * density, sigmaS_ * density};
+}
+
+Rgb GridMedium::transmittance(Vec3 o, Vec3 d, float tMax, Rng& rng) const {
+    return ratioTrackingTransmittance(*this, o, d, tMax, rng);
+}
+
+/// Majorant cell c covers index coordinates [L + c B, L + (c + 1) B) with
+/// L = activeLower - 1; trilinear interpolation there reads voxels up to
+/// L + (c + 1) B, so the cell's bound is the maximum over that inclusive box.
+/// Density is zero outside (activeLower - 1, activeUpper + 1).
+void GridMedium::buildMajorants() {
+    IndexCoord lo = grid_->activeLower(), hi = grid_->activeUpper();
+    if (lo[0] > hi[0]) return;  // no active voxel: an empty medium
+    constexpr int B = kMajorantCell;
+    std::array<int, 3> res;
+    for (int a = 0; a < 3; ++a) res[a] = (hi[a] + 1 - (lo[a] - 1) + B - 1) / B;
+    std::vector<float> mu(size_t(res[0]) * res[1] * res[2]);
+    float sigmaMax = sigmaT_.maxValue();
+    size_t i = 0;
+    for (int z = 0; z < res[2]; ++z)
+        for (int y = 0; y < res[1]; ++y)
+            for (int x = 0; x < res[0]; ++x) {
+                IndexCoord c0{lo[0] - 1 + x * B, lo[1] - 1 + y * B, lo[2] - 1 + z * B};
+                IndexCoord c1{c0[0] + B, c0[1] + B, c0[2] + B};
+                mu[i++] = grid_->maxValue(c0, c1) * sigmaMax;
+            }
+    Vec3 lower(float(lo[0] - 1), float(lo[1] - 1), float(lo[2] - 1));
+    majorants_ = MajorantGrid(worldToIndex_, lower, float(B), res, std::move(mu));
+}
+
+}  // namespace spbpm

@@ -1,0 +1,36 @@
+// A heterogeneous medium from an OpenVDB density grid:
+//   sigma_t(x) = scale * density(x) * sigma_t,   sigma_s = albedo * sigma_t,
+// with density sampled in the grid's index space (density_grid.h), placed by the
+// grid's own index-to-world transform and then the optional `transform`.
+#pragma once
+#include "media/density_grid.h"
+#include "media/medium.h"
+
+namespace spbpm {
+
+class GridMedium final : public Medium {
+public:
+    /// indexToWorld: the whole placement (the optional transform times the grid's own).
+    GridMedium(std::string name, std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld, Rgb sigmaT,
+               Rgb albedo, PhaseFunction phase);
+    ~GridMedium() override;
+    /// `{type: vdb, file, grid, scale, sigma_t, albedo, phase, transform}`.
+    static std::unique_ptr<Medium> create(const std::string& name, const SceneNode& node);
+
+    MediumCoefficients at(Vec3 p) const override;
+    MajorantIterator majorants(Vec3 o, Vec3 d, float tMax) const override { return {majorants_, o, d, tMax}; }
+    Rgb transmittance(Vec3 o, Vec3 d, float tMax, Rng& rng) const override;
+
+    /// Voxels per side of a majorant cell.
+    static constexpr int kMajorantCell = 8;
+
+private:
+    void buildMajorants();
+
+    std::unique_ptr<DensityGrid> grid_;
+    Transform worldToIndex_;
+    Rgb sigmaT_, sigmaS_;
+    MajorantGrid majorants_;
+};
+
+}  // namespace spbpm

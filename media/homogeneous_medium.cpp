@@ -1,0 +1,37 @@
+#include "media/homogeneous_medium.h"
+#include <cmath>
+#include "scene/scene_node.h"
+
+namespace spbpm {
+
+HomogeneousMedium::HomogeneousMedium(std::string name, MediumCoefficients c, PhaseFunction phase)
+    : Medium(std::move(name), phase, c.sigmaT.r == c.sigmaT.g && c.sigmaT.g == c.sigmaT.b), c_(c) {}
+
+std::unique_ptr<Medium> HomogeneousMedium::create(const std::string& name, const SceneNode& node) {
+    MediumCoefficients c;
+    if (node.has("sigma_t") || node.has("albedo")) {
+        for (const char* key : {"sigma_a", "sigma_s"})
+            if (node.has(key)) node.failAt(key, "give either sigma_t and albedo, or sigma_a and sigma_s");
+        c.sigmaT = node.getRgbIn("sigma_t", Rgb(1), 0, INFINITY);
+        c.sigmaS = c.sigmaT * node.getRgbIn("albedo", Rgb(1), 0, 1);
+    } else {
+        Rgb sigmaA = node.getRgbIn("sigma_a", Rgb(0), 0, INFINITY);
+        c.sigmaS = node.getRgbIn("sigma_s", Rgb(0), 0, INFINITY);
+        c.sigmaT = sigmaA + c.sigmaS;
+    }
+    float scale = float(node.getNumberIn("scale", 1, 0, INFINITY));
+    c.sigmaT *= scale;
+    c.sigmaS *= scale;
+    if (!c.sigmaT.isFinite()) node.fail("the extinction overflows");
+    PhaseFunction phase;
+    if (auto p = node.optionalChild("phase")) phase = PhaseFunction::create(*p);
+    node.finish();
+    return std::make_unique<HomogeneousMedium>(name, c, phase);
+}
+
+Rgb HomogeneousMedium::transmittance(Vec3, Vec3, float tMax, Rng&) const {
+    if (std::isinf(tMax)) return {c_.sigmaT.r > 0 ? 0.f : 1.f, c_.sigmaT.g > 0 ? 0.f : 1.f, c_.sigmaT.b > 0 ? 0.f : 1.f};
+    return {std::exp(-c_.sigmaT.r * tMax), std::exp(-c_.sigmaT.g * tMax), std::exp(-c_.sigmaT.b * tMax)};
+}
+
+}  // namespace spbpm

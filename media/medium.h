@@ -1,0 +1,49 @@
+// A participating medium: extinction and scattering coefficients over space, a
+// phase function, and the majorants that tracking needs. sigma_s = albedo sigma_t
+// everywhere; sigma_t may differ between channels (chromatic extinction), which
+// tracking handles with spectral-tracking weights (see tracking.h).
+#pragma once
+#include <memory>
+#include <string>
+#include "core/random.h"
+#include "core/rgb.h"
+#include "media/majorant.h"
+#include "media/phase_function.h"
+
+namespace spbpm {
+
+class SceneNode;
+
+struct MediumCoefficients {
+    Rgb sigmaT, sigmaS;
+};
+
+class Medium {
+public:
+    Medium(std::string name, PhaseFunction phase, bool greyExtinction)
+        : name_(std::move(name)), phase_(phase), greyExtinction_(greyExtinction) {}
+    virtual ~Medium() = default;
+
+    /// The coefficients at world point p.
+    virtual MediumCoefficients at(Vec3 p) const = 0;
+    /// The majorant pieces along o + t d, d unit, t in [0, tMax).
+    virtual MajorantIterator majorants(Vec3 o, Vec3 d, float tMax) const = 0;
+    /// exp(-integral of sigma_t) over [0, tMax) of o + t d: exact, or an unbiased
+    /// estimate (ratio tracking) where no closed form exists.
+    virtual Rgb transmittance(Vec3 o, Vec3 d, float tMax, Rng& rng) const = 0;
+
+    const std::string& name() const { return name_; }
+    const PhaseFunction& phase() const { return phase_; }
+    /// sigma_t is the same in every channel: tracking needs no spectral weights.
+    bool greyExtinction() const { return greyExtinction_; }
+
+private:
+    std::string name_;
+    PhaseFunction phase_;
+    bool greyExtinction_;
+};
+
+/// Builds a medium from its `media:` entry (homogeneous, vdb); throws SceneError.
+std::unique_ptr<Medium> createMedium(const std::string& name, const SceneNode& node);
+
+}  // namespace spbpm

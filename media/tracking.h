@@ -1,0 +1,101 @@
+// Tracking through a medium against its majorant pieces (see majorant.h).
+//
+// Free flights: delta tracking (Woodcock 1965). Tentative collisions are drawn at
+// rate mu; one at x is real with probability P, null otherwise. With grey
+// extinction P = sigma_t(x) / mu and no weight is needed. With chromatic
+// extinction this is spectral tracking (Kutz et al. 2017): P is the history-aware
+// average  avg(sigma_t beta) / (avg(sigma_t beta) + avg(sigma_n beta)),  sigma_n = mu - sigma_t,
+// and the path throughput beta takes the weight sigma_t / (mu P) at a real
+// collision or sigma_n / (mu (1 - P)) at a null one, which keeps every channel
+// unbiased. Either way the distance to the first real collision is distributed
+// so that reaching distance t without one happens with probability T(t) (per
+// channel, in expectation with the weights), which is why a forward ray's segment
+// that ends at its collision estimates transmittance without a T factor.
+//
+// Transmittance: ratio tracking (Cramer 1978; Novak et al. 2014): T = prod over
+// tentative collisions of sigma_n(x) / mu, with Russian roulette once T is small.
+#pragma once
+#include "core/random.h"
+#include "media/medium.h"
+
+namespace spbpm {
+
+struct FreeFlight {
+    bool collided = false;  // a real collision at distance t; otherwise the ray passed tMax
+    float t = 0;
+    MediumCoefficients at;  // the coefficients there
+};
+
+/// Samples the first real collision along o + t d (d unit) before tMax, updating
+/// beta with the spectral-tracking weights. onPiece(t0, t1, beta) is called for
+/// each stretch of the flight over which beta is constant, in order, the last one
+/// ending at the collision (or at tMax), before beta takes the collision's weight.
+/// On a collision beta does not yet include the albedo: scattering there
+/// multiplies by sigma_s / sigma_t (see albedo()).
+template <typename OnPiece>
+FreeFlight sampleFreeFlight(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng, Rgb& beta, OnPiece&& onPiece) {
+    MajorantIterator pieces = medium.majorants(o, d, tMax);
+    MajorantPiece piece;
+    float start = 0;  // where the current constant-beta stretch began
+    while (pieces.next(piece)) {
+        if (!(piece.mu > 0)) continue;
+        float t = piece.t0;
+        for (;;) {
+            t -= std::log1p(-rng.uniform()) / piece.mu;
+            if (!(t < piece.t1)) break;
+            MediumCoefficients c = medium.at(o + d * t);
+            Rgb sigmaN(std::max(0.0f, piece.mu - c.sigmaT.r), std::max(0.0f, piece.mu - c.sigmaT.g),
+                       std::max(0.0f, piece.mu - c.sigmaT.b));
+            if (medium.greyExtinction()) {
+                if (rng.uniform() * piece.mu < c.sigmaT.r) {
+                    onPiece(start, t, beta);
+                    return {true, t, c};
+                }
+                continue;
+            }
+            float real = (c.sigmaT * beta).average(), null = (sigmaN * beta).average();
+            float pReal = real + null > 0 ? real / (real + null) : c.sigmaT.average() / piece.mu;
+            onPiece(start, t, beta);
+            start = t;
+            if (rng.uniform() < pReal) {
+                beta *= c.sigmaT * (1 / (piece.mu * pReal));
+                return {true, t, c};
+            }
+            beta *= sigmaN * (1 / (piece.mu * (1 - pReal)));
+        }
+    }
+    if (start < tMax) onPiece(start, tMax, beta);
+    return {false, tMax, {}};
+}
+
+/// sigma_s / sigma_t per channel (0 where sigma_t is 0).
+inline Rgb albedo(const MediumCoefficients& c) {
+    auto ratio = [](float s, float t) { return t > 0 ? s / t : 0.0f; };
+    return {ratio(c.sigmaS.r, c.sigmaT.r), ratio(c.sigmaS.g, c.sigmaT.g), ratio(c.sigmaS.b, c.sigmaT.b)};
+}
+
+/// Ratio tracking: an unbiased estimate of the transmittance over [0, tMax).
+inline Rgb ratioTrackingTransmittance(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng) {
+    Rgb T(1);
+    MajorantIterator pieces = medium.majorants(o, d, tMax);
+    MajorantPiece piece;
+    while (pieces.next(piece)) {
+        if (!(piece.mu > 0)) continue;
+        float t = piece.t0;
+        for (;;) {
+            t -= std::log1p(-rng.uniform()) / piece.mu;
+            if (!(t < piece.t1)) break;
+            Rgb sigmaT = medium.at(o + d * t).sigmaT;
+            T *= Rgb(std::max(0.0f, piece.mu - sigmaT.r), std::max(0.0f, piece.mu - sigmaT.g),
+                     std::max(0.0f, piece.mu - sigmaT.b)) * (1 / piece.mu);
+            float m = T.maxValue();
+            if (m < 0.1f) {  // Russian roulette: survive with probability m
+                if (!(m > 0) || rng.uniform() >= m) return Rgb(0);
+                T *= 1 / m;
+            }
+        }
+    }
+    return T;
+}
+
+}  // namespace spbpm

@@ -1,0 +1,40 @@
+// A vertex where a path scatters: on a surface, by its BSDF (with the cosine at
+// the shading normal), or at a collision in a medium, by its phase function. Direct
+// light and path continuation treat the two alike through this one interface.
+#pragma once
+#include <optional>
+#include "materials/material.h"
+#include "media/medium.h"
+#include "scene/scene.h"
+
+namespace spbpm {
+
+struct ScatteringVertex {
+    const SurfaceHit* hit = nullptr;  // a surface vertex, or nullptr for a medium vertex
+    Vec3 p;                           // a medium vertex's position
+    const Medium* medium = nullptr;   // the medium the path arrived in
+
+    static ScatteringVertex onSurface(const SurfaceHit& h, const Medium* arrivedIn) { return {&h, h.p, arrivedIn}; }
+    static ScatteringVertex inMedium(Vec3 p, const Medium* m) { return {nullptr, p, m}; }
+
+    Vec3 position() const { return p; }
+    /// f(wo, wi) |cos(wi, ns)| on a surface, the phase function in a medium.
+    Rgb f(Vec3 wo, Vec3 wi) const {
+        if (!hit) return Rgb(medium->phase().eval(wo, wi));
+        return hit->shape->material->eval(*hit, wo, wi) * std::abs(dot(wi, hit->ns));
+    }
+    float pdf(Vec3 wo, Vec3 wi) const {
+        return hit ? hit->shape->material->pdf(*hit, wo, wi) : medium->phase().pdf(wo, wi);
+    }
+    /// Samples the BSDF or the phase function (weight f / pdf, exactly 1 for phases).
+    std::optional<BsdfSample> sample(Vec3 wo, Rng& rng, Transport mode) const {
+        if (hit) return hit->shape->material->sample(*hit, wo, rng.uniform(), {rng.uniform(), rng.uniform()}, mode);
+        Vec3 wi = medium->phase().sample(wo, {rng.uniform(), rng.uniform()});
+        return BsdfSample{wi, Rgb(1), medium->phase().pdf(wo, wi), false};
+    }
+    /// Where a ray in direction wi leaves from, and the medium it travels in.
+    Vec3 origin(Vec3 wi) const { return hit ? offsetOrigin(*hit, wi) : p; }
+    const Medium* mediumToward(Vec3 wi) const { return hit ? mediumAfter(*hit, wi, medium) : medium; }
+};
+
+}  // namespace spbpm

@@ -1,0 +1,21 @@
+// A volume backward photon: where a backward path from the camera made its
+// first real collision in a medium, with what forward rays need to add their
+// in-scattered light to its pixel.
+#pragma once
+#include <cstdint>
+#include "core/rgb.h"
+#include "core/vector.h"
+
+namespace spbpm {
+
+struct VolumePhoton {
+    Vec3 p;
+    Vec3 wo;              // back along the backward path, towards the camera
+    Rgb beta;             // backward-path throughput, the albedo at p included
+    float g = 0;          // the medium's Henyey-Greenstein parameter at p
+    float radius2 = 0;    // this iteration's squared radius (of the 2D kernel around a beam)
+    uint32_t slot = 0;      // position of its pixel in the iteration's list of traced pixels
+    uint16_t segments = 0;  // path segments from the camera to here
+};
+
+}  // namespace spbpm

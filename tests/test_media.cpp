@@ -1,0 +1,268 @@
+// Participating media against closed forms: phase-function sampling against its
+// pdf, free-flight sampling and transmittance estimators through a homogeneous
+// slab (grey and chromatic) and a linear-ramp grid, majorants that bound the
+// extinction, and the volumetric furnace for both integrators.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include "chi_square.h"
+#include "core/warp.h"
+#include "media/grid_medium.h"
+#include "media/homogeneous_medium.h"
+#include "media/tracking.h"
+#include "render_check.h"
+#include "scene/scene_node.h"
+
+using namespace spbpm;
+
+namespace {
+
+constexpr double kPiD = 3.14159265358979323846;
+constexpr float kGs[] = {-0.95f, -0.6f, 0.0f, 0.3f, 0.95f};
+const double kAlpha = chi2::sidakAlpha(0.01, 5);
+
+/// Mean and standard error of n samples of f().
+template <typename F>
+test::Estimate meanOf(int n, F&& f) {
+    double s = 0, s2 = 0;
+    for (int i = 0; i < n; ++i) {
+        double x = f();
+        s += x;
+        s2 += x * x;
+    }
+    double m = s / n;
+    return {m, std::sqrt(std::max(0.0, s2 / n - m * m) / n)};
+}
+
+/// The per-channel means of n samples of an Rgb-valued f().
+template <typename F>
+std::array<test::Estimate, 3> channelMeans(int n, F&& f) {
+    std::vector<Rgb> xs(n);
+    for (Rgb& x : xs) x = f();
+    std::array<test::Estimate, 3> out;
+    for (int c = 0; c < 3; ++c) {
+        int i = 0;
+        out[c] = meanOf(n, [&] { return double(xs[i++][c]); });
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("media: Henyey-Greenstein sampling matches its pdf", "[media][sampling]") {
+    Vec3 wo = normalize(Vec3(0.3f, -0.5f, 0.8f));
+    for (float g : kGs) {
+        INFO("g = " << g);
+        PhaseFunction phase(g);
+        // Fine in cos theta (the lobe at g = 0.95 is 0.001 wide there), coarse in
+        // phi, where p is constant.
+        auto r = chi2::testDirections(
+            1000000, Frame(-wo), -1,
+            [&](Rng& rng) -> std::optional<Vec3> {
+                float a = rng.uniform();
+                return phase.sample(wo, {a, rng.uniform()});
+            },
+            [&](Vec3 wi) { return double(phase.pdf(wo, wi)); }, 7, 50, 4, 128);
+        INFO(r.summary);
+        CHECK(r.pValue > kAlpha);
+    }
+}
+
+TEST_CASE("media: the phase functions are normalized and g is the mean cosine", "[media][sampling]") {
+    Vec3 wo(0, 0, 1);
+    for (float g : kGs) {
+        INFO("g = " << g);
+        PhaseFunction phase(g);
+        Rng rng(3);
+        // Stratified in cos theta about the propagation direction -wo: integral and mean cosine.
+        const int n = 200000;
+        double integral = 0, meanCos = 0;
+        for (int i = 0; i < n; ++i) {
+            float z = -1 + 2 * (i + rng.uniform()) / n;
+            Vec3 wi(std::sqrt(1 - z * z), 0, -z);  // cos(-wo, wi) = z
+            double p = phase.eval(wo, wi) * 4 * kPiD / n;
+            integral += p;
+            meanCos += p * z;
+        }
+        CHECK(integral == Approx(1).epsilon(2e-3));
+        CHECK(meanCos == Approx(g).margin(3e-3));
+    }
+}
+
+TEST_CASE("media: tracking through a homogeneous slab matches exp(-sigma_t d)", "[media][tracking]") {
+    const float d = 0.9f;
+    const int n = 400000;
+    Vec3 o(0, 0, 0), dir(0, 0, 1);
+    SECTION("grey: delta tracking passes with probability T, collisions are exponential") {
+        HomogeneousMedium m("slab", {Rgb(1.3f), Rgb(1.0f)}, PhaseFunction());
+        Rng rng(1);
+        double collided = 0, tSum = 0;
+        auto passed = meanOf(n, [&] {
+            Rgb beta(1);
+            FreeFlight f = sampleFreeFlight(m, o, dir, d, rng, beta, [](float, float, Rgb) {});
+            if (f.collided) {
+                collided += 1;
+                tSum += f.t;
+            }
+            return f.collided ? 0.0 : double(beta.g);
+        });
+        double T = std::exp(-1.3 * d);
+        CHECK(test::sigmas(passed, T) < 4);
+        // E[t | t < d] = 1/sigma - d T / (1 - T).
+        CHECK(tSum / collided == Approx(1 / 1.3 - d * T / (1 - T)).epsilon(5e-3));
+        auto ratio = meanOf(n, [&] { return double(ratioTrackingTransmittance(m, o, dir, d, rng).g); });
+        CHECK(test::sigmas(ratio, T) < 4);
+        CHECK(m.transmittance(o, dir, d, rng).g == Approx(T));
+    }
+    SECTION("chromatic: spectral tracking keeps every channel unbiased") {
+        Rgb sigma(0.5f, 1.3f, 3.0f);
+        HomogeneousMedium m("slab", {sigma, sigma * 0.7f}, PhaseFunction());
+        Rng rng(2);
+        auto passed = channelMeans(n, [&] {
+            Rgb beta(1);
+            FreeFlight f = sampleFreeFlight(m, o, dir, d, rng, beta, [](float, float, Rgb) {});
+            return f.collided ? Rgb(0) : beta;
+        });
+        // Collided: the weight there estimates sigma_t T(t) dt integrated, i.e. 1 - T(d).
+        auto collided = channelMeans(n, [&] {
+            Rgb beta(1);
+            FreeFlight f = sampleFreeFlight(m, o, dir, d, rng, beta, [](float, float, Rgb) {});
+            return f.collided ? beta : Rgb(0);
+        });
+        auto ratio = channelMeans(n, [&] { return ratioTrackingTransmittance(m, o, dir, d, rng); });
+        for (int c = 0; c < 3; ++c) {
+            double T = std::exp(-double(sigma[c]) * d);
+            INFO("channel " << c << ": passed " << passed[c].mean << " +- " << passed[c].standardError << ", T " << T);
+            CHECK(test::sigmas(passed[c], T) < 4);
+            CHECK(test::sigmas(collided[c], 1 - T) < 4);
+            CHECK(test::sigmas(ratio[c], T) < 4);
+        }
+    }
+}
+
+namespace {
+
+/// A grid of density 0.1 i at voxel (i, j, k), i in [0, 20], j and k in [0, 10],
+/// voxels of 0.05: along x at world coordinate X the density is 2 X.
+std::string writeRampGrid() {
+    std::string path = (std::filesystem::temp_directory_path() / "spbpm-test-ramp.vdb").string();
+    std::vector<float> values(21 * 11 * 11);
+    for (int k = 0; k < 11; ++k)
+        for (int j = 0; j < 11; ++j)
+            for (int i = 0; i < 21; ++i) values[size_t(i + 21 * (j + 11 * k))] = 0.1f * float(i);
+    writeDensityGrid(path, "density", {0, 0, 0}, {21, 11, 11}, values, 0.05, Vec3(0), true);
+    return path;
+}
+
+std::unique_ptr<Medium> rampMedium(float scale) {
+    std::string yaml = "m: {type: vdb, file: " + writeRampGrid() + ", scale: " + std::to_string(scale) + "}\n";
+    return createMedium("ramp", SceneNode::parse(yaml, "/tmp/ramp.yaml").child("m"));
+}
+
+}  // namespace
+
+TEST_CASE("media: transmittance through a linear-ramp grid matches its closed form", "[media][tracking][vdb]") {
+    // sigma_t = scale * 2 X along x, so tau over X in [0, L] is scale L^2.
+    const float scale = 1.5f, L = 1.0f;
+    auto m = rampMedium(scale);
+    Vec3 o(0, 0.25f, 0.25f), dir(1, 0, 0);
+    REQUIRE(m->at({0.5f, 0.25f, 0.25f}).sigmaT.r == Approx(scale * 2 * 0.5f));
+    double T = std::exp(-double(scale) * L * L);
+    Rng rng(4);
+    const int n = 200000;
+    auto ratio = meanOf(n, [&] { return double(m->transmittance(o, dir, L, rng).r); });
+    auto delta = meanOf(n, [&] {
+        Rgb beta(1);
+        return sampleFreeFlight(*m, o, dir, L, rng, beta, [](float, float, Rgb) {}).collided ? 0.0 : 1.0;
+    });
+    INFO("T " << T << ", ratio " << ratio.mean << " +- " << ratio.standardError << ", delta " << delta.mean);
+    CHECK(test::sigmas(ratio, T) < 4);
+    CHECK(test::sigmas(delta, T) < 4);
+}
+
+TEST_CASE("media: the majorant pieces cover the ray in order and bound the extinction", "[media][tracking][vdb]") {
+    auto m = rampMedium(3.0f);
+    Rng rng(5);
+    for (int ray = 0; ray < 2000; ++ray) {
+        Vec3 o(-0.5f + 2 * rng.uniform(), -0.5f + 1.5f * rng.uniform(), -0.5f + 1.5f * rng.uniform());
+        Vec3 d = sampleUniformSphere({rng.uniform(), rng.uniform()});
+        float tMax = 3 * rng.uniform();
+        MajorantIterator it = m->majorants(o, d, tMax);
+        MajorantPiece piece;
+        float last = -1;
+        while (it.next(piece)) {
+            REQUIRE(piece.t0 >= last - 1e-5f);
+            REQUIRE(piece.t1 >= piece.t0);
+            REQUIRE(piece.t1 <= tMax);
+            last = piece.t1;
+            for (int k = 0; k < 8; ++k) {
+                float t = piece.t0 + (piece.t1 - piece.t0) * rng.uniform();
+                REQUIRE(m->at(o + d * t).sigmaT.r <= piece.mu * (1 + 1e-5f) + 1e-6f);
+            }
+        }
+        // Where no piece is, there is no medium: sample the whole ray.
+        for (int k = 0; k < 16; ++k) {
+            float t = tMax * rng.uniform();
+            bool covered = false;
+            MajorantIterator again = m->majorants(o, d, tMax);
+            while (again.next(piece)) covered |= t >= piece.t0 && t <= piece.t1;
+            if (!covered) REQUIRE(m->at(o + d * t).sigmaT.r == 0);
+        }
+    }
+}
+
+namespace {
+
+/// An albedo-1 medium sphere (behind a null boundary) under a uniform sky L:
+/// scattering without absorption in a uniform radiance field leaves it uniform,
+/// so every pixel sees L, through the sphere or not.
+std::unique_ptr<Scene> volumetricFurnace(float g) {
+    std::string text = R"(
+camera: {fov: 30, look_at: {origin: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 0]}}
+film: {width: 16, height: 16}
+materials: {bounds: {type: null}}
+media: {cloud: {type: homogeneous, sigma_t: 2, albedo: 1, phase: {type: hg, g: G}}}
+shapes:
+  - {type: sphere, center: [0, 0, 0], radius: 1, material: bounds, interior: cloud}
+lights:
+  - {type: constant, radiance: 1}
+render: {max_depth: 1000, initial_radius: 0.5}
+)";
+    text.replace(text.find("g: G"), 4, "g: " + std::to_string(g));
+    return Scene::fromText(text, "/tmp/spbpm-tests/volumetric-furnace.yaml");
+}
+
+}  // namespace
+
+TEST_CASE("media: the volumetric furnace renders the sky everywhere, for every integrator", "[media][furnace]") {
+    for (float g : {0.0f, 0.6f}) {
+        auto scene = volumetricFurnace(g);
+        for (const char* integrator : {"pt", "spbpm"}) {
+            RenderSettings s = scene->settings;
+            s.integrator = integrator;
+            auto result = test::renderBlocks(*scene, s, 512, 16);
+            INFO(integrator << ", g " << g << ": mean " << result.whole.mean << " +- " << result.whole.standardError);
+            CHECK(test::sigmas(result.whole, 1.0) < 4);
+            CHECK(result.whole.standardError < 0.005);  // the check has power
+        }
+    }
+}
+
+TEST_CASE("media: SPBPM and the volumetric path tracer agree on the fog box", "[media][agreement]") {
+    auto scene = test::loadProjectScene("scenes/fog-box/scene.yaml", 48);
+    RenderSettings pt = scene->settings, photon = scene->settings;
+    pt.integrator = "pt";
+    photon.integrator = "spbpm";
+    photon.initialRadiusPixels *= 48.0 / 256.0;  // the world radius of the full-size render
+    const int block = 16;
+    auto a = test::renderBlocks(*scene, pt, 300, block);
+    auto b = test::renderBlocks(*scene, photon, 150, block);
+    INFO("pt " << a.whole.mean << " +- " << a.whole.standardError << ", spbpm " << b.whole.mean << " +- "
+               << b.whole.standardError);
+    CHECK(test::sigmas(a.whole, b.whole) < 4);
+    for (size_t i = 0; i < a.blocks.size(); ++i) {
+        double s = test::sigmas(a.blocks[i], b.blocks[i]);
+        INFO("block " << i << ": pt " << a.blocks[i].mean << " +- " << a.blocks[i].standardError << ", spbpm "
+                      << b.blocks[i].mean << " +- " << b.blocks[i].standardError << " (" << s << " sigma)");
+        CHECK(s < 4);
+    }
+}
