@@ -1,9 +1,50 @@
 #include "integrators/spbpm/volume_photon_map.h"
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_sort.h>
 #include <cmath>
 #include <stdexcept>
 #include "media/phase_function.h"
 
 namespace spbpm {
+namespace {
+
+/// 10 bits of x spread to every third bit.
+uint32_t spreadBits(uint32_t x) {
+    x = (x | (x << 16)) & 0x030000FF;
+    x = (x | (x << 8)) & 0x0300F00F;
+    x = (x | (x << 4)) & 0x030C30C3;
+    x = (x | (x << 2)) & 0x09249249;
+    return x;
+}
+
+/// Orders the photons along a Morton curve, so that the photons of one BVH leaf,
+/// which a beam tests one after another, lie close together in memory.
+void sortSpatially(std::vector<VolumePhoton>& photons) {
+    Bounds3 b = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, photons.size()), Bounds3{},
+        [&](const tbb::blocked_range<size_t>& r, Bounds3 acc) {
+            for (size_t i = r.begin(); i != r.end(); ++i) acc.extend(photons[i].p);
+            return acc;
+        },
+        [](Bounds3 a, const Bounds3& c) {
+            a.extend(c);
+            return a;
+        });
+    Vec3 extent = max(b.diagonal(), Vec3(1e-30f));
+    std::vector<std::pair<uint32_t, uint32_t>> keys(photons.size());
+    tbb::parallel_for(size_t(0), photons.size(), [&](size_t i) {
+        Vec3 q = (photons[i].p - b.lower);
+        auto cell = [&](int a) { return uint32_t(std::clamp(q[a] / extent[a] * 1023.0f, 0.0f, 1023.0f)); };
+        keys[i] = {spreadBits(cell(0)) | (spreadBits(cell(1)) << 1) | (spreadBits(cell(2)) << 2), uint32_t(i)};
+    });
+    tbb::parallel_sort(keys.begin(), keys.end());
+    std::vector<VolumePhoton> sorted(photons.size());
+    tbb::parallel_for(size_t(0), photons.size(), [&](size_t i) { sorted[i] = photons[keys[i].second]; });
+    photons = std::move(sorted);
+}
+
+}  // namespace
 
 /// The context of one beam query: Embree hands it to the occlusion callback.
 struct VolumePhotonMap::Query {
@@ -53,6 +94,7 @@ void VolumePhotonMap::occluded(const RTCOccludedFunctionNArguments* args) {
 
 void VolumePhotonMap::build(std::vector<VolumePhoton> photons) {
     photons_ = std::move(photons);
+    sortSpatially(photons_);
     flux_.reset(new std::atomic<double>[3 * photons_.size()]);
     for (size_t i = 0; i < 3 * photons_.size(); ++i) flux_[i].store(0, std::memory_order_relaxed);
     if (bvh_) rtcReleaseScene(bvh_);
