@@ -8,6 +8,7 @@
 #include "core/warp.h"
 #include "media/grid_medium.h"
 #include "media/homogeneous_medium.h"
+#include "integrators/common/media_tracing.h"
 #include "media/tracking.h"
 #include "render_check.h"
 #include "scene/scene_node.h"
@@ -256,6 +257,68 @@ TEST_CASE("media: SPBPM and the volumetric path tracer agree on the fog box", "[
     const int block = 16;
     auto a = test::renderBlocks(*scene, pt, 300, block);
     auto b = test::renderBlocks(*scene, photon, 150, block);
+    INFO("pt " << a.whole.mean << " +- " << a.whole.standardError << ", spbpm " << b.whole.mean << " +- "
+               << b.whole.standardError);
+    CHECK(test::sigmas(a.whole, b.whole) < 4);
+    for (size_t i = 0; i < a.blocks.size(); ++i) {
+        double s = test::sigmas(a.blocks[i], b.blocks[i]);
+        INFO("block " << i << ": pt " << a.blocks[i].mean << " +- " << a.blocks[i].standardError << ", spbpm "
+                      << b.blocks[i].mean << " +- " << b.blocks[i].standardError << " (" << s << " sigma)");
+        CHECK(s < 4);
+    }
+}
+
+TEST_CASE("media: touching and nested boundaries switch media where they should", "[media][boundaries]") {
+    // Cubes A = [-1, 0] x [-0.5, 0.5]^2 (sigma 1) and B = [0, 1] x [-0.5, 0.5]^2
+    // (sigma 3) share the face x = 0; a sphere of radius 0.2 (sigma 5) sits inside B
+    // with B's medium outside it.
+    auto scene = Scene::fromText(R"(
+camera: {look_at: {origin: [0, 0, 5], target: [0, 0, 0]}}
+materials: {bounds: {type: null}}
+media:
+  a: {type: homogeneous, sigma_t: 1}
+  b: {type: homogeneous, sigma_t: 3}
+  s: {type: homogeneous, sigma_t: 5}
+shapes:
+  - {type: cube, material: bounds, interior: a, transform: [{translate: [-0.5, 0, 0]}, {scale: 0.5}]}
+  - {type: cube, material: bounds, interior: b, transform: [{translate: [0.5, 0, 0]}, {scale: 0.5}]}
+  - {type: sphere, center: [0.5, 0, 0], radius: 0.2, material: bounds, interior: s, exterior: b}
+)", "/tmp/spbpm-tests/touching.yaml");
+    Rng rng(1);
+    uint64_t rays = 0;
+    for (float y : {0.0f, 0.013f, -0.021f}) {
+        for (float direction : {1.0f, -1.0f}) {
+            INFO("y " << y << ", direction " << direction);
+            Vec3 o(-2 * direction, y, 0.0137f);
+            Rgb T(1);
+            auto hit = traceTransmittance(*scene, Ray{o, Vec3(direction, 0, 0), 4}, nullptr, rng, T, rays);
+            REQUIRE_FALSE(hit);
+            double chord = 2 * std::sqrt(0.04 - y * y - 0.0137 * 0.0137);  // through the sphere
+            CHECK(T.r == Approx(std::exp(-(1.0 * 1 + 3.0 * (1 - chord) + 5.0 * chord))).epsilon(1e-4));
+        }
+    }
+}
+
+TEST_CASE("media: SPBPM and the path tracer agree with the camera and a light inside chromatic fog",
+          "[media][agreement]") {
+    // Chromatic extinction exercises spectral tracking in every estimator.
+    auto scene = Scene::fromText(R"(
+camera: {fov: 60, medium: fog, look_at: {origin: [0, 0.2, 1.5], target: [0, -0.5, 0], up: [0, 1, 0]}}
+film: {width: 24, height: 24}
+materials: {bounds: {type: null}, grey: {type: diffuse, reflectance: 0.7}}
+media: {fog: {type: homogeneous, sigma_t: [0.3, 0.6, 1.2], albedo: [0.9, 0.8, 0.7], phase: {type: hg, g: 0.4}}}
+shapes:
+  - {type: cube, material: bounds, interior: fog, transform: [{scale: 2}]}
+  - {type: rectangle, material: grey, transform: [{translate: [0, -1, 0]}, {rotate: {axis: [1, 0, 0], angle: -90}}]}
+lights:
+  - {type: point, position: [0.3, 0.4, 0], intensity: 2}
+render: {max_depth: 64, initial_radius: 1}
+)", "/tmp/spbpm-tests/chromatic-fog.yaml");
+    RenderSettings pt = scene->settings, photon = scene->settings;
+    pt.integrator = "pt";
+    photon.integrator = "spbpm";
+    auto a = test::renderBlocks(*scene, pt, 600, 8);
+    auto b = test::renderBlocks(*scene, photon, 300, 8);
     INFO("pt " << a.whole.mean << " +- " << a.whole.standardError << ", spbpm " << b.whole.mean << " +- "
                << b.whole.standardError);
     CHECK(test::sigmas(a.whole, b.whole) < 4);

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -94,7 +95,7 @@ double uniform(std::uint64_t seed, std::uint64_t n) { return double(mix(seed ^ m
 std::vector<Puff> makePuffs(std::uint64_t seed) {
     std::vector<Puff> puffs = {{{0, 0.25, 0}, 0.36}};
     for (std::uint64_t n = 0; n < 9; ++n) {
-        const double angle = 2 * M_PI * (double(n) + 0.6 * uniform(seed, 4 * n)) / 9;
+        const double angle = 2 * std::numbers::pi * (double(n) + 0.6 * uniform(seed, 4 * n)) / 9;
         const double reach = 0.2 + 0.15 * uniform(seed, 4 * n + 1);
         const double height = 0.25 + 0.1 * (2 * uniform(seed, 4 * n + 2) - 1);
         puffs.push_back({{reach * std::cos(angle), height, reach * std::sin(angle)},

@@ -45,24 +45,89 @@ Geometry::Geometry(const std::vector<Shape>& shapes) : shapes_(shapes) {
     scene_ = rtcNewScene(device_);
     rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+    auto makeGeometry = [&](const Shape& shape) {
+        return std::holds_alternative<Sphere>(shape.geometry) ? makeSphere(device_, std::get<Sphere>(shape.geometry))
+                                                              : makeTriangles(device_, std::get<TriangleMesh>(shape.geometry));
+    };
     for (unsigned id = 0; id < shapes.size(); ++id) {
         const Shape& shape = shapes[id];
-        RTCGeometry g = std::holds_alternative<Sphere>(shape.geometry)
-                            ? makeSphere(device_, std::get<Sphere>(shape.geometry))
-                            : makeTriangles(device_, std::get<TriangleMesh>(shape.geometry));
+        RTCGeometry g = makeGeometry(shape);
         if (shape.material->isNull()) rtcSetGeometryOccludedFilterFunction(g, &passThrough);
         rtcCommitGeometry(g);
         rtcAttachGeometryByID(scene_, g, id);
         rtcReleaseGeometry(g);
         bounds_.extend(shape.bounds());
+        if (!shape.isMediumBoundary) continue;
+        if (!boundaries_) {
+            boundaries_ = rtcNewScene(device_);
+            rtcSetSceneFlags(boundaries_, RTC_SCENE_FLAG_ROBUST);
+        }
+        RTCGeometry b = makeGeometry(shape);
+        rtcSetGeometryIntersectFilterFunction(b, &collectCrossing);
+        rtcSetGeometryUserData(b, this);
+        rtcCommitGeometry(b);
+        rtcAttachGeometryByID(boundaries_, b, id);
+        rtcReleaseGeometry(b);
     }
     rtcCommitScene(scene_);
+    if (boundaries_) rtcCommitScene(boundaries_);
     throwOnEmbreeError(device_, "building the scene");
 }
 
 Geometry::~Geometry() {
+    if (boundaries_) rtcReleaseScene(boundaries_);
     rtcReleaseScene(scene_);
     rtcReleaseDevice(device_);
+}
+
+/// A crossing query's context: Embree hands it to the filter, which records
+/// every hit and rejects it, so that traversal goes on to the others.
+struct Geometry::CrossingQuery {
+    RTCIntersectContext context;  // first, so that Embree's pointer is also ours
+    const Ray* ray;
+    BoundaryCrossing* out;
+    int capacity, count;
+};
+
+void Geometry::collectCrossing(const RTCFilterFunctionNArguments* args) {
+    auto* query = reinterpret_cast<CrossingQuery*>(args->context);
+    const auto* geometry = static_cast<const Geometry*>(args->geometryUserPtr);
+    args->valid[0] = 0;
+    if (query->count == query->capacity) return;
+    RTCHit hit{};
+    hit.geomID = RTCHitN_geomID(args->hit, args->N, 0);
+    hit.primID = RTCHitN_primID(args->hit, args->N, 0);
+    hit.u = RTCHitN_u(args->hit, args->N, 0);
+    hit.v = RTCHitN_v(args->hit, args->N, 0);
+    const Shape& shape = geometry->shapes_[hit.geomID];
+    SurfaceHit h = geometry->hitOn(shape, *query->ray, hit, RTCRayN_tfar(args->ray, args->N, 0));
+    for (int i = 0; i < query->count; ++i)
+        if (query->out[i].shape == &shape) return;  // a sphere is reported at both its crossings
+    query->out[query->count++] = {&shape, dot(query->ray->d, h.ng) < 0};
+}
+
+int Geometry::boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCrossing* out, int capacity) const {
+    if (!boundaries_) return 0;
+    CrossingQuery query;
+    rtcInitIntersectContext(&query.context);
+    query.ray = &ray;
+    query.out = out;
+    query.capacity = capacity;
+    query.count = 0;
+    RTCRayHit rh{};
+    rh.ray.org_x = ray.o.x; rh.ray.org_y = ray.o.y; rh.ray.org_z = ray.o.z;
+    rh.ray.dir_x = ray.d.x; rh.ray.dir_y = ray.d.y; rh.ray.dir_z = ray.d.z;
+    rh.ray.tnear = t0;
+    rh.ray.tfar = t1;
+    rh.ray.mask = ~0u;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(boundaries_, &query.context, &rh);
+    return query.count;
+}
+
+SurfaceHit Geometry::hitOn(const Shape& shape, const Ray& ray, const RTCHit& hit, float t) const {
+    return std::holds_alternative<Sphere>(shape.geometry) ? hitOnSphere(shape, ray, t)
+                                                          : hitOnTriangles(shape, hit.primID, hit.u, hit.v);
 }
 
 std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
@@ -78,9 +143,7 @@ std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
     rtcIntersect1(scene_, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
     const Shape& shape = shapes_[rh.hit.geomID];
-    SurfaceHit hit = std::holds_alternative<Sphere>(shape.geometry)
-                         ? hitOnSphere(shape, ray, rh.ray.tfar)
-                         : hitOnTriangles(shape, rh.hit.primID, rh.hit.u, rh.hit.v);
+    SurfaceHit hit = hitOn(shape, ray, rh.hit, rh.ray.tfar);
     hit.t = rh.ray.tfar;
     hit.shape = &shape;
     hit.primitive = rh.hit.primID;

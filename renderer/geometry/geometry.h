@@ -17,6 +17,13 @@ struct Ray {
     float tMax = INFINITY;
 };
 
+/// A ray crossing a medium boundary: which shape, and whether it enters the
+/// shape's interior (travels against its front normal).
+struct BoundaryCrossing {
+    const Shape* shape = nullptr;
+    bool entering = false;
+};
+
 class Geometry {
 public:
     /// shapes must outlive the Geometry and stay where they are.
@@ -35,6 +42,11 @@ public:
     /// A shadow ray between two points, each already offset from its surface.
     bool occluded(Vec3 from, Vec3 to) const { return occluded(Ray{from, to - from, 1.0f}); }
 
+    /// Every medium-boundary surface that ray crosses for t in [t0, t1] (at most
+    /// `capacity`), for where two boundaries touch and one crossing is two. Returns
+    /// the count written to out.
+    int boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCrossing* out, int capacity) const;
+
     Bounds3 bounds() const { return bounds_; }
     /// The Embree device, for other acceleration structures (the volume photon map).
     RTCDevice device() const { return device_; }
@@ -43,9 +55,14 @@ private:
     SurfaceHit hitOnTriangles(const Shape& shape, uint32_t prim, float u, float v) const;
     SurfaceHit hitOnSphere(const Shape& shape, const Ray& ray, float t) const;
 
+    struct CrossingQuery;
+    static void collectCrossing(const RTCFilterFunctionNArguments* args);
+    SurfaceHit hitOn(const Shape& shape, const Ray& ray, const RTCHit& hit, float t) const;
+
     const std::vector<Shape>& shapes_;
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
+    RTCScene boundaries_ = nullptr;  // the medium boundaries alone; null when there are none
     Bounds3 bounds_;
 };
 

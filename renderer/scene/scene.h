@@ -49,6 +49,11 @@ public:
     /// The medium that contains p, by casting a ray from p to the first medium
     /// boundary and reading which side of it p is on.
     const Medium* mediumAt(Vec3 p) const;
+    /// The medium a ray is in after leaving `hit` in `direction` from `current`: a
+    /// medium boundary switches to the side the ray enters, any other surface keeps
+    /// `current`. Where boundaries touch (coincident faces), one crossing is
+    /// several: entering a shape wins over leaving another.
+    const Medium* mediumAcross(const SurfaceHit& hit, Vec3 direction, const Medium* current) const;
 
     /// Radiance from every environment in direction w (escaping rays).
     Rgb environmentRadiance() const;
@@ -58,12 +63,5 @@ private:
     static std::unique_ptr<Scene> build(const SceneNode& root);
     void finalize();
 };
-
-/// The medium a ray is in after leaving `hit` in `direction`: a medium boundary
-/// switches to the side the ray enters; any other surface keeps `current`.
-inline const Medium* mediumAfter(const SurfaceHit& hit, Vec3 direction, const Medium* current) {
-    if (!hit.shape->isMediumBoundary) return current;
-    return dot(direction, hit.ng) < 0 ? hit.shape->interior : hit.shape->exterior;
-}
 
 }  // namespace spbpm

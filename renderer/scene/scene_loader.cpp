@@ -152,6 +152,19 @@ void Scene::finalize() {
         for (auto& light : lights) light->medium = mediumAt(light->referencePoint());
 }
 
+const Medium* Scene::mediumAcross(const SurfaceHit& hit, Vec3 direction, const Medium* current) const {
+    if (!hit.shape->isMediumBoundary) return current;
+    constexpr int kCapacity = 8;
+    BoundaryCrossing crossings[kCapacity];
+    // A window of a few offsets either side of the hit, along the ray.
+    Vec3 d = normalize(direction);
+    float window = 4 * hit.offsetScale;
+    int n = geometry->boundaryCrossings(Ray{hit.p - d * window, d}, 0, 2 * window, crossings, kCapacity);
+    for (int i = 0; i < n; ++i)
+        if (crossings[i].entering && crossings[i].shape != hit.shape) return crossings[i].shape->interior;
+    return dot(direction, hit.ng) < 0 ? hit.shape->interior : hit.shape->exterior;
+}
+
 /// A ray that escapes says nothing, so the opposite direction is tried too.
 const Medium* Scene::mediumAt(Vec3 p) const {
     const Vec3 probe = normalize(Vec3(0.5733f, 0.5789f, 0.5797f));  // off the axes and diagonals

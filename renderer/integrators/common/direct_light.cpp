@@ -14,7 +14,7 @@ Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rn
     if (f.isBlack()) return Rgb(0);
     Vec3 origin = v.origin(ls->wi);
     Ray shadow = ls->infinite ? Ray{origin, ls->wi, INFINITY} : Ray{origin, ls->target - origin, 1.0f};
-    Rgb T = shadowTransmittance(scene, shadow, v.mediumToward(ls->wi), rng, rays);
+    Rgb T = shadowTransmittance(scene, shadow, v.mediumToward(scene, ls->wi), rng, rays);
     if (T.isBlack()) return Rgb(0);
     float pdfLight = pick * ls->pdf;
     float weight = ls->delta ? 1.0f : powerHeuristic(pdfLight, v.pdf(wo, ls->wi));
@@ -25,7 +25,7 @@ Rgb directLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng
     Rgb L = sampleDirectLight(scene, v, wo, rng, rays);
     if (auto s = v.sample(wo, rng, Transport::Radiance)) {
         Rgb T(1);
-        auto next = traceTransmittance(scene, Ray{v.origin(s->wi), s->wi}, v.mediumToward(s->wi), rng, T, rays);
+        auto next = traceTransmittance(scene, Ray{v.origin(s->wi), s->wi}, v.mediumToward(scene, s->wi), rng, T, rays);
         if (!T.isBlack()) L += s->weight * T * emissionSeen(scene, v.position(), s->wi, next, s->pdf, s->specular);
     }
     return L;

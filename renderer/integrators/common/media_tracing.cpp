@@ -20,7 +20,7 @@ std::optional<SurfaceHit> traceTransmittance(const Scene& scene, Ray ray, const 
             return hit;
         }
         if (T.isBlack()) return std::nullopt;
-        medium = mediumAfter(*hit, ray.d, medium);
+        medium = scene.mediumAcross(*hit, ray.d, medium);
         ray.o = offsetOrigin(*hit, ray.d);
         ray.tMax -= hit->t;
     }

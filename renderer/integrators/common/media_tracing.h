@@ -73,7 +73,7 @@ Scattering nextScattering(const Scene& scene, Ray ray, const Medium*& medium, Rn
             s.hit.t = s.distance = travelled;
             return s;
         }
-        medium = mediumAfter(*hit, ray.d, medium);
+        medium = scene.mediumAcross(*hit, ray.d, medium);
         ray.o = offsetOrigin(*hit, ray.d);
     }
     return s;

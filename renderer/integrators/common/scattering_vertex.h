@@ -34,7 +34,9 @@ struct ScatteringVertex {
     }
     /// Where a ray in direction wi leaves from, and the medium it travels in.
     Vec3 origin(Vec3 wi) const { return hit ? offsetOrigin(*hit, wi) : p; }
-    const Medium* mediumToward(Vec3 wi) const { return hit ? mediumAfter(*hit, wi, medium) : medium; }
+    const Medium* mediumToward(const Scene& scene, Vec3 wi) const {
+        return hit ? scene.mediumAcross(*hit, wi, medium) : medium;
+    }
 };
 
 }  // namespace spbpm

@@ -39,7 +39,7 @@ Rgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
         specular = s->specular;
         bsdfPdf = s->pdf;
         from = vertex.position();
-        medium = vertex.mediumToward(s->wi);
+        medium = vertex.mediumToward(scene_, s->wi);
         ray = Ray{vertex.origin(s->wi), s->wi};
         if (segments >= 4) {  // Russian roulette on the throughput
             float survive = std::min(1.0f, beta.maxValue());

@@ -55,7 +55,7 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathE
         auto s = material.sample(*hit, wo, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Radiance);
         if (!s) break;
         beta *= s->weight;
-        medium = mediumAfter(*hit, s->wi, medium);
+        medium = scene_.mediumAcross(*hit, s->wi, medium);
         ray = Ray{offsetOrigin(*hit, s->wi), s->wi};
     }
     return L;

@@ -52,7 +52,7 @@ void ForwardPass::trace(int64_t index, uint64_t rayIndex, RayCounts& counts, Dep
             wo = s->wi;
             float correction = std::abs(dot(wi, hit.ns) * dot(wo, hit.ng)) / std::abs(dot(wi, hit.ng) * dot(wo, hit.ns));
             next = flux * s->weight * (std::isfinite(correction) ? correction : 0.0f);
-            medium = mediumAfter(hit, wo, medium);
+            medium = scene_.mediumAcross(hit, wo, medium);
             ray = Ray{offsetOrigin(hit, wo), wo};
         }
         // Russian roulette that keeps the flux of surviving rays about constant

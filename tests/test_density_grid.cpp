@@ -1,0 +1,243 @@
+// Tests of media/density_grid (the vdb medium's density of docs/scene-format.md):
+// trilinear interpolation in index space with voxel centres at integer index
+// coordinates, zero outside the active voxels, the grid's index-to-world transform,
+// maxima over index boxes, and refusal of bad voxels and bad files. The grids are
+// written with writeDensityGrid; OpenVDB itself stays out of the tests.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/transform.h"
+#include "media/density_grid.h"
+
+using namespace spbpm;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A fresh empty folder, removed with everything in it at scope exit.
+struct TempDir {
+    fs::path path;
+    TempDir() {
+        static int counter = 0;
+        path = fs::temp_directory_path() /
+               ("spbpm-test-density-grid-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~TempDir() { fs::remove_all(path); }
+    std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+// The values of a dims[0] x dims[1] x dims[2] block, f(x, y, z) at local voxel (x, y, z).
+template <typename F>
+std::vector<float> block(IndexCoord dims, F f) {
+    std::vector<float> values;
+    for (int z = 0; z < dims[2]; ++z)
+        for (int y = 0; y < dims[1]; ++y)
+            for (int x = 0; x < dims[0]; ++x) values.push_back(float(f(x, y, z)));
+    return values;
+}
+
+// The message of the std::runtime_error that loading grid `name` of `path` throws.
+std::string loadErrorOf(const std::string& path, const std::string& name = "density") {
+    try {
+        DensityGrid::load(path, name);
+    } catch (const std::runtime_error& e) {
+        return e.what();
+    }
+    FAIL("no error loading " << path);
+    return {};
+}
+
+std::string readBytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void writeBytes(const std::string& path, const std::string& bytes) {
+    std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// A 4^3 linear ramp 1 + x + 2y + 3z (x, y, z: index coordinates) at index origin (2, -3, 5).
+constexpr IndexCoord kRampOrigin = {2, -3, 5};
+double ramp(double x, double y, double z) { return 1 + x + 2 * y + 3 * z; }
+
+std::unique_ptr<DensityGrid> writeAndLoadRamp(const TempDir& dir) {
+    const std::string path = dir.file("ramp.vdb");
+    writeDensityGrid(path, "density", kRampOrigin, {4, 4, 4}, block({4, 4, 4}, [](int x, int y, int z) {
+                         return ramp(x + kRampOrigin[0], y + kRampOrigin[1], z + kRampOrigin[2]);
+                     }),
+                     0.1, Vec3(0, 0, 0));
+    return DensityGrid::load(path, "density");
+}
+
+}  // namespace
+
+TEST_CASE("density grid: voxel values at integer index coordinates, trilinear in between", "[density_grid]") {
+    TempDir dir;
+    auto grid = writeAndLoadRamp(dir);
+    for (int z = 5; z < 9; ++z)
+        for (int y = -3; y < 1; ++y)
+            for (int x = 2; x < 6; ++x) CHECK(grid->density(Vec3(x, y, z)) == Approx(ramp(x, y, z)));
+    // Trilinear interpolation reproduces a linear function exactly between the voxels.
+    for (Vec3 p : {Vec3(2.5f, -2.25f, 6.75f), Vec3(4.9f, -0.1f, 5.01f), Vec3(3.3f, -1.7f, 7.6f)})
+        CHECK(grid->density(p) == Approx(ramp(p.x, p.y, p.z)).epsilon(1e-5));
+    CHECK(grid->activeLower() == IndexCoord{2, -3, 5});
+    CHECK(grid->activeUpper() == IndexCoord{5, 0, 8});
+}
+
+TEST_CASE("density grid: zero outside the active voxels", "[density_grid]") {
+    TempDir dir;
+    const std::string path = dir.file("voxel.vdb");
+    // One active voxel of 0.8 at index (0, 0, 0), between two zeros (left inactive).
+    writeDensityGrid(path, "density", {-1, 0, 0}, {3, 1, 1}, {0.0f, 0.8f, 0.0f}, 0.1, Vec3(0, 0, 0));
+    auto grid = DensityGrid::load(path, "density");
+    CHECK(grid->activeLower() == IndexCoord{0, 0, 0});
+    CHECK(grid->activeUpper() == IndexCoord{0, 0, 0});
+    CHECK(grid->density(Vec3(0, 0, 0)) == Approx(0.8));
+    // Halfway to an inactive neighbour, on any side, is half the voxel's value.
+    for (Vec3 p : {Vec3(0.5f, 0, 0), Vec3(-0.5f, 0, 0), Vec3(0, 0.5f, 0), Vec3(0, 0, -0.5f)})
+        CHECK(grid->density(p) == Approx(0.4));
+    CHECK(grid->density(Vec3(0.5f, 0.5f, 0.5f)) == Approx(0.1));
+    for (Vec3 p : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, -1), Vec3(1.5f, 0, 0), Vec3(40, -3, 7),
+                   Vec3(std::numeric_limits<float>::quiet_NaN(), 0, 0)})
+        CHECK(grid->density(p) == 0);
+}
+
+TEST_CASE("density grid: zeros kept active still read 0, and widen the active box", "[density_grid]") {
+    TempDir dir;
+    const std::string path = dir.file("zeros.vdb");
+    writeDensityGrid(path, "density", {0, 0, 0}, {3, 1, 1}, {0.0f, 0.8f, 0.0f}, 0.1, Vec3(0, 0, 0), true);
+    auto grid = DensityGrid::load(path, "density");
+    CHECK(grid->activeLower() == IndexCoord{0, 0, 0});
+    CHECK(grid->activeUpper() == IndexCoord{2, 0, 0});
+    CHECK(grid->density(Vec3(1.5f, 0, 0)) == Approx(0.4));
+    CHECK(grid->density(Vec3(2, 0, 0)) == 0);
+}
+
+TEST_CASE("density grid: constant blocks (stored as active tiles) are active", "[density_grid]") {
+    TempDir dir;
+    const std::string path = dir.file("tiles.vdb");
+    // 16^3 voxels of 0.5 aligned to OpenVDB's 8^3 leaves: written as tiles.
+    writeDensityGrid(path, "density", {8, 0, -16}, {16, 16, 16}, block({16, 16, 16}, [](int, int, int) { return 0.5; }),
+                     0.1, Vec3(0, 0, 0));
+    auto grid = DensityGrid::load(path, "density");
+    CHECK(grid->activeLower() == IndexCoord{8, 0, -16});
+    CHECK(grid->activeUpper() == IndexCoord{23, 15, -1});
+    CHECK(grid->density(Vec3(15.5f, 7.5f, -8.5f)) == Approx(0.5));
+    CHECK(grid->density(Vec3(23.5f, 7, -8)) == Approx(0.25));
+    CHECK(grid->maxValue({0, 0, 0}, {100, 100, 100}) == 0);
+    CHECK(grid->maxValue({0, 0, -20}, {8, 0, -16}) == Approx(0.5));
+}
+
+TEST_CASE("density grid: index-to-world is the voxel size and translation", "[density_grid]") {
+    TempDir dir;
+    const std::string path = dir.file("placed.vdb");
+    writeDensityGrid(path, "smoke", {0, 0, 0}, {2, 2, 2}, std::vector<float>(8, 1.0f), 0.25, Vec3(1, -2, 3));
+    auto grid = DensityGrid::load(path, "smoke");
+    const Transform& m = grid->indexToWorld();
+    for (Vec3 index : {Vec3(0, 0, 0), Vec3(1, 2, 3), Vec3(-4, 0.5f, 7)}) {
+        Vec3 world = m.point(index);
+        CHECK(world.x == Approx(1 + 0.25 * index.x));
+        CHECK(world.y == Approx(-2 + 0.25 * index.y));
+        CHECK(world.z == Approx(3 + 0.25 * index.z));
+    }
+    CHECK(m.determinant3() == Approx(0.25 * 0.25 * 0.25));
+    Vec3 back = m.inverse().point(Vec3(1.5f, -1.5f, 3.5f));
+    CHECK(back.x == Approx(2));
+    CHECK(back.y == Approx(2));
+    CHECK(back.z == Approx(2));
+}
+
+TEST_CASE("density grid: maxValue over inclusive index boxes", "[density_grid]") {
+    TempDir dir;
+    auto grid = writeAndLoadRamp(dir);  // largest at the upper corner (5, 0, 8)
+    CHECK(grid->maxValue({2, -3, 5}, {5, 0, 8}) == Approx(ramp(5, 0, 8)));
+    CHECK(grid->maxValue({2, -3, 5}, {2, -3, 5}) == Approx(ramp(2, -3, 5)));
+    CHECK(grid->maxValue({3, -2, 6}, {4, -1, 6}) == Approx(ramp(4, -1, 6)));
+    // Boxes reaching past the active voxels are clamped to them.
+    CHECK(grid->maxValue({-100, -100, -100}, {3, -3, 5}) == Approx(ramp(3, -3, 5)));
+    CHECK(grid->maxValue({-100, -100, -100}, {100, 100, 100}) == Approx(ramp(5, 0, 8)));
+    // Boxes holding no active voxel.
+    CHECK(grid->maxValue({6, -3, 5}, {10, 0, 8}) == 0);
+    CHECK(grid->maxValue({5, 0, 8}, {4, 0, 8}) == 0);
+}
+
+TEST_CASE("density grid: NaN, infinite and negative voxels are refused, naming the voxel", "[density_grid]") {
+    TempDir dir;
+    struct Case {
+        float value;
+        const char* shown;
+    };
+    for (Case c : {Case{std::numeric_limits<float>::quiet_NaN(), "nan"}, Case{INFINITY, "inf"}, Case{-0.5f, "-0.5"}}) {
+        const std::string path = dir.file(std::string("bad-") + c.shown + ".vdb");
+        std::vector<float> values(8, 0.25f);
+        values[1 + 2 * (1 + 2 * 0)] = c.value;  // local (1, 1, 0): index (11, -4, 3)
+        writeDensityGrid(path, "density", {10, -5, 3}, {2, 2, 2}, values, 0.1, Vec3(0, 0, 0));
+        std::string message = loadErrorOf(path);
+        INFO(message);
+        CHECK_THAT(message, Contains(path + ": grid 'density': voxel (11, -4, 3) holds"));
+        CHECK_THAT(message, Contains(c.shown, Catch::CaseSensitive::No));
+        CHECK_THAT(message, Contains("densities must be finite and non-negative"));
+    }
+}
+
+TEST_CASE("density grid: unreadable files and missing grids are refused with clear messages", "[density_grid]") {
+    TempDir dir;
+    const std::string missing = dir.file("missing.vdb");
+    CHECK_THAT(loadErrorOf(missing), Contains(missing + ": grid 'density': no such file"));
+
+    const std::string garbage = dir.file("garbage.vdb");
+    writeBytes(garbage, std::string(4096, '\x5a') + "not a VDB file at all");
+    CHECK_THAT(loadErrorOf(garbage), Contains(garbage + ": grid 'density': cannot read the file"));
+
+    const std::string valid = dir.file("valid.vdb");
+    writeDensityGrid(valid, "density", {0, 0, 0}, {16, 16, 16},
+                     block({16, 16, 16}, [](int x, int y, int z) { return 0.01 * (x + y + z + 1); }), 0.1, Vec3(0, 0, 0));
+    const std::string bytes = readBytes(valid);
+    const std::string truncated = dir.file("truncated.vdb");
+    // Cut within the voxel values: a cut within the tree's topology makes OpenVDB 10
+    // leak a node when it throws (RootNode::readTopology), which LeakSanitizer reports.
+    REQUIRE(bytes.size() > 4096);
+    writeBytes(truncated, bytes.substr(0, bytes.size() - 256));
+    CHECK_THAT(loadErrorOf(truncated), Contains(truncated + ": grid 'density': cannot read the file"));
+
+    std::string wrongName = loadErrorOf(valid, "smoke");
+    CHECK_THAT(wrongName, Contains(valid + ": grid 'smoke': the file holds no grid of that name"));
+    CHECK_THAT(wrongName, Contains("'density'"));
+    CHECK(DensityGrid::load(valid, "density")->density(Vec3(1, 2, 3)) == Approx(0.07));
+}
+
+TEST_CASE("density grid: the checked-in smoke of scenes/smoke loads", "[density_grid]") {
+    const std::string path = std::string(SPBPM_SOURCE_DIR) + "/scenes/smoke/smoke.vdb";
+    auto grid = DensityGrid::load(path, "density");
+    IndexCoord lo = grid->activeLower(), hi = grid->activeUpper();
+    for (int a = 0; a < 3; ++a) REQUIRE(lo[a] <= hi[a]);
+    const float largest = grid->maxValue(lo, hi);
+    CHECK(largest > 0);
+    CHECK(largest <= 1);
+    // Sampled between the voxels over the whole active box, the density stays in [0, 1].
+    float sampledMin = 1, sampledMax = 0;
+    for (float z = float(lo[2]); z <= float(hi[2]); z += 0.7f)
+        for (float y = float(lo[1]); y <= float(hi[1]); y += 0.7f)
+            for (float x = float(lo[0]); x <= float(hi[0]); x += 0.7f) {
+                const float d = grid->density(Vec3(x, y, z));
+                sampledMin = std::min(sampledMin, d);
+                sampledMax = std::max(sampledMax, d);
+            }
+    CHECK(sampledMin == 0);
+    CHECK(sampledMax <= 1);
+    CHECK(sampledMax > 0.5f);
+}
