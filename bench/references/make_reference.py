@@ -15,6 +15,19 @@ it to build or test. Needs: pip install mitsuba pyyaml numpy. The llvm_ad_rgb
 variant also needs libLLVM (apt-get install libllvm19; the script sets
 DRJIT_LIBLLVM_PATH to /usr/lib/x86_64-linux-gnu/libLLVM-19.so if that exists).
 
+Participating media (the spec's media section, shapes' interior/exterior, the
+camera's medium) become Mitsuba homogeneous / heterogeneous media rendered
+with volpath (path without media). A vdb medium's grid is read with pyopenvdb
+(Debian: apt-get install -y python3-openvdb; when this interpreter cannot
+import it, /usr/bin/python3 reads the file, see --vdb-python) and written as
+a Mitsuba .vol (dense over the active bounding box plus one voxel of zeros on
+each side, inactive voxels 0) into the work folder, placed so that Mitsuba's
+trilinear texture equals our index-space trilinear density everywhere.
+  python3 make_reference.py --validate-media [--threads 1] [--spp 4096]
+checks this numerically (homogeneous slabs against exp(-sigma_t d), the hg
+phase function, Mitsuba's grid density against our trilinear one, and a
+transmittance image through a VDB grid against the integral of our density).
+
 Each finished pass is kept as .npy in --work-dir, so a run that is stopped can
 be started again with the same arguments and goes on where it was; after each
 pass OUT.exr and OUT.json are rewritten with what is done so far
@@ -809,9 +822,11 @@ def validate_media_main(argv):
     md = medium_dict("test", {"type": "homogeneous", "sigma_t": 1.5, "albedo": 1.0,
                               "phase": {"type": "hg", "g": 0.6}}, ".", tempfile.gettempdir())
     img, _ = _render_mean(mi, _ortho_transmittance_scene(mi, md, slab, cam, 16, spp_call), spp_call, calls, 31)
-    got = img.reshape(-1, 3).mean(axis=0)
-    check("homogeneous albedo 1, hg 0.6, uniform light (exact: 1)", bool(np.all(np.abs(got - 1) < 2e-3)),
-          {"mitsuba": str(np.round(got, 5))})
+    px = img.reshape(-1, 3)
+    got = px.mean(axis=0)
+    z = np.abs(got - 1) / np.maximum(px.std(axis=0, ddof=1) / math.sqrt(len(px)), 1e-12)  # pixels are independent
+    check("homogeneous albedo 1, hg 0.6, uniform light (exact: 1)", bool(np.all(z < 4)),
+          {"mitsuba": str(np.round(got, 5)), "max_z": float(z.max())})
 
     # 4. VDB: write the test grid with pyopenvdb, convert it, compare Mitsuba's
     #    interpolated density with our trilinear one at many points.

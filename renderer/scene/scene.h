@@ -53,13 +53,16 @@ public:
     /// medium boundary switches to the side the ray enters, any other surface keeps
     /// `current`. Where boundaries touch (coincident faces), one crossing is
     /// several: entering a shape wins over leaving another.
-    const Medium* mediumAcross(const SurfaceHit& hit, Vec3 direction, const Medium* current) const;
+    const Medium* mediumAcross(const SurfaceHit& hit, Vec3 direction, const Medium* current) const {
+        return hit.shape->isMediumBoundary ? mediumBeyondBoundary(hit, direction) : current;
+    }
 
     /// Radiance from every environment in direction w (escaping rays).
     Rgb environmentRadiance() const;
 
 private:
     Scene() = default;
+    const Medium* mediumBeyondBoundary(const SurfaceHit& hit, Vec3 direction) const;
     static std::unique_ptr<Scene> build(const SceneNode& root);
     void finalize();
 };

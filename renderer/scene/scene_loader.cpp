@@ -152,8 +152,7 @@ void Scene::finalize() {
         for (auto& light : lights) light->medium = mediumAt(light->referencePoint());
 }
 
-const Medium* Scene::mediumAcross(const SurfaceHit& hit, Vec3 direction, const Medium* current) const {
-    if (!hit.shape->isMediumBoundary) return current;
+const Medium* Scene::mediumBeyondBoundary(const SurfaceHit& hit, Vec3 direction) const {
     constexpr int kCapacity = 8;
     BoundaryCrossing crossings[kCapacity];
     // A window of a few offsets either side of the hit, along the ray.

@@ -32,21 +32,12 @@ struct MediumPiece {
     Rgb beta;
 };
 
-/// Walks ray (unit direction) from medium `medium`, which is updated at every
-/// boundary crossed. beta takes the tracking weights and, at a medium collision,
-/// the albedo there. onPiece(MediumPiece) sees each stretch travelled in a medium.
+/// The walk through media of nextScattering, kept out of line so that scenes
+/// without media run a tight surface loop.
 template <typename OnPiece>
-Scattering nextScattering(const Scene& scene, Ray ray, const Medium*& medium, Rng& rng, Rgb& beta, uint64_t& rays,
-                          OnPiece&& onPiece) {
+[[gnu::noinline]] Scattering walkMedia(const Scene& scene, Ray ray, const Medium*& medium, Rng& rng, Rgb& beta,
+                                       uint64_t& rays, OnPiece& onPiece) {
     Scattering s;
-    if (!scene.hasMedia()) {
-        if (auto hit = scene.geometry->intersectSurface(ray, rays)) {
-            s.kind = Scattering::Kind::Surface;
-            s.hit = *hit;
-            s.distance = hit->t;
-        }
-        return s;
-    }
     float travelled = 0;
     for (int crossing = 0; crossing <= kMaxNullCrossings; ++crossing) {
         auto hit = scene.geometry->intersect(ray);
@@ -77,6 +68,18 @@ Scattering nextScattering(const Scene& scene, Ray ray, const Medium*& medium, Rn
         ray.o = offsetOrigin(*hit, ray.d);
     }
     return s;
+}
+
+/// Walks ray (unit direction) from medium `medium`, which is updated at every
+/// boundary crossed. beta takes the tracking weights and, at a medium collision,
+/// the albedo there. onPiece(MediumPiece) sees each stretch travelled in a medium.
+template <typename OnPiece>
+Scattering nextScattering(const Scene& scene, Ray ray, const Medium*& medium, Rng& rng, Rgb& beta, uint64_t& rays,
+                          OnPiece&& onPiece) {
+    if (scene.hasMedia()) return walkMedia(scene, ray, medium, rng, beta, rays, onPiece);
+    auto hit = scene.geometry->intersectSurface(ray, rays);
+    if (!hit) return {};
+    return {Scattering::Kind::Surface, *hit, {}, nullptr, hit->t};
 }
 
 inline Scattering nextScattering(const Scene& scene, Ray ray, const Medium*& medium, Rng& rng, Rgb& beta,
