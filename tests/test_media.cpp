@@ -181,32 +181,39 @@ TEST_CASE("media: transmittance through a linear-ramp grid matches its closed fo
 }
 
 TEST_CASE("media: the majorant pieces cover the ray in order and bound the extinction", "[media][tracking][vdb]") {
-    auto m = rampMedium(3.0f);
-    Rng rng(5);
-    for (int ray = 0; ray < 2000; ++ray) {
-        Vec3 o(-0.5f + 2 * rng.uniform(), -0.5f + 1.5f * rng.uniform(), -0.5f + 1.5f * rng.uniform());
-        Vec3 d = sampleUniformSphere({rng.uniform(), rng.uniform()});
-        float tMax = 3 * rng.uniform();
-        MajorantIterator it = m->majorants(o, d, tMax);
-        MajorantPiece piece;
-        float last = -1;
-        while (it.next(piece)) {
-            REQUIRE(piece.t0 >= last - 1e-5f);
-            REQUIRE(piece.t1 >= piece.t0);
-            REQUIRE(piece.t1 <= tMax);
-            last = piece.t1;
-            for (int k = 0; k < 8; ++k) {
-                float t = piece.t0 + (piece.t1 - piece.t0) * rng.uniform();
-                REQUIRE(m->at(o + d * t).sigmaT.r <= piece.mu * (1 + 1e-5f) + 1e-6f);
+    std::string smoke = std::string(SPBPM_SOURCE_DIR) + "/scenes/smoke/smoke.vdb";
+    std::unique_ptr<Medium> media[] = {
+        rampMedium(3.0f),
+        createMedium("smoke", SceneNode::parse("m: {type: vdb, file: " + smoke + ", scale: 8}\n", "/tmp/s.yaml").child("m")),
+    };
+    for (const auto& m : media) {
+        INFO("medium " << m->name());
+        Rng rng(5);
+        for (int ray = 0; ray < 2000; ++ray) {
+            Vec3 o(-1 + 2 * rng.uniform(), -1 + 2 * rng.uniform(), -1 + 2 * rng.uniform());
+            Vec3 d = sampleUniformSphere({rng.uniform(), rng.uniform()});
+            float tMax = 3 * rng.uniform();
+            MajorantIterator it = m->majorants(o, d, tMax);
+            MajorantPiece piece;
+            float last = -1;
+            while (it.next(piece)) {
+                REQUIRE(piece.t0 >= last - 1e-5f);
+                REQUIRE(piece.t1 >= piece.t0);
+                REQUIRE(piece.t1 <= tMax);
+                last = piece.t1;
+                for (int k = 0; k < 8; ++k) {
+                    float t = piece.t0 + (piece.t1 - piece.t0) * rng.uniform();
+                    REQUIRE(m->at(o + d * t).sigmaT.r <= piece.mu * (1 + 1e-5f) + 1e-6f);
+                }
             }
-        }
-        // Where no piece is, there is no medium: sample the whole ray.
-        for (int k = 0; k < 16; ++k) {
-            float t = tMax * rng.uniform();
-            bool covered = false;
-            MajorantIterator again = m->majorants(o, d, tMax);
-            while (again.next(piece)) covered |= t >= piece.t0 && t <= piece.t1;
-            if (!covered) REQUIRE(m->at(o + d * t).sigmaT.r == 0);
+            // Where no piece is, there is no medium: sample the whole ray.
+            for (int k = 0; k < 16; ++k) {
+                float t = tMax * rng.uniform();
+                bool covered = false;
+                MajorantIterator again = m->majorants(o, d, tMax);
+                while (again.next(piece)) covered |= t >= piece.t0 && t <= piece.t1;
+                if (!covered) REQUIRE(m->at(o + d * t).sigmaT.r == 0);
+            }
         }
     }
 }
@@ -327,5 +334,29 @@ render: {max_depth: 64, initial_radius: 1}
         INFO("block " << i << ": pt " << a.blocks[i].mean << " +- " << a.blocks[i].standardError << ", spbpm "
                       << b.blocks[i].mean << " +- " << b.blocks[i].standardError << " (" << s << " sigma)");
         CHECK(s < 4);
+    }
+}
+
+TEST_CASE("media: declaring a medium that no shape uses changes nothing", "[media][boundaries]") {
+    // The media code path (taken once a scene has media) must see what the plain
+    // one sees: here light from an area light through a null cube, where a shadow
+    // ray re-aimed after each crossing still ends just short of the light.
+    std::string scene = R"(
+camera: {fov: 40, look_at: {origin: [0, 2, 3], target: [0, -1, 0], up: [0, 1, 0]}}
+film: {width: 8, height: 8}
+materials: {bounds: {type: null}, grey: {type: diffuse, reflectance: 0.5}}
+shapes:
+  - {type: cube, material: bounds, transform: [{translate: [0, 0.25, 0]}, {scale: [0.8, 0.45, 0.8]}]}
+  - {type: rectangle, emission: 5, material: grey, transform: [{translate: [0, 0.99, 0.01]}, {rotate: {axis: [1, 0, 0], angle: 90}}, {scale: [0.23, 0.19, 0.19]}]}
+  - {type: rectangle, material: grey, transform: [{translate: [0, -1, 0]}, {rotate: {axis: [1, 0, 0], angle: -90}}]}
+)";
+    auto plain = Scene::fromText(scene, "/tmp/spbpm-tests/plain.yaml");
+    auto withMedia = Scene::fromText(scene + "media: {unused: {type: homogeneous, sigma_t: 1}}\n", "/tmp/spbpm-tests/media.yaml");
+    for (const char* integrator : {"pt", "spbpm"}) {
+        RenderSettings s = plain->settings;
+        s.integrator = integrator;
+        double a = test::renderBlocks(*plain, s, 16, 8).whole.mean, b = test::renderBlocks(*withMedia, s, 16, 8).whole.mean;
+        INFO(integrator << ": " << a << " without media, " << b << " with");
+        CHECK(b == Approx(a).epsilon(1e-5));
     }
 }

@@ -1,20 +1,25 @@
 #include "integrators/common/media_tracing.h"
+#include <cmath>
 
 namespace spbpm {
 
 std::optional<SurfaceHit> traceTransmittance(const Scene& scene, Ray ray, const Medium* medium, Rng& rng, Rgb& T,
                                              uint64_t& rays) {
     if (!scene.hasMedia()) return scene.geometry->intersectSurface(ray, rays);
-    float scale = length(ray.d);  // world distance per unit of t
-    Vec3 d = ray.d / scale;
-    float travelled = 0;
+    // A finite ray keeps its end point: after each crossing it is re-aimed at it,
+    // since stepping off a null surface moves the origin off the line, by as much
+    // as a light sample's end point is stepped off the light.
+    const bool finite = std::isfinite(ray.tMax);
+    const Vec3 end = finite ? ray.o + ray.d * ray.tMax : Vec3();
+    float travelled = 0;  // in units of the original direction's length
+    const float scale0 = length(ray.d);
     for (int crossing = 0; crossing <= kMaxNullCrossings; ++crossing) {
         auto hit = scene.geometry->intersect(ray);
         ++rays;
-        float tEnd = hit ? hit->t : ray.tMax;
-        if (medium) T *= medium->transmittance(ray.o, d, tEnd * scale, rng);
+        float scale = length(ray.d);  // world distance per unit of t
+        if (medium) T *= medium->transmittance(ray.o, ray.d / scale, (hit ? hit->t : ray.tMax) * scale, rng);
         if (!hit) return std::nullopt;
-        travelled += hit->t;
+        travelled += hit->t * scale / scale0;
         if (!hit->shape->material->isNull()) {
             hit->t = travelled;
             return hit;
@@ -22,7 +27,7 @@ std::optional<SurfaceHit> traceTransmittance(const Scene& scene, Ray ray, const 
         if (T.isBlack()) return std::nullopt;
         medium = scene.mediumAcross(*hit, ray.d, medium);
         ray.o = offsetOrigin(*hit, ray.d);
-        ray.tMax -= hit->t;
+        if (finite) ray = Ray{ray.o, end - ray.o, 1.0f};
     }
     return std::nullopt;
 }
