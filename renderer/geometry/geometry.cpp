@@ -151,20 +151,27 @@ std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
 }
 
 std::optional<SurfaceHit> Geometry::intersectSurface(Ray ray, uint64_t& rays) const {
+    SurfaceHit hit;
+    if (!intersectSurface(ray, rays, hit)) return std::nullopt;
+    return hit;
+}
+
+bool Geometry::intersectSurface(Ray ray, uint64_t& rays, SurfaceHit& out) const {
     float travelled = 0;
     for (int crossing = 0; crossing <= kMaxNullCrossings; ++crossing) {
         auto hit = intersect(ray);
         ++rays;
-        if (!hit) return std::nullopt;
+        if (!hit) return false;
         travelled += hit->t;
         if (!hit->shape->material->isNull()) {
-            hit->t = travelled;
-            return hit;
+            out = *hit;
+            out.t = travelled;
+            return true;
         }
         ray.o = offsetOrigin(*hit, ray.d);
         ray.tMax -= hit->t;
     }
-    return std::nullopt;
+    return false;
 }
 
 bool Geometry::occluded(const Ray& ray) const {

@@ -77,9 +77,12 @@ template <typename OnPiece>
 Scattering nextScattering(const Scene& scene, Ray ray, const Medium*& medium, Rng& rng, Rgb& beta, uint64_t& rays,
                           OnPiece&& onPiece) {
     if (scene.hasMedia()) return walkMedia(scene, ray, medium, rng, beta, rays, onPiece);
-    auto hit = scene.geometry->intersectSurface(ray, rays);
-    if (!hit) return {};
-    return {Scattering::Kind::Surface, *hit, {}, nullptr, hit->t};
+    Scattering s;
+    if (scene.geometry->intersectSurface(ray, rays, s.hit)) {
+        s.kind = Scattering::Kind::Surface;
+        s.distance = s.hit.t;
+    }
+    return s;
 }
 
 inline Scattering nextScattering(const Scene& scene, Ray ray, const Medium*& medium, Rng& rng, Rgb& beta,

@@ -1,5 +1,5 @@
 #include "integrators/spbpm/backward_pass.h"
-#include <tbb/combinable.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include "integrators/common/direct_light.h"
 #include "integrators/common/media_tracing.h"
@@ -66,35 +66,48 @@ BackwardPass::Result BackwardPass::trace(const std::vector<uint32_t>& pixels, in
     Result result;
     const size_t n = pixels.size();
     result.direct.resize(n);
-    std::vector<PathEnd> ends(n);
-    tbb::combinable<RayCounts> local;
+    // Each thread keeps the photons it found; no per-pixel array is filled serially.
+    struct Found {
+        std::vector<BackwardPhoton> surface;
+        std::vector<VolumePhoton> volume;
+        RayCounts counts;
+    };
+    tbb::enumerable_thread_specific<Found> local;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& r) {
-        RayCounts& c = local.local();
+        Found& f = local.local();
+        RayCounts& c = f.counts;
+        PathEnd end;
         for (size_t i = r.begin(); i != r.end(); ++i) {
             Rng rng = rngFor(settings_.seed, index, pixels[i]);
-            PathEnd& end = ends[i];
             Rgb L = tracePath(pixels[i], rng, float(radius2Factor), end, c);
             if (!L.isFinite()) {
                 ++c.rejectedSamples;
                 L = Rgb(0);
             }
-            bool finite = end.kind == PathEnd::Kind::Surface  ? end.surface.beta.isFinite()
-                          : end.kind == PathEnd::Kind::Volume ? end.volume.beta.isFinite()
-                                                              : true;
-            if (!finite) {
-                ++c.rejectedSamples;
-                end.kind = PathEnd::Kind::None;
-            }
-            end.surface.slot = end.volume.slot = uint32_t(i);
             result.direct[i] = L;
             ++c.backwardPaths;
+            if (end.kind == PathEnd::Kind::Surface) {
+                end.surface.slot = uint32_t(i);
+                if (end.surface.beta.isFinite()) f.surface.push_back(end.surface);
+                else ++c.rejectedSamples;
+            } else if (end.kind == PathEnd::Kind::Volume) {
+                end.volume.slot = uint32_t(i);
+                if (end.volume.beta.isFinite()) f.volume.push_back(end.volume);
+                else ++c.rejectedSamples;
+            }
         }
     });
-    local.combine_each([&](const RayCounts& c) { counts += c; });
-    result.photons.reserve(n);
-    for (const PathEnd& end : ends) {
-        if (end.kind == PathEnd::Kind::Surface) result.photons.push_back(end.surface);
-        if (end.kind == PathEnd::Kind::Volume) result.volumePhotons.push_back(end.volume);
+    size_t surfaceCount = 0, volumeCount = 0;
+    for (const Found& f : local) {
+        surfaceCount += f.surface.size();
+        volumeCount += f.volume.size();
+    }
+    result.photons.reserve(surfaceCount);
+    result.volumePhotons.reserve(volumeCount);
+    for (const Found& f : local) {
+        counts += f.counts;
+        result.photons.insert(result.photons.end(), f.surface.begin(), f.surface.end());
+        result.volumePhotons.insert(result.volumePhotons.end(), f.volume.begin(), f.volume.end());
     }
     return result;
 }
