@@ -18,3 +18,13 @@ nice -n 19 $PY bench/references/make_reference.py scenes/cornell-box/scene.yaml 
 nice -n 19 $PY bench/references/make_reference.py scenes/cornell-caustics/scene.yaml \
     -o tests/references/cornell-caustics.exr --spp-per-pass 1024 --passes 40 --threads 2 \
     --png "${TMPDIR:-/tmp}/spbpm-refs-cornell-caustics.png"
+# Participating media (volpath): need pyopenvdb for the smoke grid
+# (apt-get install -y python3-openvdb). Figures in README.md.
+# Fog box: homogeneous fog; about 4.2/sqrt(spp) estimated error.
+nice -n 19 $PY bench/references/make_reference.py scenes/fog-box/scene.yaml \
+    -o tests/references/fog-box.exr --spp-per-pass 1024 --passes FOG_PASSES --threads 2 \
+    --png "${TMPDIR:-/tmp}/spbpm-refs-fog-box.png"
+# Smoke: the VDB cloud over a glass sphere.
+nice -n 19 $PY bench/references/make_reference.py scenes/smoke/scene.yaml \
+    -o tests/references/smoke.exr --spp-per-pass SMOKE_SPP --passes SMOKE_PASSES --threads 2 \
+    --png "${TMPDIR:-/tmp}/spbpm-refs-smoke.png"

@@ -76,7 +76,18 @@ template <typename OnPiece>
 template <typename OnPiece>
 Scattering nextScattering(const Scene& scene, Ray ray, const Medium*& medium, Rng& rng, Rgb& beta, uint64_t& rays,
                           OnPiece&& onPiece) {
-    if (scene.hasMedia()) return walkMedia(scene, ray, medium, rng, beta, rays, onPiece);
+    if (scene.hasMedia()) {
+        // Copies go to the out-of-line walk: were the caller's own variables to
+        // escape into it, the compiler would keep them in memory on every path.
+        const Medium* m = medium;
+        Rng r = rng;
+        Rgb b = beta;
+        Scattering s = walkMedia(scene, ray, m, r, b, rays, onPiece);
+        medium = m;
+        rng = r;
+        beta = b;
+        return s;
+    }
     Scattering s;
     if (scene.geometry->intersectSurface(ray, rays, s.hit)) {
         s.kind = Scattering::Kind::Surface;
