@@ -99,7 +99,7 @@ void VolumePhotonMap::build(std::vector<VolumePhoton> photons) {
     for (size_t i = 0; i < 3 * photons_.size(); ++i) flux_[i].store(0, std::memory_order_relaxed);
     if (bvh_) rtcReleaseScene(bvh_);
     bvh_ = rtcNewScene(device_);
-    rtcSetSceneBuildQuality(bvh_, RTC_BUILD_QUALITY_LOW);  // rebuilt every iteration
+    rtcSetSceneBuildQuality(bvh_, RTC_BUILD_QUALITY_MEDIUM);  // rebuilt every iteration; a better tree pays back in queries
     RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
     rtcSetGeometryUserPrimitiveCount(g, unsigned(photons_.size()));
     rtcSetGeometryUserData(g, this);
