@@ -32,40 +32,60 @@ struct FreeFlight {
 /// ending at the collision (or at tMax), before beta takes the collision's weight.
 /// On a collision beta does not yet include the albedo: scattering there
 /// multiplies by sigma_s / sigma_t (see albedo()).
-template <typename OnPiece>
-FreeFlight sampleFreeFlight(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng, Rgb& beta, OnPiece&& onPiece) {
+/// Calls f(t, mu, sigmaN) at each tentative collision along o + t d (drawn at rate
+/// mu on each majorant piece, sigmaN = mu - sigma_t there) until f returns false.
+/// Returns false when f stopped the walk, true when it reached tMax.
+template <typename F>
+bool forEachTentativeCollision(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng, F&& f) {
     MajorantIterator pieces = medium.majorants(o, d, tMax);
     MajorantPiece piece;
-    float start = 0;  // where the current constant-beta stretch began
     while (pieces.next(piece)) {
         if (!(piece.mu > 0)) continue;
-        float t = piece.t0;
-        for (;;) {
+        for (float t = piece.t0;;) {
             t -= std::log1p(-rng.uniform()) / piece.mu;
             if (!(t < piece.t1)) break;
             MediumCoefficients c = medium.at(o + d * t);
             Rgb sigmaN(std::max(0.0f, piece.mu - c.sigmaT.r), std::max(0.0f, piece.mu - c.sigmaT.g),
                        std::max(0.0f, piece.mu - c.sigmaT.b));
-            if (medium.greyExtinction()) {
-                if (rng.uniform() * piece.mu < c.sigmaT.r) {
-                    onPiece(start, t, beta);
-                    return {true, t, c};
-                }
-                continue;
-            }
-            float real = (c.sigmaT * beta).average(), null = (sigmaN * beta).average();
-            float pReal = real + null > 0 ? real / (real + null) : c.sigmaT.average() / piece.mu;
-            onPiece(start, t, beta);
-            start = t;
-            if (rng.uniform() < pReal) {
-                beta *= c.sigmaT * (1 / (piece.mu * pReal));
-                return {true, t, c};
-            }
-            beta *= sigmaN * (1 / (piece.mu * (1 - pReal)));
+            if (!f(t, piece.mu, c, sigmaN)) return false;
         }
     }
-    if (start < tMax) onPiece(start, tMax, beta);
-    return {false, tMax, {}};
+    return true;
+}
+
+/// Samples the first real collision along o + t d (d unit) before tMax, updating
+/// beta with the spectral-tracking weights. onPiece(t0, t1, beta) is called for
+/// each stretch of the flight over which beta is constant, in order, the last one
+/// ending at the collision (or at tMax), before beta takes the collision's weight.
+/// On a collision beta does not yet include the albedo: scattering there
+/// multiplies by sigma_s / sigma_t (see albedo()).
+template <typename OnPiece>
+FreeFlight sampleFreeFlight(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng, Rgb& beta, OnPiece&& onPiece) {
+    FreeFlight flight;
+    float start = 0;  // where the current constant-beta stretch began
+    bool passed = forEachTentativeCollision(medium, o, d, tMax, rng, [&](float t, float mu, const MediumCoefficients& c, Rgb sigmaN) {
+        float pReal;
+        if (medium.greyExtinction()) {
+            pReal = c.sigmaT.r / mu;
+        } else {
+            float real = (c.sigmaT * beta).average(), null = (sigmaN * beta).average();
+            pReal = real + null > 0 ? real / (real + null) : c.sigmaT.average() / mu;
+        }
+        bool collided = rng.uniform() < pReal;
+        if (!collided && medium.greyExtinction()) return true;  // a null collision of weight 1
+        onPiece(start, t, beta);
+        start = t;
+        if (collided) {
+            if (!medium.greyExtinction()) beta *= c.sigmaT * (1 / (mu * pReal));
+            flight = {true, t, c};
+            return false;
+        }
+        beta *= sigmaN * (1 / (mu * (1 - pReal)));
+        return true;
+    });
+    if (passed && start < tMax) onPiece(start, tMax, beta);
+    if (passed) flight.t = tMax;
+    return flight;
 }
 
 /// sigma_s / sigma_t per channel (0 where sigma_t is 0).
@@ -77,25 +97,16 @@ inline Rgb albedo(const MediumCoefficients& c) {
 /// Ratio tracking: an unbiased estimate of the transmittance over [0, tMax).
 inline Rgb ratioTrackingTransmittance(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng) {
     Rgb T(1);
-    MajorantIterator pieces = medium.majorants(o, d, tMax);
-    MajorantPiece piece;
-    while (pieces.next(piece)) {
-        if (!(piece.mu > 0)) continue;
-        float t = piece.t0;
-        for (;;) {
-            t -= std::log1p(-rng.uniform()) / piece.mu;
-            if (!(t < piece.t1)) break;
-            Rgb sigmaT = medium.at(o + d * t).sigmaT;
-            T *= Rgb(std::max(0.0f, piece.mu - sigmaT.r), std::max(0.0f, piece.mu - sigmaT.g),
-                     std::max(0.0f, piece.mu - sigmaT.b)) * (1 / piece.mu);
-            float m = T.maxValue();
-            if (m < 0.1f) {  // Russian roulette: survive with probability m
-                if (!(m > 0) || rng.uniform() >= m) return Rgb(0);
-                T *= 1 / m;
-            }
-        }
-    }
-    return T;
+    bool passed = forEachTentativeCollision(medium, o, d, tMax, rng, [&](float, float mu, const MediumCoefficients&, Rgb sigmaN) {
+        T *= sigmaN * (1 / mu);
+        float m = T.maxValue();
+        if (m >= 0.1f) return true;
+        // Russian roulette: survive with probability m.
+        if (!(m > 0) || rng.uniform() >= m) return false;
+        T *= 1 / m;
+        return true;
+    });
+    return passed ? T : Rgb(0);
 }
 
 }  // namespace spbpm

@@ -2,6 +2,7 @@
 // against another integrator: iterations are independent estimates, so the
 // spread of their per-iteration means gives each region mean its standard error.
 #pragma once
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -91,5 +92,32 @@ inline double sigmas(const Estimate& a, const Estimate& b) {
     return std::abs(a.mean - b.mean) / std::max(se, 1e-300);
 }
 inline double sigmas(const Estimate& a, double exact) { return sigmas(a, Estimate{exact, 0}); }
+
+struct Agreement {
+    BlockEstimates pt, spbpm;
+};
+
+/// Renders the scene with the path tracer and with SPBPM (its radius scaled by
+/// radiusScale, e.g. to keep a small test film's world radius that of a full
+/// render) and checks that their means agree within 4 standard errors over the
+/// image and in every block.
+inline Agreement checkIntegratorsAgree(const Scene& scene, int ptIterations, int photonIterations, int blockSize,
+                                       double radiusScale = 1) {
+    RenderSettings pt = scene.settings, photon = scene.settings;
+    pt.integrator = "pt";
+    photon.integrator = "spbpm";
+    photon.initialRadiusPixels *= radiusScale;
+    Agreement r{renderBlocks(scene, pt, ptIterations, blockSize), renderBlocks(scene, photon, photonIterations, blockSize)};
+    const BlockEstimates &a = r.pt, &b = r.spbpm;
+    INFO("pt " << a.whole.mean << " +- " << a.whole.standardError << ", spbpm " << b.whole.mean << " +- "
+               << b.whole.standardError);
+    CHECK(sigmas(a.whole, b.whole) < 4);
+    for (size_t i = 0; i < a.blocks.size(); ++i) {
+        INFO("block " << i << ": pt " << a.blocks[i].mean << " +- " << a.blocks[i].standardError << ", spbpm "
+                      << b.blocks[i].mean << " +- " << b.blocks[i].standardError);
+        CHECK(sigmas(a.blocks[i], b.blocks[i]) < 4);
+    }
+    return r;
+}
 
 }  // namespace spbpm::test

@@ -15,21 +15,9 @@ using namespace spbpm;
 namespace {
 
 void requireAgreement(const Scene& scene) {
-    RenderSettings pt = scene.settings, photon = scene.settings;
-    pt.integrator = "pt";
-    photon.integrator = "spbpm";
-    photon.initialRadiusPixels *= 32.0 / 256.0;  // the radius of a 256 x 256 render, as in the Cornell test
-    auto a = test::renderBlocks(scene, pt, 1500, 8);
-    auto b = test::renderBlocks(scene, photon, 600, 8);
-    INFO("pt " << a.whole.mean << " +- " << a.whole.standardError << ", spbpm " << b.whole.mean << " +- "
-               << b.whole.standardError);
-    CHECK(test::sigmas(a.whole, b.whole) < 4);
-    CHECK(b.whole.standardError < 0.01 * b.whole.mean);
-    for (size_t i = 0; i < a.blocks.size(); ++i) {
-        INFO("block " << i << ": pt " << a.blocks[i].mean << " +- " << a.blocks[i].standardError << ", spbpm "
-                      << b.blocks[i].mean << " +- " << b.blocks[i].standardError);
-        CHECK(test::sigmas(a.blocks[i], b.blocks[i]) < 4);
-    }
+    // The radius of a 256 x 256 render, as in the Cornell test.
+    auto r = test::checkIntegratorsAgree(scene, 1500, 600, 8, 32.0 / 256.0);
+    CHECK(r.spbpm.whole.standardError < 0.01 * r.spbpm.whole.mean);
 }
 
 const char* kScene = "tests/scenes/every-light.yaml";

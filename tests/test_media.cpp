@@ -257,22 +257,7 @@ TEST_CASE("media: the volumetric furnace renders the sky everywhere, for every i
 
 TEST_CASE("media: SPBPM and the volumetric path tracer agree on the fog box", "[media][agreement]") {
     auto scene = test::loadProjectScene("scenes/fog-box/scene.yaml", 48);
-    RenderSettings pt = scene->settings, photon = scene->settings;
-    pt.integrator = "pt";
-    photon.integrator = "spbpm";
-    photon.initialRadiusPixels *= 48.0 / 256.0;  // the world radius of the full-size render
-    const int block = 16;
-    auto a = test::renderBlocks(*scene, pt, 300, block);
-    auto b = test::renderBlocks(*scene, photon, 150, block);
-    INFO("pt " << a.whole.mean << " +- " << a.whole.standardError << ", spbpm " << b.whole.mean << " +- "
-               << b.whole.standardError);
-    CHECK(test::sigmas(a.whole, b.whole) < 4);
-    for (size_t i = 0; i < a.blocks.size(); ++i) {
-        double s = test::sigmas(a.blocks[i], b.blocks[i]);
-        INFO("block " << i << ": pt " << a.blocks[i].mean << " +- " << a.blocks[i].standardError << ", spbpm "
-                      << b.blocks[i].mean << " +- " << b.blocks[i].standardError << " (" << s << " sigma)");
-        CHECK(s < 4);
-    }
+    test::checkIntegratorsAgree(*scene, 300, 150, 16, 48.0 / 256.0);  // the world radius of the full-size render
 }
 
 TEST_CASE("media: touching and nested boundaries switch media where they should", "[media][boundaries]") {
@@ -321,20 +306,7 @@ lights:
   - {type: point, position: [0.3, 0.4, 0], intensity: 2}
 render: {max_depth: 64, initial_radius: 1}
 )", "/tmp/spbpm-tests/chromatic-fog.yaml");
-    RenderSettings pt = scene->settings, photon = scene->settings;
-    pt.integrator = "pt";
-    photon.integrator = "spbpm";
-    auto a = test::renderBlocks(*scene, pt, 600, 8);
-    auto b = test::renderBlocks(*scene, photon, 300, 8);
-    INFO("pt " << a.whole.mean << " +- " << a.whole.standardError << ", spbpm " << b.whole.mean << " +- "
-               << b.whole.standardError);
-    CHECK(test::sigmas(a.whole, b.whole) < 4);
-    for (size_t i = 0; i < a.blocks.size(); ++i) {
-        double s = test::sigmas(a.blocks[i], b.blocks[i]);
-        INFO("block " << i << ": pt " << a.blocks[i].mean << " +- " << a.blocks[i].standardError << ", spbpm "
-                      << b.blocks[i].mean << " +- " << b.blocks[i].standardError << " (" << s << " sigma)");
-        CHECK(s < 4);
-    }
+    test::checkIntegratorsAgree(*scene, 600, 300, 8);
 }
 
 TEST_CASE("media: declaring a medium that no shape uses changes nothing", "[media][boundaries]") {

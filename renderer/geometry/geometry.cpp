@@ -115,11 +115,7 @@ int Geometry::boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCros
     query.capacity = capacity;
     query.count = 0;
     RTCRayHit rh{};
-    rh.ray.org_x = ray.o.x; rh.ray.org_y = ray.o.y; rh.ray.org_z = ray.o.z;
-    rh.ray.dir_x = ray.d.x; rh.ray.dir_y = ray.d.y; rh.ray.dir_z = ray.d.z;
-    rh.ray.tnear = t0;
-    rh.ray.tfar = t1;
-    rh.ray.mask = ~0u;
+    rh.ray = toEmbree(Ray{ray.o, ray.d, t1}, t0);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(boundaries_, &query.context, &rh);
     return query.count;
@@ -134,11 +130,7 @@ std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh{};
-    rh.ray.org_x = ray.o.x; rh.ray.org_y = ray.o.y; rh.ray.org_z = ray.o.z;
-    rh.ray.dir_x = ray.d.x; rh.ray.dir_y = ray.d.y; rh.ray.dir_z = ray.d.z;
-    rh.ray.tnear = 0;
-    rh.ray.tfar = ray.tMax;
-    rh.ray.mask = ~0u;
+    rh.ray = toEmbree(ray);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene_, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
@@ -177,12 +169,7 @@ bool Geometry::intersectSurface(Ray ray, uint64_t& rays, SurfaceHit& out) const 
 bool Geometry::occluded(const Ray& ray) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRay r{};
-    r.org_x = ray.o.x; r.org_y = ray.o.y; r.org_z = ray.o.z;
-    r.dir_x = ray.d.x; r.dir_y = ray.d.y; r.dir_z = ray.d.z;
-    r.tnear = 0;
-    r.tfar = ray.tMax;
-    r.mask = ~0u;
+    RTCRay r = toEmbree(ray);
     rtcOccluded1(scene_, &context, &r);
     return r.tfar < 0;  // Embree sets tfar to -inf on a hit
 }

@@ -17,6 +17,17 @@ struct Ray {
     float tMax = INFINITY;
 };
 
+/// The Embree form of ray over t in [tNear, ray.tMax].
+inline RTCRay toEmbree(const Ray& ray, float tNear = 0) {
+    RTCRay r{};
+    r.org_x = ray.o.x; r.org_y = ray.o.y; r.org_z = ray.o.z;
+    r.dir_x = ray.d.x; r.dir_y = ray.d.y; r.dir_z = ray.d.z;
+    r.tnear = tNear;
+    r.tfar = ray.tMax;
+    r.mask = ~0u;
+    return r;
+}
+
 /// A ray crossing a medium boundary: which shape, and whether it enters the
 /// shape's interior (travels against its front normal).
 struct BoundaryCrossing {

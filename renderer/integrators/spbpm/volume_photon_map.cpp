@@ -4,6 +4,7 @@
 #include <tbb/parallel_sort.h>
 #include <cmath>
 #include <stdexcept>
+#include "geometry/geometry.h"
 #include "media/phase_function.h"
 
 namespace spbpm {
@@ -122,12 +123,7 @@ void VolumePhotonMap::deposit(std::span<const ForwardBeam> beams, int maxDepth, 
     query.deposits = query.rejected = 0;
     for (const ForwardBeam& beam : beams) {
         query.beam = &beam;
-        RTCRay ray{};
-        ray.org_x = beam.a.x; ray.org_y = beam.a.y; ray.org_z = beam.a.z;
-        ray.dir_x = beam.w.x; ray.dir_y = beam.w.y; ray.dir_z = beam.w.z;
-        ray.tnear = 0;
-        ray.tfar = beam.length;
-        ray.mask = ~0u;
+        RTCRay ray = toEmbree(Ray{beam.a, beam.w, beam.length});
         rtcOccluded1(bvh_, &query.context, &ray);
     }
     counts.beamQueries += beams.size();
