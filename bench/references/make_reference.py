@@ -355,7 +355,9 @@ def vdb_medium_dict(name, m, scene_dir, vol_dir, vdb_python=None, info=None):
     vol = os.path.join(vol_dir, f"medium-{name}.vol")
     write_vol(vol, data, unit_cube_bbox(to_world))
     if info is not None:
-        info[name] = {"file": os.path.relpath(path), "grid": grid_name, "active_voxels": n_active,
+        info[name] = {"type": "vdb", "file": os.path.relpath(path), "grid": grid_name,
+                      "sigma_t": st.tolist(), "albedo": albedo,
+                      "phase": phase_dict(m.get("phase"), what + ".phase"), "active_voxels": n_active,
                       "dense_resolution": res, "lower_padded_index": lower,
                       "max_density": float(dense.max()), "vol": vol,
                       "index_to_world": np.asarray(i2w).tolist(),
@@ -379,7 +381,8 @@ def medium_dict(name, m, scene_dir, vol_dir, vdb_python=None, info=None):
         check_keys(m, ["type", "sigma_t", "albedo", "sigma_a", "sigma_s", "scale", "phase"], what)
         st, albedo = homogeneous_coefficients(m, what)
         if info is not None:
-            info[name] = {"sigma_t": st, "albedo": albedo}
+            info[name] = {"type": "homogeneous", "sigma_t": st, "albedo": albedo,
+                          "phase": phase_dict(m.get("phase"), what + ".phase")}
         return {"type": "homogeneous",
                 # 'rgb' refuses values above 1 (a reflectance); sigma_t is not bounded.
                 "sigma_t": {"type": "srgb", "color": st, "unbounded": True},

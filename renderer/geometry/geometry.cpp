@@ -142,16 +142,19 @@ std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
     return hit;
 }
 
-std::optional<SurfaceHit> Geometry::intersectSurface(Ray ray, uint64_t& rays) const {
+std::optional<SurfaceHit> Geometry::intersectSurface(const Ray& ray, uint64_t& rays) const {
     SurfaceHit hit;
     if (!intersectSurface(ray, rays, hit)) return std::nullopt;
     return hit;
 }
 
-bool Geometry::intersectSurface(Ray ray, uint64_t& rays, SurfaceHit& out) const {
+/// Rays are passed by reference and rebuilt field by field: a whole-struct copy
+/// of a ray just written field by field stalls on store forwarding, in the
+/// innermost loop of every integrator.
+bool Geometry::intersectSurface(const Ray& ray, uint64_t& rays, SurfaceHit& out) const {
+    auto hit = intersect(ray);
     float travelled = 0;
     for (int crossing = 0; crossing <= kMaxNullCrossings; ++crossing) {
-        auto hit = intersect(ray);
         ++rays;
         if (!hit) return false;
         travelled += hit->t;
@@ -160,8 +163,7 @@ bool Geometry::intersectSurface(Ray ray, uint64_t& rays, SurfaceHit& out) const 
             out.t = travelled;
             return true;
         }
-        ray.o = offsetOrigin(*hit, ray.d);
-        ray.tMax -= hit->t;
+        hit = intersect(Ray{offsetOrigin(*hit, ray.d), ray.d, ray.tMax - travelled});
     }
     return false;
 }

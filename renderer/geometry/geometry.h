@@ -47,9 +47,9 @@ public:
     /// The first hit on a surface that scatters, passing through null surfaces as
     /// shadow rays do; t is measured from ray.o. Empty when the ray escapes (or
     /// crosses an implausible number of null surfaces). rays counts the casts.
-    std::optional<SurfaceHit> intersectSurface(Ray ray, uint64_t& rays) const;
+    std::optional<SurfaceHit> intersectSurface(const Ray& ray, uint64_t& rays) const;
     /// The same into `hit`, which is left as it was when the ray escapes.
-    bool intersectSurface(Ray ray, uint64_t& rays, SurfaceHit& hit) const;
+    bool intersectSurface(const Ray& ray, uint64_t& rays, SurfaceHit& hit) const;
     /// True when anything but a null surface lies on the ray in (0, tMax).
     bool occluded(const Ray& ray) const;
     /// A shadow ray between two points, each already offset from its surface.

@@ -3,9 +3,10 @@
 
 namespace spbpm {
 
-std::optional<SurfaceHit> traceTransmittance(const Scene& scene, Ray ray, const Medium* medium, Rng& rng, Rgb& T,
+std::optional<SurfaceHit> traceTransmittance(const Scene& scene, const Ray& start, const Medium* medium, Rng& rng, Rgb& T,
                                              uint64_t& rays) {
-    if (!scene.hasMedia()) return scene.geometry->intersectSurface(ray, rays);
+    if (!scene.hasMedia()) return scene.geometry->intersectSurface(start, rays);
+    Ray ray = start;
     // A finite ray keeps its end point: after each crossing it is re-aimed at it,
     // since stepping off a null surface moves the origin off the line, by as much
     // as a light sample's end point is stepped off the light.
@@ -32,7 +33,7 @@ std::optional<SurfaceHit> traceTransmittance(const Scene& scene, Ray ray, const 
     return std::nullopt;
 }
 
-Rgb shadowTransmittance(const Scene& scene, Ray ray, const Medium* medium, Rng& rng, uint64_t& rays) {
+Rgb shadowTransmittance(const Scene& scene, const Ray& ray, const Medium* medium, Rng& rng, uint64_t& rays) {
     if (!scene.hasMedia()) {
         ++rays;
         return scene.geometry->occluded(ray) ? Rgb(0) : Rgb(1);

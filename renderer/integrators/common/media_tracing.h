@@ -74,8 +74,8 @@ template <typename OnPiece>
 /// boundary crossed. beta takes the tracking weights and, at a medium collision,
 /// the albedo there. onPiece(MediumPiece) sees each stretch travelled in a medium.
 template <typename OnPiece>
-Scattering nextScattering(const Scene& scene, Ray ray, const Medium*& medium, Rng& rng, Rgb& beta, uint64_t& rays,
-                          OnPiece&& onPiece) {
+Scattering nextScattering(const Scene& scene, const Ray& ray, const Medium*& medium, Rng& rng, Rgb& beta,
+                          uint64_t& rays, OnPiece&& onPiece) {
     if (scene.hasMedia()) {
         // Copies go to the out-of-line walk: were the caller's own variables to
         // escape into it, the compiler would keep them in memory on every path.
@@ -96,17 +96,17 @@ Scattering nextScattering(const Scene& scene, Ray ray, const Medium*& medium, Rn
     return s;
 }
 
-inline Scattering nextScattering(const Scene& scene, Ray ray, const Medium*& medium, Rng& rng, Rgb& beta,
+inline Scattering nextScattering(const Scene& scene, const Ray& ray, const Medium*& medium, Rng& rng, Rgb& beta,
                                  uint64_t& rays) {
     return nextScattering(scene, ray, medium, rng, beta, rays, [](const MediumPiece&) {});
 }
 
 /// The first non-null surface on ray (any direction length; t in its units) before
 /// ray.tMax, multiplying T by the transmittance of the media crossed up to it.
-std::optional<SurfaceHit> traceTransmittance(const Scene& scene, Ray ray, const Medium* medium, Rng& rng, Rgb& T,
+std::optional<SurfaceHit> traceTransmittance(const Scene& scene, const Ray& ray, const Medium* medium, Rng& rng, Rgb& T,
                                              uint64_t& rays);
 
 /// The transmittance between a point and a light sample: 0 when a surface blocks it.
-Rgb shadowTransmittance(const Scene& scene, Ray ray, const Medium* medium, Rng& rng, uint64_t& rays);
+Rgb shadowTransmittance(const Scene& scene, const Ray& ray, const Medium* medium, Rng& rng, uint64_t& rays);
 
 }  // namespace spbpm
