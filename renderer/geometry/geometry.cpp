@@ -114,9 +114,9 @@ int Geometry::boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCros
     query.out = out;
     query.capacity = capacity;
     query.count = 0;
-    RTCRayHit rh{};
-    rh.ray = toEmbree(Ray{ray.o, ray.d, t1}, t0);
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh;
+    setEmbreeRay(rh.ray, Ray{ray.o, ray.d, t1}, t0);
+    rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(boundaries_, &query.context, &rh);
     return query.count;
 }
@@ -129,9 +129,9 @@ SurfaceHit Geometry::hitOn(const Shape& shape, const Ray& ray, const RTCHit& hit
 std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRayHit rh{};
-    rh.ray = toEmbree(ray);
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh;
+    setEmbreeRay(rh.ray, ray);
+    rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene_, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
     const Shape& shape = shapes_[rh.hit.geomID];
@@ -171,7 +171,8 @@ bool Geometry::intersectSurface(const Ray& ray, uint64_t& rays, SurfaceHit& out)
 bool Geometry::occluded(const Ray& ray) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRay r = toEmbree(ray);
+    RTCRay r;
+    setEmbreeRay(r, ray);
     rtcOccluded1(scene_, &context, &r);
     return r.tfar < 0;  // Embree sets tfar to -inf on a hit
 }

@@ -17,15 +17,18 @@ struct Ray {
     float tMax = INFINITY;
 };
 
-/// The Embree form of ray over t in [tNear, ray.tMax].
-inline RTCRay toEmbree(const Ray& ray, float tNear = 0) {
-    RTCRay r{};
+/// Writes ray over t in [tNear, ray.tMax] into Embree's form in place: building
+/// it elsewhere and copying the struct would load it whole right after its fields
+/// were stored one by one, which stalls on store forwarding.
+inline void setEmbreeRay(RTCRay& r, const Ray& ray, float tNear = 0) {
     r.org_x = ray.o.x; r.org_y = ray.o.y; r.org_z = ray.o.z;
     r.dir_x = ray.d.x; r.dir_y = ray.d.y; r.dir_z = ray.d.z;
     r.tnear = tNear;
     r.tfar = ray.tMax;
+    r.time = 0;
     r.mask = ~0u;
-    return r;
+    r.id = 0;
+    r.flags = 0;
 }
 
 /// A ray crossing a medium boundary: which shape, and whether it enters the

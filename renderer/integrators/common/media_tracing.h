@@ -12,6 +12,7 @@
 // in grids), for shadow rays and the emission found by BSDF or phase sampling.
 #pragma once
 #include <optional>
+#include <type_traits>
 #include "media/tracking.h"
 #include "scene/scene.h"
 
@@ -19,11 +20,19 @@ namespace spbpm {
 
 struct Scattering {
     enum class Kind { Escaped, Surface, Medium } kind = Kind::Escaped;
-    SurfaceHit hit;                 // Kind::Surface: t is the distance from the ray's origin
+    // Kind::Surface: the hit, t the distance from the ray's origin. Left
+    // unconstructed otherwise: zeroing it on every bounce cost the surface loop
+    // 5 % (SurfaceHit is trivially copyable, so assigning it is all it needs).
+    union {
+        SurfaceHit hit;
+    };
     Vec3 p;                         // Kind::Medium: the collision
     const Medium* medium = nullptr; // Kind::Medium: the medium it happened in
     float distance = 0;             // from the ray's origin to the event (Surface, Medium)
+
+    Scattering() {}
 };
+static_assert(std::is_trivially_copyable_v<SurfaceHit>);
 
 /// A stretch of a path inside a medium over which its weight is constant.
 struct MediumPiece {

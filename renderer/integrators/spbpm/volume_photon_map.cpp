@@ -123,7 +123,8 @@ void VolumePhotonMap::deposit(std::span<const ForwardBeam> beams, int maxDepth, 
     query.deposits = query.rejected = 0;
     for (const ForwardBeam& beam : beams) {
         query.beam = &beam;
-        RTCRay ray = toEmbree(Ray{beam.a, beam.w, beam.length});
+        RTCRay ray;
+        setEmbreeRay(ray, Ray{beam.a, beam.w, beam.length});
         rtcOccluded1(bvh_, &query.context, &ray);
     }
     counts.beamQueries += beams.size();
