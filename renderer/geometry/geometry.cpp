@@ -100,7 +100,8 @@ void Geometry::collectCrossing(const RTCFilterFunctionNArguments* args) {
     hit.u = RTCHitN_u(args->hit, args->N, 0);
     hit.v = RTCHitN_v(args->hit, args->N, 0);
     const Shape& shape = geometry->shapes_[hit.geomID];
-    SurfaceHit h = geometry->hitOn(shape, *query->ray, hit, RTCRayN_tfar(args->ray, args->N, 0));
+    SurfaceHit h;
+    geometry->hitOn(shape, *query->ray, hit, RTCRayN_tfar(args->ray, args->N, 0), h);
     for (int i = 0; i < query->count; ++i)
         if (query->out[i].shape == &shape) return;  // a sphere is reported at both its crossings
     query->out[query->count++] = {&shape, dot(query->ray->d, h.ng) < 0};
@@ -121,9 +122,9 @@ int Geometry::boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCros
     return query.count;
 }
 
-SurfaceHit Geometry::hitOn(const Shape& shape, const Ray& ray, const RTCHit& hit, float t) const {
-    return std::holds_alternative<Sphere>(shape.geometry) ? hitOnSphere(shape, ray, t)
-                                                          : hitOnTriangles(shape, hit.primID, hit.u, hit.v);
+void Geometry::hitOn(const Shape& shape, const Ray& ray, const RTCHit& rtcHit, float t, SurfaceHit& hit) const {
+    if (std::holds_alternative<Sphere>(shape.geometry)) hitOnSphere(shape, ray, t, hit);
+    else hitOnTriangles(shape, rtcHit.primID, rtcHit.u, rtcHit.v, hit);
 }
 
 std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
@@ -133,13 +134,15 @@ std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
     setEmbreeRay(rh.ray, ray);
     rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene_, &context, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    std::optional<SurfaceHit> result;  // one return object: built in the caller's storage
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return result;
     const Shape& shape = shapes_[rh.hit.geomID];
-    SurfaceHit hit = hitOn(shape, ray, rh.hit, rh.ray.tfar);
+    SurfaceHit& hit = result.emplace();
+    hitOn(shape, ray, rh.hit, rh.ray.tfar, hit);
     hit.t = rh.ray.tfar;
     hit.shape = &shape;
     hit.primitive = rh.hit.primID;
-    return hit;
+    return result;
 }
 
 std::optional<SurfaceHit> Geometry::intersectSurface(const Ray& ray, uint64_t& rays) const {
@@ -179,11 +182,10 @@ bool Geometry::occluded(const Ray& ray) const {
 
 /// The hit point from the barycentrics (exact to a few ulps of the vertices),
 /// the front normal from the winding, the shading normal from the vertex normals.
-SurfaceHit Geometry::hitOnTriangles(const Shape& shape, uint32_t prim, float u, float v) const {
+void Geometry::hitOnTriangles(const Shape& shape, uint32_t prim, float u, float v, SurfaceHit& hit) const {
     const auto& m = std::get<TriangleMesh>(shape.geometry);
     uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
     Vec3 a = m.positions[i0], b = m.positions[i1], c = m.positions[i2];
-    SurfaceHit hit;
     hit.p = a * (1 - u - v) + b * u + c * v;
     hit.ng = normalize(cross(b - a, c - a));
     hit.ns = hit.ng;
@@ -192,18 +194,15 @@ SurfaceHit Geometry::hitOnTriangles(const Shape& shape, uint32_t prim, float u, 
         if (lengthSquared(n) > 0) hit.ns = faceForward(normalize(n), hit.ng);
     }
     hit.offsetScale = kRelativeOffset * std::max(magnitude(a), std::max(magnitude(b), magnitude(c)));
-    return hit;
 }
 
 /// The hit point re-projected onto the sphere, which removes the error of o + t d.
-SurfaceHit Geometry::hitOnSphere(const Shape& shape, const Ray& ray, float t) const {
+void Geometry::hitOnSphere(const Shape& shape, const Ray& ray, float t, SurfaceHit& hit) const {
     const auto& s = std::get<Sphere>(shape.geometry);
     Vec3 n = normalize(ray.o + ray.d * t - s.center);
-    SurfaceHit hit;
     hit.p = s.center + n * s.radius;
     hit.ng = hit.ns = n;
     hit.offsetScale = kRelativeOffset * (magnitude(s.center) + s.radius);
-    return hit;
 }
 
 }  // namespace spbpm

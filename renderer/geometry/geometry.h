@@ -68,12 +68,14 @@ public:
     RTCDevice device() const { return device_; }
 
 private:
-    SurfaceHit hitOnTriangles(const Shape& shape, uint32_t prim, float u, float v) const;
-    SurfaceHit hitOnSphere(const Shape& shape, const Ray& ray, float t) const;
+    // The hit's geometry, written into `hit` field by field: returned structs were
+    // reloaded whole right after, which stalls on store forwarding.
+    void hitOnTriangles(const Shape& shape, uint32_t prim, float u, float v, SurfaceHit& hit) const;
+    void hitOnSphere(const Shape& shape, const Ray& ray, float t, SurfaceHit& hit) const;
 
     struct CrossingQuery;
     static void collectCrossing(const RTCFilterFunctionNArguments* args);
-    SurfaceHit hitOn(const Shape& shape, const Ray& ray, const RTCHit& hit, float t) const;
+    void hitOn(const Shape& shape, const Ray& ray, const RTCHit& rtcHit, float t, SurfaceHit& hit) const;
 
     const std::vector<Shape>& shapes_;
     RTCDevice device_ = nullptr;
