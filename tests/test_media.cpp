@@ -260,6 +260,11 @@ TEST_CASE("media: SPBPM and the volumetric path tracer agree on the fog box", "[
     test::checkIntegratorsAgree(*scene, 300, 150, 16, 48.0 / 256.0);  // the world radius of the full-size render
 }
 
+TEST_CASE("media: SPBPM and the volumetric path tracer agree on the OpenVDB smoke", "[media][agreement][vdb]") {
+    auto scene = test::loadProjectScene("scenes/smoke/scene.yaml", 32);
+    test::checkIntegratorsAgree(*scene, 400, 200, 16, 32.0 / 256.0);  // the world radius of the full-size render
+}
+
 TEST_CASE("media: touching and nested boundaries switch media where they should", "[media][boundaries]") {
     // Cubes A = [-1, 0] x [-0.5, 0.5]^2 (sigma 1) and B = [0, 1] x [-0.5, 0.5]^2
     // (sigma 3) share the face x = 0; a sphere of radius 0.2 (sigma 5) sits inside B
