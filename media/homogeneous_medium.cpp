@@ -15,6 +15,8 @@ std::unique_ptr<Medium> HomogeneousMedium::create(const std::string& name, const
         c.sigmaT = node.getRgbIn("sigma_t", Rgb(1), 0, INFINITY);
         c.sigmaS = c.sigmaT * node.getRgbIn("albedo", Rgb(1), 0, 1);
     } else {
+        if (!node.has("sigma_a") && !node.has("sigma_s"))
+            node.fail("give its extinction: sigma_t (with albedo), or sigma_a and sigma_s");
         Rgb sigmaA = node.getRgbIn("sigma_a", Rgb(0), 0, INFINITY);
         c.sigmaS = node.getRgbIn("sigma_s", Rgb(0), 0, INFINITY);
         c.sigmaT = sigmaA + c.sigmaS;

@@ -560,11 +560,13 @@ TEST_CASE("media errors name the file, line and key", "[scene][media][errors]") 
                  Contains("media.fog.sigma_s: give either sigma_t and albedo, or sigma_a and sigma_s"));
     REQUIRE_THAT(mediumError("  fog: {type: homogeneous, albedo: 1.5}"), Contains("media.fog.albedo"));
     REQUIRE_THAT(mediumError("  fog: {type: homogeneous, sigma_t: -1}"), Contains("media.fog.sigma_t"));
-    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, phase: {type: hg, g: 1}}"),
+    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, sigma_t: 1, phase: {type: hg, g: 1}}"),
                  Contains("media.fog.phase.g: must lie in (-1, 1)"));
-    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, phase: {type: rayleigh}}"),
+    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, sigma_t: 1, phase: {type: rayleigh}}"),
                  Contains("media.fog.phase.type: unknown phase function type 'rayleigh'"));
-    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, density: 3}"), Contains("media.fog.density"));
+    REQUIRE_THAT(mediumError("  fog: {type: homogeneous, sigma_t: 1, density: 3}"), Contains("media.fog.density"));
+    REQUIRE_THAT(mediumError("  fog: {type: homogeneous}"),
+                 Contains("scene.yaml:5:8: media.fog: give its extinction: sigma_t (with albedo), or sigma_a and sigma_s"));
     REQUIRE_THAT(mediumError("  smoke: {type: vdb, file: missing.vdb}"),
                  Contains("media.smoke.file: /tmp/some/missing.vdb"));
     SECTION("a dangling interior") {
