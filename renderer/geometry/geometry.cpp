@@ -128,22 +128,33 @@ void Geometry::hitOn(const Shape& shape, const Ray& ray, const RTCHit& rtcHit, f
 }
 
 std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
+    std::optional<SurfaceHit> result;  // one return object: built in the caller's storage
+    if (auto closest = closestHit(ray)) surfaceHit(ray, *closest, result.emplace());
+    return result;
+}
+
+std::optional<Geometry::ClosestHit> Geometry::closestHit(const Ray& ray) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh;
     setEmbreeRay(rh.ray, ray);
     rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene_, &context, &rh);
-    std::optional<SurfaceHit> result;  // one return object: built in the caller's storage
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return result;
-    const Shape& shape = shapes_[rh.hit.geomID];
-    SurfaceHit& hit = result.emplace();
-    hitOn(shape, ray, rh.hit, rh.ray.tfar, hit);
-    hit.t = rh.ray.tfar;
-    hit.shape = &shape;
-    hit.primitive = rh.hit.primID;
-    return result;
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    return ClosestHit{rh.ray.tfar, &shapes_[rh.hit.geomID], rh.hit.primID, rh.hit.u, rh.hit.v};
 }
+
+void Geometry::surfaceHit(const Ray& ray, const ClosestHit& closest, SurfaceHit& hit) const {
+    RTCHit rtcHit;
+    rtcHit.primID = closest.primitive;
+    rtcHit.u = closest.u;
+    rtcHit.v = closest.v;
+    hitOn(*closest.shape, ray, rtcHit, closest.t, hit);
+    hit.t = closest.t;
+    hit.shape = closest.shape;
+    hit.primitive = closest.primitive;
+}
+
 
 std::optional<SurfaceHit> Geometry::intersectSurface(const Ray& ray, uint64_t& rays) const {
     SurfaceHit hit;

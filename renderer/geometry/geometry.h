@@ -47,6 +47,17 @@ public:
     Geometry& operator=(const Geometry&) = delete;
 
     std::optional<SurfaceHit> intersect(const Ray& ray) const;
+    /// What the closest hit is, without its geometry: enough to bound a free flight,
+    /// which in a dense medium usually ends before the surface.
+    struct ClosestHit {
+        float t;
+        const Shape* shape;
+        uint32_t primitive;
+        float u, v;
+    };
+    std::optional<ClosestHit> closestHit(const Ray& ray) const;
+    /// The full hit of a closestHit result, written into hit.
+    void surfaceHit(const Ray& ray, const ClosestHit& closest, SurfaceHit& hit) const;
     /// The first hit on a surface that scatters, passing through null surfaces as
     /// shadow rays do; t is measured from ray.o. Empty when the ray escapes (or
     /// crosses an implausible number of null surfaces). rays counts the casts.

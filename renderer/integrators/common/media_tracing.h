@@ -49,9 +49,9 @@ template <typename OnPiece>
     Scattering s;
     float travelled = 0;
     for (int crossing = 0; crossing <= kMaxNullCrossings; ++crossing) {
-        auto hit = scene.geometry->intersect(ray);
+        auto closest = scene.geometry->closestHit(ray);
         ++rays;
-        float tHit = hit ? hit->t : INFINITY;
+        float tHit = closest ? closest->t : INFINITY;
         if (medium) {
             FreeFlight flight = sampleFreeFlight(*medium, ray.o, ray.d, tHit, rng, beta, [&](float t0, float t1, Rgb b) {
                 onPiece(MediumPiece{ray.o + ray.d * t0, ray.d, t1 - t0, b});
@@ -65,16 +65,19 @@ template <typename OnPiece>
                 return s;
             }
         }
-        if (!hit) return s;
-        travelled += hit->t;
-        if (!hit->shape->material->isNull()) {
+        if (!closest) return s;
+        travelled += closest->t;
+        // The hit's geometry only now that the ray has reached it.
+        if (!closest->shape->material->isNull()) {
             s.kind = Scattering::Kind::Surface;
-            s.hit = *hit;
+            scene.geometry->surfaceHit(ray, *closest, s.hit);
             s.hit.t = s.distance = travelled;
             return s;
         }
-        medium = scene.mediumAcross(*hit, ray.d, medium);
-        ray.o = offsetOrigin(*hit, ray.d);
+        SurfaceHit hit;
+        scene.geometry->surfaceHit(ray, *closest, hit);
+        medium = scene.mediumAcross(hit, ray.d, medium);
+        ray.o = offsetOrigin(hit, ray.d);
     }
     return s;
 }
