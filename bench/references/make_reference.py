@@ -193,8 +193,11 @@ def homogeneous_coefficients(m, what):
 
     Either sigma_t (default 1) and albedo (default 1), or sigma_a and sigma_s
     (default 0): sigma_t = sigma_a + sigma_s, albedo = sigma_s / sigma_t per
-    channel (0 where sigma_t = 0). scale (default 1) multiplies the extinction.
+    channel (0 where sigma_t = 0); none of the four is an error, as in the
+    spec. scale (default 1) multiplies the extinction.
     """
+    if not any(k in m for k in ("sigma_t", "albedo", "sigma_a", "sigma_s")):
+        raise SceneError(f"{what}: give sigma_t (and albedo) or sigma_a and sigma_s")
     if "sigma_t" in m or "albedo" in m:
         if "sigma_a" in m or "sigma_s" in m:
             raise SceneError(f"{what}: give either sigma_t and albedo, or sigma_a and sigma_s")

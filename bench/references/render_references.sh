@@ -20,11 +20,13 @@ nice -n 19 $PY bench/references/make_reference.py scenes/cornell-caustics/scene.
     --png "${TMPDIR:-/tmp}/spbpm-refs-cornell-caustics.png"
 # Participating media (volpath): need pyopenvdb for the smoke grid
 # (apt-get install -y python3-openvdb). Figures in README.md.
-# Fog box: homogeneous fog; about 4.2/sqrt(spp) estimated error.
+# Fog box: 29 x 1024 spp, about 4.2/sqrt(spp): estimated error ~2.4 %
+# (about 60-80 min on two free cores; 1 % would need ~180k spp).
 nice -n 19 $PY bench/references/make_reference.py scenes/fog-box/scene.yaml \
-    -o tests/references/fog-box.exr --spp-per-pass 1024 --passes FOG_PASSES --threads 2 \
+    -o tests/references/fog-box.exr --spp-per-pass 1024 --passes 29 --threads 2 \
     --png "${TMPDIR:-/tmp}/spbpm-refs-fog-box.png"
-# Smoke: the VDB cloud over a glass sphere.
+# Smoke: the VDB cloud over a glass sphere: 23 x 256 spp, about 2.1/sqrt(spp):
+# estimated error ~2.8 % (62 min on two shared cores; 1 % would need ~45k spp).
 nice -n 19 $PY bench/references/make_reference.py scenes/smoke/scene.yaml \
-    -o tests/references/smoke.exr --spp-per-pass SMOKE_SPP --passes SMOKE_PASSES --threads 2 \
+    -o tests/references/smoke.exr --spp-per-pass 256 --passes 23 --threads 2 \
     --png "${TMPDIR:-/tmp}/spbpm-refs-smoke.png"
