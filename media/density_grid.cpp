@@ -88,10 +88,6 @@ Transform indexToWorldOf(const openvdb::FloatGrid& grid, const std::string& path
     }
 }
 
-}  // namespace
-
-namespace {
-
 /// A value that may not stand in a density grid: throws naming the voxel.
 void checkDensity(float v, const openvdb::Coord& ijk, const std::string& path, const std::string& gridName) {
     if (std::isfinite(v) && v >= 0) return;

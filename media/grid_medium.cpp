@@ -21,8 +21,7 @@ std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneN
     Rgb albedo = node.getRgbIn("albedo", Rgb(1), 0, 1);
     Transform transform = node.getTransform("transform");
     if (transform.determinant3() == 0) node.failAt("transform", "is singular");
-    PhaseFunction phase;
-    if (auto p = node.optionalChild("phase")) phase = PhaseFunction::create(*p);
+    PhaseFunction phase = PhaseFunction::ofMedium(node);
     node.finish();
     std::unique_ptr<DensityGrid> grid;
     try {

@@ -25,8 +25,7 @@ std::unique_ptr<Medium> HomogeneousMedium::create(const std::string& name, const
     c.sigmaT *= scale;
     c.sigmaS *= scale;
     if (!c.sigmaT.isFinite()) node.fail("the extinction overflows");
-    PhaseFunction phase;
-    if (auto p = node.optionalChild("phase")) phase = PhaseFunction::create(*p);
+    PhaseFunction phase = PhaseFunction::ofMedium(node);
     node.finish();
     return std::make_unique<HomogeneousMedium>(name, c, phase);
 }

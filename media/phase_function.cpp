@@ -19,6 +19,11 @@ PhaseFunction PhaseFunction::create(const SceneNode& node) {
     return PhaseFunction(float(g));
 }
 
+PhaseFunction PhaseFunction::ofMedium(const SceneNode& medium) {
+    auto node = medium.optionalChild("phase");
+    return node ? create(*node) : PhaseFunction();
+}
+
 float PhaseFunction::evalCos(float cosTheta) const {
     float denominator = 1 + g_ * g_ - 2 * g_ * cosTheta;
     return (1 - g_ * g_) / (4 * kPi * denominator * std::sqrt(std::max(denominator, 1e-30f)));

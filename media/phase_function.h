@@ -21,6 +21,8 @@ public:
     explicit PhaseFunction(float g) : g_(g) {}
     /// `{type: isotropic}` or `{type: hg, g: G}`; validates its own keys.
     static PhaseFunction create(const SceneNode& node);
+    /// A medium's `phase` key, isotropic when absent.
+    static PhaseFunction ofMedium(const SceneNode& medium);
 
     float g() const { return g_; }
     float eval(Vec3 wo, Vec3 wi) const { return evalCos(-dot(wo, wi)); }

@@ -100,10 +100,10 @@ void Geometry::collectCrossing(const RTCFilterFunctionNArguments* args) {
     hit.u = RTCHitN_u(args->hit, args->N, 0);
     hit.v = RTCHitN_v(args->hit, args->N, 0);
     const Shape& shape = geometry->shapes_[hit.geomID];
-    SurfaceHit h;
-    geometry->hitOn(shape, *query->ray, hit, RTCRayN_tfar(args->ray, args->N, 0), h);
     for (int i = 0; i < query->count; ++i)
         if (query->out[i].shape == &shape) return;  // a sphere is reported at both its crossings
+    SurfaceHit h;
+    geometry->hitOn(shape, *query->ray, hit, RTCRayN_tfar(args->ray, args->N, 0), h);
     query->out[query->count++] = {&shape, dot(query->ray->d, h.ng) < 0};
 }
 
@@ -154,7 +154,6 @@ void Geometry::surfaceHit(const Ray& ray, const ClosestHit& closest, SurfaceHit&
     hit.shape = closest.shape;
     hit.primitive = closest.primitive;
 }
-
 
 std::optional<SurfaceHit> Geometry::intersectSurface(const Ray& ray, uint64_t& rays) const {
     SurfaceHit hit;

@@ -66,8 +66,6 @@ public:
     bool intersectSurface(const Ray& ray, uint64_t& rays, SurfaceHit& hit) const;
     /// True when anything but a null surface lies on the ray in (0, tMax).
     bool occluded(const Ray& ray) const;
-    /// A shadow ray between two points, each already offset from its surface.
-    bool occluded(Vec3 from, Vec3 to) const { return occluded(Ray{from, to - from, 1.0f}); }
 
     /// Every medium-boundary surface that ray crosses for t in [t0, t1] (at most
     /// `capacity`), for where two boundaries touch and one crossing is two. Returns

@@ -57,9 +57,6 @@ public:
         return hit.shape->isMediumBoundary ? mediumBeyondBoundary(hit, direction) : current;
     }
 
-    /// Radiance from every environment in direction w (escaping rays).
-    Rgb environmentRadiance() const;
-
 private:
     Scene() = default;
     const Medium* mediumBeyondBoundary(const SurfaceHit& hit, Vec3 direction) const;

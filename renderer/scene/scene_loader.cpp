@@ -180,10 +180,4 @@ const Medium* Scene::mediumAt(Vec3 p) const {
     return nullptr;
 }
 
-Rgb Scene::environmentRadiance() const {
-    Rgb L;
-    for (const ConstantEnvironment* env : environments) L += env->Le();
-    return L;
-}
-
 }  // namespace spbpm

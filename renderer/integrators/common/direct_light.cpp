@@ -26,13 +26,13 @@ Rgb directLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng
     if (auto s = v.sample(wo, rng, Transport::Radiance)) {
         Rgb T(1);
         auto next = traceTransmittance(scene, Ray{v.origin(s->wi), s->wi}, v.mediumToward(scene, s->wi), rng, T, rays);
-        if (!T.isBlack()) L += s->weight * T * emissionSeen(scene, v.position(), s->wi, next, s->pdf, s->specular);
+        if (!T.isBlack()) L += s->weight * T * emissionSeen(scene, v.position(), s->wi, next ? &*next : nullptr, s->pdf, s->specular);
     }
     return L;
 }
 
-Rgb emissionSeen(const Scene& scene, Vec3 from, Vec3 direction, const std::optional<SurfaceHit>& hit,
-                 float bsdfPdf, bool predecessorSpecular) {
+Rgb emissionSeen(const Scene& scene, Vec3 from, Vec3 direction, const SurfaceHit* hit, float bsdfPdf,
+                 bool predecessorSpecular) {
     if (!hit) {
         Rgb L;
         for (const ConstantEnvironment* env : scene.environments) {

@@ -22,10 +22,10 @@ Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rn
 Rgb directLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng, uint64_t& rays);
 
 /// The BSDF-sampling half at the end of a sampled direction: the emission found
-/// there (hit, or the environment when hit is empty), weighted against the chance
+/// there (hit, or the environment when hit is null), weighted against the chance
 /// that light sampling would have picked it. bsdfPdf is the density of the
 /// direction from `from`; a specular (or camera) predecessor takes the full weight.
-Rgb emissionSeen(const Scene& scene, Vec3 from, Vec3 direction, const std::optional<SurfaceHit>& hit,
-                 float bsdfPdf, bool predecessorSpecular);
+Rgb emissionSeen(const Scene& scene, Vec3 from, Vec3 direction, const SurfaceHit* hit, float bsdfPdf,
+                 bool predecessorSpecular);
 
 }  // namespace spbpm

@@ -31,6 +31,8 @@ struct Scattering {
     float distance = 0;             // from the ray's origin to the event (Surface, Medium)
 
     Scattering() {}
+    /// The surface hit, or nullptr when there is none (escaped, or in a medium).
+    const SurfaceHit* surface() const { return kind == Kind::Surface ? &hit : nullptr; }
 };
 static_assert(std::is_trivially_copyable_v<SurfaceHit>);
 

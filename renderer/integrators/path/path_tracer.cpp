@@ -23,11 +23,10 @@ Rgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
         if (event.kind == Scattering::Kind::Medium) {
             vertex = ScatteringVertex::inMedium(event.p, medium);
         } else {
-            std::optional<SurfaceHit> hit;
-            if (event.kind == Scattering::Kind::Surface) hit = event.hit;
+            const SurfaceHit* hit = event.surface();
             L += beta * emissionSeen(scene_, from, ray.d, hit, bsdfPdf, specular);
             if (!hit) break;
-            vertex = ScatteringVertex::onSurface(event.hit, medium);
+            vertex = ScatteringVertex::onSurface(*hit, medium);
         }
         if (segments == settings_.maxDepth || beta.isBlack()) break;
         Vec3 wo = -ray.d;

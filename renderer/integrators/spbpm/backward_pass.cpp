@@ -31,8 +31,7 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathE
             end.kind = end.volume.radius2 > 0 ? PathEnd::Kind::Volume : PathEnd::Kind::None;
             break;
         }
-        std::optional<SurfaceHit> hit;
-        if (event.kind == Scattering::Kind::Surface) hit = event.hit;
+        const SurfaceHit* hit = event.surface();
         // Everything before the first non-specular vertex is a specular chain from
         // the camera: emission seen on it takes full weight.
         L += beta * emissionSeen(scene_, ray.o, ray.d, hit, 0, true);

@@ -32,7 +32,6 @@ public:
     void build(std::vector<BackwardPhoton> photons);
 
     const std::vector<BackwardPhoton>& photons() const { return photons_; }
-    bool empty() const { return photons_.empty(); }
 
     /// Adds Phi to every backward photon within its radius of the hit, on the same
     /// side of the same surface, whose path joined to this one stays within maxDepth

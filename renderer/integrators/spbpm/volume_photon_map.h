@@ -38,7 +38,6 @@ public:
     void build(std::vector<VolumePhoton> photons);
 
     const std::vector<VolumePhoton>& photons() const { return photons_; }
-    bool empty() const { return photons_.empty(); }
 
     /// Adds each beam's flux, weighted by the phase function, to every photon it
     /// passes within the radius of and whose path joined to it stays within
