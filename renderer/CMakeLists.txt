@@ -32,9 +32,13 @@ add_library(spbpm_renderer STATIC
   integrators/spbpm/backward_pass.cpp
   integrators/spbpm/kernel_area.cpp
   integrators/spbpm/photon_map.cpp
+  integrators/spbpm/photon_maps.cpp
+  integrators/spbpm/synchronous_group.cpp
   integrators/spbpm/volume_photon_map.cpp
   integrators/spbpm/spbpm_integrator.cpp
   integrators/render_loop.cpp
+  parallel/parallel_method.cpp
+  parallel/pixel_masks.cpp
   output/accuracy.cpp
   output/atomic_file.cpp
   output/exr.cpp

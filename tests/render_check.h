@@ -3,6 +3,7 @@
 // spread of their per-iteration means gives each region mean its standard error.
 #pragma once
 #include <catch2/catch.hpp>
+#include <tbb/global_control.h>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -52,12 +53,13 @@ inline BlockEstimates renderBlocks(const Scene& scene, const RenderSettings& set
     out.blocksY = (h + blockSize - 1) / blockSize;
     const size_t nb = size_t(out.blocksX) * out.blocksY;
     std::vector<double> sum(nb + 1, 0), sum2(nb + 1, 0);
-    auto integrator = makeIntegrator(scene, settings);
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(settings.resolvedThreads()));
+    auto integrator = makeIntegrator(scene, settings, settings.resolvedThreads());
     RayCounts counts;
     TimeSplit time;
     for (int i = 0; i < iterations; ++i) {
         FilmAccumulator film(w, h);
-        integrator->iterate(i, film, counts, time);
+        integrator->render(i, 1, film, counts, time);
         FloatImage img = film.image();
         std::vector<double> bsum(nb + 1, 0), bcount(nb + 1, 0);
         for (int y = 0; y < h; ++y)
@@ -93,6 +95,20 @@ inline double sigmas(const Estimate& a, const Estimate& b) {
 }
 inline double sigmas(const Estimate& a, double exact) { return sigmas(a, Estimate{exact, 0}); }
 
+/// Checks that two renders' means agree within 4 standard errors over the image
+/// and in every block.
+inline void checkEstimatesAgree(const BlockEstimates& a, const BlockEstimates& b, const std::string& nameA,
+                                const std::string& nameB) {
+    INFO(nameA << " " << a.whole.mean << " +- " << a.whole.standardError << ", " << nameB << " " << b.whole.mean
+               << " +- " << b.whole.standardError);
+    CHECK(sigmas(a.whole, b.whole) < 4);
+    for (size_t i = 0; i < a.blocks.size(); ++i) {
+        INFO("block " << i << ": " << nameA << " " << a.blocks[i].mean << " +- " << a.blocks[i].standardError << ", "
+                      << nameB << " " << b.blocks[i].mean << " +- " << b.blocks[i].standardError);
+        CHECK(sigmas(a.blocks[i], b.blocks[i]) < 4);
+    }
+}
+
 struct Agreement {
     BlockEstimates pt, spbpm;
 };
@@ -108,15 +124,7 @@ inline Agreement checkIntegratorsAgree(const Scene& scene, int ptIterations, int
     photon.integrator = "spbpm";
     photon.initialRadiusPixels *= radiusScale;
     Agreement r{renderBlocks(scene, pt, ptIterations, blockSize), renderBlocks(scene, photon, photonIterations, blockSize)};
-    const BlockEstimates &a = r.pt, &b = r.spbpm;
-    INFO("pt " << a.whole.mean << " +- " << a.whole.standardError << ", spbpm " << b.whole.mean << " +- "
-               << b.whole.standardError);
-    CHECK(sigmas(a.whole, b.whole) < 4);
-    for (size_t i = 0; i < a.blocks.size(); ++i) {
-        INFO("block " << i << ": pt " << a.blocks[i].mean << " +- " << a.blocks[i].standardError << ", spbpm "
-                      << b.blocks[i].mean << " +- " << b.blocks[i].standardError);
-        CHECK(sigmas(a.blocks[i], b.blocks[i]) < 4);
-    }
+    checkEstimatesAgree(r.pt, r.spbpm, "pt", "spbpm");
     return r;
 }
 

@@ -247,6 +247,7 @@ TEST_CASE("media: the volumetric furnace renders the sky everywhere, for every i
         for (const char* integrator : {"pt", "spbpm"}) {
             RenderSettings s = scene->settings;
             s.integrator = integrator;
+            s.method = "sync";  // the estimator's power, apart from how groups share maps on a tiny image
             auto result = test::renderBlocks(*scene, s, 512, 16);
             INFO(integrator << ", g " << g << ": mean " << result.whole.mean << " +- " << result.whole.standardError);
             CHECK(test::sigmas(result.whole, 1.0) < 4);

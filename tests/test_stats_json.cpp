@@ -13,6 +13,7 @@ TEST_CASE("OUT.json has the spec's fields and the convergence history", "[output
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32);
     RenderSettings settings = scene->settings;
     settings.iterations = 40;
+    settings.method = "sync";  // a fixed count of forward rays per iteration
     FilmAccumulator film(scene->film.width, scene->film.height);
     RenderStats stats = renderProgressively(*scene, settings, film);
     auto j = nlohmann::json::parse(statsToJson(stats, "scene.yaml"));
@@ -35,4 +36,22 @@ TEST_CASE("OUT.json has the spec's fields and the convergence history", "[output
 
     stats.estimatedError = INFINITY;  // before the estimate exists
     CHECK(nlohmann::json::parse(statsToJson(stats, "scene.yaml"))["estimated_error"].is_null());
+}
+
+TEST_CASE("OUT.json: semisync reports its groups, and every forward ray it traced", "[output][parallel]") {
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32);
+    RenderSettings settings = scene->settings;
+    settings.iterations = 20;
+    settings.method = "semisync";
+    settings.threads = 4;
+    settings.groups = 2;
+    FilmAccumulator film(scene->film.width, scene->film.height);
+    auto j = nlohmann::json::parse(statsToJson(renderProgressively(*scene, settings, film), "scene.yaml"));
+    CHECK(j["parallel"]["groups"] == 2);
+    CHECK(j["parallel"]["threads_per_group"] == 2);
+    CHECK(j["parallel"]["photon_budget"] == 32 * 32);
+    // Each group traces its quota (4 rays per pixel of its mask), and more while
+    // it waits to close its maps; the masks cover the image once per iteration.
+    CHECK(j["forward_rays"].get<uint64_t>() == 20 * 4 * 32 * 32 + j["parallel"]["close_wait_rays"].get<uint64_t>());
+    CHECK(j["backward_paths"] == 20 * 32 * 32);
 }

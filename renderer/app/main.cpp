@@ -19,9 +19,9 @@ struct RenderOptions {
     std::string scene, output;
     std::optional<double> timeLimit, accuracy;
     std::optional<int64_t> iterations;
-    std::optional<int> threads, maxDepth;
+    std::optional<int> threads, groups, maxDepth;
     std::optional<std::string> method, integrator;
-    std::optional<uint64_t> seed;
+    std::optional<uint64_t> seed, photonBudget;
     bool quiet = false;
 };
 
@@ -79,6 +79,8 @@ int runRender(const RenderOptions& o) {
     if (o.iterations) settings.iterations = *o.iterations;
     if (o.threads) settings.threads = *o.threads;
     if (o.method) settings.method = *o.method;
+    if (o.groups) settings.groups = *o.groups;
+    if (o.photonBudget) settings.photonBudget = *o.photonBudget;
     if (o.integrator) settings.integrator = *o.integrator;
     if (o.seed) settings.seed = *o.seed;
     if (o.maxDepth) settings.maxDepth = *o.maxDepth;
@@ -126,6 +128,10 @@ int main(int argc, char** argv) {
     render->add_option("--threads", r.threads, "Threads (0 = every core)")->check(CLI::Range(0, 4096));
     render->add_option("--method", r.method, "Parallelization: sync | async | semisync")
         ->check(CLI::IsMember({"sync", "async", "semisync"}));
+    render->add_option("--groups", r.groups, "semisync: synchronous groups (0 = one per thread)")
+        ->check(CLI::Range(0, 1024));
+    render->add_option("--photon-budget", r.photonBudget,
+                       "Most backward photons held at once, all maps together (0 = one per pixel)");
     render->add_option("--integrator", r.integrator, "spbpm (default) | pt (plain path tracer)")
         ->check(CLI::IsMember({"spbpm", "pt"}));
     render->add_option("--seed", r.seed, "Random seed");

@@ -1,6 +1,7 @@
-// What the render loop drives: an integrator adds one iteration (an independent
-// estimate of every pixel) to the film at a time. The plain path tracer and SPBPM
-// are the two kinds.
+// What the render loop drives: an integrator renders iterations (independent
+// estimates of every pixel) into the film, a phase of several at a time; its
+// threads synchronize only at the end of a phase. The plain path tracer and
+// SPBPM are the two kinds.
 #pragma once
 #include <memory>
 #include "core/random.h"
@@ -13,11 +14,15 @@ namespace spbpm {
 class Integrator {
 public:
     virtual ~Integrator() = default;
-    /// Renders iteration `index` (0, 1, 2, ...) into the film and calls its endIteration().
-    virtual void iterate(int64_t index, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) = 0;
+    /// Renders global iterations [first, first + count) into the film and completes them.
+    virtual void render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) = 0;
+    /// The iterations that keep every thread busy: phases are made of whole rounds.
+    virtual int iterationsPerRound() const { return 1; }
+    virtual ParallelLayout layout() const = 0;
 };
 
-std::unique_ptr<Integrator> makeIntegrator(const Scene& scene, const RenderSettings& settings);
+/// The integrator of settings.integrator on `threads` threads.
+std::unique_ptr<Integrator> makeIntegrator(const Scene& scene, const RenderSettings& settings, int threads);
 
 /// A seed per (render seed, iteration, stream): iterations and pixels draw from
 /// decorrelated PCG streams, so an image does not depend on thread scheduling.

@@ -1,6 +1,6 @@
 #include "integrators/render_loop.h"
 #include <tbb/global_control.h>
-#include <tbb/info.h>
+#include <algorithm>
 #include "integrators/common/timer.h"
 #include "integrators/integrator.h"
 
@@ -9,6 +9,10 @@ namespace {
 
 /// The error estimate needs a few iterations in every bucket before it means much.
 constexpr int64_t kMinIterationsForAccuracy = 4 * FilmAccumulator::kBuckets;
+/// A phase (iterations between two synchronizations of every thread) lasts about
+/// this long: long enough that waiting at synchronizations costs little, short
+/// enough for the progress line, the stopping test and the history.
+constexpr double kPhaseSeconds = 0.5;
 constexpr double kProgressInterval = 0.5;  // seconds
 constexpr double kHistoryInterval = 1.0;   // seconds
 
@@ -16,21 +20,37 @@ HistoryPoint historyPoint(const RenderStats& s, double estimatedError) {
     return {s.seconds, s.iterations, s.counts.forwardRays, s.counts.backwardPaths, estimatedError};
 }
 
+/// How many iterations the next phase renders: whole rounds of about
+/// kPhaseSeconds, no more than the iteration limit leaves, and none that would
+/// end past the time limit (0: stop). secondsPerIteration is 0 before the first phase.
+int64_t phaseLength(const RenderSettings& settings, const RenderStats& stats, int64_t perRound,
+                    double secondsPerIteration) {
+    int64_t n = perRound;
+    if (secondsPerIteration > 0) {
+        auto rounds = [&](double seconds) { return int64_t(seconds / (secondsPerIteration * double(perRound))); };
+        n = std::max<int64_t>(1, rounds(kPhaseSeconds)) * perRound;
+        n = std::min(n, rounds(settings.timeLimit - stats.seconds) * perRound);
+    }
+    if (settings.iterations) n = std::min(n, *settings.iterations - stats.iterations);
+    return n;
+}
+
 }  // namespace
 
 RenderStats renderProgressively(const Scene& scene, const RenderSettings& settings, FilmAccumulator& film,
                                 const ProgressCallback& progress) {
-    int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
+    const int threads = settings.resolvedThreads();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
-    auto integrator = makeIntegrator(scene, settings);
+    auto integrator = makeIntegrator(scene, settings, threads);
 
     RenderStats stats;
     stats.integrator = settings.integrator;
     stats.method = settings.method;
     stats.threads = threads;
+    stats.layout = integrator->layout();
     Timer clock;
-    double lastIteration = 0, lastReport = 0, lastErrorCheck = 0, lastHistory = 0;
-    // The error estimate reads the whole film: compute it at most once an iteration,
+    double secondsPerIteration = 0, lastReport = 0, lastErrorCheck = 0, lastHistory = 0;
+    // The error estimate reads the whole film: compute it at most once a phase,
     // for whichever of the stopping test, the history and the progress line asks.
     int64_t errorIteration = -1;
     auto currentError = [&] {
@@ -41,11 +61,15 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
         return stats.estimatedError;
     };
     while (true) {
-        Timer iterationClock;
-        integrator->iterate(film.iterations(), film, stats.counts, stats.time);
-        lastIteration = iterationClock.seconds();
-        stats.iterations = film.iterations();
-        stats.seconds = clock.seconds();
+        const int64_t perRound = integrator->iterationsPerRound();
+        const int64_t count = phaseLength(settings, stats, perRound, secondsPerIteration);
+        if (count > 0) {
+            Timer phaseClock;
+            integrator->render(film.iterations(), count, film, stats.counts, stats.time);
+            secondsPerIteration = phaseClock.seconds() / double(count);
+            stats.iterations = film.iterations();
+            stats.seconds = clock.seconds();
+        }
 
         bool checkError = settings.accuracy && stats.iterations >= kMinIterationsForAccuracy &&
                           stats.seconds - lastErrorCheck >= kProgressInterval;
@@ -57,8 +81,8 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
             stats.stopReason = "iterations";
         } else if (checkError && stats.estimatedError <= *settings.accuracy) {
             stats.stopReason = "accuracy";
-        } else if (stats.seconds + lastIteration > settings.timeLimit) {
-            stats.stopReason = "time_limit";  // another iteration would pass the limit
+        } else if (count <= 0 || stats.seconds + secondsPerIteration * double(perRound) > settings.timeLimit) {
+            stats.stopReason = "time_limit";  // another round would pass the limit
         }
         if (stats.seconds - lastHistory >= kHistoryInterval && stats.stopReason.empty()) {
             stats.history.push_back(historyPoint(stats, currentError()));

@@ -24,6 +24,9 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"integrator", s.integrator},
         {"method", s.method},
         {"threads", s.threads},
+        {"parallel", {{"groups", s.layout.groups}, {"threads_per_group", s.layout.threadsPerGroup},
+                      {"photon_budget", s.layout.photonBudget}, {"shared_processings", c.sharedProcessings},
+                      {"close_wait_rays", c.closeWaitRays}}},
         {"seconds", s.seconds},
         {"iterations", s.iterations},
         {"forward_rays", c.forwardRays},
@@ -37,7 +40,8 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"rejected_samples", c.rejectedSamples},
         {"time_split", {{"backward", s.time.backward}, {"map_build", s.time.mapBuild},
                         {"forward", s.time.forward}, {"deposits", s.time.deposits},
-                        {"volume_deposits", s.time.volumeDeposits}, {"image_forming", s.time.imageForming}}},
+                        {"volume_deposits", s.time.volumeDeposits}, {"image_forming", s.time.imageForming},
+                        {"waiting", s.time.waiting}}},
         {"history", history},
     };
     return j.dump(2) + "\n";

@@ -1,5 +1,5 @@
 #include "scene/render_settings.h"
-#include <cmath>
+#include <tbb/info.h>
 #include "scene/scene_node.h"
 
 namespace spbpm {
@@ -11,18 +11,20 @@ void RenderSettings::read(const SceneNode& node) {
     if (method != "sync" && method != "async" && method != "semisync")
         node.failAt("method", "must be sync, async or semisync, got '" + method + "'");
     threads = node.getInt("threads", threads, 0, 4096);
+    groups = node.getInt("groups", groups, 0, 1024);
+    photonBudget = uint64_t(node.getInt64("photon_budget", int64_t(photonBudget), 0, int64_t(1) << 40));
     if (node.has("accuracy")) accuracy = node.getNumberIn("accuracy", 0, 1e-6, 10);
     timeLimit = node.getNumberIn("time_limit", timeLimit, 0, 1e9);
     if (node.has("iterations")) iterations = node.getInt("iterations", 1, 1, 2000000000);
     maxDepth = node.getInt("max_depth", maxDepth, 1, 65535);
-    double seedValue = node.getNumberIn("seed", double(seed), 0, 9007199254740992.0);
-    if (seedValue != std::floor(seedValue)) node.failAt("seed", "expected a whole number");
-    seed = uint64_t(seedValue);
+    seed = uint64_t(node.getInt64("seed", int64_t(seed), 0, int64_t(1) << 53));
     forwardRaysPerPixel = node.getNumberIn("forward_rays_per_pixel", forwardRaysPerPixel, 1e-3, 1e4);
     alpha = node.getNumberIn("alpha", alpha, 0.01, 0.99);
     initialRadiusPixels = node.getNumberIn("initial_radius", initialRadiusPixels, 1e-3, 1e3);
     edgeProbes = node.getInt("edge_probes", edgeProbes, 0, 64);
     node.finish();
 }
+
+int RenderSettings::resolvedThreads() const { return threads > 0 ? threads : tbb::info::default_concurrency(); }
 
 }  // namespace spbpm

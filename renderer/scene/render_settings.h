@@ -13,6 +13,8 @@ struct RenderSettings {
     std::string integrator = "spbpm";  // spbpm | pt
     std::string method = "semisync";   // sync | async | semisync
     int threads = 0;                   // 0 = every core
+    int groups = 0;                    // semisync's synchronous groups; 0 = one per thread
+    uint64_t photonBudget = 0;         // most backward photons held at once, all maps together; 0 = one per pixel
     std::optional<double> accuracy;    // stop once the estimated error is at or below this
     double timeLimit = 600;            // seconds
     std::optional<int64_t> iterations; // stop after this many iterations (or pt samples per pixel)
@@ -27,6 +29,8 @@ struct RenderSettings {
 
     /// Reads the keys present in node into *this (leaving the others as they are).
     void read(const SceneNode& node);
+    /// The threads to use: `threads`, or every core when it is 0.
+    int resolvedThreads() const;
 };
 
 }  // namespace spbpm

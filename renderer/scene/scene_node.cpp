@@ -195,9 +195,13 @@ double SceneNode::getNumberIn(const std::string& key, double fallback, double lo
 }
 
 int SceneNode::getInt(const std::string& key, int fallback, int lo, int hi) const {
-    double v = getNumberIn(key, fallback, lo, hi);
+    return int(getInt64(key, fallback, lo, hi));
+}
+
+int64_t SceneNode::getInt64(const std::string& key, int64_t fallback, int64_t lo, int64_t hi) const {
+    double v = getNumberIn(key, double(fallback), double(lo), double(hi));
     if (v != std::floor(v)) child(key).fail("expected a whole number");
-    return int(v);
+    return int64_t(v);
 }
 
 bool SceneNode::getBool(const std::string& key, bool fallback) const {

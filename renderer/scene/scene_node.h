@@ -61,6 +61,7 @@ public:
     /// A number that must lie in [lo, hi]; open ends via the bounds' own meaning.
     double getNumberIn(const std::string& key, double fallback, double lo, double hi) const;
     int getInt(const std::string& key, int fallback, int lo, int hi) const;
+    int64_t getInt64(const std::string& key, int64_t fallback, int64_t lo, int64_t hi) const;
     bool getBool(const std::string& key, bool fallback) const;
     Vec3 getVec3(const std::string& key) const;
     Vec3 getVec3(const std::string& key, Vec3 fallback) const;

@@ -1,4 +1,5 @@
 #include "integrators/common/film_accumulator.h"
+#include <algorithm>
 #include <cmath>
 #include "output/accuracy.h"
 
@@ -11,6 +12,17 @@ FilmAccumulator::FilmAccumulator(int width, int height)
 void FilmAccumulator::add(size_t pixel, int64_t iteration, Rgb value) {
     sum_[pixel].add(value);
     bucketLuminance_[pixel * kBuckets + size_t(iteration % kBuckets)] += luminance(value);
+}
+
+void FilmAccumulator::merge(const FilmAccumulator& other) {
+    for (size_t i = 0; i < sum_.size(); ++i) sum_[i].add(other.sum_[i]);
+    for (size_t i = 0; i < bucketLuminance_.size(); ++i) bucketLuminance_[i] += other.bucketLuminance_[i];
+}
+
+void FilmAccumulator::clear() {
+    iterations_ = 0;
+    std::fill(sum_.begin(), sum_.end(), RgbSum{});
+    std::fill(bucketLuminance_.begin(), bucketLuminance_.end(), 0.0);
 }
 
 FloatImage FilmAccumulator::image() const {

@@ -15,10 +15,15 @@ public:
 
     FilmAccumulator(int width, int height);
 
-    /// Adds one iteration's estimate for one pixel (thread-safe across pixels).
+    /// Adds iteration `iteration`'s estimate for one pixel (thread-safe across pixels).
     void add(size_t pixel, int64_t iteration, Rgb value);
-    /// Completes an iteration (after every pixel was added).
-    void endIteration() { ++iterations_; }
+    /// Completes the next n iterations, once every pixel of each was added.
+    void completeIterations(int64_t n) { iterations_ += n; }
+    /// Adds another film's pixel sums (the asynchronous method's private films);
+    /// the iterations they hold are completed on this film by the caller.
+    void merge(const FilmAccumulator& other);
+    /// Back to no sums and no iterations.
+    void clear();
 
     int64_t iterations() const { return iterations_; }
     /// The average over the iterations so far.

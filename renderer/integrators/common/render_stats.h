@@ -16,6 +16,8 @@ struct RayCounts {
     uint64_t beamQueries = 0;    // forward-ray pieces in media queried against the volume map
     uint64_t volumeDeposits = 0; // (forward-ray piece, volume photon) connections
     uint64_t rejectedSamples = 0;  // NaN or Inf estimates kept out of the image
+    uint64_t sharedProcessings = 0;  // (forward ray, other group's maps) pairs: rays processed against shared maps
+    uint64_t closeWaitRays = 0;  // forward rays an owner traced beyond its quota while its maps were held
 
     RayCounts& operator+=(const RayCounts& o) {
         backwardPaths += o.backwardPaths;
@@ -26,6 +28,8 @@ struct RayCounts {
         beamQueries += o.beamQueries;
         volumeDeposits += o.volumeDeposits;
         rejectedSamples += o.rejectedSamples;
+        sharedProcessings += o.sharedProcessings;
+        closeWaitRays += o.closeWaitRays;
         return *this;
     }
     uint64_t totalRays() const { return backwardRays + forwardSegments; }
@@ -33,9 +37,34 @@ struct RayCounts {
 
 /// Wall-clock seconds spent in each step of the method; forward is the tracing of
 /// forward rays and deposits the adding of their flux to the map (the forward
-/// step's wall time split between the two by the thread time each took).
+/// step's wall time split between the two by the thread time each took). With
+/// several synchronous groups each figure is the mean over the groups, and
+/// waiting is the time a group spent at synchronizations for the others.
 struct TimeSplit {
-    double backward = 0, mapBuild = 0, forward = 0, deposits = 0, volumeDeposits = 0, imageForming = 0;
+    double backward = 0, mapBuild = 0, forward = 0, deposits = 0, volumeDeposits = 0, imageForming = 0, waiting = 0;
+
+    TimeSplit& operator+=(const TimeSplit& o) {
+        backward += o.backward;
+        mapBuild += o.mapBuild;
+        forward += o.forward;
+        deposits += o.deposits;
+        volumeDeposits += o.volumeDeposits;
+        imageForming += o.imageForming;
+        waiting += o.waiting;
+        return *this;
+    }
+    TimeSplit scaled(double s) const {
+        return {backward * s, mapBuild * s, forward * s, deposits * s, volumeDeposits * s, imageForming * s, waiting * s};
+    }
+    double busy() const { return backward + mapBuild + forward + deposits + volumeDeposits + imageForming; }
+};
+
+/// How the threads were arranged: K synchronous groups of M threads each (the
+/// first groups get one more where the threads do not divide), and the most
+/// backward photons held at once, all maps together.
+struct ParallelLayout {
+    int groups = 1, threadsPerGroup = 1;
+    uint64_t photonBudget = 0;
 };
 
 /// One point of the convergence history, recorded about every second.
@@ -49,6 +78,7 @@ struct HistoryPoint {
 struct RenderStats {
     std::string integrator, method, stopReason;
     int threads = 0;
+    ParallelLayout layout;
     int64_t iterations = 0;
     double seconds = 0;
     double estimatedError = 0;

@@ -49,8 +49,14 @@ Rgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
     return L;
 }
 
-void PathTracer::iterate(int64_t index, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) {
+void PathTracer::render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) {
     Timer timer;
+    for (int64_t i = first; i < first + count; ++i) iterate(i, film, counts);
+    film.completeIterations(count);
+    time.backward += timer.seconds();
+}
+
+void PathTracer::iterate(int64_t index, FilmAccumulator& film, RayCounts& counts) const {
     const int width = scene_.film.width;
     tbb::combinable<RayCounts> local;
     tbb::parallel_for(tbb::blocked_range<int>(0, scene_.film.pixelCount(), 256), [&](const tbb::blocked_range<int>& r) {
@@ -67,9 +73,7 @@ void PathTracer::iterate(int64_t index, FilmAccumulator& film, RayCounts& counts
             film.add(size_t(p), index, L);
         }
     });
-    film.endIteration();
     local.combine_each([&](const RayCounts& c) { counts += c; });
-    time.backward += timer.seconds();
 }
 
 }  // namespace spbpm

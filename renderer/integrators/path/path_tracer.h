@@ -8,15 +8,20 @@ namespace spbpm {
 
 class PathTracer final : public Integrator {
 public:
-    PathTracer(const Scene& scene, const RenderSettings& settings) : scene_(scene), settings_(settings) {}
-    /// One sample per pixel.
-    void iterate(int64_t index, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
+    PathTracer(const Scene& scene, const RenderSettings& settings, int threads)
+        : scene_(scene), settings_(settings), threads_(threads) {}
+    /// One sample per pixel and iteration, every thread on the pixels of one iteration.
+    void render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
+    ParallelLayout layout() const override { return {1, threads_, 0}; }
     /// The radiance arriving along one camera ray.
     Rgb radiance(Ray ray, Rng& rng, RayCounts& counts) const;
 
 private:
+    void iterate(int64_t index, FilmAccumulator& film, RayCounts& counts) const;
+
     const Scene& scene_;
     const RenderSettings& settings_;
+    const int threads_;
 };
 
 }  // namespace spbpm

@@ -60,7 +60,7 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathE
     return L;
 }
 
-BackwardPass::Result BackwardPass::trace(const std::vector<uint32_t>& pixels, int64_t index, double radius2Factor,
+BackwardPass::Result BackwardPass::trace(std::span<const uint32_t> pixels, int64_t index, double radius2Factor,
                                          RayCounts& counts) const {
     Result result;
     const size_t n = pixels.size();

@@ -4,6 +4,7 @@
 // the emission seen on the way and the direct light there (MIS of light and BSDF
 // or phase sampling), and leaves a surface or a volume backward photon there.
 #pragma once
+#include <span>
 #include <vector>
 #include "core/random.h"
 #include "integrators/common/render_stats.h"
@@ -25,7 +26,7 @@ public:
 
     /// Traces one backward path for each of `pixels` (indices into the film) in
     /// iteration `index`, with radius-squared factor radius2Factor (r_i^2 / r_1^2).
-    Result trace(const std::vector<uint32_t>& pixels, int64_t index, double radius2Factor, RayCounts& counts) const;
+    Result trace(std::span<const uint32_t> pixels, int64_t index, double radius2Factor, RayCounts& counts) const;
 
 private:
     /// Where a backward path ended: at a surface photon, a volume photon, or neither.

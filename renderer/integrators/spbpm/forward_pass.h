@@ -17,10 +17,12 @@ class ForwardPass {
 public:
     ForwardPass(const Scene& scene, const RenderSettings& settings) : scene_(scene), settings_(settings) {}
 
-    /// Traces forward ray `rayIndex` of iteration `index`, calling deposit for each of
-    /// its depositing surface hits and depositBeam for each depositing piece in a medium.
+    /// Traces forward ray `rayIndex` of group `group` in iteration `index`, calling
+    /// deposit for each of its depositing surface hits and depositBeam for each
+    /// depositing piece in a medium.
     template <typename Deposit, typename DepositBeam>
-    void trace(int64_t index, uint64_t rayIndex, RayCounts& counts, Deposit&& deposit, DepositBeam&& depositBeam) const;
+    void trace(int64_t index, int group, uint64_t rayIndex, RayCounts& counts, Deposit&& deposit,
+               DepositBeam&& depositBeam) const;
 
 private:
     const Scene& scene_;

@@ -5,15 +5,17 @@
 
 namespace spbpm {
 
-/// Forward-ray random streams sit above every pixel stream of the same iteration.
+/// Forward-ray random streams sit above every pixel stream of the same iteration,
+/// 2^34 of them for each synchronous group that traces rays in the iteration.
 inline constexpr uint64_t kForwardStreamBase = uint64_t(1) << 40;
+inline constexpr int kForwardStreamGroupShift = 34;
 
 template <typename Deposit, typename DepositBeam>
-void ForwardPass::trace(int64_t index, uint64_t rayIndex, RayCounts& counts, Deposit&& deposit,
+void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& counts, Deposit&& deposit,
                         DepositBeam&& depositBeam) const {
     ++counts.forwardRays;
     if (scene_.lightSampler.empty()) return;
-    Rng rng = rngFor(settings_.seed, index, kForwardStreamBase + rayIndex);
+    Rng rng = rngFor(settings_.seed, index, kForwardStreamBase + (uint64_t(group) << kForwardStreamGroupShift) + rayIndex);
     float uLight = rng.uniform();
     auto [light, pick] = scene_.lightSampler.sample(uLight);
     auto e = light->sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, uLight);

@@ -30,7 +30,6 @@ int BackwardPhotonMap::cellCoordinate(float x, int axis) const {
 
 void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
     photons_ = std::move(photons);
-    forwardRays_.store(0);
     const size_t n = photons_.size();
     targets_.reset(new Target[n]);
     for (size_t i = 0; i < n; ++i) {

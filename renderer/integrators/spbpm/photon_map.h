@@ -1,7 +1,6 @@
 // The backward photon map: one iteration's backward photons, a hashed uniform
-// grid over them (the paper's "voxelization"), the flux that forward rays add to
-// each, and the count of forward rays processed against the map, which
-// normalizes its estimate:
+// grid over them (the paper's "voxelization"), and the flux that forward rays add
+// to each. With N the forward rays processed against it (PhotonMaps counts them):
 //   Lphot(v) = beta_v f_v / (N pi r_v^2) * sum_j Phi_j,  |x_v - y_j| < r_v,
 // where f_v is the photon's (Lambertian) BSDF value, the same for every arriving
 // direction in its hemisphere, so only the flux needs summing.
@@ -40,10 +39,6 @@ public:
     /// pipeline that prefetches each hit's grid cell a few hits ahead, since the
     /// grid lookups, not the arithmetic, are what a deposit waits for.
     void deposit(std::span<const ForwardHit> hits, int maxDepth, RayCounts& counts);
-    /// Counts forward rays processed against the map, whether they deposited or not.
-    void countForwardRays(uint64_t n) { forwardRays_.fetch_add(n, std::memory_order_relaxed); }
-    uint64_t forwardRays() const { return forwardRays_.load(std::memory_order_relaxed); }
-
     /// sum_j Phi_j for photon i.
     Rgb flux(size_t i) const;
 
@@ -68,7 +63,6 @@ private:
 
     std::vector<BackwardPhoton> photons_;
     std::unique_ptr<Target[]> targets_;
-    std::atomic<uint64_t> forwardRays_{0};
 
     // The grid: cells of side 1 / invCellSize_, hashed into cellStart_.size() - 1
     // slots; slot h holds entries_[cellStart_[h] .. cellStart_[h + 1]), the photons

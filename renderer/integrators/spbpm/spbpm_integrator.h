@@ -1,33 +1,42 @@
-// Stochastic progressive backward photon mapping: one iteration is the paper's
-// four steps, over the pixels of a mask (here the whole image). The surface and
-// the volume backward photon maps sit side by side, both normalized by the same
-// count of forward rays.
+// Stochastic progressive backward photon mapping on T threads, arranged as one
+// of the paper's three parallelization methods (parallel/parallel_method.h).
+// Each synchronous group runs the method's four steps (synchronous_group.h);
+// this class makes the groups, gives them their pixels, runs them through a
+// phase of iterations and gathers what they rendered.
 #pragma once
+#include <memory>
+#include <optional>
+#include <vector>
 #include "integrators/integrator.h"
-#include "integrators/spbpm/backward_pass.h"
-#include "integrators/spbpm/forward_pass.h"
-#include "integrators/spbpm/photon_map.h"
-#include "integrators/spbpm/volume_photon_map.h"
+#include "integrators/spbpm/synchronous_group.h"
+#include "parallel/map_sharing.h"
+#include "parallel/parallel_method.h"
 
 namespace spbpm {
 
 class SpbpmIntegrator final : public Integrator {
 public:
-    SpbpmIntegrator(const Scene& scene, const RenderSettings& settings);
-    void iterate(int64_t index, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
+    SpbpmIntegrator(const Scene& scene, const RenderSettings& settings, int threads);
+    void render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
+    int iterationsPerRound() const override { return method_ == ParallelMethod::Async ? layout_.groups : 1; }
+    ParallelLayout layout() const override { return layout_; }
 
 private:
-    void traceForwardRays(int64_t index, RayCounts& counts, TimeSplit& time);
-    void formImage(int64_t index, std::vector<Rgb>& L, FilmAccumulator& film, RayCounts& counts) const;
+    void assignMasks(int64_t phase);
+    /// Runs body(g) for every group g, each in a thread of its own (the calling
+    /// thread, with one group), and gathers their counts and times.
+    template <typename Body>
+    void runGroups(Body&& body, RayCounts& counts, TimeSplit& time);
 
     const Scene& scene_;
     const RenderSettings& settings_;
-    BackwardPass backward_;
-    ForwardPass forward_;
-    BackwardPhotonMap map_;
-    std::unique_ptr<VolumePhotonMap> volumeMap_;  // only in scenes with media
-    std::vector<uint32_t> pixels_;
-    uint64_t forwardRaysPerIteration_;
+    const ParallelMethod method_;
+    const int threads_;
+    const ParallelLayout layout_;
+    std::vector<std::unique_ptr<SynchronousGroup>> groups_;
+    std::optional<MapSharing> sharing_;  // semisync with more than one group
+    std::vector<PhotonMaps*> maps_;      // every group's maps, for sharing
+    std::vector<FilmAccumulator> privateFilms_;  // async: one per group
 };
 
 }  // namespace spbpm

@@ -1,0 +1,29 @@
+#include "integrators/spbpm/photon_maps.h"
+#include "geometry/geometry.h"
+#include "integrators/common/timer.h"
+
+namespace spbpm {
+
+PhotonMaps::PhotonMaps(const Scene& scene) {
+    if (scene.hasMedia()) volume_ = std::make_unique<VolumePhotonMap>(scene.geometry->device());
+}
+
+void PhotonMaps::build(BackwardPass::Result& backward) {
+    surface_.build(std::move(backward.photons));
+    if (volume_) volume_->build(std::move(backward.volumePhotons));
+    forwardRays_.store(0, std::memory_order_relaxed);
+}
+
+void PhotonMaps::process(const ForwardBatch& batch, int maxDepth, RayCounts& counts, DepositTime& time) {
+    Timer timer;
+    surface_.deposit(batch.hits, maxDepth, counts);
+    time.surface += timer.seconds();
+    if (volume_) {
+        timer.reset();
+        volume_->deposit(batch.beams, maxDepth, counts);
+        time.volume += timer.seconds();
+    }
+    forwardRays_.fetch_add(batch.rays, std::memory_order_relaxed);
+}
+
+}  // namespace spbpm
