@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
 # The test suite on a fresh Debian 12 machine: installs what spbpm needs, builds
-# it and runs every test through ctest.
+# it and runs every test through ctest; then the map-sharing tests again in a
+# ThreadSanitizer build (std::thread only: Debian's TBB is not instrumented).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
-cd build && ctest --output-on-failure -j"$(nproc)"
+(cd build && ctest --output-on-failure -j"$(nproc)")
+
+cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPBPM_SANITIZE=thread >/dev/null
+cmake --build build-tsan -j"$(nproc)" --target spbpm_tests
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" build-tsan/tests/spbpm_tests "[tsan]"

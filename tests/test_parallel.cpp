@@ -7,6 +7,7 @@
 #include <memory>
 #include <thread>
 #include "integrators/render_loop.h"
+#include "integrators/spbpm/photon_map.h"
 #include "output/accuracy.h"
 #include "parallel/map_sharing.h"
 #include "parallel/parallel_method.h"
@@ -61,13 +62,16 @@ namespace {
 
 /// A group's maps in the stress test: a payload that is freed and reallocated at
 /// every rebuild (so that a thread touching it while rebuilt is a use after
-/// free or a data race), sums every processed batch adds to, and N.
+/// free or a data race), sums every processed batch adds to, and N. Each batch
+/// also deposits into a real backward photon map (one photon, built once, before
+/// the threads start: its build runs on TBB, which ThreadSanitizer cannot see).
 struct StressMaps {
     static constexpr int kCells = 4;
     std::unique_ptr<std::atomic<uint64_t>[]> cells;  // reallocated by the owner only
     std::atomic<uint64_t> rays{0};                   // N: rays processed against these maps
     std::atomic<int> holders{0};                     // other threads inside the maps now
     uint64_t generation = 0;                         // written by the owner while closed
+    BackwardPhotonMap real;                          // every ray deposits flux 1 into its photon
 
     void rebuild() {
         cells.reset(new std::atomic<uint64_t>[kCells]);
@@ -75,12 +79,24 @@ struct StressMaps {
         rays.store(0, std::memory_order_relaxed);
         ++generation;
     }
-    /// A batch of rays, each depositing one unit into every cell.
+    /// A batch of rays, each depositing one unit into every cell and into the real photon.
     void process(uint64_t batch) {
+        static const std::vector<ForwardHit> hits(8, ForwardHit{Vec3(0), Vec3(0, 0, 1), Vec3(0, 0, 1), Rgb(1), 2});
         for (int c = 0; c < kCells; ++c) cells[c].fetch_add(batch, std::memory_order_relaxed);
+        RayCounts counts;
+        real.deposit(std::span(hits).first(batch), 64, counts);
         rays.fetch_add(batch, std::memory_order_relaxed);
     }
 };
+
+BackwardPhoton photonAtOrigin() {
+    BackwardPhoton ph;
+    ph.ng = ph.ns = Vec3(0, 0, 1);
+    ph.beta = ph.f = Rgb(1);
+    ph.radius2 = 1;
+    ph.segments = 1;
+    return ph;
+}
 
 }  // namespace
 
@@ -89,6 +105,8 @@ TEST_CASE("map sharing: many threads, tiny maps: no map rebuilt while held, ever
     const uint64_t kBatch = 3;
     MapSharing sharing(kGroups);
     std::vector<StressMaps> maps(kGroups);
+    for (StressMaps& m : maps) m.real.build({photonAtOrigin()});
+    std::vector<std::atomic<uint64_t>> processedBy(kGroups);  // N summed over every generation of group g's maps
     std::atomic<uint64_t> traced{0}, processed{0}, rebuiltWhileHeld{0}, changedWhileHeld{0}, sumMismatches{0};
     std::atomic<uint64_t> sharedBatches{0};
 
@@ -125,6 +143,7 @@ TEST_CASE("map sharing: many threads, tiny maps: no map rebuilt while held, ever
             for (int c = 0; c < StressMaps::kCells; ++c)
                 if (own.cells[c].load(std::memory_order_relaxed) != n) ++sumMismatches;
             processed += n;
+            processedBy[size_t(self)] += n;
         }
         traced += myTraced;
     };
@@ -138,7 +157,10 @@ TEST_CASE("map sharing: many threads, tiny maps: no map rebuilt while held, ever
     // every ray processed against a map was counted in that map's N exactly once:
     // the N of all closed maps add up to each ray once per map it was processed against
     CHECK(processed == traced + kBatch * sharedBatches);
-    for (int g = 0; g < kGroups; ++g) CHECK(sharing.activeThreads(g) == 0);
+    for (int g = 0; g < kGroups; ++g) {
+        CHECK(sharing.activeThreads(g) == 0);
+        CHECK(maps[size_t(g)].real.flux(0).r == Approx(double(processedBy[size_t(g)])));  // no atomic add lost
+    }
     // the test exercised sharing at all
     CHECK(sharedBatches > 0);
 }
@@ -167,7 +189,7 @@ TEST_CASE("the three methods converge to the path tracer's image on the Cornell 
     test::checkEstimatesAgree(methods[1], methods[2], "async", "semisync");
 }
 
-TEST_CASE("a semisync render of one-thread groups (std::thread only, for ThreadSanitizer)", "[parallel][tsan]") {
+TEST_CASE("a semisync render of one-thread groups", "[parallel]") {
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32);
     RenderSettings s = scene->settings;
     s.method = "semisync";

@@ -5,6 +5,7 @@
 // average vanish. It depends on the global iteration index alone, so a resumed or
 // split render follows the same sequence.
 #pragma once
+#include <math.h>
 #include <cmath>
 #include <cstdint>
 
@@ -12,9 +13,11 @@ namespace spbpm {
 
 /// r_i^2 / r_1^2 for 1-based iteration i, in closed form through the log-gamma
 /// function: prod_{k=1}^{i-1} (k + alpha)/(k + 1) = Gamma(i + alpha) / (Gamma(1 + alpha) Gamma(i + 1)).
+/// (lgamma_r: std::lgamma writes the global signgam, a data race between groups.)
 inline double radiusSquaredFactor(int64_t i, double alpha) {
     auto n = double(i);
-    return std::exp(std::lgamma(n + alpha) - std::lgamma(1 + alpha) - std::lgamma(n + 1));
+    int sign;
+    return std::exp(::lgamma_r(n + alpha, &sign) - ::lgamma_r(1 + alpha, &sign) - ::lgamma_r(n + 1, &sign));
 }
 
 }  // namespace spbpm
