@@ -3,6 +3,7 @@
 // under ThreadSanitizer: Debian's TBB is not instrumented), and the methods'
 // images against each other and against the path tracer.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <thread>
@@ -98,52 +99,73 @@ BackwardPhoton photonAtOrigin() {
     return ph;
 }
 
-}  // namespace
-
-TEST_CASE("map sharing: many threads, tiny maps: no map rebuilt while held, every ray counted once", "[parallel][tsan]") {
+/// K owner threads, each rebuilding, opening, sharing and closing its maps
+/// thousands of times: with one set of maps per group (the paper's order: open,
+/// quota, close) or two (overlapped: build the next set while the previous one
+/// stays open, retire the previous, open the next, quota, close the previous).
+void stressMapSharing(int mapSets) {
     constexpr int kGroups = 8, kIterations = 2000, kQuota = 6;
     const uint64_t kBatch = 3;
-    MapSharing sharing(kGroups);
-    std::vector<StressMaps> maps(kGroups);
+    MapSharing sharing(kGroups, mapSets);
+    std::vector<StressMaps> maps(size_t(sharing.slots()));
     for (StressMaps& m : maps) m.real.build({photonAtOrigin()});
-    std::vector<std::atomic<uint64_t>> processedBy(kGroups);  // N summed over every generation of group g's maps
+    std::vector<std::atomic<uint64_t>> processedBy(maps.size());  // N summed over every generation of slot s
     std::atomic<uint64_t> traced{0}, processed{0}, rebuiltWhileHeld{0}, changedWhileHeld{0}, sumMismatches{0};
-    std::atomic<uint64_t> sharedBatches{0};
+    std::atomic<uint64_t> sharedBatches{0}, twoSetsOfOneGroup{0};
 
     auto group = [&](int self) {
         std::vector<int> held;
         uint64_t myTraced = 0;
+        auto closeAndCheck = [&](int s) {
+            while (!sharing.tryClose(s)) {  // ours alone until nobody holds them
+                maps[size_t(s)].process(kBatch);
+                myTraced += kBatch;
+                std::this_thread::yield();  // (tracing rays takes time: let a holder on this core go on)
+            }
+            // closed: every deposit is in, and each cell saw every ray counted in N
+            const uint64_t n = maps[size_t(s)].rays.load(std::memory_order_relaxed);
+            for (int c = 0; c < StressMaps::kCells; ++c)
+                if (maps[size_t(s)].cells[c].load(std::memory_order_relaxed) != n) ++sumMismatches;
+            processed += n;
+            processedBy[size_t(s)] += n;
+        };
+        int previous = -1;  // overlapped: the slot still open from the previous iteration
         for (int it = 0; it < kIterations; ++it) {
-            StressMaps& own = maps[size_t(self)];
-            if (sharing.activeThreads(self) != 0 || own.holders.load() != 0) ++rebuiltWhileHeld;
+            const int s = sharing.slot(self, it % mapSets);
+            StressMaps& own = maps[size_t(s)];
+            if (sharing.activeThreads(s) != 0 || own.holders.load() != 0) ++rebuiltWhileHeld;
             own.rebuild();
-            sharing.open(self);
+            if (previous >= 0) sharing.retire(previous);
+            sharing.open(s);
             for (int q = 0; q < kQuota; ++q) {  // the quota, against ours and every open map
                 sharing.acquireOpen(self, held);
-                for (int g : held) maps[size_t(g)].holders.fetch_add(1);
+                std::vector<int> groups;
+                for (int h : held) groups.push_back(h / mapSets);
+                std::sort(groups.begin(), groups.end());
+                if (std::adjacent_find(groups.begin(), groups.end()) != groups.end()) ++twoSetsOfOneGroup;
+                for (int h : held) maps[size_t(h)].holders.fetch_add(1);
                 std::vector<uint64_t> generations;
-                for (int g : held) generations.push_back(maps[size_t(g)].generation);
+                for (int h : held) generations.push_back(maps[size_t(h)].generation);
                 own.process(kBatch);
-                for (int g : held) maps[size_t(g)].process(kBatch);
+                for (int h : held) maps[size_t(h)].process(kBatch);
                 myTraced += kBatch;
                 sharedBatches += held.size();
                 std::this_thread::yield();  // hold the others' maps a while
                 for (size_t k = 0; k < held.size(); ++k)
                     if (maps[size_t(held[k])].generation != generations[k]) ++changedWhileHeld;
-                for (int g : held) maps[size_t(g)].holders.fetch_sub(1);
+                for (int h : held) maps[size_t(h)].holders.fetch_sub(1);
                 sharing.releaseAll(held);
             }
-            while (!sharing.tryClose(self)) {  // ours alone until nobody holds them
-                own.process(kBatch);
-                myTraced += kBatch;
-                std::this_thread::yield();  // (tracing rays takes time: let a holder on this core go on)
+            if (mapSets == 1) {
+                closeAndCheck(s);
+            } else {
+                if (previous >= 0) closeAndCheck(previous);
+                previous = s;
             }
-            // closed: every deposit is in, and each cell saw every ray counted in N
-            const uint64_t n = own.rays.load(std::memory_order_relaxed);
-            for (int c = 0; c < StressMaps::kCells; ++c)
-                if (own.cells[c].load(std::memory_order_relaxed) != n) ++sumMismatches;
-            processed += n;
-            processedBy[size_t(self)] += n;
+        }
+        if (previous >= 0) {
+            sharing.retire(previous);
+            closeAndCheck(previous);
         }
         traced += myTraced;
     };
@@ -154,15 +176,25 @@ TEST_CASE("map sharing: many threads, tiny maps: no map rebuilt while held, ever
     CHECK(rebuiltWhileHeld == 0);
     CHECK(changedWhileHeld == 0);
     CHECK(sumMismatches == 0);
+    CHECK(twoSetsOfOneGroup == 0);
     // every ray processed against a map was counted in that map's N exactly once:
     // the N of all closed maps add up to each ray once per map it was processed against
     CHECK(processed == traced + kBatch * sharedBatches);
-    for (int g = 0; g < kGroups; ++g) {
-        CHECK(sharing.activeThreads(g) == 0);
-        CHECK(maps[size_t(g)].real.flux(0).r == Approx(double(processedBy[size_t(g)])));  // no atomic add lost
+    for (int s = 0; s < sharing.slots(); ++s) {
+        CHECK(sharing.activeThreads(s) == 0);
+        CHECK(maps[size_t(s)].real.flux(0).r == Approx(double(processedBy[size_t(s)])));  // no atomic add lost
     }
-    // the test exercised sharing at all
-    CHECK(sharedBatches > 0);
+    CHECK(sharedBatches > 0);  // the test exercised sharing at all
+}
+
+}  // namespace
+
+TEST_CASE("map sharing, the paper's order: no map rebuilt while held, every ray counted once", "[parallel][tsan]") {
+    stressMapSharing(1);
+}
+
+TEST_CASE("map sharing, overlapped: no map rebuilt while held, every ray counted once", "[parallel][tsan]") {
+    stressMapSharing(2);
 }
 
 TEST_CASE("the three methods converge to the path tracer's image on the Cornell box, and to each other",
@@ -171,22 +203,28 @@ TEST_CASE("the three methods converge to the path tracer's image on the Cornell 
     RenderSettings pt = scene->settings;
     pt.integrator = "pt";
     const test::BlockEstimates reference = test::renderBlocks(*scene, pt, 400, 16);
-    std::vector<test::BlockEstimates> methods;
+    struct Arrangement {
+        const char *name, *method, *sharing;
+    };
+    const Arrangement arrangements[] = {
+        {"sync", "sync", "paper"}, {"async", "async", "paper"}, {"semisync", "semisync", "overlapped"},
+        {"semisync (paper)", "semisync", "paper"}};
+    std::vector<test::BlockEstimates> renders;
     uint64_t seed = 11;
-    for (const char* method : {"sync", "async", "semisync"}) {
+    for (const Arrangement& a : arrangements) {
         RenderSettings s = scene->settings;
-        s.method = method;
+        s.method = a.method;
+        s.mapSharing = a.sharing;
         s.threads = 4;
         s.groups = 2;
         s.seed = seed++;  // independent of each other and of the path tracer
         s.initialRadiusPixels *= 64.0 / 256.0;  // the world radius of the full-size render
-        INFO(method);
-        methods.push_back(test::renderBlocks(*scene, s, 200, 16));
-        test::checkEstimatesAgree(reference, methods.back(), "pt", method);
+        renders.push_back(test::renderBlocks(*scene, s, 200, 16));
+        test::checkEstimatesAgree(reference, renders.back(), "pt", a.name);
     }
-    test::checkEstimatesAgree(methods[0], methods[1], "sync", "async");
-    test::checkEstimatesAgree(methods[0], methods[2], "sync", "semisync");
-    test::checkEstimatesAgree(methods[1], methods[2], "async", "semisync");
+    for (size_t i = 0; i < renders.size(); ++i)
+        for (size_t j = i + 1; j < renders.size(); ++j)
+            test::checkEstimatesAgree(renders[i], renders[j], arrangements[i].name, arrangements[j].name);
 }
 
 TEST_CASE("a semisync render of one-thread groups", "[parallel]") {

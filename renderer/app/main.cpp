@@ -20,7 +20,7 @@ struct RenderOptions {
     std::optional<double> timeLimit, accuracy;
     std::optional<int64_t> iterations;
     std::optional<int> threads, groups, maxDepth;
-    std::optional<std::string> method, integrator;
+    std::optional<std::string> method, integrator, mapSharing;
     std::optional<uint64_t> seed, photonBudget;
     bool quiet = false;
 };
@@ -80,6 +80,7 @@ int runRender(const RenderOptions& o) {
     if (o.threads) settings.threads = *o.threads;
     if (o.method) settings.method = *o.method;
     if (o.groups) settings.groups = *o.groups;
+    if (o.mapSharing) settings.mapSharing = *o.mapSharing;
     if (o.photonBudget) settings.photonBudget = *o.photonBudget;
     if (o.integrator) settings.integrator = *o.integrator;
     if (o.seed) settings.seed = *o.seed;
@@ -130,6 +131,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"sync", "async", "semisync"}));
     render->add_option("--groups", r.groups, "semisync: synchronous groups (0 = one per thread)")
         ->check(CLI::Range(0, 1024));
+    render->add_option("--map-sharing", r.mapSharing, "semisync: paper | overlapped (maps stay open through the next backward paths)")
+        ->check(CLI::IsMember({"paper", "overlapped"}));
     render->add_option("--photon-budget", r.photonBudget,
                        "Most backward photons held at once, all maps together (0 = one per pixel)");
     render->add_option("--integrator", r.integrator, "spbpm (default) | pt (plain path tracer)")

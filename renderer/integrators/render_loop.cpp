@@ -10,9 +10,11 @@ namespace {
 /// The error estimate needs a few iterations in every bucket before it means much.
 constexpr int64_t kMinIterationsForAccuracy = 4 * FilmAccumulator::kBuckets;
 /// A phase (iterations between two synchronizations of every thread) lasts about
-/// this long: long enough that waiting at synchronizations costs little, short
-/// enough for the progress line, the stopping test and the history.
-constexpr double kPhaseSeconds = 0.5;
+/// this long: long enough that what each synchronization costs (waiting for the
+/// slowest group, and every group starting with backward paths while no maps
+/// are open) stays small, short enough for the progress line, the stopping test
+/// and the history.
+constexpr double kPhaseSeconds = 1.0;
 constexpr double kProgressInterval = 0.5;  // seconds
 constexpr double kHistoryInterval = 1.0;   // seconds
 

@@ -24,7 +24,7 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"integrator", s.integrator},
         {"method", s.method},
         {"threads", s.threads},
-        {"parallel", {{"groups", s.layout.groups}, {"threads_per_group", s.layout.threadsPerGroup},
+        {"parallel", {{"groups", s.layout.groups}, {"map_sharing", s.layout.mapSharing}, {"threads_per_group", s.layout.threadsPerGroup},
                       {"photon_budget", s.layout.photonBudget}, {"shared_processings", c.sharedProcessings},
                       {"close_wait_rays", c.closeWaitRays}}},
         {"seconds", s.seconds},

@@ -12,6 +12,9 @@ void RenderSettings::read(const SceneNode& node) {
         node.failAt("method", "must be sync, async or semisync, got '" + method + "'");
     threads = node.getInt("threads", threads, 0, 4096);
     groups = node.getInt("groups", groups, 0, 1024);
+    mapSharing = node.getString("map_sharing", mapSharing);
+    if (mapSharing != "paper" && mapSharing != "overlapped")
+        node.failAt("map_sharing", "must be paper or overlapped, got '" + mapSharing + "'");
     photonBudget = uint64_t(node.getInt64("photon_budget", int64_t(photonBudget), 0, int64_t(1) << 40));
     if (node.has("accuracy")) accuracy = node.getNumberIn("accuracy", 0, 1e-6, 10);
     timeLimit = node.getNumberIn("time_limit", timeLimit, 0, 1e9);

@@ -14,6 +14,7 @@ struct RenderSettings {
     std::string method = "semisync";   // sync | async | semisync
     int threads = 0;                   // 0 = every core
     int groups = 0;                    // semisync's synchronous groups; 0 = one per thread
+    std::string mapSharing = "overlapped";  // semisync: paper | overlapped
     uint64_t photonBudget = 0;         // most backward photons held at once, all maps together; 0 = one per pixel
     std::optional<double> accuracy;    // stop once the estimated error is at or below this
     double timeLimit = 600;            // seconds

@@ -65,6 +65,7 @@ struct TimeSplit {
 struct ParallelLayout {
     int groups = 1, threadsPerGroup = 1;
     uint64_t photonBudget = 0;
+    std::string mapSharing = "none";  // none (maps private) | paper | overlapped
 };
 
 /// One point of the convergence history, recorded about every second.

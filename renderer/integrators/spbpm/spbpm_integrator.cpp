@@ -25,8 +25,10 @@ SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const RenderSettings& setti
     : scene_(scene), settings_(settings), method_(parseParallelMethod(settings.method)), threads_(threads),
       layout_(arrangeThreads(method_, threads, settings.groups, settings.photonBudget, uint64_t(scene.film.pixelCount()))) {
     const int K = layout_.groups;
+    const bool sharing = method_ == ParallelMethod::SemiSync && K > 1;  // one group alone has nobody to share with
+    const int mapSets = sharing && settings.mapSharing == "overlapped" ? 2 : 1;
     for (int g = 0; g < K; ++g)
-        groups_.push_back(std::make_unique<SynchronousGroup>(scene, settings, g, threadsOfGroup(g, threads, K)));
+        groups_.push_back(std::make_unique<SynchronousGroup>(scene, settings, g, threadsOfGroup(g, threads, K), mapSets));
     switch (method_) {
         case ParallelMethod::Sync: groups_[0]->assign(everyPixel(scene.film), layout_.photonBudget); break;
         case ParallelMethod::Async:
@@ -36,9 +38,11 @@ SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const RenderSettings& setti
             privateFilms_.assign(size_t(K), FilmAccumulator(scene.film.width, scene.film.height));
             break;
         case ParallelMethod::SemiSync:
-            if (K == 1) break;  // one group alone has nobody to share with
-            sharing_.emplace(K);
-            for (auto& group : groups_) maps_.push_back(&group->maps());
+            if (!sharing) break;
+            sharing_.emplace(K, mapSets);
+            layout_.mapSharing = settings.mapSharing;
+            for (auto& group : groups_)  // slot order: set m of group g is slot g * mapSets + m
+                for (int m = 0; m < mapSets; ++m) maps_.push_back(&group->maps(m));
             for (auto& group : groups_) group->share(*sharing_, maps_);
             break;
     }
@@ -64,6 +68,7 @@ void SpbpmIntegrator::render(int64_t first, int64_t count, FilmAccumulator& film
         // shrink with the global iteration index, as in one long run.
         runGroups([&](int g) {
             for (int64_t i = first + g; i < first + count; i += K) groups_[g]->iterate(i, privateFilms_[size_t(g)]);
+            groups_[g]->finishPhase(privateFilms_[size_t(g)]);
         }, counts, time);
         for (FilmAccumulator& f : privateFilms_) {  // the main thread gathers the results
             film.merge(f);
@@ -73,6 +78,7 @@ void SpbpmIntegrator::render(int64_t first, int64_t count, FilmAccumulator& film
         // Every group renders every iteration of the phase over its own pixels.
         runGroups([&](int g) {
             for (int64_t i = first; i < first + count; ++i) groups_[g]->iterate(i, film);
+            groups_[g]->finishPhase(film);
         }, counts, time);
     }
     film.completeIterations(count);

@@ -32,7 +32,7 @@ private:
     const RenderSettings& settings_;
     const ParallelMethod method_;
     const int threads_;
-    const ParallelLayout layout_;
+    ParallelLayout layout_;
     std::vector<std::unique_ptr<SynchronousGroup>> groups_;
     std::optional<MapSharing> sharing_;  // semisync with more than one group
     std::vector<PhotonMaps*> maps_;      // every group's maps, for sharing

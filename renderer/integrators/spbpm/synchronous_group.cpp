@@ -1,5 +1,4 @@
 #include "integrators/spbpm/synchronous_group.h"
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <algorithm>
 #include <cmath>
@@ -15,22 +14,16 @@ constexpr uint64_t kCloseBlock = 256;     // forward rays per thread between two
 
 }  // namespace
 
-/// What each thread of the group keeps while it traces forward rays.
-struct SynchronousGroup::ForwardWorker {
-    ForwardBatch batch;
-    std::vector<int> held;  // the other groups' maps this thread holds for its current block
-    RayCounts counts;
-    double tracing = 0;
-    DepositTime deposits;
-};
-
-SynchronousGroup::SynchronousGroup(const Scene& scene, const RenderSettings& settings, int id, int threads)
-    : scene_(scene), settings_(settings), id_(id), threads_(threads), arena_(threads, 1), backward_(scene, settings),
-      forward_(scene, settings), maps_(scene) {}
+SynchronousGroup::SynchronousGroup(const Scene& scene, const RenderSettings& settings, int id, int threads, int mapSets)
+    : settings_(settings), id_(id), threads_(threads), arena_(threads, 1), backward_(scene, settings),
+      forward_(scene, settings) {
+    for (int m = 0; m < mapSets; ++m) maps_.push_back(std::make_unique<PhotonMaps>(scene));
+}
 
 void SynchronousGroup::share(MapSharing& sharing, std::span<PhotonMaps* const> allMaps) {
     sharing_ = &sharing;
     allMaps_ = allMaps;
+    overlapped_ = maps_.size() == 2;
 }
 
 void SynchronousGroup::assign(std::vector<uint32_t> pixels, uint64_t photonBudget) {
@@ -59,68 +52,87 @@ void SynchronousGroup::iterateChunk(int64_t index, std::span<const uint32_t> pix
     time_.backward += timer.seconds();
     timer.reset();
 
-    // 2. The backward photon maps and their acceleration structures.
-    maps_.build(backward);
+    // 2. The backward photon maps and their acceleration structures, in the set
+    // of maps not still open from the previous chunk.
+    const int buffer = open_ ? 1 - open_->buffer : 0;
+    maps_[size_t(buffer)]->build(backward);
     time_.mapBuild += timer.seconds();
 
-    // 3. Forward rays from the lights, depositing into the maps.
+    // 3. Forward rays from the lights, depositing into the maps. Overlapped:
+    // retire the previous maps first, so that no ray is processed against two
+    // maps of this group (two estimates of one pixel stay independent).
+    if (open_) sharing_->retire(slot(open_->buffer));
+    if (sharing_) sharing_->open(slot(buffer));
     const auto quota = uint64_t(std::ceil(settings_.forwardRaysPerPixel * double(pixels.size())));
-    nextForwardRay = traceForwardRays(index, nextForwardRay, quota);
-    timer.reset();
+    traceQuota(index, nextForwardRay, quota, buffer);
+    nextForwardRay += quota;
 
-    // 4. Image forming.
-    formImage(index, pixels, backward.direct, film);
-    time_.imageForming += timer.seconds();
+    // 4. Image forming, from closed maps: overlapped, those of the previous
+    // chunk, while this chunk's stay open; otherwise this chunk's own.
+    if (open_) {
+        nextForwardRay = closeAndFormImage(*open_, index, nextForwardRay, film);
+        open_.reset();
+    }
+    OpenChunk chunk{index, pixels, std::move(backward.direct), buffer, nextForwardRay};
+    if (overlapped_) open_ = std::move(chunk);
+    else nextForwardRay = closeAndFormImage(chunk, index, nextForwardRay, film);
 }
 
-/// Step 3 with the paper's map sharing: open our maps; trace the quota, each
-/// block of rays processed against our maps and against every other group's
-/// maps open when the block starts (decided before the block is traced, so
-/// which maps see a ray never depends on what the ray does); then close, and
-/// while others still hold our maps, trace more rays against ours alone (and no
-/// longer against theirs, so that nobody waits on anybody). Returns the index
-/// after the last ray traced. Without sharing the same steps run on private maps.
-uint64_t SynchronousGroup::traceForwardRays(int64_t index, uint64_t first, uint64_t quota) {
-    Timer timer;
-    tbb::enumerable_thread_specific<ForwardWorker> workers;
-    const int maxDepth = settings_.maxDepth;
-    if (sharing_) sharing_->open(id_);
-    tbb::parallel_for(tbb::blocked_range<uint64_t>(first, first + quota, kForwardBlock),
-                      [&](const tbb::blocked_range<uint64_t>& r) {
-                          ForwardWorker& w = workers.local();
-                          if (sharing_) sharing_->acquireOpen(id_, w.held);
-                          traceBlock(index, r.begin(), r.end(), w);
-                          maps_.process(w.batch, maxDepth, w.counts, w.deposits);
-                          for (int g : w.held) allMaps_[g]->process(w.batch, maxDepth, w.counts, w.deposits);
-                          w.counts.sharedProcessings += w.held.size() * w.batch.rays;
-                          if (sharing_) sharing_->releaseAll(w.held);
-                      });
-    uint64_t next = first + quota;
-    while (sharing_ && !sharing_->tryClose(id_)) {
-        const uint64_t n = kCloseBlock * uint64_t(threads_);
-        tbb::parallel_for(tbb::blocked_range<uint64_t>(next, next + n, kCloseBlock),
-                          [&](const tbb::blocked_range<uint64_t>& r) {
-                              ForwardWorker& w = workers.local();
-                              traceBlock(index, r.begin(), r.end(), w);
-                              maps_.process(w.batch, maxDepth, w.counts, w.deposits);
-                              w.counts.closeWaitRays += w.batch.rays;
-                          });
-        next += n;
-    }
+void SynchronousGroup::finishPhase(FilmAccumulator& film) {
+    if (!open_) return;
+    arena_.execute([&] { closeAndFormImage(*open_, open_->index, open_->nextForwardRay, film); });
+    open_.reset();
+}
 
-    // The step's wall time, split between tracing and depositing by the thread
-    // time each took.
-    double tracing = 0, surface = 0, volume = 0;
-    for (ForwardWorker& w : workers) {
-        counts_ += w.counts;
-        tracing += w.tracing;
-        surface += w.deposits.surface;
-        volume += w.deposits.volume;
-    }
-    double wall = timer.seconds() / std::max(tracing + surface + volume, 1e-30);
-    time_.forward += wall * tracing;
-    time_.deposits += wall * surface;
-    time_.volumeDeposits += wall * volume;
+/// Closes a chunk's maps, tracing rays of iteration `index` from `next` on while
+/// they are held, and forms the chunk's image. Returns the next ray unused.
+uint64_t SynchronousGroup::closeAndFormImage(OpenChunk& chunk, int64_t index, uint64_t next, FilmAccumulator& film) {
+    if (overlapped_) sharing_->retire(slot(chunk.buffer));
+    next = closeMaps(index, next, chunk.buffer);
+    formImage(chunk, film);
+    return next;
+}
+
+/// The quota, each block of rays processed against our maps and against every
+/// other group's maps open when the block starts: decided before the block is
+/// traced, so which maps see a ray never depends on what the ray does.
+void SynchronousGroup::traceQuota(int64_t index, uint64_t first, uint64_t quota, int buffer) {
+    const int maxDepth = settings_.maxDepth;
+    PhotonMaps& own = *maps_[size_t(buffer)];
+    forwardStep([&] {
+        tbb::parallel_for(tbb::blocked_range<uint64_t>(first, first + quota, kForwardBlock),
+                          [&](const tbb::blocked_range<uint64_t>& r) {
+                              ForwardWorker& w = workers_.local();
+                              if (sharing_) sharing_->acquireOpen(id_, w.held);
+                              traceBlock(index, r.begin(), r.end(), w);
+                              own.process(w.batch, maxDepth, w.counts, w.deposits);
+                              for (int s : w.held) allMaps_[size_t(s)]->process(w.batch, maxDepth, w.counts, w.deposits);
+                              w.counts.sharedProcessings += w.held.size() * w.batch.rays;
+                              if (sharing_) sharing_->releaseAll(w.held);
+                          });
+    });
+}
+
+/// Closes our maps (compare-and-swap 1 -> 0); while others still hold them,
+/// traces more rays against them alone, no longer against other groups' maps,
+/// so that nobody waits on anybody. Returns the first forward-ray index unused.
+uint64_t SynchronousGroup::closeMaps(int64_t index, uint64_t next, int buffer) {
+    if (!sharing_) return next;
+    const int maxDepth = settings_.maxDepth;
+    PhotonMaps& own = *maps_[size_t(buffer)];
+    forwardStep([&] {
+        while (!sharing_->tryClose(slot(buffer))) {
+            const uint64_t n = kCloseBlock * uint64_t(threads_);
+            tbb::parallel_for(tbb::blocked_range<uint64_t>(next, next + n, kCloseBlock),
+                              [&](const tbb::blocked_range<uint64_t>& r) {
+                                  ForwardWorker& w = workers_.local();
+                                  traceBlock(index, r.begin(), r.end(), w);
+                                  own.process(w.batch, maxDepth, w.counts, w.deposits);
+                                  w.counts.closeWaitRays += w.batch.rays;
+                              });
+            next += n;
+        }
+    });
     return next;
 }
 
@@ -135,40 +147,60 @@ void SynchronousGroup::traceBlock(int64_t index, uint64_t begin, uint64_t end, F
     w.tracing += timer.seconds();
 }
 
+/// Runs a part of step 3 and books its wall time, split between tracing and
+/// depositing by the thread time each took.
+template <typename Step>
+void SynchronousGroup::forwardStep(Step&& step) {
+    Timer timer;
+    step();
+    double tracing = 0, surface = 0, volume = 0;
+    for (ForwardWorker& w : workers_) {
+        counts_ += std::exchange(w.counts, {});
+        tracing += std::exchange(w.tracing, 0);
+        surface += std::exchange(w.deposits.surface, 0);
+        volume += std::exchange(w.deposits.volume, 0);
+    }
+    double wall = timer.seconds() / std::max(tracing + surface + volume, 1e-30);
+    time_.forward += wall * tracing;
+    time_.deposits += wall * surface;
+    time_.volumeDeposits += wall * volume;
+}
+
 /// L = Le_seen + Ld + Lphot for each traced pixel, L holding Le_seen + Ld:
 /// a surface photon adds beta f / (N A) * sum Phi, with A the kernel's area on the
 /// surface (pi r^2 away from edges), a volume photon beta / (N pi r^2) * sum Phi f_p.
-void SynchronousGroup::formImage(int64_t index, std::span<const uint32_t> pixels, std::vector<Rgb>& L,
-                                 FilmAccumulator& film) {
-    const BackwardPhotonMap& surface = maps_.surface();
-    const auto& photons = surface.photons();
-    const double n = double(maps_.forwardRays());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, photons.size()), [&](const tbb::blocked_range<size_t>& r) {
+void SynchronousGroup::formImage(OpenChunk& chunk, FilmAccumulator& film) {
+    Timer timer;
+    const PhotonMaps& maps = *maps_[size_t(chunk.buffer)];
+    const double n = double(maps.forwardRays());
+    std::vector<Rgb>& L = chunk.direct;
+    const BackwardPhotonMap& surface = maps.surface();
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, surface.photons().size()), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t j = r.begin(); j != r.end(); ++j) {
-            const BackwardPhoton& ph = photons[j];
+            const BackwardPhoton& ph = surface.photons()[j];
             L[ph.slot] += ph.beta * ph.f * surface.flux(j) * float(1.0 / (n * double(ph.kernelArea)));
         }
     });
-    if (const VolumePhotonMap* volume = maps_.volume()) {
-        const auto& photons = volume->photons();
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, photons.size()), [&](const tbb::blocked_range<size_t>& r) {
+    if (const VolumePhotonMap* volume = maps.volume()) {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, volume->photons().size()), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t j = r.begin(); j != r.end(); ++j) {
-                const VolumePhoton& ph = photons[j];
+                const VolumePhoton& ph = volume->photons()[j];
                 L[ph.slot] += ph.beta * volume->flux(j) * float(1.0 / (n * double(kPi) * double(ph.radius2)));
             }
         });
     }
     tbb::enumerable_thread_specific<uint64_t> rejected(0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels.size()), [&](const tbb::blocked_range<size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunk.pixels.size()), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {
             if (!L[i].isFinite()) {  // no NaN or Inf reaches a pixel
                 ++rejected.local();
                 L[i] = Rgb(0);
             }
-            film.add(pixels[i], index, L[i]);
+            film.add(chunk.pixels[i], chunk.index, L[i]);
         }
     });
     for (uint64_t r : rejected) counts_.rejectedSamples += r;
+    time_.imageForming += timer.seconds();
 }
 
 }  // namespace spbpm

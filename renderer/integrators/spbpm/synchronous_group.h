@@ -8,8 +8,25 @@
 // image; asynchronous, one group per thread, each over the whole image with its
 // share of the photon budget, sharing nothing; semi-synchronous, K groups over
 // disjoint pixel masks that share their maps while they trace forward rays.
+//
+// Semi-synchronous groups share in one of two ways (render.map_sharing):
+//   paper       the paper's algorithm: open the maps, trace the quota, close
+//               them (tracing more rays against them alone while others still
+//               hold them), form the image; the maps are closed while the group
+//               traces its backward paths.
+//   overlapped  the maps of one iteration stay open, for the other groups' rays,
+//               while the group traces its next backward paths and builds its
+//               next maps; once those are open it retires the previous ones
+//               (nobody gains them any more), traces its quota, closes the
+//               previous maps (at once, usually: their holders have left) and
+//               forms their image. A group's maps are open nearly all the time,
+//               so nearly every forward ray meets every photon of the iteration,
+//               for twice the maps in memory.
 #pragma once
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
+#include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 #include "integrators/common/film_accumulator.h"
@@ -21,41 +38,67 @@ namespace spbpm {
 
 class SynchronousGroup {
 public:
-    SynchronousGroup(const Scene& scene, const RenderSettings& settings, int id, int threads);
+    /// mapSets: 1, or 2 for overlapped sharing.
+    SynchronousGroup(const Scene& scene, const RenderSettings& settings, int id, int threads, int mapSets);
 
-    PhotonMaps& maps() { return maps_; }
-    /// Makes the group share maps through `sharing`: it opens and closes its own,
-    /// and processes its forward rays against every other group's open maps too
-    /// (allMaps[g] are group g's maps, indexed like sharing's counters).
+    PhotonMaps& maps(int set) { return *maps_[size_t(set)]; }
+    /// Makes the group share maps through `sharing` (overlapped with two sets of
+    /// maps): it opens and closes its own, and processes its forward rays against
+    /// every other group's open maps too (allMaps[s]: the maps of slot s).
     void share(MapSharing& sharing, std::span<PhotonMaps* const> allMaps);
     /// The pixels the group covers from now on, and the most backward photons it
-    /// may hold at once: an iteration over more pixels than that traces them in
-    /// chunks, each with its own maps and forward rays.
+    /// may hold in one set of maps: an iteration over more pixels than that traces
+    /// them in chunks, each with its own maps and forward rays.
     void assign(std::vector<uint32_t> pixels, uint64_t photonBudget);
 
     /// Renders iteration `index` (global, 0-based) over the group's pixels into film.
     void iterate(int64_t index, FilmAccumulator& film);
+    /// Closes the maps still open and forms their image: the end of a phase.
+    void finishPhase(FilmAccumulator& film);
 
     /// The counts and step times since the last take.
     RayCounts takeCounts() { return std::exchange(counts_, {}); }
     TimeSplit takeTime() { return std::exchange(time_, {}); }
 
 private:
-    struct ForwardWorker;
-    void iterateChunk(int64_t index, std::span<const uint32_t> pixels, uint64_t& nextForwardRay, FilmAccumulator& film);
-    uint64_t traceForwardRays(int64_t index, uint64_t first, uint64_t quota);
-    void traceBlock(int64_t index, uint64_t begin, uint64_t end, ForwardWorker& worker) const;
-    void formImage(int64_t index, std::span<const uint32_t> pixels, std::vector<Rgb>& L, FilmAccumulator& film);
+    /// What each thread of the group keeps while it traces forward rays.
+    struct ForwardWorker {
+        ForwardBatch batch;
+        std::vector<int> held;  // the other groups' maps this thread holds for its current block
+        RayCounts counts;
+        double tracing = 0;
+        DepositTime deposits;
+    };
+    /// A chunk whose maps are still open: its image is formed once they close.
+    struct OpenChunk {
+        int64_t index;
+        std::span<const uint32_t> pixels;
+        std::vector<Rgb> direct;  // Le_seen + Ld of its pixels
+        int buffer;
+        uint64_t nextForwardRay;  // forward-ray streams of the iteration not used yet
+    };
 
-    const Scene& scene_;
+    void iterateChunk(int64_t index, std::span<const uint32_t> pixels, uint64_t& nextForwardRay, FilmAccumulator& film);
+    void traceQuota(int64_t index, uint64_t first, uint64_t quota, int buffer);
+    uint64_t closeMaps(int64_t index, uint64_t next, int buffer);
+    void traceBlock(int64_t index, uint64_t begin, uint64_t end, ForwardWorker& worker) const;
+    template <typename Step>
+    void forwardStep(Step&& step);
+    uint64_t closeAndFormImage(OpenChunk& chunk, int64_t index, uint64_t next, FilmAccumulator& film);
+    void formImage(OpenChunk& chunk, FilmAccumulator& film);
+    int slot(int buffer) const { return sharing_->slot(id_, buffer); }
+
     const RenderSettings& settings_;
     const int id_, threads_;
     tbb::task_arena arena_;
     BackwardPass backward_;
     ForwardPass forward_;
-    PhotonMaps maps_;
+    std::vector<std::unique_ptr<PhotonMaps>> maps_;
     MapSharing* sharing_ = nullptr;  // null: the maps are private
     std::span<PhotonMaps* const> allMaps_;
+    bool overlapped_ = false;
+    std::optional<OpenChunk> open_;  // overlapped: the chunk whose maps are open now
+    tbb::enumerable_thread_specific<ForwardWorker> workers_;
     std::vector<uint32_t> pixels_;
     size_t chunks_ = 1;
     RayCounts counts_;
