@@ -25,7 +25,7 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-METHODS = ["sync", "async", "semisync"]
+METHODS = ["sync", "async", "semisync", "semisync-paper"]  # semisync-paper: the paper's map-sharing order
 
 # The paper's Tables 1-3 (Intel Xeon 6230, 12 cores, Cornell box, 10 minutes):
 # cores -> (forward rays, backward paths, speed-up).
@@ -69,15 +69,16 @@ def make_reference(spbpm, scene, out_dir, seconds, threads):
 
 
 def method_args(method, threads, groups):
-    args = ["--method", method, "--threads", str(threads)]
-    if method == "semisync":
-        args += ["--groups", str(groups if groups else threads)]
+    args = ["--method", method.split("-")[0], "--threads", str(threads)]
+    if method.startswith("semisync"):
+        args += ["--groups", str(groups if groups else threads),
+                 "--map-sharing", "paper" if method.endswith("-paper") else "overlapped"]
     return args
 
 
 def svg_plot(rows, path):
     """Speed-up (forward rays + backward paths, the paper's measure) and error against threads."""
-    colours = {"sync": "#1f77b4", "async": "#d62728", "semisync": "#2ca02c"}
+    colours = {"sync": "#1f77b4", "async": "#d62728", "semisync": "#2ca02c", "semisync-paper": "#9467bd"}
     threads = sorted({r["threads"] for r in rows})
     w, h, pad = 360, 260, 45
     def panel(x0, key, title, ymax):
@@ -106,7 +107,7 @@ def svg_plot(rows, path):
     errors = [r["error"] for r in rows]
     body = panel(0, "speedup", "speed-up (forward rays + backward paths)", max(speedups) * 1.1)
     body += panel(w + 20, "error", "relative RMS error at equal time", max(errors) * 1.1)
-    legend = [f'<text x="{60 + 110*i}" y="{h + 20}" fill="{colours[m]}" font-size="13">{m}</text>' for i, m in enumerate(METHODS)]
+    legend = [f'<text x="{40 + 150*i}" y="{h + 20}" fill="{colours[m]}" font-size="13">{m}</text>' for i, m in enumerate(METHODS)]
     with open(path, "w") as f:
         f.write(f'<svg xmlns="http://www.w3.org/2000/svg" width="{2*w+30}" height="{h+30}" font-family="sans-serif">'
                 '<rect width="100%" height="100%" fill="white"/>' + "".join(body + legend) + "</svg>\n")
@@ -134,7 +135,7 @@ def main():
     p.add_argument("--repeats", type=int, default=1, help="runs per configuration, interleaved; medians reported")
     p.add_argument("--reference-seconds", type=float, default=300, help="path-traced reference render time")
     p.add_argument("--memory-groups", type=int, default=8, help="threads and groups of the deposits-per-ray experiment")
-    p.add_argument("--memory-iterations", type=int, default=16)
+    p.add_argument("--memory-iterations", type=int, default=64)
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
     threads = [int(t) for t in a.threads.split(",")]
@@ -151,7 +152,7 @@ def main():
                 stats, rss = run(a.spbpm, a.scene, exr, method_args(m, t, a.groups) + ["--time-limit", str(a.seconds)])
                 e = error_against(a.spbpm, exr, reference)
                 samples.setdefault((m, t), []).append((stats, rss, e))
-                print(f"  {m:8s} {t:3d} threads: {stats['forward_rays']:>12d} forward rays, error {e:.4f}", flush=True)
+                print(f"  {m:14s} {t:3d} threads: {stats['forward_rays']:>12d} forward rays, error {e:.4f}", flush=True)
 
     def median(values):
         v = sorted(values)
@@ -181,12 +182,12 @@ def main():
 
     print(f"\n{a.seconds:.0f} s per run, {os.path.basename(os.path.dirname(a.scene))}, {cores} cores here; "
           "paper: 600 s on 12 cores")
-    print(f"{'method':9s} {'threads':>7s} {'forward rays':>13s} {'backward paths':>14s} {'speed-up':>8s} "
+    print(f"{'method':14s} {'threads':>7s} {'forward rays':>13s} {'backward paths':>14s} {'speed-up':>8s} "
           f"{'fwd x':>6s} {'deposits/ray':>12s} {'peak MiB':>8s} {'error':>7s} | paper: {'speed-up':>8s}")
     for r in rows:
-        paper = PAPER.get(r["method"], {}).get(r["threads"])
+        paper = PAPER.get(r["method"].split("-")[0], {}).get(r["threads"])
         paper_text = f"{paper[2]:8.2f}" if paper else f"{'':8s}"
-        print(f"{r['method']:9s} {r['threads']:7d} {r['forward_rays']:13d} {r['backward_paths']:14d} "
+        print(f"{r['method']:14s} {r['threads']:7d} {r['forward_rays']:13d} {r['backward_paths']:14d} "
               f"{r['speedup']:8.2f} {r['forward_speedup']:6.2f} {r['deposits_per_ray']:12.3f} {r['peak_rss_mib']:8.0f} "
               f"{r['error']:7.4f} | {paper_text}")
     print("paper's errors after 10 minutes on 12 cores: " + ", ".join(f"{m} {e:.1%}" for m, e in PAPER_ERROR.items()))
@@ -208,9 +209,9 @@ def main():
         r["relative_to_sync"] = r["deposits_per_ray"] / sync["deposits_per_ray"] if sync else float("nan")
     write_csv(memory, os.path.join(a.out, "memory.csv"))
     print(f"\ndeposits per forward ray, {g} threads and {g} groups on {cores} cores, {a.memory_iterations} iterations each")
-    print(f"{'method':9s} {'deposits/ray':>12s} {'vs sync':>8s} {'shared':>12s} {'close-wait':>10s} {'peak MiB':>8s}")
+    print(f"{'method':14s} {'deposits/ray':>12s} {'vs sync':>8s} {'shared':>12s} {'close-wait':>10s} {'peak MiB':>8s}")
     for r in memory:
-        print(f"{r['method']:9s} {r['deposits_per_ray']:12.3f} {r['relative_to_sync']:8.2f} "
+        print(f"{r['method']:14s} {r['deposits_per_ray']:12.3f} {r['relative_to_sync']:8.2f} "
               f"{r['shared_processings']:12d} {r['close_wait_rays']:10d} {r['peak_rss_mib']:8.0f}")
     print(f"\nwrote {a.out}/parallel.csv, memory.csv, parallel.svg")
 

@@ -26,7 +26,7 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"threads", s.threads},
         {"parallel", {{"groups", s.layout.groups}, {"map_sharing", s.layout.mapSharing}, {"threads_per_group", s.layout.threadsPerGroup},
                       {"photon_budget", s.layout.photonBudget}, {"shared_processings", c.sharedProcessings},
-                      {"close_wait_rays", c.closeWaitRays}}},
+                      {"close_wait_rays", c.closeWaitRays}, {"help_rays", c.helpRays}}},
         {"seconds", s.seconds},
         {"iterations", s.iterations},
         {"forward_rays", c.forwardRays},

@@ -18,6 +18,7 @@ struct RayCounts {
     uint64_t rejectedSamples = 0;  // NaN or Inf estimates kept out of the image
     uint64_t sharedProcessings = 0;  // (forward ray, other group's maps) pairs: rays processed against shared maps
     uint64_t closeWaitRays = 0;  // forward rays an owner traced beyond its quota while its maps were held
+    uint64_t helpRays = 0;       // forward rays a group done with its phase traced for the others' maps
 
     RayCounts& operator+=(const RayCounts& o) {
         backwardPaths += o.backwardPaths;
@@ -30,6 +31,7 @@ struct RayCounts {
         rejectedSamples += o.rejectedSamples;
         sharedProcessings += o.sharedProcessings;
         closeWaitRays += o.closeWaitRays;
+        helpRays += o.helpRays;
         return *this;
     }
     uint64_t totalRays() const { return backwardRays + forwardSegments; }

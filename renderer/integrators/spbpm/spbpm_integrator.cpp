@@ -75,10 +75,14 @@ void SpbpmIntegrator::render(int64_t first, int64_t count, FilmAccumulator& film
             f.clear();
         }
     } else {
-        // Every group renders every iteration of the phase over its own pixels.
+        // Every group renders every iteration of the phase over its own pixels,
+        // then helps the others until all are done.
+        std::atomic<int> working{K};
         runGroups([&](int g) {
             for (int64_t i = first; i < first + count; ++i) groups_[g]->iterate(i, film);
             groups_[g]->finishPhase(film);
+            working.fetch_sub(1, std::memory_order_release);
+            groups_[g]->helpOthers(working);
         }, counts, time);
     }
     film.completeIterations(count);

@@ -2,6 +2,7 @@
 #include <tbb/parallel_for.h>
 #include <algorithm>
 #include <cmath>
+#include <thread>
 #include "core/warp.h"
 #include "integrators/common/timer.h"
 #include "integrators/spbpm/radius_schedule.h"
@@ -39,6 +40,8 @@ void SynchronousGroup::iterate(int64_t index, FilmAccumulator& film) {
             size_t begin = c * n / chunks_, end = (c + 1) * n / chunks_;
             iterateChunk(index, std::span(pixels_).subspan(begin, end - begin), nextForwardRay, film);
         }
+        lastIndex_ = index;
+        lastUnusedRay_ = nextForwardRay;
     });
 }
 
@@ -80,8 +83,39 @@ void SynchronousGroup::iterateChunk(int64_t index, std::span<const uint32_t> pix
 
 void SynchronousGroup::finishPhase(FilmAccumulator& film) {
     if (!open_) return;
-    arena_.execute([&] { closeAndFormImage(*open_, open_->index, open_->nextForwardRay, film); });
+    arena_.execute([&] { lastUnusedRay_ = closeAndFormImage(*open_, open_->index, open_->nextForwardRay, film); });
     open_.reset();
+}
+
+/// The rays are processed against other groups' maps only (ours are closed),
+/// each block against those open when it starts; a block that finds none open
+/// yields its core, since the groups it waits for are tracing backward paths.
+/// Overlapped sharing only: there an owner closes only retired maps, which
+/// helpers cannot gain, so helping never keeps an owner from closing. (In the
+/// paper's order a helper could hold the maps of an owner waiting to close
+/// again and again; there a group stops using other maps after its quota.)
+void SynchronousGroup::helpOthers(const std::atomic<int>& working) {
+    if (!overlapped_) return;
+    const int maxDepth = settings_.maxDepth;
+    arena_.execute([&] {
+        forwardStep([&] {
+            while (working.load(std::memory_order_acquire) > 0) {
+                const uint64_t n = kCloseBlock * uint64_t(threads_), first = lastUnusedRay_;
+                lastUnusedRay_ += n;
+                tbb::parallel_for(tbb::blocked_range<uint64_t>(first, first + n, kCloseBlock),
+                                  [&](const tbb::blocked_range<uint64_t>& r) {
+                                      ForwardWorker& w = workers_.local();
+                                      sharing_->acquireOpen(id_, w.held);
+                                      if (w.held.empty()) return std::this_thread::yield();
+                                      traceBlock(lastIndex_, r.begin(), r.end(), w);
+                                      for (int s : w.held) allMaps_[size_t(s)]->process(w.batch, maxDepth, w.counts, w.deposits);
+                                      w.counts.sharedProcessings += w.held.size() * w.batch.rays;
+                                      w.counts.helpRays += w.batch.rays;
+                                      sharing_->releaseAll(w.held);
+                                  });
+            }
+        });
+    });
 }
 
 /// Closes a chunk's maps, tracing rays of iteration `index` from `next` on while

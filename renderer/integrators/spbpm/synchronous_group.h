@@ -25,6 +25,7 @@
 #pragma once
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <span>
@@ -55,6 +56,11 @@ public:
     void iterate(int64_t index, FilmAccumulator& film);
     /// Closes the maps still open and forms their image: the end of a phase.
     void finishPhase(FilmAccumulator& film);
+    /// Overlapped sharing: until `working` (the groups not yet done with the
+    /// phase) drops to 0, traces forward rays for the other groups' open maps, so
+    /// that a group done early helps the others instead of idling at the
+    /// synchronization.
+    void helpOthers(const std::atomic<int>& working);
 
     /// The counts and step times since the last take.
     RayCounts takeCounts() { return std::exchange(counts_, {}); }
@@ -98,6 +104,8 @@ private:
     std::span<PhotonMaps* const> allMaps_;
     bool overlapped_ = false;
     std::optional<OpenChunk> open_;  // overlapped: the chunk whose maps are open now
+    int64_t lastIndex_ = 0;          // the last iteration rendered, and its first
+    uint64_t lastUnusedRay_ = 0;     // forward-ray stream not used yet, for helpOthers
     tbb::enumerable_thread_specific<ForwardWorker> workers_;
     std::vector<uint32_t> pixels_;
     size_t chunks_ = 1;
