@@ -50,8 +50,11 @@ TEST_CASE("OUT.json: semisync reports its groups, and every forward ray it trace
     CHECK(j["parallel"]["groups"] == 2);
     CHECK(j["parallel"]["threads_per_group"] == 2);
     CHECK(j["parallel"]["photon_budget"] == 32 * 32);
-    // Each group traces its quota (4 rays per pixel of its mask), and more while
-    // it waits to close its maps; the masks cover the image once per iteration.
-    CHECK(j["forward_rays"].get<uint64_t>() == 20 * 4 * 32 * 32 + j["parallel"]["close_wait_rays"].get<uint64_t>());
+    // Each group traces its quota (4 rays per pixel of its mask), more while it
+    // waits to close its maps, and more for the others' maps once its phase is
+    // done; the masks cover the image once per iteration.
+    const auto& p = j["parallel"];
+    CHECK(j["forward_rays"].get<uint64_t>() ==
+          20 * 4 * 32 * 32 + p["close_wait_rays"].get<uint64_t>() + p["help_rays"].get<uint64_t>());
     CHECK(j["backward_paths"] == 20 * 32 * 32);
 }
