@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
             s.timeLimit = seconds;
             s.accuracy.reset();
             s.iterations.reset();
-            FilmAccumulator film(scene->film.width, scene->film.height);
+            FilmAccumulator film = makeFilm(*scene, s);
             report(integrator, renderProgressively(*scene, s, film));
         }
     } catch (const std::exception& e) {

@@ -233,7 +233,7 @@ TEST_CASE("a semisync render of one-thread groups", "[parallel]") {
     s.method = "semisync";
     s.threads = 4;
     s.iterations = 6;
-    FilmAccumulator film(scene->film.width, scene->film.height);
+    FilmAccumulator film = makeFilm(*scene, s);
     RenderStats stats = renderProgressively(*scene, s, film);
     CHECK(stats.iterations == 6);
     CHECK(stats.layout.groups == 4);

@@ -14,7 +14,7 @@ TEST_CASE("OUT.json has the spec's fields and the convergence history", "[output
     RenderSettings settings = scene->settings;
     settings.iterations = 40;
     settings.method = "sync";  // a fixed count of forward rays per iteration
-    FilmAccumulator film(scene->film.width, scene->film.height);
+    FilmAccumulator film = makeFilm(*scene, settings);
     RenderStats stats = renderProgressively(*scene, settings, film);
     auto j = nlohmann::json::parse(statsToJson(stats, "scene.yaml"));
     for (const char* key : {"seconds", "iterations", "forward_rays", "backward_paths", "estimated_error", "method",
@@ -45,7 +45,7 @@ TEST_CASE("OUT.json: semisync reports its groups, and every forward ray it trace
     settings.method = "semisync";
     settings.threads = 4;
     settings.groups = 2;
-    FilmAccumulator film(scene->film.width, scene->film.height);
+    FilmAccumulator film = makeFilm(*scene, settings);
     auto j = nlohmann::json::parse(statsToJson(renderProgressively(*scene, settings, film), "scene.yaml"));
     CHECK(j["parallel"]["groups"] == 2);
     CHECK(j["parallel"]["threads_per_group"] == 2);

@@ -2,6 +2,7 @@
 // `compare` two images with the accuracy metric.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -22,6 +23,7 @@ struct RenderOptions {
     std::optional<int> threads, groups, maxDepth;
     std::optional<std::string> method, integrator, mapSharing;
     std::optional<uint64_t> seed, photonBudget;
+    std::string reference;
     bool quiet = false;
 };
 
@@ -86,13 +88,22 @@ int runRender(const RenderOptions& o) {
     if (o.seed) settings.seed = *o.seed;
     if (o.maxDepth) settings.maxDepth = *o.maxDepth;
 
-    FilmAccumulator film(scene->film.width, scene->film.height);
+    FilmAccumulator film = makeFilm(*scene, settings);
     bool terminal = !o.quiet && isatty(STDERR_FILENO);
-    RenderStats stats = renderProgressively(*scene, settings, film, terminal ? ProgressCallback(showProgress) : nullptr);
+    std::optional<FloatImage> reference;
+    if (!o.reference.empty()) reference = readExr(o.reference);
+    if (reference && (reference->width != scene->film.width || reference->height != scene->film.height))
+        throw std::runtime_error("--reference '" + o.reference + "' is " + std::to_string(reference->width) + "x" +
+                                 std::to_string(reference->height) + ", the film " + std::to_string(scene->film.width) +
+                                 "x" + std::to_string(scene->film.height));
+    RenderStats stats = renderProgressively(*scene, settings, film, terminal ? ProgressCallback(showProgress) : nullptr,
+                                            reference ? &*reference : nullptr);
     if (terminal) std::fprintf(stderr, "\n");
 
     FloatImage image = film.image();
-    writeExr(o.output, image);
+    std::vector<NamedChannel> layers;
+    if (std::isfinite(stats.estimatedError)) layers.push_back({"error.Y", film.errorImage()});
+    writeExr(o.output, image, layers);
     writePng(withExtension(o.output, ".png"), image, ocioConfig());
     writeStatsJson(withExtension(o.output, ".json"), stats, o.scene);
     if (stats.counts.rejectedSamples > 0)
@@ -139,6 +150,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"spbpm", "pt"}));
     render->add_option("--seed", r.seed, "Random seed");
     render->add_option("--max-depth", r.maxDepth, "Longest path, in segments")->check(CLI::Range(1, 65535));
+    render->add_option("--reference", r.reference,
+                       "A reference EXR: the history then records the true error against it too");
     render->add_flag("-q,--quiet", r.quiet, "No progress line");
 
     std::string image, reference;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include "integrators/common/timer.h"
 #include "integrators/integrator.h"
+#include "output/accuracy.h"
+#include "integrators/spbpm/radius_schedule.h"
 
 namespace spbpm {
 namespace {
@@ -18,8 +20,11 @@ constexpr double kPhaseSeconds = 1.0;
 constexpr double kProgressInterval = 0.5;  // seconds
 constexpr double kHistoryInterval = 1.0;   // seconds
 
-HistoryPoint historyPoint(const RenderStats& s, double estimatedError) {
-    return {s.seconds, s.iterations, s.counts.forwardRays, s.counts.backwardPaths, estimatedError};
+HistoryPoint historyPoint(const RenderStats& s, double estimatedError, const FilmAccumulator& film,
+                          const FloatImage* reference) {
+    HistoryPoint h{s.seconds, s.iterations, s.counts.forwardRays, s.counts.backwardPaths, estimatedError};
+    if (reference) h.referenceError = relativeRmsError(film.image(), *reference);
+    return h;
 }
 
 /// How many iterations the next phase renders: whole rounds of about
@@ -39,8 +44,14 @@ int64_t phaseLength(const RenderSettings& settings, const RenderStats& stats, in
 
 }  // namespace
 
+FilmAccumulator makeFilm(const Scene& scene, const RenderSettings& settings) {
+    FilmAccumulator::BiasWeight weight;
+    if (settings.integrator == "spbpm") weight = radiusBiasWeight(settings.alpha);
+    return FilmAccumulator(scene.film.width, scene.film.height, std::move(weight));
+}
+
 RenderStats renderProgressively(const Scene& scene, const RenderSettings& settings, FilmAccumulator& film,
-                                const ProgressCallback& progress) {
+                                const ProgressCallback& progress, const FloatImage* reference) {
     const int threads = settings.resolvedThreads();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     auto integrator = makeIntegrator(scene, settings, threads);
@@ -87,7 +98,7 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
             stats.stopReason = "time_limit";  // another round would pass the limit
         }
         if (stats.seconds - lastHistory >= kHistoryInterval && stats.stopReason.empty()) {
-            stats.history.push_back(historyPoint(stats, currentError()));
+            stats.history.push_back(historyPoint(stats, currentError(), film, reference));
             lastHistory = stats.seconds;
         }
         if (progress && (!stats.stopReason.empty() || stats.seconds - lastReport >= kProgressInterval)) {
@@ -97,7 +108,7 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
         }
         if (!stats.stopReason.empty()) break;
     }
-    stats.history.push_back(historyPoint(stats, currentError()));
+    stats.history.push_back(historyPoint(stats, currentError(), film, reference));
     return stats;
 }
 

@@ -11,8 +11,13 @@ namespace spbpm {
 /// Called about twice a second with the state so far.
 using ProgressCallback = std::function<void(const RenderStats&)>;
 
-/// Renders scene with settings into film; returns what happened.
+/// An empty film for the scene, whose error estimate models the bias of
+/// settings.integrator (none for the path tracer).
+FilmAccumulator makeFilm(const Scene& scene, const RenderSettings& settings);
+
+/// Renders scene with settings into film; returns what happened. With a
+/// reference image, every history point also records the true error against it.
 RenderStats renderProgressively(const Scene& scene, const RenderSettings& settings, FilmAccumulator& film,
-                                const ProgressCallback& progress = {});
+                                const ProgressCallback& progress = {}, const FloatImage* reference = nullptr);
 
 }  // namespace spbpm

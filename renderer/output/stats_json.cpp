@@ -16,9 +16,11 @@ nlohmann::json errorValue(double e) { return std::isfinite(e) ? nlohmann::json(e
 std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
     const RayCounts& c = s.counts;
     nlohmann::json history = nlohmann::json::array();
-    for (const HistoryPoint& h : s.history)
+    for (const HistoryPoint& h : s.history) {
         history.push_back({{"seconds", h.seconds}, {"iterations", h.iterations}, {"forward_rays", h.forwardRays},
                            {"backward_paths", h.backwardPaths}, {"estimated_error", errorValue(h.estimatedError)}});
+        if (!std::isnan(h.referenceError)) history.back()["reference_error"] = errorValue(h.referenceError);
+    }
     nlohmann::json j = {
         {"scene", scenePath},
         {"integrator", s.integrator},

@@ -5,24 +5,56 @@
 
 namespace spbpm {
 
-FilmAccumulator::FilmAccumulator(int width, int height)
-    : width_(width), height_(height), sum_(size_t(width) * height),
-      bucketLuminance_(size_t(width) * height * kBuckets) {}
+FilmAccumulator::FilmAccumulator(int width, int height, BiasWeight biasWeight)
+    : width_(width), height_(height), biasWeight_(std::move(biasWeight)), sum_(size_t(width) * height),
+      buckets_(size_t(width) * height * kBuckets) {}
+
+/// w_i, computed once per thread and iteration: every pixel of an iteration has the same.
+double FilmAccumulator::weightOf(int64_t iteration) const {
+    if (!biasWeight_) return 0;
+    thread_local const FilmAccumulator* film = nullptr;
+    thread_local int64_t cached = -1;
+    thread_local double w = 0;
+    if (film != this || cached != iteration) {
+        film = this;
+        cached = iteration;
+        w = biasWeight_(iteration);
+    }
+    return w;
+}
 
 void FilmAccumulator::add(size_t pixel, int64_t iteration, Rgb value) {
     sum_[pixel].add(value);
-    bucketLuminance_[pixel * kBuckets + size_t(iteration % kBuckets)] += luminance(value);
+    Bucket& b = buckets_[pixel * kBuckets + size_t(iteration % kBuckets)];
+    const double y = luminance(value);
+    b.y += y;
+    b.wy += weightOf(iteration) * y;
+}
+
+void FilmAccumulator::completeIterations(int64_t n) {
+    for (int64_t i = iterations_; i < iterations_ + n; ++i) {
+        BucketWeights& b = weights_[i % kBuckets];
+        const double w = biasWeight_ ? biasWeight_(i) : 0;
+        b.n += 1;
+        b.w += w;
+        b.w2 += w * w;
+    }
+    iterations_ += n;
 }
 
 void FilmAccumulator::merge(const FilmAccumulator& other) {
     for (size_t i = 0; i < sum_.size(); ++i) sum_[i].add(other.sum_[i]);
-    for (size_t i = 0; i < bucketLuminance_.size(); ++i) bucketLuminance_[i] += other.bucketLuminance_[i];
+    for (size_t i = 0; i < buckets_.size(); ++i) {
+        buckets_[i].y += other.buckets_[i].y;
+        buckets_[i].wy += other.buckets_[i].wy;
+    }
 }
 
 void FilmAccumulator::clear() {
     iterations_ = 0;
     std::fill(sum_.begin(), sum_.end(), RgbSum{});
-    std::fill(bucketLuminance_.begin(), bucketLuminance_.end(), 0.0);
+    std::fill(buckets_.begin(), buckets_.end(), Bucket{});
+    std::fill(std::begin(weights_), std::end(weights_), BucketWeights{});
 }
 
 FloatImage FilmAccumulator::image() const {
@@ -32,31 +64,74 @@ FloatImage FilmAccumulator::image() const {
     return img;
 }
 
+/// Two iterations in every bucket: a slope needs two points.
+bool FilmAccumulator::errorAvailable() const { return iterations_ >= 2 * kBuckets; }
+
+/// With B buckets of n_b iterations each (bucket b holds the iterations i with
+/// i mod B = b, so every bucket spans the whole run):
+///   per bucket, the least-squares slope of Y_i on w_i,
+///     beta_b = (sum w Y - n_b wbar_b Ybar_b) / (sum w^2 - n_b wbar_b^2);
+///   beta = mean_b beta_b, with var(beta) = sum_b (beta_b - beta)^2 / (B (B - 1));
+///   the bias of the mean is beta * wbar (wbar: mean w over every iteration), and
+///   beta^2 wbar^2 - var(beta) wbar^2 estimates its square without the fit's noise;
+///   the variance of the mean is the spread of the bucket means, each first
+///   moved to the common wbar along the fitted slope:
+///     c_b = Ybar_b - beta (wbar_b - wbar),  var = sum_b (c_b - c)^2 / (B (B - 1)).
+/// Unbiased estimators have w = 0: no slope, and the bias term is 0.
+FilmAccumulator::PixelError FilmAccumulator::pixelError(size_t pixel) const {
+    constexpr double B = kBuckets;
+    const Bucket* buckets = &buckets_[pixel * kBuckets];
+    double n = 0, wSum = 0, ySum = 0;
+    for (int b = 0; b < kBuckets; ++b) {
+        n += weights_[b].n;
+        wSum += weights_[b].w;
+        ySum += buckets[b].y;
+    }
+    const double wbar = wSum / n, mean = ySum / n;
+    double slopes[kBuckets], beta = 0;
+    for (int b = 0; b < kBuckets; ++b) {
+        const BucketWeights& w = weights_[b];
+        const double wb = w.w / w.n, yb = buckets[b].y / w.n, sxx = w.w2 - w.n * wb * wb;
+        slopes[b] = sxx > 0 ? (buckets[b].wy - w.n * wb * yb) / sxx : 0;
+        beta += slopes[b] / B;
+    }
+    double slopeSpread = 0, c[kBuckets], cMean = 0;
+    for (int b = 0; b < kBuckets; ++b) {
+        slopeSpread += (slopes[b] - beta) * (slopes[b] - beta);
+        c[b] = buckets[b].y / weights_[b].n - beta * (weights_[b].w / weights_[b].n - wbar);
+        cMean += c[b] / B;
+    }
+    double spread = 0;
+    for (int b = 0; b < kBuckets; ++b) spread += (c[b] - cMean) * (c[b] - cMean);
+    const double betaVariance = slopeSpread / (B * (B - 1));
+    return {mean, spread / (B * (B - 1)), (beta * beta - betaVariance) * wbar * wbar};
+}
+
 double FilmAccumulator::estimatedError() const {
-    if (iterations_ < kBuckets) return INFINITY;
-    // bucket b holds the iterations i with i % B == b: its count
-    double count[kBuckets];
-    for (int b = 0; b < kBuckets; ++b) count[b] = double((iterations_ - b + kBuckets - 1) / kBuckets);
-    size_t pixels = sum_.size();
-    std::vector<double> mean(pixels);
+    if (!errorAvailable()) return INFINITY;
+    const size_t pixels = sum_.size();
+    std::vector<PixelError> e(pixels);
     double meanY = 0;
     for (size_t p = 0; p < pixels; ++p) {
-        mean[p] = luminance(sum_[p].r, sum_[p].g, sum_[p].b) / double(iterations_);
-        meanY += mean[p];
+        e[p] = pixelError(p);
+        meanY += e[p].mean;
     }
-    double eps = accuracyEpsilon(meanY / double(pixels));
+    const double eps = accuracyEpsilon(meanY / double(pixels));
+    // The metric's terms, each (error^2) / (Y^2 + eps^2): summed before the
+    // bias's noise correction may take a single pixel below zero.
     double total = 0;
-    for (size_t p = 0; p < pixels; ++p) {
-        double spread = 0;
-        for (int b = 0; b < kBuckets; ++b) {
-            double d = bucketLuminance_[p * kBuckets + b] / count[b] - mean[p];
-            spread += d * d;
-        }
-        double variance = spread / (kBuckets * (kBuckets - 1));
-        // the metric's term for a deviation of one standard error
-        total += relativeSquaredError(mean[p] + std::sqrt(variance), mean[p], eps);
+    for (const PixelError& p : e) total += (p.variance + p.bias2) / (p.mean * p.mean + eps * eps);
+    return std::sqrt(std::max(total, 0.0) / double(pixels));
+}
+
+std::vector<float> FilmAccumulator::errorImage() const {
+    std::vector<float> out(sum_.size(), INFINITY);
+    if (!errorAvailable()) return out;
+    for (size_t p = 0; p < sum_.size(); ++p) {
+        PixelError e = pixelError(p);
+        out[p] = float(std::sqrt(std::max(e.variance + e.bias2, 0.0)));
     }
-    return std::sqrt(total / double(pixels));
+    return out;
 }
 
 }  // namespace spbpm

@@ -1,5 +1,6 @@
 // What a render reports about itself (OUT.json, the progress line, the bench).
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -76,6 +77,7 @@ struct HistoryPoint {
     int64_t iterations = 0;
     uint64_t forwardRays = 0, backwardPaths = 0;
     double estimatedError = 0;  // infinite until the estimate exists
+    double referenceError = NAN;  // the true error against a reference, when one was given
 };
 
 struct RenderStats {

@@ -8,6 +8,7 @@
 #include <math.h>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 
 namespace spbpm {
 
@@ -18,6 +19,13 @@ inline double radiusSquaredFactor(int64_t i, double alpha) {
     auto n = double(i);
     int sign;
     return std::exp(::lgamma_r(n + alpha, &sign) - ::lgamma_r(1 + alpha, &sign) - ::lgamma_r(n + 1, &sign));
+}
+
+/// The error estimate's model of an iteration's bias (FilmAccumulator): the
+/// first-order bias of a 2D kernel grows as r^2, so iteration i (0-based) weighs
+/// r_{i+1}^2 / r_1^2.
+inline std::function<double(int64_t)> radiusBiasWeight(double alpha) {
+    return [alpha](int64_t i) { return radiusSquaredFactor(i + 1, alpha); };
 }
 
 }  // namespace spbpm

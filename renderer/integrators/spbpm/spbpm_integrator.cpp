@@ -5,6 +5,7 @@
 #include <thread>
 #include "integrators/common/timer.h"
 #include "integrators/path/path_tracer.h"
+#include "integrators/render_loop.h"
 #include "parallel/pixel_masks.h"
 
 namespace spbpm {
@@ -35,7 +36,7 @@ SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const RenderSettings& setti
             // Every thread renders the whole image with private memory: its own
             // film, and maps of a T-th of the budget.
             for (auto& group : groups_) group->assign(everyPixel(scene.film), std::max<uint64_t>(1, layout_.photonBudget / K));
-            privateFilms_.assign(size_t(K), FilmAccumulator(scene.film.width, scene.film.height));
+            privateFilms_.assign(size_t(K), makeFilm(scene, settings));
             break;
         case ParallelMethod::SemiSync:
             if (!sharing) break;
