@@ -333,6 +333,7 @@ shapes:
     for (const char* integrator : {"pt", "spbpm"}) {
         RenderSettings s = plain->settings;
         s.integrator = integrator;
+        s.method = "sync";  // deterministic: semisync's sharing depends on timing
         double a = test::renderBlocks(*plain, s, 16, 8).whole.mean, b = test::renderBlocks(*withMedia, s, 16, 8).whole.mean;
         INFO(integrator << ": " << a << " without media, " << b << " with");
         CHECK(b == Approx(a).epsilon(1e-5));

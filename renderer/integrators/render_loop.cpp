@@ -9,8 +9,6 @@
 namespace spbpm {
 namespace {
 
-/// The error estimate needs a few iterations in every bucket before it means much.
-constexpr int64_t kMinIterationsForAccuracy = 4 * FilmAccumulator::kBuckets;
 /// A phase (iterations between two synchronizations of every thread) lasts about
 /// this long: long enough that what each synchronization costs (waiting for the
 /// slowest group, and every group starting with backward paths while no maps
@@ -84,7 +82,7 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
             stats.seconds = clock.seconds();
         }
 
-        bool checkError = settings.accuracy && stats.iterations >= kMinIterationsForAccuracy &&
+        bool checkError = settings.accuracy && stats.iterations >= FilmAccumulator::kMinIterationsForError &&
                           stats.seconds - lastErrorCheck >= kProgressInterval;
         if (checkError) {
             currentError();

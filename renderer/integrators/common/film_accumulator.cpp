@@ -64,30 +64,29 @@ FloatImage FilmAccumulator::image() const {
     return img;
 }
 
-/// Two iterations in every bucket: a slope needs two points.
-bool FilmAccumulator::errorAvailable() const { return iterations_ >= 2 * kBuckets; }
+bool FilmAccumulator::errorAvailable() const { return iterations_ >= kMinIterationsForError; }
 
-/// With B buckets of n_b iterations each (bucket b holds the iterations i with
-/// i mod B = b, so every bucket spans the whole run):
+/// The fit of one pixel's bucket sums: with B buckets of n_b
+/// iterations each (bucket b holds the iterations i with i mod B = b, so every
+/// bucket spans the whole run),
 ///   per bucket, the least-squares slope of Y_i on w_i,
 ///     beta_b = (sum w Y - n_b wbar_b Ybar_b) / (sum w^2 - n_b wbar_b^2);
 ///   beta = mean_b beta_b, with var(beta) = sum_b (beta_b - beta)^2 / (B (B - 1));
 ///   the bias of the mean is beta * wbar (wbar: mean w over every iteration), and
-///   beta^2 wbar^2 - var(beta) wbar^2 estimates its square without the fit's noise;
+///   (beta^2 - var(beta)) wbar^2 estimates its square without the fit's noise;
 ///   the variance of the mean is the spread of the bucket means, each first
 ///   moved to the common wbar along the fitted slope:
 ///     c_b = Ybar_b - beta (wbar_b - wbar),  var = sum_b (c_b - c)^2 / (B (B - 1)).
 /// Unbiased estimators have w = 0: no slope, and the bias term is 0.
-FilmAccumulator::PixelError FilmAccumulator::pixelError(size_t pixel) const {
+FilmAccumulator::Fit FilmAccumulator::fit(const Bucket* buckets) const {
     constexpr double B = kBuckets;
-    const Bucket* buckets = &buckets_[pixel * kBuckets];
     double n = 0, wSum = 0, ySum = 0;
     for (int b = 0; b < kBuckets; ++b) {
         n += weights_[b].n;
         wSum += weights_[b].w;
         ySum += buckets[b].y;
     }
-    const double wbar = wSum / n, mean = ySum / n;
+    const double wbar = wSum / n;
     double slopes[kBuckets], beta = 0;
     for (int b = 0; b < kBuckets; ++b) {
         const BucketWeights& w = weights_[b];
@@ -103,34 +102,37 @@ FilmAccumulator::PixelError FilmAccumulator::pixelError(size_t pixel) const {
     }
     double spread = 0;
     for (int b = 0; b < kBuckets; ++b) spread += (c[b] - cMean) * (c[b] - cMean);
-    const double betaVariance = slopeSpread / (B * (B - 1));
-    return {mean, spread / (B * (B - 1)), (beta * beta - betaVariance) * wbar * wbar};
+    return {ySum / n, spread / (B * (B - 1)), (beta * beta - slopeSpread / (B * (B - 1))) * wbar * wbar};
+}
+
+std::vector<FilmAccumulator::PixelError> FilmAccumulator::pixelErrors() const {
+    std::vector<PixelError> out(sum_.size());
+    for (size_t p = 0; p < out.size(); ++p) out[p] = fit(&buckets_[p * kBuckets]);
+    return out;
 }
 
 double FilmAccumulator::estimatedError() const {
     if (!errorAvailable()) return INFINITY;
-    const size_t pixels = sum_.size();
-    std::vector<PixelError> e(pixels);
+    const std::vector<PixelError> e = pixelErrors();
     double meanY = 0;
-    for (size_t p = 0; p < pixels; ++p) {
-        e[p] = pixelError(p);
-        meanY += e[p].mean;
+    for (const PixelError& p : e) meanY += p.mean;
+    const double eps = accuracyEpsilon(meanY / double(e.size()));
+    // The metric's terms, each (error^2) / (Y^2 + eps^2). A pixel's bias term,
+    // with its fit's noise taken out, is unbiased but noisy and may be negative:
+    // only the image's sum of them is bounded below by 0.
+    double variance = 0, bias2 = 0;
+    for (const PixelError& p : e) {
+        variance += p.variance / (p.mean * p.mean + eps * eps);
+        bias2 += p.bias2 / (p.mean * p.mean + eps * eps);
     }
-    const double eps = accuracyEpsilon(meanY / double(pixels));
-    // The metric's terms, each (error^2) / (Y^2 + eps^2): summed before the
-    // bias's noise correction may take a single pixel below zero.
-    double total = 0;
-    for (const PixelError& p : e) total += (p.variance + p.bias2) / (p.mean * p.mean + eps * eps);
-    return std::sqrt(std::max(total, 0.0) / double(pixels));
+    return std::sqrt((variance + std::max(bias2, 0.0)) / double(e.size()));
 }
 
 std::vector<float> FilmAccumulator::errorImage() const {
     std::vector<float> out(sum_.size(), INFINITY);
     if (!errorAvailable()) return out;
-    for (size_t p = 0; p < sum_.size(); ++p) {
-        PixelError e = pixelError(p);
-        out[p] = float(std::sqrt(std::max(e.variance + e.bias2, 0.0)));
-    }
+    const std::vector<PixelError> e = pixelErrors();
+    for (size_t p = 0; p < e.size(); ++p) out[p] = float(std::sqrt(std::max(e[p].variance + e[p].bias2, 0.0)));
     return out;
 }
 

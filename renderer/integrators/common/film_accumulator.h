@@ -5,9 +5,9 @@
 // Each iteration i of a biased estimator (SPBPM) is modelled per pixel as
 //     Y_i = Y + beta_p w_i + noise,
 // with w_i a known weight that shrinks as the iteration's radius does
-// ((r_i / r_1)^2: the first-order bias of a 2D density kernel). Each bucket then
-// holds, besides sum Y_i, the sum w_i Y_i, so that beta_p can be fitted and the
-// bias of the mean, beta_p * mean(w_i), estimated along with its variance.
+// (radiusBiasWeight: r_i / r_1). Each bucket then holds, besides sum Y_i, the
+// sum w_i Y_i, so that beta_p can be fitted and the bias of the mean,
+// beta_p * mean(w_i), estimated along with its variance.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -20,6 +20,9 @@ namespace spbpm {
 class FilmAccumulator {
 public:
     static constexpr int kBuckets = 8;
+    /// The error estimate exists from this many iterations on (eight in every
+    /// bucket: fewer leave the fitted bias too noisy to stop a render on).
+    static constexpr int64_t kMinIterationsForError = 8 * kBuckets;
     /// w_i of iteration i (0-based); empty for an unbiased estimator.
     using BiasWeight = std::function<double(int64_t iteration)>;
 
@@ -40,8 +43,10 @@ public:
     FloatImage image() const;
     /// The spec's relative RMS error of luminance, estimated from the film
     /// alone: per pixel, the variance of the mean (from the spread of the bucket
-    /// means) plus the squared bias (fitted beta, its own variance taken out).
-    /// Infinite until every bucket has two iterations.
+    /// means) plus the squared bias (from the fitted beta, its own variance taken
+    /// out; the bias terms are summed over the image first, and a sum below 0,
+    /// which only noise can give, counts as 0).
+    /// Infinite before kMinIterationsForError iterations.
     double estimatedError() const;
     /// The estimated RMS error of each pixel's luminance (the EXR's error layer);
     /// infinite where it is not yet available.
@@ -54,13 +59,16 @@ private:
     struct BucketWeights {
         double n = 0, w = 0, w2 = 0;  // iterations, sum w_i, sum w_i^2
     };
-    /// Per-pixel mean luminance, variance of the mean and squared bias.
-    struct PixelError {
+    /// Mean luminance, variance of the mean and squared bias of a pixel.
+    struct Fit {
         double mean, variance, bias2;
     };
+    using PixelError = Fit;
+
     double weightOf(int64_t iteration) const;
     bool errorAvailable() const;
-    PixelError pixelError(size_t pixel) const;
+    Fit fit(const Bucket* buckets) const;
+    std::vector<PixelError> pixelErrors() const;
 
     int width_, height_;
     int64_t iterations_ = 0;

@@ -21,11 +21,14 @@ inline double radiusSquaredFactor(int64_t i, double alpha) {
     return std::exp(::lgamma_r(n + alpha, &sign) - ::lgamma_r(1 + alpha, &sign) - ::lgamma_r(n + 1, &sign));
 }
 
-/// The error estimate's model of an iteration's bias (FilmAccumulator): the
-/// first-order bias of a 2D kernel grows as r^2, so iteration i (0-based) weighs
-/// r_{i+1}^2 / r_1^2.
+/// The error estimate's model of an iteration's bias (FilmAccumulator): beta *
+/// r_i / r_1. A kernel estimate's bias is second order in r where the light is
+/// smooth but first order at its discontinuities (shadow edges, a light's
+/// rim), and the first-order model is the one that does not promise accuracy
+/// the image lacks: measured, it follows the true error of the Cornell box and
+/// the fog box within 0.9-1.4 of it (docs/method.md).
 inline std::function<double(int64_t)> radiusBiasWeight(double alpha) {
-    return [alpha](int64_t i) { return radiusSquaredFactor(i + 1, alpha); };
+    return [alpha](int64_t i) { return std::sqrt(radiusSquaredFactor(i + 1, alpha)); };
 }
 
 }  // namespace spbpm

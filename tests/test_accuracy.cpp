@@ -1,0 +1,101 @@
+// The render's own error estimate against the true error, measured with the
+// Mitsuba references (box-filtered down to the test film, which also divides
+// their own noise by the 16 pixels each test pixel averages): it must stay
+// within [0.7, 1.4] of the truth over the whole run, for SPBPM (whose photon
+// estimate is biased while the radii are large) and for the path tracer; and a
+// render told to stop at an accuracy target must have reached it.
+#include <catch2/catch.hpp>
+#include <tbb/global_control.h>
+#include <cmath>
+#include "integrators/render_loop.h"
+#include "output/accuracy.h"
+#include "output/exr.h"
+#include "render_check.h"
+
+using namespace spbpm;
+
+namespace {
+
+/// The reference image averaged over factor x factor blocks.
+FloatImage downsampled(const FloatImage& image, int factor) {
+    FloatImage out(image.width / factor, image.height / factor);
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+            RgbSum sum;
+            for (int dy = 0; dy < factor; ++dy)
+                for (int dx = 0; dx < factor; ++dx) sum.add(image.at(x * factor + dx, y * factor + dy));
+            out.pixels[size_t(y) * out.width + x] = sum.scaled(1.0 / (factor * factor));
+        }
+    return out;
+}
+
+FloatImage reference(const std::string& name, int size) {
+    FloatImage full = readExr(std::string(SPBPM_SOURCE_DIR) + "/tests/references/" + name + ".exr");
+    return downsampled(full, full.width / size);
+}
+
+/// Renders `iterations` iterations in phases of `phase` and checks, at the end
+/// of every phase after the first tenth of the run (and once the estimate
+/// exists), that the estimated error is within [0.7, 1.4] of the true error
+/// against the reference.
+void checkEstimateTracksTruth(const Scene& scene, const RenderSettings& settings, const FloatImage& ref,
+                              int iterations, int phase) {
+    const int threads = settings.resolvedThreads();
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+    auto integrator = makeIntegrator(scene, settings, threads);
+    FilmAccumulator film = makeFilm(scene, settings);
+    RayCounts counts;
+    TimeSplit time;
+    while (film.iterations() < iterations) {
+        integrator->render(film.iterations(), phase, film, counts, time);
+        const double estimated = film.estimatedError(), truth = relativeRmsError(film.image(), ref);
+        INFO(settings.integrator << " after " << film.iterations() << " iterations: estimated " << estimated
+                                 << ", true " << truth);
+        if (film.iterations() >= iterations / 10 && std::isfinite(estimated)) {
+            CHECK(estimated >= 0.7 * truth);
+            CHECK(estimated <= 1.4 * truth);
+        }
+    }
+}
+
+}  // namespace
+
+TEST_CASE("accuracy: the estimate follows the true error on the Cornell box, for SPBPM and the path tracer",
+          "[accuracy]") {
+    // 128 x 128 for SPBPM: its bias is fitted on 8 x 8 tiles, and a smaller
+    // film has too few of them for a steady estimate.
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 128);
+    const FloatImage ref = reference("cornell-box", 128);
+    RenderSettings s = scene->settings;
+    checkEstimateTracksTruth(*scene, s, ref, 320, 16);
+
+    auto small = test::loadProjectScene("scenes/cornell-box/scene.yaml", 64);
+    RenderSettings pt = small->settings;
+    pt.integrator = "pt";
+    checkEstimateTracksTruth(*small, pt, reference("cornell-box", 64), 320, 16);
+}
+
+TEST_CASE("accuracy: the estimate follows the true error in the fog box", "[accuracy][media]") {
+    const int size = 64;
+    auto scene = test::loadProjectScene("scenes/fog-box/scene.yaml", size);
+    checkEstimateTracksTruth(*scene, scene->settings, reference("fog-box", size), 160, 16);
+}
+
+TEST_CASE("accuracy: a render stops once the estimate meets the target, and has met it", "[accuracy]") {
+    const int size = 128;
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", size);
+    const FloatImage ref = reference("cornell-box", size);
+    for (double target : {0.08, 0.04}) {
+        RenderSettings s = scene->settings;
+        s.accuracy = target;
+        s.timeLimit = 120;
+        FilmAccumulator film = makeFilm(*scene, s);
+        RenderStats stats = renderProgressively(*scene, s, film);
+        const double truth = relativeRmsError(film.image(), ref);
+        INFO("target " << target << ": stopped after " << stats.iterations << " iterations, estimated "
+                       << stats.estimatedError << ", true " << truth);
+        CHECK(stats.stopReason == "accuracy");
+        CHECK(stats.estimatedError <= target);
+        CHECK(truth <= 1.2 * target);
+    }
+}
