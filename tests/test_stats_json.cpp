@@ -12,7 +12,7 @@ using namespace spbpm;
 TEST_CASE("OUT.json has the spec's fields and the convergence history", "[output]") {
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32);
     RenderSettings settings = scene->settings;
-    settings.iterations = 40;
+    settings.iterations = 80;  // the error estimate exists from 64 on
     settings.method = "sync";  // a fixed count of forward rays per iteration
     FilmAccumulator film = makeFilm(*scene, settings);
     RenderStats stats = renderProgressively(*scene, settings, film);
@@ -20,15 +20,15 @@ TEST_CASE("OUT.json has the spec's fields and the convergence history", "[output
     for (const char* key : {"seconds", "iterations", "forward_rays", "backward_paths", "estimated_error", "method",
                             "threads", "stop_reason", "history"})
         CHECK(j.contains(key));
-    CHECK(j["iterations"] == 40);
+    CHECK(j["iterations"] == 80);
     CHECK(j["stop_reason"] == "iterations");
-    CHECK(j["forward_rays"].get<uint64_t>() == 40 * uint64_t(std::ceil(settings.forwardRaysPerPixel * 32 * 32)));
-    CHECK(j["backward_paths"] == 40 * 32 * 32);
+    CHECK(j["forward_rays"].get<uint64_t>() == 80 * uint64_t(std::ceil(settings.forwardRaysPerPixel * 32 * 32)));
+    CHECK(j["backward_paths"] == 80 * 32 * 32);
     CHECK(j["estimated_error"].is_number());
     // the last history point is the end of the render; all are in order
     const auto& h = j["history"];
     REQUIRE(!h.empty());
-    CHECK(h.back()["iterations"] == 40);
+    CHECK(h.back()["iterations"] == 80);
     for (size_t i = 1; i < h.size(); ++i) {
         CHECK(h[i]["seconds"].get<double>() >= h[i - 1]["seconds"].get<double>());
         CHECK(h[i]["iterations"].get<int64_t>() >= h[i - 1]["iterations"].get<int64_t>());
