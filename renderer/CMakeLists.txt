@@ -41,6 +41,7 @@ add_library(spbpm_renderer STATIC
   parallel/pixel_masks.cpp
   output/accuracy.cpp
   output/atomic_file.cpp
+  output/cost_curve.cpp
   output/exr.cpp
   output/png.cpp
   output/stats_json.cpp

@@ -20,6 +20,7 @@ add_executable(spbpm_tests
   test_density_grid.cpp
   test_parallel.cpp
   test_accuracy.cpp
+  test_cost_curve.cpp
 )
 target_link_libraries(spbpm_tests PRIVATE spbpm_test_main spbpm_renderer Catch2::Catch2
   OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO)

@@ -5,9 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include "integrators/render_loop.h"
 #include "output/accuracy.h"
+#include "output/cost_curve.h"
+#include "output/atomic_file.h"
 #include "output/exr.h"
 #include "output/png.h"
 #include "output/stats_json.h"
@@ -45,15 +48,19 @@ std::string si(double v) {
     return buf;
 }
 
-/// The one-line progress display, redrawn in place on a terminal.
-void showProgress(const RenderStats& s) {
+/// The one-line progress display, redrawn in place on a terminal; with an
+/// accuracy target, the time left to it by the fitted cost curve.
+void showProgress(const RenderStats& s, std::optional<double> target) {
     double t = std::max(s.seconds, 1e-9);
-    char error[32] = "-";
+    char error[32] = "-", left[48] = "";
     if (std::isfinite(s.estimatedError) && s.estimatedError > 0)
         std::snprintf(error, sizeof error, "%.2f%%", 100 * s.estimatedError);
-    std::fprintf(stderr, "\r%s  it %lld  %.1fs  %s rays/s (%s fwd/s)  err %s   ", s.integrator.c_str(),
+    if (auto curve = target ? fitCostCurve(s.history) : std::nullopt)
+        std::snprintf(left, sizeof left, "  ~%.0fs left to %.2f%%",
+                      std::max(0.0, curve->secondsFor(*target) - s.seconds), 100 * *target);
+    std::fprintf(stderr, "\r%s  it %lld  %.1fs  %s rays/s (%s fwd/s)  err %s%s   ", s.integrator.c_str(),
                  (long long)s.iterations, s.seconds, si(double(s.counts.totalRays()) / t).c_str(),
-                 si(double(s.counts.forwardRays) / t).c_str(), error);
+                 si(double(s.counts.forwardRays) / t).c_str(), error, left);
     std::fflush(stderr);
 }
 
@@ -72,7 +79,13 @@ void prepareOutput(const std::string& output) {
     throw std::runtime_error("cannot write to the output folder '" + folder.string() + "'");
 }
 
-int runRender(const RenderOptions& o) {
+struct RenderResult {
+    RenderStats stats;
+    std::optional<double> target;  // the accuracy asked for
+};
+
+/// Renders as `spbpm render` does and writes OUT.exr, OUT.png and OUT.json.
+RenderResult renderScene(const RenderOptions& o) {
     prepareOutput(o.output);
     auto scene = Scene::load(o.scene);
     RenderSettings settings = scene->settings;
@@ -96,8 +109,9 @@ int runRender(const RenderOptions& o) {
         throw std::runtime_error("--reference '" + o.reference + "' is " + std::to_string(reference->width) + "x" +
                                  std::to_string(reference->height) + ", the film " + std::to_string(scene->film.width) +
                                  "x" + std::to_string(scene->film.height));
-    RenderStats stats = renderProgressively(*scene, settings, film, terminal ? ProgressCallback(showProgress) : nullptr,
-                                            reference ? &*reference : nullptr);
+    ProgressCallback progress;
+    if (terminal) progress = [&](const RenderStats& s) { showProgress(s, settings.accuracy); };
+    RenderStats stats = renderProgressively(*scene, settings, film, progress, reference ? &*reference : nullptr);
     if (terminal) std::fprintf(stderr, "\n");
 
     FloatImage image = film.image();
@@ -109,6 +123,35 @@ int runRender(const RenderOptions& o) {
     if (stats.counts.rejectedSamples > 0)
         std::fprintf(stderr, "spbpm: %llu samples were NaN or infinite and were left out\n",
                      (unsigned long long)stats.counts.rejectedSamples);
+    return {stats, settings.accuracy};
+}
+
+int runRender(const RenderOptions& o) {
+    renderScene(o);
+    return 0;
+}
+
+/// `spbpm cost`: renders, fits the error against time, prints what each
+/// accuracy took (measured) or would take (extrapolated), and plots the curve
+/// to OUT.cost.svg.
+int runCost(const RenderOptions& o) {
+    const RenderResult r = renderScene(o);
+    const auto curve = fitCostCurve(r.stats.history);
+    const auto table = costTable(r.stats.history, curve, {0.10, 0.05, 0.02, 0.01, 0.005});
+    if (curve) std::printf("fit: error = %.4g * t^-%.3f (t in seconds)\n", curve->c, curve->b);
+    else std::printf("fit: not enough history for a fit (render longer)\n");
+    std::printf("%-9s %12s\n", "accuracy", "seconds");
+    for (const CostRow& row : table) {
+        if (!row.known) std::printf("%8.1f%% %12s\n", 100 * row.accuracy, "-");
+        else std::printf("%8.1f%% %12.1f%s\n", 100 * row.accuracy, row.seconds, row.measured ? "" : "  (from the fit)");
+    }
+    const std::string plot = withExtension(o.output, ".cost.svg"), svg = costPlotSvg(r.stats.history, curve, table, r.target);
+    writeFileAtomically(plot, [&](const std::string& tmp) {
+        std::ofstream out(tmp);
+        out << svg;
+        if (!out.flush()) throw std::runtime_error("cannot write '" + plot + "'");
+    });
+    std::printf("plot: %s\n", plot.c_str());
     return 0;
 }
 
@@ -130,29 +173,32 @@ int main(int argc, char** argv) {
 
     RenderOptions r;
     CLI::App* render = app.add_subcommand("render", "Render a scene to OUT.exr, OUT.png and OUT.json");
-    render->add_option("scene", r.scene, "Scene file (YAML)")->required();
-    render->add_option("-o,--output", r.output, "Output EXR path")->required();
-    render->add_option("--time-limit", r.timeLimit, "Seconds; stop then whatever the accuracy")
-        ->check(CLI::Range(0.0, 1e9));
-    render->add_option("--accuracy", r.accuracy, "Stop once the estimated relative error is at or below this")
-        ->check(CLI::Range(1e-6, 10.0));
-    render->add_option("--iterations", r.iterations, "Stop after this many iterations")->check(CLI::PositiveNumber);
-    render->add_option("--threads", r.threads, "Threads (0 = every core)")->check(CLI::Range(0, 4096));
-    render->add_option("--method", r.method, "Parallelization: sync | async | semisync")
-        ->check(CLI::IsMember({"sync", "async", "semisync"}));
-    render->add_option("--groups", r.groups, "semisync: synchronous groups (0 = one per thread)")
-        ->check(CLI::Range(0, 1024));
-    render->add_option("--map-sharing", r.mapSharing, "semisync: paper | overlapped (maps stay open through the next backward paths)")
-        ->check(CLI::IsMember({"paper", "overlapped"}));
-    render->add_option("--photon-budget", r.photonBudget,
-                       "Most backward photons held at once, all maps together (0 = one per pixel)");
-    render->add_option("--integrator", r.integrator, "spbpm (default) | pt (plain path tracer)")
-        ->check(CLI::IsMember({"spbpm", "pt"}));
-    render->add_option("--seed", r.seed, "Random seed");
-    render->add_option("--max-depth", r.maxDepth, "Longest path, in segments")->check(CLI::Range(1, 65535));
-    render->add_option("--reference", r.reference,
-                       "A reference EXR: the history then records the true error against it too");
-    render->add_flag("-q,--quiet", r.quiet, "No progress line");
+    CLI::App* cost = app.add_subcommand("cost", "Render, then tabulate and plot what each accuracy costs in time");
+    for (CLI::App* cmd : {render, cost}) {
+        cmd->add_option("scene", r.scene, "Scene file (YAML)")->required();
+        cmd->add_option("-o,--output", r.output, "Output EXR path")->required();
+        cmd->add_option("--time-limit", r.timeLimit, "Seconds; stop then whatever the accuracy")
+            ->check(CLI::Range(0.0, 1e9));
+        cmd->add_option("--accuracy", r.accuracy, "Stop once the estimated relative error is at or below this")
+            ->check(CLI::Range(1e-6, 10.0));
+        cmd->add_option("--iterations", r.iterations, "Stop after this many iterations")->check(CLI::PositiveNumber);
+        cmd->add_option("--threads", r.threads, "Threads (0 = every core)")->check(CLI::Range(0, 4096));
+        cmd->add_option("--method", r.method, "Parallelization: sync | async | semisync")
+            ->check(CLI::IsMember({"sync", "async", "semisync"}));
+        cmd->add_option("--groups", r.groups, "semisync: synchronous groups (0 = one per thread)")
+            ->check(CLI::Range(0, 1024));
+        cmd->add_option("--map-sharing", r.mapSharing, "semisync: paper | overlapped (maps stay open through the next backward paths)")
+            ->check(CLI::IsMember({"paper", "overlapped"}));
+        cmd->add_option("--photon-budget", r.photonBudget,
+                           "Most backward photons held at once, all maps together (0 = one per pixel)");
+        cmd->add_option("--integrator", r.integrator, "spbpm (default) | pt (plain path tracer)")
+            ->check(CLI::IsMember({"spbpm", "pt"}));
+        cmd->add_option("--seed", r.seed, "Random seed");
+        cmd->add_option("--max-depth", r.maxDepth, "Longest path, in segments")->check(CLI::Range(1, 65535));
+        cmd->add_option("--reference", r.reference,
+                           "A reference EXR: the history then records the true error against it too");
+        cmd->add_flag("-q,--quiet", r.quiet, "No progress line");
+    }
 
     std::string image, reference;
     CLI::App* compare = app.add_subcommand("compare", "Accuracy metric of an image against a reference");
@@ -168,6 +214,7 @@ int main(int argc, char** argv) {
     }
     try {
         if (*render) return runRender(r);
+        if (*cost) return runCost(r);
         return runCompare(image, reference);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "spbpm: %s\n", e.what());
