@@ -71,8 +71,8 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
         }
         return stats.estimatedError;
     };
+    const int64_t perRound = integrator->iterationsPerRound();
     while (true) {
-        const int64_t perRound = integrator->iterationsPerRound();
         const int64_t count = phaseLength(settings, stats, perRound, secondsPerIteration);
         if (count > 0) {
             Timer phaseClock;

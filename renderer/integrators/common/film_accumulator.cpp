@@ -1,22 +1,29 @@
 #include "integrators/common/film_accumulator.h"
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include "output/accuracy.h"
 
 namespace spbpm {
 
+namespace {
+
+std::atomic<uint64_t> nextFilmId{1};
+
+}  // namespace
+
 FilmAccumulator::FilmAccumulator(int width, int height, BiasWeight biasWeight)
-    : width_(width), height_(height), biasWeight_(std::move(biasWeight)), sum_(size_t(width) * height),
+    : id_(nextFilmId.fetch_add(1, std::memory_order_relaxed)), width_(width), height_(height), biasWeight_(std::move(biasWeight)), sum_(size_t(width) * height),
       buckets_(size_t(width) * height * kBuckets) {}
 
 /// w_i, computed once per thread and iteration: every pixel of an iteration has the same.
 double FilmAccumulator::weightOf(int64_t iteration) const {
     if (!biasWeight_) return 0;
-    thread_local const FilmAccumulator* film = nullptr;
+    thread_local uint64_t film = 0;
     thread_local int64_t cached = -1;
     thread_local double w = 0;
-    if (film != this || cached != iteration) {
-        film = this;
+    if (film != id_ || cached != iteration) {
+        film = id_;
         cached = iteration;
         w = biasWeight_(iteration);
     }
@@ -78,7 +85,8 @@ bool FilmAccumulator::errorAvailable() const { return iterations_ >= kMinIterati
 ///   moved to the common wbar along the fitted slope:
 ///     c_b = Ybar_b - beta (wbar_b - wbar),  var = sum_b (c_b - c)^2 / (B (B - 1)).
 /// Unbiased estimators have w = 0: no slope, and the bias term is 0.
-FilmAccumulator::Fit FilmAccumulator::fit(const Bucket* buckets) const {
+FilmAccumulator::PixelError FilmAccumulator::pixelError(size_t pixel) const {
+    const Bucket* buckets = &buckets_[pixel * kBuckets];
     constexpr double B = kBuckets;
     double n = 0, wSum = 0, ySum = 0;
     for (int b = 0; b < kBuckets; ++b) {
@@ -107,7 +115,7 @@ FilmAccumulator::Fit FilmAccumulator::fit(const Bucket* buckets) const {
 
 std::vector<FilmAccumulator::PixelError> FilmAccumulator::pixelErrors() const {
     std::vector<PixelError> out(sum_.size());
-    for (size_t p = 0; p < out.size(); ++p) out[p] = fit(&buckets_[p * kBuckets]);
+    for (size_t p = 0; p < out.size(); ++p) out[p] = pixelError(p);
     return out;
 }
 

@@ -60,16 +60,16 @@ private:
         double n = 0, w = 0, w2 = 0;  // iterations, sum w_i, sum w_i^2
     };
     /// Mean luminance, variance of the mean and squared bias of a pixel.
-    struct Fit {
+    struct PixelError {
         double mean, variance, bias2;
     };
-    using PixelError = Fit;
 
     double weightOf(int64_t iteration) const;
     bool errorAvailable() const;
-    Fit fit(const Bucket* buckets) const;
+    PixelError pixelError(size_t pixel) const;
     std::vector<PixelError> pixelErrors() const;
 
+    uint64_t id_;  // tells films apart in weightOf's per-thread cache (an address may be reused)
     int width_, height_;
     int64_t iterations_ = 0;
     BiasWeight biasWeight_;

@@ -96,7 +96,6 @@ void SynchronousGroup::finishPhase(FilmAccumulator& film) {
 /// again and again; there a group stops using other maps after its quota.)
 void SynchronousGroup::helpOthers(const std::atomic<int>& working) {
     if (!overlapped_) return;
-    const int maxDepth = settings_.maxDepth;
     arena_.execute([&] {
         forwardStep([&] {
             while (working.load(std::memory_order_acquire) > 0) {
@@ -108,10 +107,8 @@ void SynchronousGroup::helpOthers(const std::atomic<int>& working) {
                                       sharing_->acquireOpen(id_, w.held);
                                       if (w.held.empty()) return std::this_thread::yield();
                                       traceBlock(lastIndex_, r.begin(), r.end(), w);
-                                      for (int s : w.held) allMaps_[size_t(s)]->process(w.batch, maxDepth, w.counts, w.deposits);
-                                      w.counts.sharedProcessings += w.held.size() * w.batch.rays;
                                       w.counts.helpRays += w.batch.rays;
-                                      sharing_->releaseAll(w.held);
+                                      processHeldAndRelease(w);
                                   });
             }
         });
@@ -140,9 +137,7 @@ void SynchronousGroup::traceQuota(int64_t index, uint64_t first, uint64_t quota,
                               if (sharing_) sharing_->acquireOpen(id_, w.held);
                               traceBlock(index, r.begin(), r.end(), w);
                               own.process(w.batch, maxDepth, w.counts, w.deposits);
-                              for (int s : w.held) allMaps_[size_t(s)]->process(w.batch, maxDepth, w.counts, w.deposits);
-                              w.counts.sharedProcessings += w.held.size() * w.batch.rays;
-                              if (sharing_) sharing_->releaseAll(w.held);
+                              if (sharing_) processHeldAndRelease(w);
                           });
     });
 }
@@ -168,6 +163,14 @@ uint64_t SynchronousGroup::closeMaps(int64_t index, uint64_t next, int buffer) {
         }
     });
     return next;
+}
+
+/// Processes the worker's batch against the other groups' maps it holds, then
+/// releases them.
+void SynchronousGroup::processHeldAndRelease(ForwardWorker& w) {
+    for (int s : w.held) allMaps_[size_t(s)]->process(w.batch, settings_.maxDepth, w.counts, w.deposits);
+    w.counts.sharedProcessings += w.held.size() * w.batch.rays;
+    sharing_->releaseAll(w.held);
 }
 
 void SynchronousGroup::traceBlock(int64_t index, uint64_t begin, uint64_t end, ForwardWorker& w) const {

@@ -88,6 +88,7 @@ private:
     void traceQuota(int64_t index, uint64_t first, uint64_t quota, int buffer);
     uint64_t closeMaps(int64_t index, uint64_t next, int buffer);
     void traceBlock(int64_t index, uint64_t begin, uint64_t end, ForwardWorker& worker) const;
+    void processHeldAndRelease(ForwardWorker& worker);
     template <typename Step>
     void forwardStep(Step&& step);
     uint64_t closeAndFormImage(OpenChunk& chunk, int64_t index, uint64_t next, FilmAccumulator& film);
