@@ -43,6 +43,7 @@ set(SPBPM_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/configs")
 
 add_subdirectory(renderer)
 add_subdirectory(media)
+add_subdirectory(jobs)
 add_subdirectory(bench)
 
 include(CTest)

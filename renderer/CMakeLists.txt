@@ -41,9 +41,12 @@ add_library(spbpm_renderer STATIC
   parallel/pixel_masks.cpp
   output/accuracy.cpp
   output/atomic_file.cpp
+  output/checkpoint.cpp
+  output/render_outputs.cpp
   output/cost_curve.cpp
   output/exr.cpp
   output/png.cpp
+  output/progress_line.cpp
   output/stats_json.cpp
 )
 target_include_directories(spbpm_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -52,5 +55,6 @@ target_link_libraries(spbpm_renderer
   PUBLIC spbpm_core spbpm_media embree TBB::tbb Threads::Threads
   PRIVATE tinyobjloader::tinyobjloader OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json)
 
+# The command also runs batches: spbpm_jobs (in jobs/) builds on this library.
 add_executable(spbpm app/main.cpp)
-target_link_libraries(spbpm PRIVATE spbpm_renderer CLI11::CLI11)
+target_link_libraries(spbpm PRIVATE spbpm_renderer spbpm_jobs CLI11::CLI11)

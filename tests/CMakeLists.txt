@@ -21,9 +21,13 @@ add_executable(spbpm_tests
   test_parallel.cpp
   test_accuracy.cpp
   test_cost_curve.cpp
+  test_batch.cpp
 )
-target_link_libraries(spbpm_tests PRIVATE spbpm_test_main spbpm_renderer Catch2::Catch2
+target_link_libraries(spbpm_tests PRIVATE spbpm_test_main spbpm_renderer spbpm_jobs Catch2::Catch2
+  nlohmann_json::nlohmann_json
   OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO)
 target_compile_definitions(spbpm_tests PRIVATE
-  SPBPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  SPBPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPBPM_BINARY="$<TARGET_FILE:spbpm>")
+# The batch tests run the spbpm command itself.
+add_dependencies(spbpm_tests spbpm)
 catch_discover_tests(spbpm_tests)

@@ -23,34 +23,17 @@
 #include "output/accuracy.h"
 #include "output/atomic_file.h"
 #include "output/exr.h"
+#include "temp_dir.h"
 #include "output/png.h"
 
 using namespace spbpm;
 namespace fs = std::filesystem;
 namespace OCIO = OCIO_NAMESPACE;
+using spbpm::test::TempDir;
 
 namespace {
 
 const std::string kOcioConfig = std::string(SPBPM_CONFIG_DIR) + "/ocio/config.ocio";
-
-// A fresh empty folder, removed with everything in it at scope exit.
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        static int counter = 0;
-        path = fs::temp_directory_path() /
-               ("spbpm-test-output-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempDir() { fs::remove_all(path); }
-    std::string file(const std::string& name) const { return (path / name).string(); }
-    std::vector<std::string> entries() const {
-        std::vector<std::string> names;
-        for (const auto& e : fs::directory_iterator(path)) names.push_back(e.path().filename().string());
-        return names;
-    }
-};
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 

@@ -8,12 +8,13 @@
 #include <fstream>
 #include <iostream>
 #include "integrators/render_loop.h"
+#include "jobs/batch.h"
 #include "output/accuracy.h"
 #include "output/cost_curve.h"
 #include "output/atomic_file.h"
 #include "output/exr.h"
-#include "output/png.h"
-#include "output/stats_json.h"
+#include "output/progress_line.h"
+#include "output/render_outputs.h"
 #include "scene/scene.h"
 
 namespace spbpm {
@@ -30,53 +31,10 @@ struct RenderOptions {
     bool quiet = false;
 };
 
-std::string ocioConfig() {
-    const char* dir = std::getenv("SPBPM_CONFIG_DIR");
-    return std::string(dir ? dir : SPBPM_CONFIG_DIR) + "/ocio/config.ocio";
-}
-
-std::string withExtension(const std::string& path, const std::string& ext) {
-    return std::filesystem::path(path).replace_extension(ext).string();
-}
-
-std::string si(double v) {
-    char buf[32];
-    if (v >= 1e9) std::snprintf(buf, sizeof buf, "%.2fG", v / 1e9);
-    else if (v >= 1e6) std::snprintf(buf, sizeof buf, "%.2fM", v / 1e6);
-    else if (v >= 1e3) std::snprintf(buf, sizeof buf, "%.1fk", v / 1e3);
-    else std::snprintf(buf, sizeof buf, "%.0f", v);
-    return buf;
-}
-
-/// The one-line progress display, redrawn in place on a terminal; with an
-/// accuracy target, the time left to it by the fitted cost curve.
+/// The progress line, redrawn in place on a terminal.
 void showProgress(const RenderStats& s, std::optional<double> target) {
-    double t = std::max(s.seconds, 1e-9);
-    char error[32] = "-", left[48] = "";
-    if (std::isfinite(s.estimatedError) && s.estimatedError > 0)
-        std::snprintf(error, sizeof error, "%.2f%%", 100 * s.estimatedError);
-    if (auto curve = target ? fitCostCurve(s.history) : std::nullopt)
-        std::snprintf(left, sizeof left, "  ~%.0fs left to %.2f%%",
-                      std::max(0.0, curve->secondsFor(*target) - s.seconds), 100 * *target);
-    std::fprintf(stderr, "\r%s  it %lld  %.1fs  %s rays/s (%s fwd/s)  err %s%s   ", s.integrator.c_str(),
-                 (long long)s.iterations, s.seconds, si(double(s.counts.totalRays()) / t).c_str(),
-                 si(double(s.counts.forwardRays) / t).c_str(), error, left);
+    std::fprintf(stderr, "\r%s   ", progressLine(s, target).c_str());
     std::fflush(stderr);
-}
-
-/// Makes the output's folder and checks it can be written to, before any time is
-/// spent rendering: a render must not be lost to a typo in -o.
-void prepareOutput(const std::string& output) {
-    std::filesystem::path folder = std::filesystem::absolute(output).parent_path();
-    std::error_code ec;
-    std::filesystem::create_directories(folder, ec);
-    std::string probe = (folder / (".spbpm-write-test." + std::to_string(getpid()))).string();
-    if (FILE* f = std::fopen(probe.c_str(), "w")) {
-        std::fclose(f);
-        std::remove(probe.c_str());
-        return;
-    }
-    throw std::runtime_error("cannot write to the output folder '" + folder.string() + "'");
 }
 
 struct RenderResult {
@@ -86,7 +44,7 @@ struct RenderResult {
 
 /// Renders as `spbpm render` does and writes OUT.exr, OUT.png and OUT.json.
 RenderResult renderScene(const RenderOptions& o) {
-    prepareOutput(o.output);
+    prepareOutputFolder(o.output);
     auto scene = Scene::load(o.scene);
     RenderSettings settings = scene->settings;
     if (o.timeLimit) settings.timeLimit = *o.timeLimit;
@@ -109,17 +67,13 @@ RenderResult renderScene(const RenderOptions& o) {
         throw std::runtime_error("--reference '" + o.reference + "' is " + std::to_string(reference->width) + "x" +
                                  std::to_string(reference->height) + ", the film " + std::to_string(scene->film.width) +
                                  "x" + std::to_string(scene->film.height));
-    ProgressCallback progress;
-    if (terminal) progress = [&](const RenderStats& s) { showProgress(s, settings.accuracy); };
-    RenderStats stats = renderProgressively(*scene, settings, film, progress, reference ? &*reference : nullptr);
+    RenderHooks hooks;
+    if (terminal) hooks.progress = [&](const RenderStats& s) { showProgress(s, settings.accuracy); };
+    hooks.reference = reference ? &*reference : nullptr;
+    RenderStats stats = renderProgressively(*scene, settings, film, hooks);
     if (terminal) std::fprintf(stderr, "\n");
 
-    FloatImage image = film.image();
-    std::vector<NamedChannel> layers;
-    if (std::isfinite(stats.estimatedError)) layers.push_back({"error.Y", film.errorImage()});
-    writeExr(o.output, image, layers);
-    writePng(withExtension(o.output, ".png"), image, ocioConfig());
-    writeStatsJson(withExtension(o.output, ".json"), stats, o.scene);
+    writeRenderOutputs(o.output, film, stats, o.scene);
     if (stats.counts.rejectedSamples > 0)
         std::fprintf(stderr, "spbpm: %llu samples were NaN or infinite and were left out\n",
                      (unsigned long long)stats.counts.rejectedSamples);
@@ -146,11 +100,7 @@ int runCost(const RenderOptions& o) {
         else std::printf("%8.1f%% %12.1f%s\n", 100 * row.accuracy, row.seconds, row.measured ? "" : "  (from the fit)");
     }
     const std::string plot = withExtension(o.output, ".cost.svg"), svg = costPlotSvg(r.stats.history, curve, table, r.target);
-    writeFileAtomically(plot, [&](const std::string& tmp) {
-        std::ofstream out(tmp);
-        out << svg;
-        if (!out.flush()) throw std::runtime_error("cannot write '" + plot + "'");
-    });
+    writeTextFileAtomically(plot, svg);
     std::printf("plot: %s\n", plot.c_str());
     return 0;
 }
@@ -200,6 +150,15 @@ int main(int argc, char** argv) {
         cmd->add_flag("-q,--quiet", r.quiet, "No progress line");
     }
 
+    std::string queueFile;
+    BatchOptions batchOptions;
+    CLI::App* batch = app.add_subcommand("batch", "Render a queue of scenes, each to its target, resumably; see docs/scene-format.md");
+    batch->add_option("queue", queueFile, "Queue file (YAML)");
+    batch->add_flag("--dry-run", batchOptions.dryRun, "Show the plan and predicted times; render nothing");
+    batch->add_flag("--check", batchOptions.check, "Compare each job that names a reference with it; fail on a regression");
+    CLI::App* batchStatus = batch->add_subcommand("status", "A table of the queue's jobs: state, accuracy, time used and left");
+    batchStatus->add_option("queue", queueFile, "Queue file (YAML)")->required();
+
     std::string image, reference;
     CLI::App* compare = app.add_subcommand("compare", "Accuracy metric of an image against a reference");
     compare->add_option("image", image)->required();
@@ -215,6 +174,11 @@ int main(int argc, char** argv) {
     try {
         if (*render) return runRender(r);
         if (*cost) return runCost(r);
+        if (*batchStatus) return printBatchStatus(queueFile);
+        if (*batch) {
+            if (queueFile.empty()) throw std::runtime_error("batch: a queue file is required");
+            return runBatch(queueFile, batchOptions);
+        }
         return runCompare(image, reference);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "spbpm: %s\n", e.what());

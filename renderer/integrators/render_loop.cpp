@@ -49,18 +49,24 @@ FilmAccumulator makeFilm(const Scene& scene, const RenderSettings& settings) {
 }
 
 RenderStats renderProgressively(const Scene& scene, const RenderSettings& settings, FilmAccumulator& film,
-                                const ProgressCallback& progress, const FloatImage* reference) {
+                                const RenderHooks& hooks, RenderStats resumed) {
     const int threads = settings.resolvedThreads();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     auto integrator = makeIntegrator(scene, settings, threads);
+    const ProgressCallback& progress = hooks.progress;
+    const FloatImage* reference = hooks.reference;
 
-    RenderStats stats;
+    RenderStats stats = std::move(resumed);
     stats.integrator = settings.integrator;
     stats.method = settings.method;
     stats.threads = threads;
     stats.layout = integrator->layout();
+    stats.stopReason.clear();
+    stats.iterations = film.iterations();
+    const double secondsBefore = stats.seconds;
     Timer clock;
-    double secondsPerIteration = 0, lastReport = 0, lastErrorCheck = 0, lastHistory = 0;
+    double secondsPerIteration = 0, lastReport = secondsBefore, lastErrorCheck = secondsBefore,
+           lastHistory = secondsBefore;
     // The error estimate reads the whole film: compute it at most once a phase,
     // for whichever of the stopping test, the history and the progress line asks.
     int64_t errorIteration = -1;
@@ -79,7 +85,8 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
             integrator->render(film.iterations(), count, film, stats.counts, stats.time);
             secondsPerIteration = phaseClock.seconds() / double(count);
             stats.iterations = film.iterations();
-            stats.seconds = clock.seconds();
+            stats.seconds = secondsBefore + clock.seconds();
+            if (hooks.phaseDone) hooks.phaseDone(stats, film);
         }
 
         bool checkError = settings.accuracy && stats.iterations >= FilmAccumulator::kMinIterationsForError &&
@@ -88,7 +95,9 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
             currentError();
             lastErrorCheck = stats.seconds;
         }
-        if (settings.iterations && stats.iterations >= *settings.iterations) {
+        if (hooks.interrupted && hooks.interrupted()) {
+            stats.stopReason = "interrupted";
+        } else if (settings.iterations && stats.iterations >= *settings.iterations) {
             stats.stopReason = "iterations";
         } else if (checkError && stats.estimatedError <= *settings.accuracy) {
             stats.stopReason = "accuracy";

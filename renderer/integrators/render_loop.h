@@ -11,13 +11,29 @@ namespace spbpm {
 /// Called about twice a second with the state so far.
 using ProgressCallback = std::function<void(const RenderStats&)>;
 
+/// What a caller may watch and steer while a render runs; every member is optional.
+struct RenderHooks {
+    ProgressCallback progress;
+    /// Polled after every phase (about a second): true stops the render, with
+    /// stop reason "interrupted" (a signal asked the render to stop).
+    std::function<bool()> interrupted;
+    /// Called after every phase with the state so far, while the film holds
+    /// whole iterations only: the moment to checkpoint.
+    std::function<void(const RenderStats&, const FilmAccumulator&)> phaseDone;
+    /// With a reference image, every history point also records the true error against it.
+    const FloatImage* reference = nullptr;
+};
+
 /// An empty film for the scene, whose error estimate models the bias of
 /// settings.integrator (none for the path tracer).
 FilmAccumulator makeFilm(const Scene& scene, const RenderSettings& settings);
 
-/// Renders scene with settings into film; returns what happened. With a
-/// reference image, every history point also records the true error against it.
+/// Renders scene with settings into film; returns what happened. To resume a
+/// render, pass the film and the stats of a checkpoint: the render goes on from
+/// film.iterations() (each iteration's random numbers and radius depend on its
+/// index only, so the resumed image is the one an uninterrupted run makes), and
+/// the time limit counts the seconds already spent.
 RenderStats renderProgressively(const Scene& scene, const RenderSettings& settings, FilmAccumulator& film,
-                                const ProgressCallback& progress = {}, const FloatImage* reference = nullptr);
+                                const RenderHooks& hooks = {}, RenderStats resumed = {});
 
 }  // namespace spbpm

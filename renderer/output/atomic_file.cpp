@@ -4,8 +4,11 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace spbpm {
@@ -39,6 +42,25 @@ void writeFileAtomically(const std::string& path,
         std::filesystem::remove(tmpPath, ignored);
         throw;
     }
+}
+
+std::optional<std::string> readFileText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return std::nullopt;
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+void writeTextFileAtomically(const std::string& path, const std::string& text) {
+    writeFileAtomically(path, [&](const std::string& tmp) {
+        std::FILE* f = std::fopen(tmp.c_str(), "wb");
+        if (!f) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+        const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+        const int writeErrno = errno;
+        if (std::fclose(f) != 0 || !written)
+            throw std::runtime_error("cannot write '" + path + "': " + std::strerror(written ? errno : writeErrno));
+    });
 }
 
 }  // namespace spbpm

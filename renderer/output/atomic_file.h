@@ -2,6 +2,7 @@
 // new one, never a partial write, even if the writer throws or the process dies.
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace spbpm {
@@ -11,5 +12,12 @@ namespace spbpm {
 /// temporary is removed, `path` is left untouched and the exception propagates.
 void writeFileAtomically(const std::string& path,
                          const std::function<void(const std::string& tmpPath)>& write);
+
+/// writeFileAtomically for a text (or any bytes): throws std::runtime_error
+/// naming path and the system's reason (a full disk, a file-size limit).
+void writeTextFileAtomically(const std::string& path, const std::string& text);
+
+/// The whole file as bytes; nullopt when it cannot be opened.
+std::optional<std::string> readFileText(const std::string& path);
 
 }  // namespace spbpm

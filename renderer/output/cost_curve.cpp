@@ -76,7 +76,7 @@ std::string costPlotSvg(const std::vector<HistoryPoint>& history, const std::opt
     auto X = [&](double t) { return L + (W - L - R) * std::log(t / t0) / std::log(t1 / t0); };
     auto Y = [&](double e) { return H - B - (H - T - B) * std::log(e / e0) / std::log(e1 / e0); };
 
-    std::string svg = format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" font-family=\"sans-serif\" font-size=\"12\">", W, H);
+    std::string svg = format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" viewBox=\"0 0 %g %g\" font-family=\"sans-serif\" font-size=\"12\">", W, H, W, H);
     svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>";
     svg += format("<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>", L, H - B, W - R, H - B);
     svg += format("<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>", L, T, L, H - B);

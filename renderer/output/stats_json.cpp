@@ -11,7 +11,48 @@ namespace {
 /// JSON has no infinity: an estimate not yet available is null.
 nlohmann::json errorValue(double e) { return std::isfinite(e) ? nlohmann::json(e) : nlohmann::json(); }
 
+double errorFrom(const nlohmann::json& j) { return j.is_null() ? INFINITY : j.get<double>(); }
+
 }  // namespace
+
+RenderStats statsFromJson(const std::string& text) {
+    try {
+        const nlohmann::json j = nlohmann::json::parse(text);
+        RenderStats s;
+        s.integrator = j.at("integrator");
+        s.method = j.at("method");
+        s.threads = j.at("threads");
+        s.seconds = j.at("seconds");
+        s.iterations = j.at("iterations");
+        s.estimatedError = errorFrom(j.at("estimated_error"));
+        s.stopReason = j.at("stop_reason");
+        const nlohmann::json &p = j.at("parallel"), &rays = j.at("rays"), &t = j.at("time_split");
+        s.layout = {p.at("groups"), p.at("threads_per_group"), p.at("photon_budget"), p.at("map_sharing")};
+        RayCounts& c = s.counts;
+        c.forwardRays = j.at("forward_rays");
+        c.backwardPaths = j.at("backward_paths");
+        c.backwardRays = rays.at("backward");
+        c.forwardSegments = rays.at("forward_segments");
+        c.deposits = j.at("deposits");
+        c.beamQueries = j.at("beam_queries");
+        c.volumeDeposits = j.at("volume_deposits");
+        c.rejectedSamples = j.at("rejected_samples");
+        c.sharedProcessings = p.at("shared_processings");
+        c.closeWaitRays = p.at("close_wait_rays");
+        c.helpRays = p.at("help_rays");
+        s.time = {t.at("backward"), t.at("map_build"), t.at("forward"), t.at("deposits"),
+                  t.at("volume_deposits"), t.at("image_forming"), t.at("waiting")};
+        for (const nlohmann::json& h : j.at("history")) {
+            HistoryPoint point{h.at("seconds"), h.at("iterations"), h.at("forward_rays"), h.at("backward_paths"),
+                               errorFrom(h.at("estimated_error"))};
+            if (h.contains("reference_error")) point.referenceError = errorFrom(h["reference_error"]);
+            s.history.push_back(point);
+        }
+        return s;
+    } catch (const nlohmann::json::exception& e) {
+        throw std::runtime_error(std::string("not a render record: ") + e.what());
+    }
+}
 
 std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
     const RayCounts& c = s.counts;
@@ -50,12 +91,7 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
 }
 
 void writeStatsJson(const std::string& path, const RenderStats& stats, const std::string& scenePath) {
-    std::string text = statsToJson(stats, scenePath);
-    writeFileAtomically(path, [&](const std::string& tmp) {
-        std::ofstream out(tmp);
-        out << text;
-        if (!out.flush()) throw std::runtime_error("cannot write '" + path + "'");
-    });
+    writeTextFileAtomically(path, statsToJson(stats, scenePath));
 }
 
 }  // namespace spbpm

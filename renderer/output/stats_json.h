@@ -7,6 +7,11 @@
 namespace spbpm {
 
 std::string statsToJson(const RenderStats& stats, const std::string& scenePath);
+/// Reads back what statsToJson wrote (for checkpoints, the batch's status and
+/// report): the counts, the time split, the history and the totals; an estimate
+/// written as null reads as infinite. Throws std::runtime_error for text that is
+/// not such a record.
+RenderStats statsFromJson(const std::string& text);
 void writeStatsJson(const std::string& path, const RenderStats& stats, const std::string& scenePath);
 
 }  // namespace spbpm

@@ -2,6 +2,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
 #include "output/accuracy.h"
 
 namespace spbpm {
@@ -62,6 +65,41 @@ void FilmAccumulator::clear() {
     std::fill(sum_.begin(), sum_.end(), RgbSum{});
     std::fill(buckets_.begin(), buckets_.end(), Bucket{});
     std::fill(std::begin(weights_), std::end(weights_), BucketWeights{});
+}
+
+namespace {
+
+template <typename T>
+void writeArray(std::ostream& out, const T* data, size_t count) {
+    out.write(reinterpret_cast<const char*>(data), std::streamsize(sizeof(T) * count));
+}
+
+template <typename T>
+void readArray(std::istream& in, T* data, size_t count) {
+    if (!in.read(reinterpret_cast<char*>(data), std::streamsize(sizeof(T) * count)))
+        throw std::runtime_error("the film's state is cut short");
+}
+
+}  // namespace
+
+void FilmAccumulator::write(std::ostream& out) const {
+    const int64_t header[3] = {width_, height_, iterations_};
+    writeArray(out, header, 3);
+    writeArray(out, weights_, kBuckets);
+    writeArray(out, sum_.data(), sum_.size());
+    writeArray(out, buckets_.data(), buckets_.size());
+}
+
+void FilmAccumulator::read(std::istream& in) {
+    int64_t header[3];
+    readArray(in, header, 3);
+    if (header[0] != width_ || header[1] != height_)
+        throw std::runtime_error("the film's state is " + std::to_string(header[0]) + "x" + std::to_string(header[1]) +
+                                 ", the film " + std::to_string(width_) + "x" + std::to_string(height_));
+    readArray(in, weights_, kBuckets);
+    readArray(in, sum_.data(), sum_.size());
+    readArray(in, buckets_.data(), buckets_.size());
+    iterations_ = header[2];
 }
 
 FloatImage FilmAccumulator::image() const {

@@ -11,6 +11,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <iosfwd>
 #include <vector>
 #include "core/rgb.h"
 #include "output/image.h"
@@ -37,6 +38,11 @@ public:
     void merge(const FilmAccumulator& other);
     /// Back to no sums and no iterations.
     void clear();
+    /// The whole state, for checkpoints: read() on a film of the same size and
+    /// bias weight restores exactly what write() saved. read() throws
+    /// std::runtime_error for a short stream or a film of another size.
+    void write(std::ostream& out) const;
+    void read(std::istream& in);
 
     int64_t iterations() const { return iterations_; }
     /// The average over the iterations so far.

@@ -1,0 +1,12 @@
+# spbpm_jobs: the batch runner (`spbpm batch`): queue files, the journal, a
+# process per job with checkpoints, and the morning report.
+add_library(spbpm_jobs STATIC
+  queue.cpp
+  journal.cpp
+  job_process.cpp
+  job_summary.cpp
+  report.cpp
+  batch.cpp
+)
+target_include_directories(spbpm_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(spbpm_jobs PUBLIC spbpm_renderer PRIVATE nlohmann_json::nlohmann_json)

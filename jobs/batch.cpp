@@ -1,0 +1,295 @@
+#include "jobs/batch.h"
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include "integrators/common/timer.h"
+#include "jobs/job_process.h"
+#include "jobs/job_summary.h"
+#include "jobs/journal.h"
+#include "output/accuracy.h"
+#include "output/atomic_file.h"
+#include "output/exr.h"
+#include "output/stats_json.h"
+#include "jobs/report.h"
+#include "scene/scene.h"
+
+namespace spbpm {
+
+namespace {
+
+/// How far the check lets a render's error against its reference exceed what
+/// both claim: e <= kCheckMargin * sqrt(e_render^2 + e_reference^2), the
+/// margin being the measured spread of the estimated error about the true one
+/// (docs/method.md, "Known limits": 0.92 to 1.38 on the Cornell box).
+constexpr double kCheckMargin = 1.5;
+constexpr double kLockWaitSeconds = 15;
+
+/// One `spbpm batch` per output folder at a time: the journal has one writer.
+/// The lock is an flock, so it goes with the process (and its job's process),
+/// however they end.
+class BatchLock {
+public:
+    explicit BatchLock(const std::string& path) {
+        fd_ = ::open(path.c_str(), O_RDWR | O_CREAT, 0644);
+        if (fd_ < 0) throw std::runtime_error("cannot create '" + path + "': " + std::strerror(errno));
+        Timer waited;
+        bool told = false;
+        while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+            if (waited.seconds() > kLockWaitSeconds)
+                throw std::runtime_error("another spbpm batch is running on this output folder (lock '" + path + "')");
+            if (!told) std::printf("waiting for the spbpm batch still running on this output folder...\n");
+            told = true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        }
+    }
+    ~BatchLock() { ::close(fd_); }
+
+private:
+    int fd_;
+};
+
+std::string percent(double e) {
+    if (!std::isfinite(e)) return "-";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f%%", 100 * e);
+    return buf;
+}
+
+/// The error a reference claims for itself: `estimated_error` in its sidecar JSON, or 0.
+double referenceError(const std::string& reference) {
+    std::ifstream in(std::filesystem::path(reference).replace_extension(".json"));
+    if (!in) return 0;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        return j.value("estimated_error", 0.0);
+    } catch (const std::exception&) {
+        return 0;
+    }
+}
+
+CheckResult checkAgainstReference(const Job& job, const JobFiles& files, const JobRecord& record) {
+    const double error = relativeRmsError(readExr(files.exr), readExr(job.reference));
+    const double claimed = std::isfinite(record.estimatedError) ? record.estimatedError : record.target.value_or(INFINITY);
+    return {error, kCheckMargin * std::hypot(claimed, referenceError(job.reference))};
+}
+
+/// The finished render's figures, from its NAME.json.
+void recordFinished(JobRecord& r, const JobFiles& files, const RenderSettings& settings) {
+    const auto text = readFileText(files.json);
+    if (!text) throw std::runtime_error("'" + files.json + "' is missing");
+    const RenderStats stats = statsFromJson(*text);
+    r.state = JobState::Done;
+    r.reason.clear();
+    r.stopReason = stats.stopReason;
+    r.target = settings.accuracy;
+    r.metTarget = !settings.accuracy || stats.stopReason == "accuracy";
+    r.estimatedError = stats.estimatedError;
+    r.seconds = stats.seconds;
+    r.iterations = stats.iterations;
+    r.rays = stats.counts.totalRays();
+}
+
+class BatchRun {
+public:
+    BatchRun(const Queue& queue, const BatchOptions& options)
+        : queue_(queue), options_(options), journal_(Journal::open(journalPath())) {}
+
+    int run() {
+        const int n = int(queue_.jobs.size());
+        for (int i = 0; i < n && !stopSignal(); ++i) runJob(queue_.jobs[size_t(i)], i + 1, n);
+        save();
+        return exitStatus();
+    }
+
+private:
+    std::string journalPath() const { return (std::filesystem::path(queue_.outputDir) / "journal.json").string(); }
+
+    void runJob(const Job& job, int index, int count) {
+        JobSummary summary = summarize(job);
+        JobRecord& r = journal_[job.name];
+        std::printf("[%d/%d] %s: ", index, count, job.name.c_str());
+        if (summary.upToDate()) {
+            std::printf("done earlier, %s\n", describe(r).c_str());
+            if (options_.check) check(job, summary.files, r);
+            return;
+        }
+        std::printf("%s\n", r.state == JobState::Pending ? "starting" : ("resuming (was " + std::string(toString(r.state)) + ")").c_str());
+        std::fflush(stdout);
+        r.spec = job.specText();
+        r.started = localTimeNow();
+        for (int attempt = 1;; ++attempt) {
+            r.state = JobState::Running;
+            ++r.attempts;
+            save();
+            const JobOutcome outcome = runJobProcess(queue_, job, r.attempts);
+            r.ended = localTimeNow();
+            if (outcome.kind == JobOutcome::Finished) {
+                try {
+                    recordFinished(r, summary.files, summary.settings);
+                } catch (const std::exception& e) {
+                    fail(r, std::string("its record cannot be read: ") + e.what());
+                }
+                break;
+            }
+            r.reason = outcome.reason;
+            if (outcome.kind == JobOutcome::Interrupted) {
+                r.state = JobState::Interrupted;
+                break;
+            }
+            const bool retry = outcome.kind != JobOutcome::InputError && attempt <= job.retries && !stopSignal();
+            if (retry) std::printf("    attempt %d: %s; trying again\n", attempt, outcome.reason.c_str());
+            else {
+                fail(r, outcome.reason);
+                break;
+            }
+        }
+        std::printf("    %s\n", describe(r).c_str());
+        if (options_.check && r.state == JobState::Done) check(job, summary.files, r);
+        save();
+    }
+
+    JobSummary summarize(const Job& job) const {
+        for (JobSummary& s : spbpm::summarize(queue_, journal_))
+            if (s.job == &job) return s;
+        throw std::logic_error("job not in its queue");
+    }
+
+    void fail(JobRecord& r, const std::string& reason) {
+        r.state = JobState::Failed;
+        r.reason = reason;
+    }
+
+    void check(const Job& job, const JobFiles& files, JobRecord& r) {
+        if (job.reference.empty()) return;
+        try {
+            r.check = checkAgainstReference(job, files, r);
+            std::printf("    check: %s against the reference, at most %s: %s\n", percent(r.check->error).c_str(),
+                        percent(r.check->tolerance).c_str(), r.check->passed() ? "ok" : "REGRESSION");
+        } catch (const std::exception& e) {
+            r.check = CheckResult{INFINITY, 0};
+            std::printf("    check: cannot compare: %s\n", e.what());
+        }
+    }
+
+    std::string describe(const JobRecord& r) const {
+        if (r.state == JobState::Failed) return "failed: " + r.reason;
+        if (r.state == JobState::Interrupted) return "interrupted; resumes on the next run";
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "%s: error %s%s%s in %.1f s, %lld iterations (%s)",
+                      r.metTarget ? "met its target" : "stopped short of its target", percent(r.estimatedError).c_str(),
+                      r.target ? " for " : "", r.target ? percent(*r.target).c_str() : "", r.seconds,
+                      (long long)r.iterations, r.stopReason.c_str());
+        return buf;
+    }
+
+    /// The journal and the report, after every change: a crash loses neither.
+    /// A failure to write them (a full disk) is told and the queue goes on.
+    void save() {
+        try {
+            journal_.save();
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "spbpm: warning: %s\n", e.what());
+        }
+        try {
+            writeReport(queue_, spbpm::summarize(queue_, journal_));
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "spbpm: warning: no report: %s\n", e.what());
+        }
+    }
+
+    int exitStatus() const {
+        if (stopSignal()) return 128 + stopSignal();
+        bool failed = false, regression = false, unmet = false;
+        for (const Job& job : queue_.jobs) {
+            const JobRecord* r = journal_.find(job.name);
+            failed |= !r || r->state != JobState::Done;
+            regression |= r && options_.check && r->check && !r->check->passed();
+            unmet |= r && !r->metTarget;
+        }
+        return failed ? kBatchSomeFailed : regression ? kBatchRegression : unmet ? kBatchSomeUnmet : kBatchAllMet;
+    }
+
+    const Queue& queue_;
+    BatchOptions options_;
+    Journal journal_;
+};
+
+std::string seconds(double s) {
+    char buf[32];
+    if (s >= 3600) std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+    else if (s >= 60) std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
+    else std::snprintf(buf, sizeof buf, "%.0f s", s);
+    return buf;
+}
+
+std::string timeLeftText(const JobSummary& s) {
+    const TimeLeft left = s.timeLeft();
+    return (left.fromCostModel ? "~" : "<= ") + seconds(left.seconds);
+}
+
+/// The dry run: the order, the settings that decide each job's length, a
+/// prediction, and whether each scene loads.
+int printPlan(const Queue& queue) {
+    const Journal journal = Journal::open((std::filesystem::path(queue.outputDir) / "journal.json").string());
+    std::printf("queue %s -> %s\n", queue.file.c_str(), queue.outputDir.c_str());
+    std::printf("%-3s %-20s %8s %9s %10s %-12s  %s\n", "#", "job", "priority", "target", "time limit", "predicted", "scene");
+    double total = 0;
+    int broken = 0, i = 0;
+    for (const JobSummary& s : summarize(queue, journal)) {
+        std::string note;
+        try {
+            Scene::load(s.job->scene);
+        } catch (const std::exception& e) {
+            note = "\n    will fail: " + std::string(e.what());
+            ++broken;
+        }
+        const std::string predicted = s.upToDate() ? "done" : timeLeftText(s);
+        if (!s.upToDate()) total += s.timeLeft().seconds;
+        std::printf("%-3d %-20s %8d %9s %10s %-12s  %s%s\n", ++i, s.job->name.c_str(), s.job->priority,
+                    s.settings.accuracy ? percent(*s.settings.accuracy).c_str() : "-", seconds(s.settings.timeLimit).c_str(),
+                    predicted.c_str(), s.job->scene.c_str(), note.c_str());
+    }
+    std::printf("predicted total: %s (~: from the cost model of an earlier run; <=: the time limit)\n", seconds(total).c_str());
+    return broken ? kBatchSomeFailed : kBatchAllMet;
+}
+
+}  // namespace
+
+int runBatch(const std::string& queueFile, const BatchOptions& options) {
+    const Queue queue = Queue::load(queueFile);
+    if (options.dryRun) return printPlan(queue);
+    std::filesystem::create_directories(JobFiles::stateFolder(queue));
+    const BatchLock lock((std::filesystem::path(JobFiles::stateFolder(queue)) / "lock").string());
+    installStopHandlers();
+    BatchRun batch(queue, options);
+    const int status = batch.run();
+    std::printf("report: %s\n", (std::filesystem::path(queue.outputDir) / "report.html").c_str());
+    if (stopSignal()) std::printf("stopped by signal %d: run the same command to resume\n", stopSignal());
+    return status;
+}
+
+int printBatchStatus(const std::string& queueFile) {
+    const Queue queue = Queue::load(queueFile);
+    const Journal journal = Journal::open((std::filesystem::path(queue.outputDir) / "journal.json").string());
+    std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", "job", "state", "error", "target", "time used", "time left", "note");
+    for (const JobSummary& s : summarize(queue, journal)) {
+        const JobRecord& r = s.record;
+        const double error = s.stats ? s.stats->estimatedError : INFINITY;
+        const std::string used = s.stats ? seconds(s.stats->seconds) : "-";
+        std::string note = r.state == JobState::Failed ? r.reason : r.state == JobState::Done ? r.stopReason : "";
+        if (r.state == JobState::Done && !s.upToDate()) note = "queue entry changed: renders again";
+        std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", s.job->name.c_str(), toString(r.state), percent(error).c_str(),
+                    s.settings.accuracy ? percent(*s.settings.accuracy).c_str() : "-", used.c_str(),
+                    s.upToDate() ? "-" : timeLeftText(s).c_str(), note.c_str());
+    }
+    return 0;
+}
+
+}  // namespace spbpm

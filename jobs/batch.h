@@ -1,0 +1,24 @@
+// `spbpm batch`: runs a queue of scenes one after another, each to its target,
+// unattended; `spbpm batch status` tells how far a queue has got.
+#pragma once
+#include <string>
+
+namespace spbpm {
+
+/// Exit statuses of `spbpm batch` (1 and 2 are the command's own: a bad queue
+/// file or command line; 128 + N: stopped by signal N, resumable).
+constexpr int kBatchAllMet = 0;       // every job finished at its target
+constexpr int kBatchSomeUnmet = 3;    // every job finished, some short of their target (time limit)
+constexpr int kBatchSomeFailed = 4;   // some job failed (its reason is in the journal and the report)
+constexpr int kBatchRegression = 5;   // --check: some render disagrees with its reference
+
+struct BatchOptions {
+    bool dryRun = false;  // show the plan and predicted times; render nothing
+    bool check = false;   // compare each job that names a reference with it
+};
+
+int runBatch(const std::string& queueFile, const BatchOptions& options);
+/// Prints a table of the queue's jobs: state, accuracy reached, time used and left.
+int printBatchStatus(const std::string& queueFile);
+
+}  // namespace spbpm

@@ -1,0 +1,68 @@
+#include "jobs/job_summary.h"
+#include <algorithm>
+#include <filesystem>
+#include "output/atomic_file.h"
+#include "output/cost_curve.h"
+#include "output/stats_json.h"
+
+namespace spbpm {
+
+namespace {
+
+std::optional<RenderStats> readStats(const std::string& path) {
+    const auto text = readFileText(path);
+    if (!text) return std::nullopt;
+    try {
+        return statsFromJson(*text);
+    } catch (const std::exception&) {
+        return std::nullopt;  // a record from another version: no history to predict from
+    }
+}
+
+/// The job's settings without building its scene: the scene file's `render:`
+/// block (when the file reads) under the queue's layers.
+RenderSettings settingsOf(const Job& job) {
+    RenderSettings base;
+    try {
+        const SceneNode scene = SceneNode::loadFile(job.scene);
+        if (auto render = scene.optionalChild("render")) base.read(*render);
+    } catch (const SceneError&) {
+        // The job will fail on this; until then, the queue's settings alone.
+    }
+    return job.settingsOver(base);
+}
+
+}  // namespace
+
+bool JobSummary::upToDate() const {
+    return record.state == JobState::Done && record.spec == job->specText() && std::filesystem::exists(files.json);
+}
+
+TimeLeft JobSummary::timeLeft() const {
+    if (upToDate()) return {0, false};
+    const double spent = stats ? stats->seconds : 0;
+    const double untilLimit = std::max(0.0, settings.timeLimit - spent);
+    if (stats && settings.accuracy) {
+        if (auto curve = fitCostCurve(stats->history))
+            return {std::clamp(curve->secondsFor(*settings.accuracy) - spent, 0.0, untilLimit), true};
+    }
+    if (stats && settings.iterations && stats->iterations > 0) {
+        const double perIteration = stats->seconds / double(stats->iterations);
+        return {std::min(untilLimit, perIteration * double(std::max<int64_t>(0, *settings.iterations - stats->iterations))), true};
+    }
+    return {untilLimit, false};
+}
+
+std::vector<JobSummary> summarize(const Queue& queue, const Journal& journal) {
+    std::vector<JobSummary> out;
+    for (const Job& job : queue.jobs) {
+        JobSummary s{&job, JobFiles(queue, job), {}, settingsOf(job), std::nullopt};
+        if (const JobRecord* r = journal.find(job.name)) s.record = *r;
+        s.stats = readStats(s.record.state == JobState::Done ? s.files.json : s.files.status);
+        if (!s.stats) s.stats = readStats(s.files.json);  // an earlier run's record, for the cost model
+        out.push_back(std::move(s));
+    }
+    return out;
+}
+
+}  // namespace spbpm

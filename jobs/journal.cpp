@@ -1,0 +1,95 @@
+#include "jobs/journal.h"
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include "output/atomic_file.h"
+
+namespace spbpm {
+
+namespace {
+
+constexpr const char* kStates[] = {"pending", "running", "interrupted", "done", "failed"};
+
+JobState stateFrom(const std::string& name) {
+    for (int i = 0; i < 5; ++i)
+        if (name == kStates[i]) return JobState(i);
+    throw std::runtime_error("unknown job state '" + name + "'");
+}
+
+nlohmann::json toJson(const JobRecord& r) {
+    nlohmann::json j = {{"state", toString(r.state)}, {"attempts", r.attempts}, {"reason", r.reason},
+                        {"spec", r.spec}, {"started", r.started}, {"ended", r.ended},
+                        {"stop_reason", r.stopReason}, {"met_target", r.metTarget},
+                        {"estimated_error", std::isfinite(r.estimatedError) ? nlohmann::json(r.estimatedError) : nlohmann::json()},
+                        {"seconds", r.seconds}, {"iterations", r.iterations}, {"rays", r.rays}};
+    j["target"] = r.target ? nlohmann::json(*r.target) : nlohmann::json();
+    if (r.check) j["check"] = {{"error", r.check->error}, {"tolerance", r.check->tolerance}, {"passed", r.check->passed()}};
+    return j;
+}
+
+JobRecord recordFrom(const nlohmann::json& j) {
+    JobRecord r;
+    r.state = stateFrom(j.at("state"));
+    r.attempts = j.at("attempts");
+    r.reason = j.at("reason");
+    r.spec = j.at("spec");
+    r.started = j.at("started");
+    r.ended = j.at("ended");
+    r.stopReason = j.at("stop_reason");
+    r.metTarget = j.at("met_target");
+    r.estimatedError = j.at("estimated_error").is_null() ? INFINITY : j["estimated_error"].get<double>();
+    r.seconds = j.at("seconds");
+    r.iterations = j.at("iterations");
+    r.rays = j.at("rays");
+    if (!j.at("target").is_null()) r.target = j["target"].get<double>();
+    if (j.contains("check")) r.check = CheckResult{j["check"].at("error"), j["check"].at("tolerance")};
+    return r;
+}
+
+}  // namespace
+
+const char* toString(JobState state) { return kStates[int(state)]; }
+
+std::string localTimeNow() {
+    const std::time_t now = std::time(nullptr);
+    std::tm local{};
+    localtime_r(&now, &local);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &local);
+    return buf;
+}
+
+Journal Journal::open(const std::string& path) {
+    Journal journal;
+    journal.path_ = path;
+    std::ifstream in(path);
+    if (!in) return journal;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        for (const auto& [name, record] : j.at("jobs").items()) journal.records_[name] = recordFrom(record);
+    } catch (const std::exception& e) {
+        // Written atomically, a journal is unreadable only if edited by hand or
+        // damaged on disk: keep it for the user, and start afresh.
+        std::error_code ignored;
+        std::filesystem::rename(path, path + ".unreadable", ignored);
+        journal.records_.clear();
+    }
+    return journal;
+}
+
+const JobRecord* Journal::find(const std::string& job) const {
+    auto it = records_.find(job);
+    return it == records_.end() ? nullptr : &it->second;
+}
+
+void Journal::save() const {
+    nlohmann::json jobs = nlohmann::json::object();
+    for (const auto& [name, record] : records_) jobs[name] = toJson(record);
+    const std::string text = nlohmann::json({{"version", 1}, {"jobs", jobs}}).dump(2) + "\n";
+    writeTextFileAtomically(path_, text);
+}
+
+}  // namespace spbpm

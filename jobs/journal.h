@@ -1,0 +1,64 @@
+// The batch's memory across runs: one record per job, in OUTPUT_DIR/journal.json,
+// rewritten atomically at every change of state. After a crash, a kill -9 or a
+// power loss, the next `spbpm batch` reads it to skip the jobs already done and to
+// resume the one that was running from its checkpoint.
+#pragma once
+#include <map>
+#include <optional>
+#include <string>
+
+namespace spbpm {
+
+enum class JobState {
+    Pending,      // not started yet
+    Running,      // started and not ended: on the next run, resumed from its checkpoint
+    Interrupted,  // stopped by a signal after a checkpoint: resumed on the next run
+    Done,         // rendered and written
+    Failed,       // gave up, for the reason recorded
+};
+const char* toString(JobState state);
+
+/// Whether a job's render agrees with its reference (`spbpm batch --check`).
+struct CheckResult {
+    double error = 0;      // the relative RMS error against the reference
+    double tolerance = 0;  // the most it may be
+    bool passed() const { return error <= tolerance; }
+};
+
+struct JobRecord {
+    JobState state = JobState::Pending;
+    int attempts = 0;         // processes started for the job, over every run
+    std::string reason;       // why it failed (or why the last attempt did)
+    std::string spec;         // the queue entry it was rendered from (Job::specText)
+    std::string started, ended;  // local times, ISO 8601
+    // Of the finished render:
+    std::string stopReason;   // accuracy | time_limit | iterations
+    bool metTarget = false;   // stopped at its accuracy target (or had none to meet)
+    std::optional<double> target;
+    double estimatedError = 0, seconds = 0;
+    int64_t iterations = 0;
+    uint64_t rays = 0;
+    std::optional<CheckResult> check;
+};
+
+class Journal {
+public:
+    /// The journal at path, or an empty one when there is none yet. A journal
+    /// that cannot be read is set aside as path.unreadable and a new one begun.
+    static Journal open(const std::string& path);
+
+    JobRecord& operator[](const std::string& job) { return records_[job]; }
+    const JobRecord* find(const std::string& job) const;
+    /// Writes the whole journal atomically. Throws std::runtime_error when it
+    /// cannot be written (a full disk): the caller keeps its records and goes on.
+    void save() const;
+
+private:
+    std::string path_;
+    std::map<std::string, JobRecord> records_;
+};
+
+/// The current local time, ISO 8601 to the second.
+std::string localTimeNow();
+
+}  // namespace spbpm

@@ -1,0 +1,104 @@
+#include "jobs/queue.h"
+#include <algorithm>
+#include <set>
+
+namespace spbpm {
+
+namespace {
+
+/// A job's name becomes its file names: letters, digits, '.', '_' and '-' only.
+void checkName(const SceneNode& entry, const std::string& name) {
+    const bool ok = !name.empty() && name[0] != '.' && std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-';
+    });
+    if (!ok) entry.failAt("name", "must be letters, digits, '.', '_' or '-' (it names the output files), got '" + name + "'");
+}
+
+OutputSet readOutputs(const SceneNode& node, OutputSet outputs) {
+    auto list = node.optionalChild("outputs");
+    if (!list) return outputs;
+    if (!list->isSequence()) list->fail("must be a list of exr and png");
+    outputs = {false, false};
+    for (const SceneNode& item : list->elements()) {
+        const std::string kind = item.asString();
+        if (kind == "exr") outputs.exr = true;
+        else if (kind == "png") outputs.png = true;
+        else item.fail("must be exr or png (NAME.json is always written), got '" + kind + "'");
+    }
+    return outputs;
+}
+
+/// The keys a job and the defaults share besides the render settings.
+void readJobOptions(const SceneNode& node, Job& job) {
+    job.priority = node.getInt("priority", job.priority, -1000000, 1000000);
+    job.retries = node.getInt("retries", job.retries, 0, 100);
+    job.outputs = readOutputs(node, job.outputs);
+}
+
+/// Checks the render settings of a layer now, so that a bad key fails the
+/// whole queue at load time rather than its job in the night.
+void validateSettings(const SceneNode& layer) {
+    RenderSettings probe;
+    probe.read(layer);
+}
+
+}  // namespace
+
+RenderSettings Job::settingsOver(const RenderSettings& sceneSettings) const {
+    RenderSettings s = sceneSettings;
+    for (const SceneNode& layer : settingLayers) s.read(layer);
+    return s;
+}
+
+std::string Job::specText() const {
+    std::string text;
+    for (const SceneNode& layer : settingLayers) text += layer.text() + "\n---\n";
+    return text;
+}
+
+Queue Queue::load(const std::string& path) {
+    const SceneNode root = SceneNode::loadFile(path);
+    Queue q;
+    q.file = path;
+    q.outputDir = root.resolvePath(root.getString("output_dir"));
+    q.checkpointInterval = root.getNumberIn("checkpoint_interval", q.checkpointInterval, 1, 86400);
+
+    Job defaults;
+    std::optional<SceneNode> defaultsNode = root.optionalChild("defaults");
+    if (defaultsNode) {
+        if (!defaultsNode->isMap()) defaultsNode->fail("must be a mapping of render settings");
+        readJobOptions(*defaultsNode, defaults);
+        validateSettings(*defaultsNode);
+    }
+    const SceneNode jobs = root.child("jobs");
+    if (!jobs.isSequence() || jobs.elements().empty()) jobs.fail("must be a list of at least one job");
+    std::set<std::string> names;
+    for (const SceneNode& entry : jobs.elements()) {
+        if (!entry.isMap()) entry.fail("a job must be a mapping with at least name and scene");
+        Job job = defaults;
+        job.where = entry.location();
+        job.name = entry.getString("name");
+        checkName(entry, job.name);
+        if (!names.insert(job.name).second) entry.failAt("name", "another job is already named '" + job.name + "'");
+        job.scene = entry.resolvePath(entry.getString("scene"));
+        if (entry.has("reference")) job.reference = entry.resolvePath(entry.getString("reference"));
+        readJobOptions(entry, job);
+        if (!job.outputs.exr && !job.reference.empty())
+            entry.failAt("outputs", "a job with a reference must write its EXR (the check reads it)");
+        validateSettings(entry);
+        if (defaultsNode) job.settingLayers.push_back(*defaultsNode);
+        job.settingLayers.push_back(entry);
+        q.jobs.push_back(std::move(job));
+    }
+    root.finish();
+    std::stable_sort(q.jobs.begin(), q.jobs.end(), [](const Job& a, const Job& b) { return a.priority > b.priority; });
+    return q;
+}
+
+const Job* Queue::find(const std::string& name) const {
+    for (const Job& job : jobs)
+        if (job.name == name) return &job;
+    return nullptr;
+}
+
+}  // namespace spbpm

@@ -1,0 +1,44 @@
+// A batch queue file: where the renders go, the settings every job shares, and
+// the jobs. Read the way a scene is: every key validated, and every error naming
+// the file, line, column and key (see docs/scene-format.md, "Batch queues").
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+#include "output/render_outputs.h"
+#include "scene/render_settings.h"
+#include "scene/scene_node.h"
+
+namespace spbpm {
+
+/// One scene to render, with its own settings over the queue's defaults.
+struct Job {
+    std::string name;
+    std::string scene;      // the scene file, resolved against the queue file's folder
+    std::string reference;  // an EXR to check the render against (--check); "" for none
+    int priority = 0;       // higher runs first; equal priorities run in file order
+    int retries = 1;        // re-attempts after a crash or a failed write
+    OutputSet outputs;      // which images; NAME.json and NAME.log are always written
+    SourceLocation where;   // the job's entry in the queue file
+
+    /// The scene's own `render:` settings, then the queue's defaults, then the job's.
+    RenderSettings settingsOver(const RenderSettings& sceneSettings) const;
+    /// The queue's defaults and the job's entry as text: a finished job whose
+    /// text changed is rendered again.
+    std::string specText() const;
+
+    std::vector<SceneNode> settingLayers;  // the defaults, then the job's entry
+};
+
+struct Queue {
+    std::string file;       // the queue file itself
+    std::string outputDir;  // resolved against the queue file's folder
+    double checkpointInterval = 300;  // seconds between a running job's checkpoints
+    std::vector<Job> jobs;  // in the order they run: priority, then file order
+
+    /// Reads and validates a queue file; throws SceneError at the first error.
+    static Queue load(const std::string& path);
+    const Job* find(const std::string& name) const;
+};
+
+}  // namespace spbpm

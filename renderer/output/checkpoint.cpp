@@ -1,0 +1,85 @@
+#include "output/checkpoint.h"
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include "output/atomic_file.h"
+#include "output/stats_json.h"
+
+namespace spbpm {
+
+namespace {
+
+constexpr const char* kMagic = "spbpm-checkpoint 1\n";
+
+uint64_t fnv1a(const char* data, size_t size) {
+    uint64_t h = 0xcbf29ce484222325ULL;
+    for (size_t i = 0; i < size; ++i) h = (h ^ uint8_t(data[i])) * 0x100000001b3ULL;
+    return h;
+}
+
+std::string readWholeFile(const std::string& path) {
+    auto text = readFileText(path);
+    if (!text) throw CheckpointError("cannot read '" + path + "'");
+    return *text;
+}
+
+}  // namespace
+
+std::string estimatorFingerprint(const std::string& sceneFile, int width, int height, const RenderSettings& s) {
+    const std::string scene = readWholeFile(sceneFile);
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "scene %016llx film %dx%d integrator %s seed %llu max_depth %d forward_rays_per_pixel %.17g "
+                  "alpha %.17g initial_radius %.17g edge_probes %d",
+                  (unsigned long long)fnv1a(scene.data(), scene.size()), width, height, s.integrator.c_str(),
+                  (unsigned long long)s.seed, s.maxDepth, s.forwardRaysPerPixel, s.alpha, s.initialRadiusPixels,
+                  s.edgeProbes);
+    return buf;
+}
+
+void writeCheckpoint(const std::string& path, const std::string& fingerprint, const RenderStats& stats,
+                     const FilmAccumulator& film) {
+    std::ostringstream body;
+    const std::string json = statsToJson(stats, "");
+    const uint64_t jsonSize = json.size();
+    body << kMagic << fingerprint << '\n';
+    body.write(reinterpret_cast<const char*>(&jsonSize), sizeof jsonSize);
+    body << json;
+    film.write(body);
+    std::string bytes = body.str();
+    const uint64_t sum = fnv1a(bytes.data(), bytes.size());
+    bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+    writeTextFileAtomically(path, bytes);
+}
+
+std::optional<RenderStats> readCheckpoint(const std::string& path, const std::string& fingerprint,
+                                          FilmAccumulator& film) {
+    if (!std::filesystem::exists(path)) return std::nullopt;
+    const std::string bytes = readWholeFile(path);
+    const std::string head = std::string(kMagic) + fingerprint + "\n";
+    uint64_t sum = 0;
+    if (bytes.size() < head.size() + 2 * sizeof(uint64_t) || bytes.compare(0, std::strlen(kMagic), kMagic) != 0)
+        throw CheckpointError("'" + path + "' is not an spbpm checkpoint");
+    std::memcpy(&sum, bytes.data() + bytes.size() - sizeof sum, sizeof sum);
+    if (sum != fnv1a(bytes.data(), bytes.size() - sizeof sum))
+        throw CheckpointError("checkpoint '" + path + "' is corrupt (its checksum does not match)");
+    if (bytes.compare(0, head.size(), head) != 0)
+        throw CheckpointError("checkpoint '" + path + "' was rendered from another scene file or estimator settings");
+    std::istringstream in(bytes.substr(head.size(), bytes.size() - head.size() - sizeof sum));
+    uint64_t jsonSize = 0;
+    in.read(reinterpret_cast<char*>(&jsonSize), sizeof jsonSize);
+    std::string json(jsonSize, '\0');
+    if (!in || jsonSize > bytes.size() || !in.read(json.data(), std::streamsize(jsonSize)))
+        throw CheckpointError("checkpoint '" + path + "' is cut short");
+    try {
+        RenderStats stats = statsFromJson(json);
+        FilmAccumulator restored = film;
+        restored.read(in);
+        film = std::move(restored);
+        return stats;
+    } catch (const std::runtime_error& e) {
+        throw CheckpointError("checkpoint '" + path + "': " + e.what());
+    }
+}
+
+}  // namespace spbpm

@@ -1,0 +1,32 @@
+#include "output/progress_line.h"
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include "output/cost_curve.h"
+
+namespace spbpm {
+
+std::string withSiSuffix(double v) {
+    char buf[32];
+    if (v >= 1e9) std::snprintf(buf, sizeof buf, "%.2fG", v / 1e9);
+    else if (v >= 1e6) std::snprintf(buf, sizeof buf, "%.2fM", v / 1e6);
+    else if (v >= 1e3) std::snprintf(buf, sizeof buf, "%.1fk", v / 1e3);
+    else std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+}
+
+std::string progressLine(const RenderStats& s, std::optional<double> target) {
+    const double t = std::max(s.seconds, 1e-9);
+    char error[32] = "-", left[48] = "", line[256];
+    if (std::isfinite(s.estimatedError) && s.estimatedError > 0)
+        std::snprintf(error, sizeof error, "%.2f%%", 100 * s.estimatedError);
+    if (auto curve = target ? fitCostCurve(s.history) : std::nullopt)
+        std::snprintf(left, sizeof left, "  ~%.0fs left to %.2f%%",
+                      std::max(0.0, curve->secondsFor(*target) - s.seconds), 100 * *target);
+    std::snprintf(line, sizeof line, "%s  it %lld  %.1fs  %s rays/s (%s fwd/s)  err %s%s", s.integrator.c_str(),
+                  (long long)s.iterations, s.seconds, withSiSuffix(double(s.counts.totalRays()) / t).c_str(),
+                  withSiSuffix(double(s.counts.forwardRays) / t).c_str(), error, left);
+    return line;
+}
+
+}  // namespace spbpm

@@ -1,0 +1,17 @@
+// The one-line account of a running render: the progress display of `spbpm
+// render` and the lines of a batch job's log.
+#pragma once
+#include <optional>
+#include <string>
+#include "integrators/common/render_stats.h"
+
+namespace spbpm {
+
+/// "spbpm  it 640  12.3s  5.20M rays/s (2.10M fwd/s)  err 3.10%  ~40s left to 2.00%";
+/// the time left (from the fitted cost curve) only with a target.
+std::string progressLine(const RenderStats& stats, std::optional<double> target);
+
+/// A count with an SI suffix: 950, 12.3k, 4.56M, 7.89G.
+std::string withSiSuffix(double v);
+
+}  // namespace spbpm

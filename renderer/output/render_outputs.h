@@ -1,0 +1,29 @@
+// The files a finished render leaves: OUT.exr (the linear image, plus the
+// per-pixel error layer `error.Y` once the error is estimated), OUT.png (the
+// display image through the OpenColorIO config) and OUT.json (what the render did).
+#pragma once
+#include <string>
+#include "integrators/common/film_accumulator.h"
+#include "integrators/common/render_stats.h"
+
+namespace spbpm {
+
+/// Which images to write; OUT.json is always written.
+struct OutputSet {
+    bool exr = true, png = true;
+};
+
+/// The shipped OpenColorIO config (SPBPM_CONFIG_DIR overrides where configs live).
+std::string ocioConfigPath();
+std::string withExtension(const std::string& path, const std::string& ext);
+
+/// Makes the folder `path` will be written to and checks it can be written
+/// to, before any time is spent rendering: a render must not be lost to a typo.
+void prepareOutputFolder(const std::string& path);
+
+/// Writes exrPath and its .png and .json siblings, each atomically. Throws
+/// std::runtime_error naming the file that could not be written.
+void writeRenderOutputs(const std::string& exrPath, const FilmAccumulator& film, const RenderStats& stats,
+                        const std::string& scenePath, OutputSet which = {});
+
+}  // namespace spbpm

@@ -1,0 +1,28 @@
+// A fresh empty folder for one test, removed with everything in it at scope exit.
+#pragma once
+#include <unistd.h>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace spbpm::test {
+
+struct TempDir {
+    std::filesystem::path path;
+    TempDir() {
+        static int counter = 0;
+        path = std::filesystem::temp_directory_path() /
+               ("spbpm-test-output-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+        std::filesystem::remove_all(path);
+        std::filesystem::create_directories(path);
+    }
+    ~TempDir() { std::filesystem::remove_all(path); }
+    std::string file(const std::string& name) const { return (path / name).string(); }
+    std::vector<std::string> entries() const {
+        std::vector<std::string> names;
+        for (const auto& e : std::filesystem::directory_iterator(path)) names.push_back(e.path().filename().string());
+        return names;
+    }
+};
+
+}  // namespace spbpm::test
