@@ -96,10 +96,31 @@ void recordFinished(JobRecord& r, const JobFiles& files, const RenderSettings& s
     r.rays = stats.counts.totalRays();
 }
 
+std::string journalPath(const Queue& queue) { return (std::filesystem::path(queue.outputDir) / "journal.json").string(); }
+
+Queue loadQueue(const std::string& file, const BatchOptions& options) {
+    Queue queue = Queue::load(file);
+    if (!options.outputDir.empty()) queue.outputDir = options.outputDir;
+    return queue;
+}
+
+std::string lockPath(const Queue& queue) { return (std::filesystem::path(JobFiles::stateFolder(queue)) / "lock").string(); }
+
+/// Whether some spbpm batch holds the queue's output folder now.
+bool batchRunning(const Queue& queue) {
+    const int fd = ::open(lockPath(queue).c_str(), O_RDONLY);
+    if (fd < 0) return false;
+    const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+    ::close(fd);
+    return held;
+}
+
 class BatchRun {
 public:
     BatchRun(const Queue& queue, const BatchOptions& options)
-        : queue_(queue), options_(options), journal_(Journal::open(journalPath())) {}
+        : queue_(queue), options_(options), journal_(Journal::open(journalPath(queue))) {
+        if (!journal_.warning().empty()) std::fprintf(stderr, "spbpm: warning: %s\n", journal_.warning().c_str());
+    }
 
     int run() {
         const int n = int(queue_.jobs.size());
@@ -109,8 +130,6 @@ public:
     }
 
 private:
-    std::string journalPath() const { return (std::filesystem::path(queue_.outputDir) / "journal.json").string(); }
-
     void runJob(const Job& job, int index, int count) {
         JobSummary summary = summarize(job);
         JobRecord& r = journal_[job.name];
@@ -180,10 +199,11 @@ private:
 
     std::string describe(const JobRecord& r) const {
         if (r.state == JobState::Failed) return "failed: " + r.reason;
+        const char* verdict = !r.target ? "finished" : r.metTarget ? "met its target" : "stopped short of its target";
         if (r.state == JobState::Interrupted) return "interrupted; resumes on the next run";
         char buf[256];
         std::snprintf(buf, sizeof buf, "%s: error %s%s%s in %.1f s, %lld iterations (%s)",
-                      r.metTarget ? "met its target" : "stopped short of its target", percent(r.estimatedError).c_str(),
+                      verdict, percent(r.estimatedError).c_str(),
                       r.target ? " for " : "", r.target ? percent(*r.target).c_str() : "", r.seconds,
                       (long long)r.iterations, r.stopReason.c_str());
         return buf;
@@ -237,7 +257,7 @@ std::string timeLeftText(const JobSummary& s) {
 /// The dry run: the order, the settings that decide each job's length, a
 /// prediction, and whether each scene loads.
 int printPlan(const Queue& queue) {
-    const Journal journal = Journal::open((std::filesystem::path(queue.outputDir) / "journal.json").string());
+    const Journal journal = Journal::open(journalPath(queue));
     std::printf("queue %s -> %s\n", queue.file.c_str(), queue.outputDir.c_str());
     std::printf("%-3s %-20s %8s %9s %10s %-12s  %s\n", "#", "job", "priority", "target", "time limit", "predicted", "scene");
     double total = 0;
@@ -263,10 +283,10 @@ int printPlan(const Queue& queue) {
 }  // namespace
 
 int runBatch(const std::string& queueFile, const BatchOptions& options) {
-    const Queue queue = Queue::load(queueFile);
+    const Queue queue = loadQueue(queueFile, options);
     if (options.dryRun) return printPlan(queue);
     std::filesystem::create_directories(JobFiles::stateFolder(queue));
-    const BatchLock lock((std::filesystem::path(JobFiles::stateFolder(queue)) / "lock").string());
+    const BatchLock lock(lockPath(queue));
     installStopHandlers();
     BatchRun batch(queue, options);
     const int status = batch.run();
@@ -275,9 +295,11 @@ int runBatch(const std::string& queueFile, const BatchOptions& options) {
     return status;
 }
 
-int printBatchStatus(const std::string& queueFile) {
-    const Queue queue = Queue::load(queueFile);
-    const Journal journal = Journal::open((std::filesystem::path(queue.outputDir) / "journal.json").string());
+int printBatchStatus(const std::string& queueFile, const BatchOptions& options) {
+    const Queue queue = loadQueue(queueFile, options);
+    const Journal journal = Journal::open(journalPath(queue));
+    const bool running = batchRunning(queue);
+    std::printf("%s\n", running ? "a batch is running on this queue's output folder" : "no batch is running on this queue's output folder");
     std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", "job", "state", "error", "target", "time used", "time left", "note");
     for (const JobSummary& s : summarize(queue, journal)) {
         const JobRecord& r = s.record;
@@ -285,9 +307,10 @@ int printBatchStatus(const std::string& queueFile) {
         const std::string used = s.stats ? seconds(s.stats->seconds) : "-";
         std::string note = r.state == JobState::Failed ? r.reason : r.state == JobState::Done ? r.stopReason : "";
         if (r.state == JobState::Done && !s.upToDate()) note = "queue entry changed: renders again";
+        if (r.state == JobState::Running && !running) note = "stopped without a word (killed?): resumes on the next run";
         std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", s.job->name.c_str(), toString(r.state), percent(error).c_str(),
                     s.settings.accuracy ? percent(*s.settings.accuracy).c_str() : "-", used.c_str(),
-                    s.upToDate() ? "-" : timeLeftText(s).c_str(), note.c_str());
+                    s.upToDate() || r.state == JobState::Failed ? "-" : timeLeftText(s).c_str(), note.c_str());
     }
     return 0;
 }

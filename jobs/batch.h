@@ -13,12 +13,13 @@ constexpr int kBatchSomeFailed = 4;   // some job failed (its reason is in the j
 constexpr int kBatchRegression = 5;   // --check: some render disagrees with its reference
 
 struct BatchOptions {
-    bool dryRun = false;  // show the plan and predicted times; render nothing
-    bool check = false;   // compare each job that names a reference with it
+    bool dryRun = false;    // show the plan and predicted times; render nothing
+    bool check = false;     // compare each job that names a reference with it
+    std::string outputDir;  // instead of the queue's output_dir, when not empty
 };
 
 int runBatch(const std::string& queueFile, const BatchOptions& options);
 /// Prints a table of the queue's jobs: state, accuracy reached, time used and left.
-int printBatchStatus(const std::string& queueFile);
+int printBatchStatus(const std::string& queueFile, const BatchOptions& options);
 
 }  // namespace spbpm

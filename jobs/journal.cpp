@@ -72,10 +72,11 @@ Journal Journal::open(const std::string& path) {
         for (const auto& [name, record] : j.at("jobs").items()) journal.records_[name] = recordFrom(record);
     } catch (const std::exception& e) {
         // Written atomically, a journal is unreadable only if edited by hand or
-        // damaged on disk: keep it for the user, and start afresh.
-        std::error_code ignored;
-        std::filesystem::rename(path, path + ".unreadable", ignored);
+        // damaged on disk: keep it for the user (save() sets it aside), and start afresh.
         journal.records_.clear();
+        journal.unreadable_ = true;
+        journal.warning_ = "the journal '" + path + "' cannot be read (" + e.what() + "); it is kept as '" + path +
+                           ".unreadable' and every job starts afresh (from its checkpoint, where it has one)";
     }
     return journal;
 }
@@ -85,7 +86,12 @@ const JobRecord* Journal::find(const std::string& job) const {
     return it == records_.end() ? nullptr : &it->second;
 }
 
-void Journal::save() const {
+void Journal::save() {
+    if (unreadable_) {
+        std::error_code ignored;
+        std::filesystem::rename(path_, path_ + ".unreadable", ignored);
+        unreadable_ = false;
+    }
     nlohmann::json jobs = nlohmann::json::object();
     for (const auto& [name, record] : records_) jobs[name] = toJson(record);
     const std::string text = nlohmann::json({{"version", 1}, {"jobs", jobs}}).dump(2) + "\n";

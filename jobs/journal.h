@@ -44,17 +44,20 @@ struct JobRecord {
 class Journal {
 public:
     /// The journal at path, or an empty one when there is none yet. A journal
-    /// that cannot be read is set aside as path.unreadable and a new one begun.
+    /// that cannot be read begins afresh (warning() says so), and its first
+    /// save() sets the old file aside as path.unreadable.
     static Journal open(const std::string& path);
+    const std::string& warning() const { return warning_; }
 
     JobRecord& operator[](const std::string& job) { return records_[job]; }
     const JobRecord* find(const std::string& job) const;
     /// Writes the whole journal atomically. Throws std::runtime_error when it
     /// cannot be written (a full disk): the caller keeps its records and goes on.
-    void save() const;
+    void save();
 
 private:
-    std::string path_;
+    std::string path_, warning_;
+    bool unreadable_ = false;
     std::map<std::string, JobRecord> records_;
 };
 

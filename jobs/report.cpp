@@ -90,6 +90,7 @@ std::string convergencePlot(const JobSummary& s) {
     const auto& history = s.stats ? s.stats->history : std::vector<HistoryPoint>{};
     const auto estimated = std::count_if(history.begin(), history.end(),
                                          [](const HistoryPoint& h) { return std::isfinite(h.estimatedError); });
+    if (!s.stats) return "";
     if (estimated < 2)
         return "<p class=\"noplot\">No convergence plot: the error is estimated from " +
                std::to_string(FilmAccumulator::kMinIterationsForError) + " iterations on, once a second.</p>";
@@ -108,10 +109,10 @@ std::string jobCard(const JobSummary& s) {
         html += "<div class=\"noimage\">no image yet</div>";
     html += "</div><table>";
     html += row("scene", "<code>" + escape(s.job->scene) + "</code>");
-    const double error = s.stats ? s.stats->estimatedError : INFINITY;
-    html += row("accuracy", percent(error) + " for a target of " +
-                                (s.settings.accuracy ? percent(*s.settings.accuracy) : std::string("none")));
+    const std::string target = s.settings.accuracy ? "target " + percent(*s.settings.accuracy) : "no target";
+    if (!s.stats) html += row("accuracy", target);
     if (s.stats) {
+        html += row("accuracy", percent(s.stats->estimatedError) + " (" + target + ")");
         char buf[128];
         std::snprintf(buf, sizeof buf, "%.1f s (limit %.0f s), %lld iterations", s.stats->seconds, s.settings.timeLimit,
                       (long long)s.stats->iterations);
@@ -119,7 +120,7 @@ std::string jobCard(const JobSummary& s) {
         html += row("rays", withSiSuffix(double(s.stats->counts.totalRays())) + " (" +
                                 withSiSuffix(double(s.stats->counts.forwardRays)) + " forward rays)");
     }
-    html += row("stopped", stopText(s));
+    if (s.stats) html += row("stopped", stopText(s));
     html += row("attempts", std::to_string(r.attempts));
     if (!r.reason.empty()) html += row(r.state == JobState::Failed ? "failed" : "last error", "<span class=\"reason\">" + escape(r.reason) + "</span>");
     if (r.check)

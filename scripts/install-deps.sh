@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs everything spbpm needs to build, run and test, from Debian 12 packages.
+# Installs everything spbpm needs to build and run, from Debian 12 packages;
+# with --test, also what the tests need besides (Chromium, to open the report).
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 SUDO=""
@@ -14,3 +15,6 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libyaml-cpp-dev catch2 \
   libtinyobjloader-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev \
   libpng-dev >/dev/null
+if [ "${1:-}" = "--test" ]; then
+  $SUDO apt-get install -y -qq --no-install-recommends chromium >/dev/null
+fi

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The test suite on a fresh Debian 12 machine: installs what spbpm needs, builds
-# it and runs every test through ctest; then the map-sharing tests again in a
-# ThreadSanitizer build (std::thread only: Debian's TBB is not instrumented).
+# The test suite on a fresh Debian 12 machine: installs what spbpm and its tests
+# need, builds it and runs every test through ctest (the short regression queue
+# among them); then the map-sharing tests again in a ThreadSanitizer build
+# (std::thread only: Debian's TBB is not instrumented).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
+bash scripts/install-deps.sh --test
 bash scripts/build.sh
 (cd build && ctest --output-on-failure -j"$(nproc)")
 

@@ -21,6 +21,7 @@ add_executable(spbpm_tests
   test_parallel.cpp
   test_accuracy.cpp
   test_cost_curve.cpp
+  test_checkpoint.cpp
   test_batch.cpp
 )
 target_link_libraries(spbpm_tests PRIVATE spbpm_test_main spbpm_renderer spbpm_jobs Catch2::Catch2
@@ -31,3 +32,12 @@ target_compile_definitions(spbpm_tests PRIVATE
 # The batch tests run the spbpm command itself.
 add_dependencies(spbpm_tests spbpm)
 catch_discover_tests(spbpm_tests)
+
+# The short regression queue, from a clean folder (so that every ctest renders
+# afresh), checked against the Mitsuba references: exit status 5 on a regression.
+set(SPBPM_REGRESSION_DIR "${CMAKE_BINARY_DIR}/regression-quick")
+add_test(NAME regression_quick_clean COMMAND ${CMAKE_COMMAND} -E rm -rf "${SPBPM_REGRESSION_DIR}")
+add_test(NAME regression_quick
+  COMMAND spbpm batch "${PROJECT_SOURCE_DIR}/configs/regression-quick.yaml" --check --output-dir "${SPBPM_REGRESSION_DIR}")
+set_tests_properties(regression_quick_clean PROPERTIES FIXTURES_SETUP regression_quick)
+set_tests_properties(regression_quick PROPERTIES FIXTURES_REQUIRED regression_quick)

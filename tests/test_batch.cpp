@@ -3,6 +3,7 @@
 // disk, and started again; and the queue file's errors, read in-process.
 #include <catch2/catch.hpp>
 #include <fcntl.h>
+#include <png.h>
 #include <sys/mount.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -239,6 +241,33 @@ TEST_CASE("A job stopped by SIGTERM checkpoints, and resumed ends with the image
     CHECK(readText(dir.file("out/box.exr")) == before);
 }
 
+/// The processes the batch has started (its jobs), from /proc.
+std::vector<pid_t> childrenOf(pid_t pid) {
+    std::istringstream in(readText("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children"));
+    std::vector<pid_t> children;
+    for (pid_t child; in >> child;) children.push_back(child);
+    return children;
+}
+
+TEST_CASE("A job whose render crashes is retried, from its checkpoint", "[batch][slow]") {
+    TempDir dir;
+    writeCornellBox(dir, "box", 32);
+    writeText(dir.file("queue.yaml"), "output_dir: out\ncheckpoint_interval: 1\n"
+                                      "jobs: [{name: box, scene: box.yaml, method: sync, iterations: 3000}]\n");
+    SpbpmProcess batch({"batch", dir.file("queue.yaml")}, dir.file("run.log"));
+    waitFor([&] { return fs::exists(dir.file("out/.spbpm/box.checkpoint")); }, "the first checkpoint");
+    const std::vector<pid_t> jobs = childrenOf(batch.pid);
+    REQUIRE(jobs.size() == 1);
+    ::kill(jobs[0], SIGSEGV);  // as if the render had dereferenced a bad pointer
+    CHECK(batch.wait() == 0);
+    const std::string out = readText(dir.file("run.log"));
+    INFO(out);
+    CHECK(out.find("the render crashed: Segmentation fault; trying again") != std::string::npos);
+    CHECK(stateOf(dir, "box") == "done");
+    CHECK(journalOf(dir)["jobs"]["box"]["attempts"] == 2);
+    CHECK(readText(dir.file("out/box.log")).find("resuming from the checkpoint") != std::string::npos);
+}
+
 TEST_CASE("A full disk fails the job that cannot write, keeps what was finished, and the queue goes on", "[batch][slow]") {
     TempDir dir;
     writeCornellBox(dir, "small", 32);
@@ -272,4 +301,100 @@ TEST_CASE("A full disk fails the job that cannot write, keeps what was finished,
         CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
     CHECK(filesOf(dir, "a") == files);
     if (tmpfs) ::umount(dir.file("out").c_str());
+}
+
+TEST_CASE("batch --check passes a render that agrees with its reference and fails one 20 % too bright", "[batch][slow]") {
+    TempDir dir;
+    writeCornellBox(dir, "box", 32);
+    writeText(dir.file("ref.yaml"), "output_dir: ref\njobs: [{name: box, scene: box.yaml, iterations: 1500, seed: 7}]\n");
+    REQUIRE(runSpbpm({"batch", dir.file("ref.yaml")}, dir.file("ref.log")) == 0);
+    FloatImage bright = readExr(dir.file("ref/box.exr"));
+    for (Rgb& p : bright.pixels) p = p * 1.2f;
+    writeExr(dir.file("bright.exr"), bright);
+    writeText(dir.file("queue.yaml"), "output_dir: out\n"
+                                      "defaults: {accuracy: 0.06, time_limit: 60, method: semisync}\n"
+                                      "jobs:\n"
+                                      "  - {name: good, scene: box.yaml, reference: ref/box.exr}\n"
+                                      "  - {name: bad, scene: box.yaml, reference: bright.exr}\n");
+    CHECK(runSpbpm({"batch", dir.file("queue.yaml"), "--check"}, dir.file("run.log")) == 5);
+    INFO(readText(dir.file("run.log")));
+    const nlohmann::json journal = journalOf(dir);
+    CHECK(journal["jobs"]["good"]["check"]["passed"] == true);
+    CHECK(journal["jobs"]["bad"]["check"]["passed"] == false);
+    CHECK(journal["jobs"]["bad"]["check"]["error"].get<double>() > 0.15);
+    CHECK(nlohmann::json::parse(readText(dir.file("out/report.json")))["jobs"][1]["verdict"] == "regression");
+    // Without --check the same queue (now done) is not a failure.
+    CHECK(runSpbpm({"batch", dir.file("queue.yaml")}, dir.file("run2.log")) == 0);
+}
+
+namespace {
+
+/// The first of Debian's and Google's names for Chromium on the PATH.
+std::string findChromium() {
+    for (const char* name : {"chromium", "chromium-browser", "google-chrome"})
+        if (std::system(("command -v " + std::string(name) + " >/dev/null 2>&1").c_str()) == 0) return name;
+    return "";
+}
+
+/// The screenshot's pixels as RGB.
+std::vector<uint8_t> readPngRgb(const std::string& path, int& width, int& height) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&image, path.c_str())) return {};
+    image.format = PNG_FORMAT_RGB;
+    std::vector<uint8_t> bytes(PNG_IMAGE_SIZE(image));
+    if (!png_image_finish_read(&image, nullptr, bytes.data(), 0, nullptr)) return {};
+    width = int(image.width);
+    height = int(image.height);
+    return bytes;
+}
+
+size_t pixelsOfColour(const std::vector<uint8_t>& rgb, uint8_t r, uint8_t g, uint8_t b) {
+    size_t n = 0;
+    for (size_t i = 0; i + 2 < rgb.size(); i += 3) n += rgb[i] == r && rgb[i + 1] == g && rgb[i + 2] == b;
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("The morning report opens in headless Chromium: a card per job, its image, its plot", "[batch][report][slow]") {
+    const std::string chromium = findChromium();
+    if (chromium.empty()) FAIL("no Chromium on the PATH: scripts/install-deps.sh --test installs it");
+    TempDir dir;
+    writeCornellBox(dir, "box", 48);
+    writeText(dir.file("queue.yaml"), "output_dir: out\n"
+                                      "jobs:\n"
+                                      "  - {name: met, scene: box.yaml, accuracy: 0.5, time_limit: 60}\n"
+                                      "  - {name: short, scene: box.yaml, accuracy: 0.001, time_limit: 4}\n"
+                                      "  - {name: broken, scene: missing.yaml}\n");
+    CHECK(runSpbpm({"batch", dir.file("queue.yaml")}, dir.file("run.log")) == 4);
+    const std::string report = dir.file("out/report.html");
+    const std::string shot = (fs::current_path() / "report-screenshot.png").string();  // kept, to look at
+    const std::string flags = " --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=1200,1800 ";
+    REQUIRE(std::system(("timeout 120 " + chromium + flags + "--dump-dom 'file://" + report + "' > " + dir.file("dom.html") +
+                         " 2>/dev/null").c_str()) == 0);
+    REQUIRE(std::system(("timeout 120 " + chromium + flags + "--screenshot='" + shot + "' 'file://" + report +
+                         "' >/dev/null 2>&1").c_str()) == 0);
+
+    // The DOM Chromium built: one card per job, with its verdict, and the
+    // thumbnail and convergence plot of the jobs that rendered.
+    const std::string dom = readText(dir.file("dom.html"));
+    CHECK(dom.find("<section class=\"job met\">") != std::string::npos);
+    CHECK(dom.find("<section class=\"job short\">") != std::string::npos);
+    CHECK(dom.find("<section class=\"job failed\">") != std::string::npos);
+    CHECK(dom.find("src=\"met.png\"") != std::string::npos);
+    CHECK(dom.find("missing.yaml: cannot open the file") != std::string::npos);
+    CHECK(dom.find("<polyline") != std::string::npos);  // the short job's convergence plot
+
+    // What it drew: the three badges' colours, and the rendered thumbnails,
+    // which alone bring thousands of distinct colours into a page of flat ones.
+    int width = 0, height = 0;
+    const std::vector<uint8_t> rgb = readPngRgb(shot, width, height);
+    REQUIRE(width == 1200);
+    CHECK(pixelsOfColour(rgb, 0x2a, 0x9d, 0x3a) > 200);  // met: green
+    CHECK(pixelsOfColour(rgb, 0xe0, 0xa0, 0x00) > 200);  // short: amber
+    CHECK(pixelsOfColour(rgb, 0xc6, 0x28, 0x28) > 200);  // failed: red
+    std::set<uint32_t> colours;
+    for (size_t i = 0; i + 2 < rgb.size(); i += 3) colours.insert(uint32_t(rgb[i]) << 16 | uint32_t(rgb[i + 1]) << 8 | rgb[i + 2]);
+    CHECK(colours.size() > 2000);
 }

@@ -158,6 +158,8 @@ int main(int argc, char** argv) {
     batch->add_flag("--check", batchOptions.check, "Compare each job that names a reference with it; fail on a regression");
     CLI::App* batchStatus = batch->add_subcommand("status", "A table of the queue's jobs: state, accuracy, time used and left");
     batchStatus->add_option("queue", queueFile, "Queue file (YAML)")->required();
+    for (CLI::App* cmd : {batch, batchStatus})
+        cmd->add_option("--output-dir", batchOptions.outputDir, "Instead of the queue's output_dir");
 
     std::string image, reference;
     CLI::App* compare = app.add_subcommand("compare", "Accuracy metric of an image against a reference");
@@ -174,7 +176,7 @@ int main(int argc, char** argv) {
     try {
         if (*render) return runRender(r);
         if (*cost) return runCost(r);
-        if (*batchStatus) return printBatchStatus(queueFile);
+        if (*batchStatus) return printBatchStatus(queueFile, batchOptions);
         if (*batch) {
             if (queueFile.empty()) throw std::runtime_error("batch: a queue file is required");
             return runBatch(queueFile, batchOptions);
