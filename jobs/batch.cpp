@@ -16,6 +16,7 @@
 #include "output/accuracy.h"
 #include "output/atomic_file.h"
 #include "output/exr.h"
+#include "output/progress_line.h"
 #include "output/stats_json.h"
 #include "jobs/report.h"
 #include "scene/scene.h"
@@ -54,13 +55,6 @@ public:
 private:
     int fd_;
 };
-
-std::string percent(double e) {
-    if (!std::isfinite(e)) return "-";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2f%%", 100 * e);
-    return buf;
-}
 
 /// The error a reference claims for itself: `estimated_error` in its sidecar JSON, or 0.
 double referenceError(const std::string& reference) {
@@ -189,8 +183,8 @@ private:
         if (job.reference.empty()) return;
         try {
             r.check = checkAgainstReference(job, files, r);
-            std::printf("    check: %s against the reference, at most %s: %s\n", percent(r.check->error).c_str(),
-                        percent(r.check->tolerance).c_str(), r.check->passed() ? "ok" : "REGRESSION");
+            std::printf("    check: %s against the reference, at most %s: %s\n", percentText(r.check->error).c_str(),
+                        percentText(r.check->tolerance).c_str(), r.check->passed() ? "ok" : "REGRESSION");
         } catch (const std::exception& e) {
             r.check = CheckResult{INFINITY, 0};
             std::printf("    check: cannot compare: %s\n", e.what());
@@ -203,8 +197,8 @@ private:
         if (r.state == JobState::Interrupted) return "interrupted; resumes on the next run";
         char buf[256];
         std::snprintf(buf, sizeof buf, "%s: error %s%s%s in %.1f s, %lld iterations (%s)",
-                      verdict, percent(r.estimatedError).c_str(),
-                      r.target ? " for " : "", r.target ? percent(*r.target).c_str() : "", r.seconds,
+                      verdict, percentText(r.estimatedError).c_str(),
+                      r.target ? " for " : "", r.target ? percentText(*r.target).c_str() : "", r.seconds,
                       (long long)r.iterations, r.stopReason.c_str());
         return buf;
     }
@@ -273,7 +267,7 @@ int printPlan(const Queue& queue) {
         const std::string predicted = s.upToDate() ? "done" : timeLeftText(s);
         if (!s.upToDate()) total += s.timeLeft().seconds;
         std::printf("%-3d %-20s %8d %9s %10s %-12s  %s%s\n", ++i, s.job->name.c_str(), s.job->priority,
-                    s.settings.accuracy ? percent(*s.settings.accuracy).c_str() : "-", seconds(s.settings.timeLimit).c_str(),
+                    s.settings.accuracy ? percentText(*s.settings.accuracy).c_str() : "-", seconds(s.settings.timeLimit).c_str(),
                     predicted.c_str(), s.job->scene.c_str(), note.c_str());
     }
     std::printf("predicted total: %s (~: from the cost model of an earlier run; <=: the time limit)\n", seconds(total).c_str());
@@ -308,8 +302,8 @@ int printBatchStatus(const std::string& queueFile, const BatchOptions& options) 
         std::string note = r.state == JobState::Failed ? r.reason : r.state == JobState::Done ? r.stopReason : "";
         if (r.state == JobState::Done && !s.upToDate()) note = "queue entry changed: renders again";
         if (r.state == JobState::Running && !running) note = "stopped without a word (killed?): resumes on the next run";
-        std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", s.job->name.c_str(), toString(r.state), percent(error).c_str(),
-                    s.settings.accuracy ? percent(*s.settings.accuracy).c_str() : "-", used.c_str(),
+        std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", s.job->name.c_str(), toString(r.state), percentText(error).c_str(),
+                    s.settings.accuracy ? percentText(*s.settings.accuracy).c_str() : "-", used.c_str(),
                     s.upToDate() || r.state == JobState::Failed ? "-" : timeLeftText(s).c_str(), note.c_str());
     }
     return 0;

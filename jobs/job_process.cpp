@@ -177,6 +177,7 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
     std::signal(SIGINT, onStopSignal);
     std::signal(SIGTERM, onStopSignal);
     std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit is a write error, not death
+    std::signal(SIGPIPE, SIG_IGN);  // nor is a batch that is gone
     const int terminal = ::isatty(STDERR_FILENO) ? ::dup(STDERR_FILENO) : -1;
     const JobFiles files(queue, job);
     const int log = ::open(files.log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);

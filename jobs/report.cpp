@@ -64,12 +64,7 @@ std::string escape(const std::string& text) {
     return out;
 }
 
-std::string percent(double e) {
-    if (!std::isfinite(e)) return "&ndash;";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2f %%", 100 * e);
-    return buf;
-}
+std::string percent(double e) { return percentText(e, "&ndash;"); }
 
 std::string row(const std::string& key, const std::string& valueHtml) {
     return "<tr><th>" + key + "</th><td>" + valueHtml + "</td></tr>";

@@ -15,17 +15,22 @@ std::string withSiSuffix(double v) {
     return buf;
 }
 
+std::string percentText(double error, const std::string& missing) {
+    if (!std::isfinite(error)) return missing;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f%%", 100 * error);
+    return buf;
+}
+
 std::string progressLine(const RenderStats& s, std::optional<double> target) {
     const double t = std::max(s.seconds, 1e-9);
-    char error[32] = "-", left[48] = "", line[256];
-    if (std::isfinite(s.estimatedError) && s.estimatedError > 0)
-        std::snprintf(error, sizeof error, "%.2f%%", 100 * s.estimatedError);
+    char left[48] = "", line[256];
     if (auto curve = target ? fitCostCurve(s.history) : std::nullopt)
         std::snprintf(left, sizeof left, "  ~%.0fs left to %.2f%%",
                       std::max(0.0, curve->secondsFor(*target) - s.seconds), 100 * *target);
     std::snprintf(line, sizeof line, "%s  it %lld  %.1fs  %s rays/s (%s fwd/s)  err %s%s", s.integrator.c_str(),
                   (long long)s.iterations, s.seconds, withSiSuffix(double(s.counts.totalRays()) / t).c_str(),
-                  withSiSuffix(double(s.counts.forwardRays) / t).c_str(), error, left);
+                  withSiSuffix(double(s.counts.forwardRays) / t).c_str(), percentText(s.estimatedError).c_str(), left);
     return line;
 }
 

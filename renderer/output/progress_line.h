@@ -11,6 +11,10 @@ namespace spbpm {
 /// the time left (from the fitted cost curve) only with a target.
 std::string progressLine(const RenderStats& stats, std::optional<double> target);
 
+/// A relative error as a percentage, "3.10%"; `missing` where it is not finite
+/// (not yet estimated).
+std::string percentText(double error, const std::string& missing = "-");
+
 /// A count with an SI suffix: 950, 12.3k, 4.56M, 7.89G.
 std::string withSiSuffix(double v);
 
