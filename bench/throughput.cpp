@@ -1,11 +1,13 @@
 // bench/throughput: how fast the renderer casts rays, and where its time goes.
 //
-//   spbpm-bench-throughput SCENE.yaml [--seconds S] [--threads N]
+//   spbpm-bench-throughput SCENE.yaml [--seconds S] [--threads N] [--effects LIST]
 //
 // Prints, in one run and on the same scene: the raw Embree ceiling (incoherent
 // rtcIntersect1 rays between random points of the scene), then SPBPM's forward
 // and backward rays per second with the time split of its steps, then the
-// path tracer's rays per second.
+// path tracer's rays per second. With --effects, SPBPM again with only those
+// effects asked for, and the ratio of the two rays/s (what the effects left
+// out by the scene analysis alone cost against leaving them out explicitly).
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -73,6 +75,8 @@ int main(int argc, char** argv) {
     app.add_option("scene", scenePath)->required();
     app.add_option("--seconds", seconds, "Seconds per measurement");
     app.add_option("--threads", threads, "Threads (0 = every core)");
+    std::string effects;
+    app.add_option("--effects", effects, "Also render SPBPM with only these effects (comma-separated), and compare");
     CLI11_PARSE(app, argc, argv);
     try {
         auto scene = Scene::load(scenePath);
@@ -83,15 +87,24 @@ int main(int argc, char** argv) {
             std::printf("embree ceiling: %7.2f M incoherent rays/s (rtcIntersect1)\n",
                         embreeCeiling(*scene, seconds / 2) / 1e6);
         }
-        for (const char* integrator : {"spbpm", "pt"}) {
+        auto run = [&](const char* name, const char* integrator, Effects effects) {
             RenderSettings s = scene->settings;
             s.integrator = integrator;
+            s.effects = effects;
             s.threads = n;
             s.timeLimit = seconds;
             s.accuracy.reset();
             s.iterations.reset();
             FilmAccumulator film = makeFilm(*scene, s);
-            report(integrator, renderProgressively(*scene, s, film));
+            const RenderStats stats = renderProgressively(*scene, s, film);
+            report(name, stats);
+            return double(stats.counts.totalRays()) / stats.seconds;
+        };
+        const double all = run("spbpm", "spbpm", Effects{});
+        run("pt", "pt", Effects{});
+        if (!effects.empty()) {
+            const double only = run("spbpm*", "spbpm", RenderSettings::parseEffects(effects));
+            std::printf("spbpm* = spbpm with effects %s only: rays/s ratio spbpm / spbpm* = %.3f\n", effects.c_str(), all / only);
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "spbpm-bench-throughput: %s\n", e.what());

@@ -2,7 +2,7 @@
 # target, compared with the Mitsuba 3 references in tests/references:
 #     build/renderer/spbpm batch configs/regression.yaml --check
 # fails (exit status 5) when a render strays from its reference by more than
-# both images' errors allow (docs/scene-format.md, "Batch queues"). About 15
+# both images' errors allow (docs/scene-format.md, "Batch queues"). About 8
 # minutes on two cores; configs/regression-quick.yaml is the short version CI runs.
 output_dir: ../renders/regression
 defaults: {time_limit: 600, method: semisync}

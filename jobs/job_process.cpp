@@ -15,6 +15,7 @@
 #include "output/stats_json.h"
 #include "output/atomic_file.h"
 #include "jobs/journal.h"
+#include "scene/effect_analysis.h"
 #include "scene/scene.h"
 
 namespace spbpm {
@@ -128,6 +129,7 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
         return kExitInputError;
     }
     parent.send("time_limit", std::to_string(settings.timeLimit));
+    logLine("%s", describeEffects(analyzeEffects(*scene), settings.effects).c_str());
     try {
         FilmAccumulator film = makeFilm(*scene, settings);
         const std::string fingerprint = estimatorFingerprint(job.scene, scene->film.width, scene->film.height, settings);

@@ -13,6 +13,7 @@ add_library(spbpm_renderer STATIC
   scene/camera.cpp
   scene/render_settings.cpp
   scene/scene_loader.cpp
+  scene/effect_analysis.cpp
   geometry/shape.cpp
   geometry/shape_factories.cpp
   geometry/geometry.cpp

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -43,10 +44,12 @@ struct BlockEstimates {
 };
 
 /// Renders `iterations` iterations of the scene's integrator and returns the
-/// luminance mean of every block (and of the image), each with its standard error.
-/// A pixel is used only if keep(x, y) (all when keep is empty).
+/// luminance mean of every block (and of the image), each with its standard error:
+/// of the whole image, or of one light component's layer. A pixel is used only
+/// if keep(x, y) (all when keep is empty).
 inline BlockEstimates renderBlocks(const Scene& scene, const RenderSettings& settings, int iterations, int blockSize,
-                                   const std::function<bool(int, int)>& keep = {}) {
+                                   const std::function<bool(int, int)>& keep = {},
+                                   std::optional<LightComponent> component = std::nullopt) {
     const int w = scene.film.width, h = scene.film.height;
     BlockEstimates out;
     out.blocksX = (w + blockSize - 1) / blockSize;
@@ -60,7 +63,7 @@ inline BlockEstimates renderBlocks(const Scene& scene, const RenderSettings& set
     for (int i = 0; i < iterations; ++i) {
         FilmAccumulator film(w, h);
         integrator->render(i, 1, film, counts, time);
-        FloatImage img = film.image();
+        FloatImage img = component ? film.componentImage(*component) : film.image();
         std::vector<double> bsum(nb + 1, 0), bcount(nb + 1, 0);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {

@@ -182,7 +182,7 @@ void stressMapSharing(int mapSets) {
     CHECK(processed == traced + kBatch * sharedBatches);
     for (int s = 0; s < sharing.slots(); ++s) {
         CHECK(sharing.activeThreads(s) == 0);
-        CHECK(maps[size_t(s)].real.flux(0).r == Approx(double(processedBy[size_t(s)])));  // no atomic add lost
+        CHECK(maps[size_t(s)].real.flux(0, LightComponent::Indirect).r == Approx(double(processedBy[size_t(s)])));  // no atomic add lost
     }
     CHECK(sharedBatches > 0);  // the test exercised sharing at all
 }

@@ -41,7 +41,7 @@ TEST_CASE("photon map: a hit deposits into exactly the photons within their radi
         int inside = 0;
         for (const ForwardHit& h : hits) inside += lengthSquared(h.p - photons[i].p) < photons[i].radius2;
         expectedDeposits += uint64_t(inside);
-        REQUIRE(map.flux(i).r == Approx(double(inside)));
+        REQUIRE(map.flux(i, LightComponent::Indirect).r == Approx(double(inside)));
     }
     CHECK(counts.deposits == expectedDeposits);
 }
@@ -59,7 +59,23 @@ TEST_CASE("photon map: the far side, a parallel surface nearby and long paths do
     };
     map.deposit(hits, 64, counts);
     CHECK(counts.deposits == 1);
-    CHECK(map.flux(0).r == Approx(1.0));
+    CHECK(map.flux(0, LightComponent::Indirect).r == Approx(1.0));
+}
+
+TEST_CASE("photon map: each light component's flux is summed apart", "[photonmap]") {
+    BackwardPhotonMap map;
+    map.build({photonAt({0, 0, 0}, {0, 0, 1}, 0.1f, 3)});
+    RayCounts counts;
+    std::vector<ForwardHit> hits(3, hitAt({0.01f, 0, 0}, {0, 0, 1}));
+    hits[0].flux = Rgb(1);
+    hits[1].flux = Rgb(2), hits[1].component = LightComponent::Caustics;
+    hits[2].flux = Rgb(4), hits[2].component = LightComponent::Volume;
+    map.deposit(hits, 64, counts);
+    CHECK(map.flux(0, LightComponent::Indirect).r == Approx(1.0));
+    CHECK(map.flux(0, LightComponent::Caustics).g == Approx(2.0));
+    CHECK(map.flux(0, LightComponent::Volume).b == Approx(4.0));
+    CHECK(counts.deposits == 3);
+    CHECK(counts.causticDeposits == 1);
 }
 
 TEST_CASE("photon map: a non-finite flux is counted and kept out", "[photonmap]") {
@@ -69,7 +85,7 @@ TEST_CASE("photon map: a non-finite flux is counted and kept out", "[photonmap]"
     std::vector<ForwardHit> hits = {ForwardHit{{0, 0, 0}, {0, 0, 1}, {0, 0, 1}, Rgb(NAN), 2}};
     map.deposit(hits, 64, counts);
     CHECK(counts.rejectedSamples == 1);
-    CHECK(map.flux(0).r == 0.0);
+    CHECK(map.flux(0, LightComponent::Indirect).r == 0.0);
 }
 
 TEST_CASE("radius schedule: closed form equals the product of probabilistic PPM", "[photonmap]") {

@@ -15,6 +15,7 @@
 #include "output/exr.h"
 #include "output/progress_line.h"
 #include "output/render_outputs.h"
+#include "scene/effect_analysis.h"
 #include "scene/scene.h"
 
 namespace spbpm {
@@ -25,7 +26,7 @@ struct RenderOptions {
     std::optional<double> timeLimit, accuracy;
     std::optional<int64_t> iterations;
     std::optional<int> threads, groups, maxDepth;
-    std::optional<std::string> method, integrator, mapSharing;
+    std::optional<std::string> method, integrator, mapSharing, effects;
     std::optional<uint64_t> seed, photonBudget;
     std::string reference;
     bool quiet = false;
@@ -58,7 +59,9 @@ RenderResult renderScene(const RenderOptions& o) {
     if (o.integrator) settings.integrator = *o.integrator;
     if (o.seed) settings.seed = *o.seed;
     if (o.maxDepth) settings.maxDepth = *o.maxDepth;
+    if (o.effects) settings.effects = RenderSettings::parseEffects(*o.effects);
 
+    if (!o.quiet) std::fprintf(stderr, "%s\n", describeEffects(analyzeEffects(*scene), settings.effects).c_str());
     FilmAccumulator film = makeFilm(*scene, settings);
     bool terminal = !o.quiet && isatty(STDERR_FILENO);
     std::optional<FloatImage> reference;
@@ -145,6 +148,8 @@ int main(int argc, char** argv) {
             ->check(CLI::IsMember({"spbpm", "pt"}));
         cmd->add_option("--seed", r.seed, "Random seed");
         cmd->add_option("--max-depth", r.maxDepth, "Longest path, in segments")->check(CLI::Range(1, 65535));
+        cmd->add_option("--effects", r.effects,
+                           "Only these light components, comma-separated: direct, indirect, caustics, volume");
         cmd->add_option("--reference", r.reference,
                            "A reference EXR: the history then records the true error against it too");
         cmd->add_flag("-q,--quiet", r.quiet, "No progress line");

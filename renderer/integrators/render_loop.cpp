@@ -5,6 +5,7 @@
 #include "integrators/integrator.h"
 #include "output/accuracy.h"
 #include "integrators/spbpm/radius_schedule.h"
+#include "scene/effect_analysis.h"
 
 namespace spbpm {
 namespace {
@@ -52,7 +53,11 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
                                 const RenderHooks& hooks, RenderStats resumed) {
     const int threads = settings.resolvedThreads();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
-    auto integrator = makeIntegrator(scene, settings, threads);
+    // Only the effects asked for that the scene can produce are computed.
+    const EffectAnalysis analysis = analyzeEffects(scene);
+    RenderSettings effective = settings;
+    effective.effects = analysis.active(settings.effects);
+    auto integrator = makeIntegrator(scene, effective, threads);
     const ProgressCallback& progress = hooks.progress;
     const FloatImage* reference = hooks.reference;
 
@@ -61,6 +66,7 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
     stats.method = settings.method;
     stats.threads = threads;
     stats.layout = integrator->layout();
+    stats.effects = {settings.effects, effective.effects, analysis.reason};
     stats.stopReason.clear();
     stats.iterations = film.iterations();
     const double secondsBefore = stats.seconds;

@@ -9,7 +9,7 @@ namespace spbpm {
 
 namespace {
 
-constexpr const char* kMagic = "spbpm-checkpoint 1\n";
+constexpr const char* kMagic = "spbpm-checkpoint 2\n";
 
 uint64_t fnv1a(const char* data, size_t size) {
     uint64_t h = 0xcbf29ce484222325ULL;
@@ -30,10 +30,10 @@ std::string estimatorFingerprint(const std::string& sceneFile, int width, int he
     char buf[512];
     std::snprintf(buf, sizeof buf,
                   "scene %016llx film %dx%d integrator %s seed %llu max_depth %d forward_rays_per_pixel %.17g "
-                  "alpha %.17g initial_radius %.17g edge_probes %d",
+                  "alpha %.17g initial_radius %.17g edge_probes %d effects %s",
                   (unsigned long long)fnv1a(scene.data(), scene.size()), width, height, s.integrator.c_str(),
                   (unsigned long long)s.seed, s.maxDepth, s.forwardRaysPerPixel, s.alpha, s.initialRadiusPixels,
-                  s.edgeProbes);
+                  s.edgeProbes, s.effects.names().c_str());
     return buf;
 }
 

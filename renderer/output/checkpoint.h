@@ -1,7 +1,7 @@
 // A render's checkpoint: all a render needs to go on where it stopped, so that
 // a render that is killed, or stopped by a signal, loses at most the time since
 // its last checkpoint. The file holds
-//     "spbpm-checkpoint 1\n", the estimator fingerprint and "\n",
+//     "spbpm-checkpoint 2\n", the estimator fingerprint and "\n",
 //     the stats as JSON (8-byte length first), the film's state,
 //     and an FNV-1a 64-bit checksum of everything before it,
 // and is written atomically: a reader sees the previous checkpoint or the new one.
@@ -16,8 +16,8 @@
 namespace spbpm {
 
 /// What every iteration's estimate depends on: the scene file's bytes, the film
-/// size and the settings that change an iteration (integrator, seed, depth and
-/// SPBPM's own). Iterations rendered under one fingerprint may be summed into
+/// size and the settings that change an iteration (integrator, seed, depth,
+/// effects and SPBPM's own). Iterations rendered under one fingerprint may be summed into
 /// one film whatever the method, threads, time limit or target; resuming under
 /// another would mix two estimators. (The meshes and grids a scene names are
 /// not hashed: replacing one under the same name is not detected.)

@@ -38,6 +38,16 @@ void writeRenderOutputs(const std::string& exrPath, const FilmAccumulator& film,
     if (which.exr) {
         std::vector<NamedChannel> layers;
         if (std::isfinite(stats.estimatedError)) layers.push_back({"error.Y", film.errorImage()});
+        for (int c = 0; c < kLightComponents; ++c) {
+            if (!stats.effects.active.has(LightComponent(c))) continue;
+            const FloatImage layer = film.componentImage(LightComponent(c));
+            const std::string name = kLightComponentNames[size_t(c)];
+            for (int channel = 0; channel < 3; ++channel) {
+                NamedChannel plane{name + "." + "RGB"[channel], std::vector<float>(layer.pixels.size())};
+                for (size_t i = 0; i < layer.pixels.size(); ++i) plane.values[i] = (&layer.pixels[i].r)[channel];
+                layers.push_back(std::move(plane));
+            }
+        }
         writeExr(exrPath, image, layers);
     }
     if (which.png) writePng(withExtension(exrPath, ".png"), image, ocioConfigPath());

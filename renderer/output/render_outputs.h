@@ -1,5 +1,6 @@
-// The files a finished render leaves: OUT.exr (the linear image, plus the
-// per-pixel error layer `error.Y` once the error is estimated), OUT.png (the
+// The files a finished render leaves: OUT.exr (the linear image, the per-pixel
+// error layer `error.Y` once the error is estimated, and a layer per light
+// component computed, `direct.R` ... `volume.B`, which sum to the image), OUT.png (the
 // display image through the OpenColorIO config) and OUT.json (what the render did).
 #pragma once
 #include <string>

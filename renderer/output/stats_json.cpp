@@ -13,6 +13,35 @@ nlohmann::json errorValue(double e) { return std::isfinite(e) ? nlohmann::json(e
 
 double errorFrom(const nlohmann::json& j) { return j.is_null() ? INFINITY : j.get<double>(); }
 
+nlohmann::json effectList(Effects e) {
+    nlohmann::json list = nlohmann::json::array();
+    for (int c = 0; c < kLightComponents; ++c)
+        if (e.has(LightComponent(c))) list.push_back(kLightComponentNames[size_t(c)]);
+    return list;
+}
+
+Effects effectsFrom(const nlohmann::json& list) {
+    Effects e = Effects::none();
+    for (const nlohmann::json& name : list) {
+        auto c = lightComponentNamed(name.get<std::string>());
+        if (!c) throw std::runtime_error("unknown effect " + name.dump());
+        e.add(*c);
+    }
+    return e;
+}
+
+nlohmann::json effectsJson(const EffectsRecord& e) {
+    nlohmann::json reasons = nlohmann::json::object();
+    for (int c = 0; c < kLightComponents; ++c) reasons[kLightComponentNames[size_t(c)]] = e.reasons[size_t(c)];
+    return {{"requested", effectList(e.requested)}, {"active", effectList(e.active)}, {"reasons", reasons}};
+}
+
+EffectsRecord effectsRecordFrom(const nlohmann::json& j) {
+    EffectsRecord e{effectsFrom(j.at("requested")), effectsFrom(j.at("active")), {}};
+    for (int c = 0; c < kLightComponents; ++c) e.reasons[size_t(c)] = j.at("reasons").at(kLightComponentNames[size_t(c)]);
+    return e;
+}
+
 }  // namespace
 
 RenderStats statsFromJson(const std::string& text) {
@@ -26,6 +55,7 @@ RenderStats statsFromJson(const std::string& text) {
         s.iterations = j.at("iterations");
         s.estimatedError = errorFrom(j.at("estimated_error"));
         s.stopReason = j.at("stop_reason");
+        s.effects = effectsRecordFrom(j.at("effects"));
         const nlohmann::json &p = j.at("parallel"), &rays = j.at("rays"), &t = j.at("time_split");
         s.layout = {p.at("groups"), p.at("threads_per_group"), p.at("photon_budget"), p.at("map_sharing")};
         RayCounts& c = s.counts;
@@ -34,6 +64,7 @@ RenderStats statsFromJson(const std::string& text) {
         c.backwardRays = rays.at("backward");
         c.forwardSegments = rays.at("forward_segments");
         c.deposits = j.at("deposits");
+        c.causticDeposits = j.at("caustic_deposits");
         c.beamQueries = j.at("beam_queries");
         c.volumeDeposits = j.at("volume_deposits");
         c.rejectedSamples = j.at("rejected_samples");
@@ -76,8 +107,10 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"backward_paths", c.backwardPaths},
         {"estimated_error", errorValue(s.estimatedError)},
         {"stop_reason", s.stopReason},
+        {"effects", effectsJson(s.effects)},
         {"rays", {{"backward", c.backwardRays}, {"forward_segments", c.forwardSegments}, {"total", c.totalRays()}}},
         {"deposits", c.deposits},
+        {"caustic_deposits", c.causticDeposits},
         {"beam_queries", c.beamQueries},
         {"volume_deposits", c.volumeDeposits},
         {"rejected_samples", c.rejectedSamples},

@@ -1,5 +1,7 @@
 #include "scene/render_settings.h"
 #include <tbb/info.h>
+#include <algorithm>
+#include <stdexcept>
 #include "scene/scene_node.h"
 
 namespace spbpm {
@@ -20,12 +22,36 @@ void RenderSettings::read(const SceneNode& node) {
     timeLimit = node.getNumberIn("time_limit", timeLimit, 0, 1e9);
     if (node.has("iterations")) iterations = node.getInt("iterations", 1, 1, 2000000000);
     maxDepth = node.getInt("max_depth", maxDepth, 1, 65535);
+    if (auto list = node.optionalChild("effects")) {
+        if (!list->isSequence() || list->elements().empty())
+            list->fail("must be a list of at least one of direct, indirect, caustics and volume");
+        effects = Effects::none();
+        for (const SceneNode& item : list->elements()) {
+            auto c = lightComponentNamed(item.asString());
+            if (!c) item.fail("must be direct, indirect, caustics or volume, got '" + item.asString() + "'");
+            effects.add(*c);
+        }
+    }
     seed = uint64_t(node.getInt64("seed", int64_t(seed), 0, int64_t(1) << 53));
     forwardRaysPerPixel = node.getNumberIn("forward_rays_per_pixel", forwardRaysPerPixel, 1e-3, 1e4);
     alpha = node.getNumberIn("alpha", alpha, 0.01, 0.99);
     initialRadiusPixels = node.getNumberIn("initial_radius", initialRadiusPixels, 1e-3, 1e3);
     edgeProbes = node.getInt("edge_probes", edgeProbes, 0, 64);
     node.finish();
+}
+
+Effects RenderSettings::parseEffects(const std::string& commaList) {
+    Effects e = Effects::none();
+    size_t start = 0;
+    while (start <= commaList.size()) {
+        const size_t end = std::min(commaList.find(',', start), commaList.size());
+        const std::string name = commaList.substr(start, end - start);
+        auto c = lightComponentNamed(name);
+        if (!c) throw std::runtime_error("--effects: must be a comma-separated list of direct, indirect, caustics and volume, got '" + name + "'");
+        e.add(*c);
+        start = end + 1;
+    }
+    return e;
 }
 
 int RenderSettings::resolvedThreads() const { return threads > 0 ? threads : tbb::info::default_concurrency(); }

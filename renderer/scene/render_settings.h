@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include "integrators/common/light_component.h"
 
 namespace spbpm {
 
@@ -20,6 +21,7 @@ struct RenderSettings {
     double timeLimit = 600;            // seconds
     std::optional<int64_t> iterations; // stop after this many iterations (or pt samples per pixel)
     int maxDepth = 64;
+    Effects effects;                   // the light components to compute (default: all)
     uint64_t seed = 1;
 
     // SPBPM's own settings (extensions of the spec)
@@ -27,6 +29,9 @@ struct RenderSettings {
     double alpha = 2.0 / 3.0;          // radius reduction of probabilistic PPM
     double initialRadiusPixels = 3.0;  // r_1 in pixel footprints at the backward photon
     int edgeProbes = 2;                // directions probed for the kernel's area at each backward photon
+
+    /// Parses a list of component names ("direct,caustics", as --effects takes it).
+    static Effects parseEffects(const std::string& commaList);
 
     /// Reads the keys present in node into *this (leaving the others as they are).
     void read(const SceneNode& node);

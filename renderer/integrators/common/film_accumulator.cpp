@@ -33,10 +33,10 @@ double FilmAccumulator::weightOf(int64_t iteration) const {
     return w;
 }
 
-void FilmAccumulator::add(size_t pixel, int64_t iteration, Rgb value) {
-    sum_[pixel].add(value);
+void FilmAccumulator::add(size_t pixel, int64_t iteration, const ComponentRgb& value) {
+    for (int c = 0; c < kLightComponents; ++c) sum_[pixel][size_t(c)].add(value.c[size_t(c)]);
     Bucket& b = buckets_[pixel * kBuckets + size_t(iteration % kBuckets)];
-    const double y = luminance(value);
+    const double y = luminance(value.total());
     b.y += y;
     b.wy += weightOf(iteration) * y;
 }
@@ -53,7 +53,8 @@ void FilmAccumulator::completeIterations(int64_t n) {
 }
 
 void FilmAccumulator::merge(const FilmAccumulator& other) {
-    for (size_t i = 0; i < sum_.size(); ++i) sum_[i].add(other.sum_[i]);
+    for (size_t i = 0; i < sum_.size(); ++i)
+        for (int c = 0; c < kLightComponents; ++c) sum_[i][size_t(c)].add(other.sum_[i][size_t(c)]);
     for (size_t i = 0; i < buckets_.size(); ++i) {
         buckets_[i].y += other.buckets_[i].y;
         buckets_[i].wy += other.buckets_[i].wy;
@@ -62,7 +63,7 @@ void FilmAccumulator::merge(const FilmAccumulator& other) {
 
 void FilmAccumulator::clear() {
     iterations_ = 0;
-    std::fill(sum_.begin(), sum_.end(), RgbSum{});
+    std::fill(sum_.begin(), sum_.end(), std::array<RgbSum, kLightComponents>{});
     std::fill(buckets_.begin(), buckets_.end(), Bucket{});
     std::fill(std::begin(weights_), std::end(weights_), BucketWeights{});
 }
@@ -104,8 +105,19 @@ void FilmAccumulator::read(std::istream& in) {
 
 FloatImage FilmAccumulator::image() const {
     FloatImage img(width_, height_);
-    double inv = iterations_ > 0 ? 1.0 / double(iterations_) : 0.0;
-    for (size_t i = 0; i < sum_.size(); ++i) img.pixels[i] = sum_[i].scaled(inv);
+    const double inv = iterations_ > 0 ? 1.0 / double(iterations_) : 0.0;
+    for (size_t i = 0; i < sum_.size(); ++i) {
+        RgbSum total;
+        for (const RgbSum& c : sum_[i]) total.add(c);
+        img.pixels[i] = total.scaled(inv);
+    }
+    return img;
+}
+
+FloatImage FilmAccumulator::componentImage(LightComponent component) const {
+    FloatImage img(width_, height_);
+    const double inv = iterations_ > 0 ? 1.0 / double(iterations_) : 0.0;
+    for (size_t i = 0; i < sum_.size(); ++i) img.pixels[i] = sum_[i][size_t(component)].scaled(inv);
     return img;
 }
 

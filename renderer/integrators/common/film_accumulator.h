@@ -9,11 +9,13 @@
 // sum w_i Y_i, so that beta_p can be fitted and the bias of the mean,
 // beta_p * mean(w_i), estimated along with its variance.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <vector>
 #include "core/rgb.h"
+#include "integrators/common/light_component.h"
 #include "output/image.h"
 
 namespace spbpm {
@@ -29,8 +31,9 @@ public:
 
     FilmAccumulator(int width, int height, BiasWeight biasWeight = {});
 
-    /// Adds iteration `iteration`'s estimate for one pixel (thread-safe across pixels).
-    void add(size_t pixel, int64_t iteration, Rgb value);
+    /// Adds iteration `iteration`'s estimate for one pixel, split by light
+    /// component (thread-safe across pixels).
+    void add(size_t pixel, int64_t iteration, const ComponentRgb& value);
     /// Completes the next n iterations, once every pixel of each was added.
     void completeIterations(int64_t n);
     /// Adds another film's pixel sums (the asynchronous method's private films);
@@ -45,8 +48,10 @@ public:
     void read(std::istream& in);
 
     int64_t iterations() const { return iterations_; }
-    /// The average over the iterations so far.
+    /// The average over the iterations so far: the sum of the components.
     FloatImage image() const;
+    /// The average of one light component (the EXR's layers).
+    FloatImage componentImage(LightComponent component) const;
     /// The spec's relative RMS error of luminance, estimated from the film
     /// alone: per pixel, the variance of the mean (from the spread of the bucket
     /// means) plus the squared bias (from the fitted beta, its own variance taken
@@ -79,7 +84,7 @@ private:
     int width_, height_;
     int64_t iterations_ = 0;
     BiasWeight biasWeight_;
-    std::vector<RgbSum> sum_;
+    std::vector<std::array<RgbSum, kLightComponents>> sum_;  // per pixel, per component
     std::vector<Bucket> buckets_;  // [pixel * kBuckets + bucket]
     BucketWeights weights_[kBuckets];
 };

@@ -1,9 +1,11 @@
 // What a render reports about itself (OUT.json, the progress line, the bench).
 #pragma once
 #include <cmath>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+#include "integrators/common/light_component.h"
 
 namespace spbpm {
 
@@ -14,6 +16,7 @@ struct RayCounts {
     uint64_t forwardRays = 0;    // forward rays emitted from the lights
     uint64_t forwardSegments = 0;  // rays cast along forward paths
     uint64_t deposits = 0;       // (forward hit, backward photon) connections
+    uint64_t causticDeposits = 0;  // those of them that carry caustic light
     uint64_t beamQueries = 0;    // forward-ray pieces in media queried against the volume map
     uint64_t volumeDeposits = 0; // (forward-ray piece, volume photon) connections
     uint64_t rejectedSamples = 0;  // NaN or Inf estimates kept out of the image
@@ -27,6 +30,7 @@ struct RayCounts {
         forwardRays += o.forwardRays;
         forwardSegments += o.forwardSegments;
         deposits += o.deposits;
+        causticDeposits += o.causticDeposits;
         beamQueries += o.beamQueries;
         volumeDeposits += o.volumeDeposits;
         rejectedSamples += o.rejectedSamples;
@@ -80,8 +84,16 @@ struct HistoryPoint {
     double referenceError = NAN;  // the true error against a reference, when one was given
 };
 
+/// Which light components the render computed, of those asked for, and why each
+/// the scene can or cannot produce.
+struct EffectsRecord {
+    Effects requested, active;
+    std::array<std::string, kLightComponents> reasons;
+};
+
 struct RenderStats {
     std::string integrator, method, stopReason;
+    EffectsRecord effects;
     int threads = 0;
     ParallelLayout layout;
     int64_t iterations = 0;

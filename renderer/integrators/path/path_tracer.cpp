@@ -8,8 +8,48 @@
 
 namespace spbpm {
 
-Rgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
-    Rgb L, beta(1);
+namespace {
+
+/// What a camera path has met so far, which decides the component of the light
+/// it gathers next (light_component.h).
+struct PathVertices {
+    int nonSpecular = 0;             // non-specular surface vertices
+    bool specularAfterFirst = false; // a specular vertex after the first non-specular one
+    bool medium = false;             // a real collision in a medium
+
+    /// Light reaching the current vertex's next one by an emitter hit.
+    LightComponent ofEmission() const {
+        if (medium) return LightComponent::Volume;
+        if (nonSpecular == 0) return LightComponent::Direct;
+        if (nonSpecular == 1) return specularAfterFirst ? LightComponent::Caustics : LightComponent::Direct;
+        return LightComponent::Indirect;
+    }
+    /// Light sampled from a light at a vertex (non-specular, or in a medium) about
+    /// to be counted.
+    LightComponent ofDirectLight(bool inMedium) const {
+        if (medium || inMedium) return LightComponent::Volume;
+        return nonSpecular == 0 ? LightComponent::Direct : LightComponent::Indirect;
+    }
+    /// Whether any light the path can still gather is wanted.
+    bool canStillGive(Effects e) const {
+        using C = LightComponent;
+        if (medium) return e.has(C::Volume);
+        if (nonSpecular >= 2) return e.has(C::Indirect) || e.has(C::Volume);
+        if (nonSpecular == 1 && specularAfterFirst) return e.needsForwardRays();
+        return e.bits != 0;
+    }
+};
+
+}  // namespace
+
+ComponentRgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
+    const Effects effects = settings_.effects;
+    ComponentRgb L;
+    Rgb beta(1);
+    PathVertices path;
+    auto add = [&](LightComponent c, Rgb light) {
+        if (effects.has(c)) L[c] += beta * light;
+    };
     bool specular = true;  // the camera counts as specular: emission seen directly takes full weight
     float bsdfPdf = 0;
     Vec3 from = ray.o;
@@ -24,14 +64,19 @@ Rgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
             vertex = ScatteringVertex::inMedium(event.p, medium);
         } else {
             const SurfaceHit* hit = event.surface();
-            L += beta * emissionSeen(scene_, from, ray.d, hit, bsdfPdf, specular);
+            add(path.ofEmission(), emissionSeen(scene_, from, ray.d, hit, bsdfPdf, specular));
             if (!hit) break;
             vertex = ScatteringVertex::onSurface(*hit, medium);
         }
         if (segments == settings_.maxDepth || beta.isBlack()) break;
         Vec3 wo = -ray.d;
         bool diffuse = !vertex.hit || !vertex.hit->shape->material->isSpecular();
-        if (diffuse) L += beta * sampleDirectLight(scene_, vertex, wo, rng, counts.backwardRays);
+        if (diffuse && effects.has(path.ofDirectLight(!vertex.hit)))
+            add(path.ofDirectLight(!vertex.hit), sampleDirectLight(scene_, vertex, wo, rng, counts.backwardRays));
+        if (!vertex.hit) path.medium = true;
+        else if (diffuse) ++path.nonSpecular;
+        else if (path.nonSpecular > 0) path.specularAfterFirst = true;
+        if (!path.canStillGive(effects)) break;
         auto s = vertex.sample(wo, rng, Transport::Radiance);
         if (!s) break;
         beta *= s->weight;
@@ -64,11 +109,11 @@ void PathTracer::iterate(int64_t index, FilmAccumulator& film, RayCounts& counts
         for (int p = r.begin(); p != r.end(); ++p) {
             Rng rng = rngFor(settings_.seed, index, uint64_t(p));
             float x = float(p % width) + rng.uniform(), y = float(p / width) + rng.uniform();
-            Rgb L = radiance(scene_.camera.generateRay(x, y), rng, c);
+            ComponentRgb L = radiance(scene_.camera.generateRay(x, y), rng, c);
             ++c.backwardPaths;
-            if (!L.isFinite()) {
+            if (!L.total().isFinite()) {
                 ++c.rejectedSamples;
-                L = Rgb(0);
+                L = {};
             }
             film.add(size_t(p), index, L);
         }

@@ -1,6 +1,8 @@
 // The plain path tracer: next-event estimation and BSDF sampling under MIS,
 // Russian roulette after a few bounces. It shares the scene code with SPBPM and
 // is the independent check of every SPBPM estimator, and the baseline in reports.
+// It classifies each path by its vertices as SPBPM does (light_component.h), so
+// that each component of one can be checked against the other's.
 #pragma once
 #include "integrators/integrator.h"
 
@@ -13,8 +15,9 @@ public:
     /// One sample per pixel and iteration, every thread on the pixels of one iteration.
     void render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
     ParallelLayout layout() const override { return {1, threads_, 0}; }
-    /// The radiance arriving along one camera ray.
-    Rgb radiance(Ray ray, Rng& rng, RayCounts& counts) const;
+    /// The radiance arriving along one camera ray, split by light component
+    /// (only those in settings.effects).
+    ComponentRgb radiance(Ray ray, Rng& rng, RayCounts& counts) const;
 
 private:
     void iterate(int64_t index, FilmAccumulator& film, RayCounts& counts) const;

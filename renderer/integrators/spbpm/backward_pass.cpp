@@ -8,11 +8,14 @@
 
 namespace spbpm {
 
-Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const {
+ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const {
     const int width = scene_.film.width;
+    const Effects effects = settings_.effects;
+    const bool direct = effects.has(LightComponent::Direct), volume = effects.has(LightComponent::Volume);
     Ray ray = scene_.camera.generateRay(float(pixel % width) + rng.uniform(), float(pixel / width) + rng.uniform());
     const Medium* medium = scene_.cameraMedium;
-    Rgb L, beta(1);
+    ComponentRgb L;
+    Rgb beta(1);
     double pathLength = 0;  // for the pixel footprint at the backward photon
     auto radius2 = [&] {
         float footprint = float(pathLength) * scene_.camera.pixelAngle() * float(settings_.initialRadiusPixels);
@@ -24,9 +27,10 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathE
         pathLength += double(event.distance);
         Vec3 wo = -ray.d;
         if (event.kind == Scattering::Kind::Medium) {
-            // A real collision: direct in-scattered light, and a volume backward photon.
-            if (segments == settings_.maxDepth) break;
-            L += beta * directLight(scene_, ScatteringVertex::inMedium(event.p, medium), wo, rng, counts.backwardRays);
+            // A real collision: direct in-scattered light, and a volume backward
+            // photon; all of it volume light.
+            if (segments == settings_.maxDepth || !volume) break;
+            L[LightComponent::Volume] += beta * directLight(scene_, ScatteringVertex::inMedium(event.p, medium), wo, rng, counts.backwardRays);
             end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), radius2(), 0, uint16_t(segments)};
             end.kind = end.volume.radius2 > 0 ? PathEnd::Kind::Volume : PathEnd::Kind::None;
             break;
@@ -34,11 +38,13 @@ Rgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathE
         const SurfaceHit* hit = event.surface();
         // Everything before the first non-specular vertex is a specular chain from
         // the camera: emission seen on it takes full weight.
-        L += beta * emissionSeen(scene_, ray.o, ray.d, hit, 0, true);
+        if (direct) L[LightComponent::Direct] += beta * emissionSeen(scene_, ray.o, ray.d, hit, 0, true);
         if (!hit || segments == settings_.maxDepth) break;
         const Material& material = *hit->shape->material;
         if (!material.isSpecular()) {
-            L += beta * directLight(scene_, ScatteringVertex::onSurface(*hit, medium), wo, rng, counts.backwardRays);
+            if (direct)
+                L[LightComponent::Direct] += beta * directLight(scene_, ScatteringVertex::onSurface(*hit, medium), wo, rng, counts.backwardRays);
+            if (!effects.needsForwardRays()) break;
             BackwardPhoton& photon = end.surface;
             photon.p = hit->p;
             photon.ng = faceForward(hit->ng, wo);
@@ -78,10 +84,10 @@ BackwardPass::Result BackwardPass::trace(std::span<const uint32_t> pixels, int64
         PathEnd end;
         for (size_t i = r.begin(); i != r.end(); ++i) {
             Rng rng = rngFor(settings_.seed, index, pixels[i]);
-            Rgb L = tracePath(pixels[i], rng, float(radius2Factor), end, c);
-            if (!L.isFinite()) {
+            ComponentRgb L = tracePath(pixels[i], rng, float(radius2Factor), end, c);
+            if (!L.total().isFinite()) {
                 ++c.rejectedSamples;
-                L = Rgb(0);
+                L = {};
             }
             result.direct[i] = L;
             ++c.backwardPaths;

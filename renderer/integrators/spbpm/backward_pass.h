@@ -3,10 +3,14 @@
 // non-specular vertex: a diffuse surface, or a real collision in a medium. It adds
 // the emission seen on the way and the direct light there (MIS of light and BSDF
 // or phase sampling), and leaves a surface or a volume backward photon there.
+// Only the effects asked for are computed (settings.effects): no direct light
+// without `direct`, no photon when no forward ray is wanted, and a path that
+// collides in a medium without `volume` ends there with nothing.
 #pragma once
 #include <span>
 #include <vector>
 #include "core/random.h"
+#include "integrators/common/light_component.h"
 #include "integrators/common/render_stats.h"
 #include "integrators/spbpm/backward_photon.h"
 #include "integrators/spbpm/volume_photon.h"
@@ -19,7 +23,7 @@ public:
     BackwardPass(const Scene& scene, const RenderSettings& settings) : scene_(scene), settings_(settings) {}
 
     struct Result {
-        std::vector<Rgb> direct;               // per traced pixel: Le_seen + Ld, in `pixels` order
+        std::vector<ComponentRgb> direct;      // per traced pixel: Le_seen + Ld, in `pixels` order
         std::vector<BackwardPhoton> photons;   // surface photons
         std::vector<VolumePhoton> volumePhotons;  // at most one photon of either kind per traced pixel
     };
@@ -35,8 +39,9 @@ private:
         BackwardPhoton surface;
         VolumePhoton volume;
     };
-    /// One backward path: returns Le_seen + Ld and says where it ended.
-    Rgb tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const;
+    /// One backward path: returns Le_seen + Ld (direct; volume at a collision)
+    /// and says where it ended.
+    ComponentRgb tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const;
 
     const Scene& scene_;
     const RenderSettings& settings_;

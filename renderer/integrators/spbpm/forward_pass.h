@@ -3,7 +3,9 @@
 // roulette, and after at least one scattering event offers its flux to the
 // backward photon maps: at every non-specular surface hit to the surface map, and
 // along every stretch inside a medium to the volume map. The first segment from
-// the light is direct light, which the backward paths already have.
+// the light is direct light, which the backward paths already have. Each
+// deposit carries its light component; only those in settings.effects are made,
+// and a path stops once none of what it could still deposit is wanted.
 #pragma once
 #include <functional>
 #include "integrators/common/render_stats.h"

@@ -23,14 +23,19 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
     Rgb flux = e->flux / pick;  // Phi_0 = Le |cos| / (P(light) p(y_0) p(w_0))
     Ray ray{e->o, e->d};
     const Medium* medium = light->medium;
+    const Effects effects = settings_.effects;
+    const bool volume = effects.has(LightComponent::Volume);
     int scatterings = 0;
+    // What the path has met since the light: they decide the component of its
+    // deposits (light_component.h), and end it once no deposit can be wanted.
+    bool scatteredInMedium = false, nonSpecularBounce = false;
     for (int segments = 1; segments < settings_.maxDepth; ++segments) {
         const Rgb before = flux;
         // The pieces of this segment inside media go to the volume photons once the
         // ray has scattered: the first segment from the light is direct light.
         Scattering event = nextScattering(scene_, ray, medium, rng, flux, counts.forwardSegments,
                                           [&](const MediumPiece& piece) {
-                                              if (scatterings > 0 && piece.length > 0)
+                                              if (volume && scatterings > 0 && piece.length > 0)
                                                   depositBeam(ForwardBeam{piece.a, piece.w, piece.length, piece.beta, segments});
                                           });
         if (event.kind == Scattering::Kind::Escaped) return;
@@ -38,6 +43,8 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
         Rgb next;
         Vec3 wo;
         if (event.kind == Scattering::Kind::Medium) {
+            if (!volume) return;  // all it carries from here on is volume light
+            scatteredInMedium = true;
             // flux already holds the albedo; the phase function is sampled exactly.
             wo = event.medium->phase().sample(wi, {rng.uniform(), rng.uniform()});
             next = flux;
@@ -45,8 +52,14 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
         } else {
             const SurfaceHit& hit = event.hit;
             const Material& material = *hit.shape->material;
-            if (!material.isSpecular() && scatterings > 0)
-                deposit(ForwardHit{hit.p, faceForward(hit.ng, wi), wi, flux, segments});
+            const LightComponent component = forwardComponent(scatteredInMedium, nonSpecularBounce);
+            if (!material.isSpecular() && scatterings > 0 && effects.has(component))
+                deposit(ForwardHit{hit.p, faceForward(hit.ng, wi), wi, flux, segments, component});
+            if (!material.isSpecular()) {
+                nonSpecularBounce = true;
+                // Beyond a non-specular bounce only indirect and volume light remain.
+                if (!effects.has(LightComponent::Indirect) && !volume) return;
+            }
             auto s = material.sample(hit, wi, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Importance);
             if (!s) return;
             // Flux transport with shading normals needs the adjoint correction

@@ -179,17 +179,19 @@ void BackwardPhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDe
         // The flux arrived through the geometric surface; the BSDF integrates
         // against the shading cosine: L = f Phi |w . ns| / |w . ng| / (N pi r^2).
         Rgb flux = hit.flux * (cosShading / cosGeometric);
-        t.flux[0].fetch_add(flux.r, std::memory_order_relaxed);
-        t.flux[1].fetch_add(flux.g, std::memory_order_relaxed);
-        t.flux[2].fetch_add(flux.b, std::memory_order_relaxed);
+        std::atomic<double>* sum = t.flux[fluxIndex(hit.component)];
+        sum[0].fetch_add(flux.r, std::memory_order_relaxed);
+        sum[1].fetch_add(flux.g, std::memory_order_relaxed);
+        sum[2].fetch_add(flux.b, std::memory_order_relaxed);
         ++counts.deposits;
+        counts.causticDeposits += hit.component == LightComponent::Caustics;
     }
 }
 
-Rgb BackwardPhotonMap::flux(size_t i) const {
-    const Target& t = targets_[i];
-    return {float(t.flux[0].load(std::memory_order_relaxed)), float(t.flux[1].load(std::memory_order_relaxed)),
-            float(t.flux[2].load(std::memory_order_relaxed))};
+Rgb BackwardPhotonMap::flux(size_t i, LightComponent component) const {
+    const std::atomic<double>* sum = targets_[i].flux[fluxIndex(component)];
+    return {float(sum[0].load(std::memory_order_relaxed)), float(sum[1].load(std::memory_order_relaxed)),
+            float(sum[2].load(std::memory_order_relaxed))};
 }
 
 }  // namespace spbpm

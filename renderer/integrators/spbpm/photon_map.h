@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 #include "core/rgb.h"
+#include "integrators/common/light_component.h"
 #include "integrators/common/render_stats.h"
 #include "integrators/spbpm/backward_photon.h"
 
@@ -23,6 +24,7 @@ struct ForwardHit {
     Vec3 wi;         // towards where the forward ray came from
     Rgb flux;        // Phi_j
     int segments;    // path segments from the light to here
+    LightComponent component = LightComponent::Indirect;  // or caustics, or volume (after a medium)
 };
 
 class BackwardPhotonMap {
@@ -39,15 +41,17 @@ public:
     /// pipeline that prefetches each hit's grid cell a few hits ahead, since the
     /// grid lookups, not the arithmetic, are what a deposit waits for.
     void deposit(std::span<const ForwardHit> hits, int maxDepth, RayCounts& counts);
-    /// sum_j Phi_j for photon i.
-    Rgb flux(size_t i) const;
+    /// sum_j Phi_j for photon i, over the hits of one component.
+    Rgb flux(size_t i, LightComponent component) const;
 
 private:
-    /// What a deposit reads and writes of one photon, in one cache line.
+    /// What a deposit reads and writes of one photon: the flux of every
+    /// component forward rays carry (direct light has none), two cache lines.
+    static constexpr int kFluxComponents = 3;  // indirect, caustics, volume
     struct alignas(64) Target {
         Vec3 ng, ns;
         uint32_t segments = 0;
-        std::atomic<double> flux[3] = {0, 0, 0};
+        std::atomic<double> flux[kFluxComponents][3] = {};
     };
     /// A grid entry repeats the photon's position and radius, so the distance test
     /// reads one contiguous run of memory.
@@ -56,6 +60,8 @@ private:
         float radius2;
         uint32_t photon;
     };
+    /// Where a component's flux sits in Target::flux: direct light is never deposited.
+    static size_t fluxIndex(LightComponent c) { return size_t(c) - 1; }
     size_t cellHash(int x, int y, int z) const;
     int cellCoordinate(float x, int axis) const;
     size_t slotOf(Vec3 p) const;

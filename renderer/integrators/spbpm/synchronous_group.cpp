@@ -66,7 +66,10 @@ void SynchronousGroup::iterateChunk(int64_t index, std::span<const uint32_t> pix
     // maps of this group (two estimates of one pixel stay independent).
     if (open_) sharing_->retire(slot(open_->buffer));
     if (sharing_) sharing_->open(slot(buffer));
-    const auto quota = uint64_t(std::ceil(settings_.forwardRaysPerPixel * double(pixels.size())));
+    // (None when no effect asked for is carried by forward rays.)
+    const auto quota = settings_.effects.needsForwardRays()
+                           ? uint64_t(std::ceil(settings_.forwardRaysPerPixel * double(pixels.size())))
+                           : 0;
     traceQuota(index, nextForwardRay, quota, buffer);
     nextForwardRay += quota;
 
@@ -95,7 +98,7 @@ void SynchronousGroup::finishPhase(FilmAccumulator& film) {
 /// paper's order a helper could hold the maps of an owner waiting to close
 /// again and again; there a group stops using other maps after its quota.)
 void SynchronousGroup::helpOthers(const std::atomic<int>& working) {
-    if (!overlapped_) return;
+    if (!overlapped_ || !settings_.effects.needsForwardRays()) return;
     arena_.execute([&] {
         forwardStep([&] {
             while (working.load(std::memory_order_acquire) > 0) {
@@ -205,33 +208,37 @@ void SynchronousGroup::forwardStep(Step&& step) {
 
 /// L = Le_seen + Ld + Lphot for each traced pixel, L holding Le_seen + Ld:
 /// a surface photon adds beta f / (N A) * sum Phi, with A the kernel's area on the
-/// surface (pi r^2 away from edges), a volume photon beta / (N pi r^2) * sum Phi f_p.
+/// surface (pi r^2 away from edges), a volume photon beta / (N pi r^2) * sum Phi f_p;
+/// each to the component of the light it holds.
 void SynchronousGroup::formImage(OpenChunk& chunk, FilmAccumulator& film) {
     Timer timer;
     const PhotonMaps& maps = *maps_[size_t(chunk.buffer)];
     const double n = double(maps.forwardRays());
-    std::vector<Rgb>& L = chunk.direct;
+    std::vector<ComponentRgb>& L = chunk.direct;
     const BackwardPhotonMap& surface = maps.surface();
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, surface.photons().size()), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t j = r.begin(); j != r.end(); ++j) {
-            const BackwardPhoton& ph = surface.photons()[j];
-            L[ph.slot] += ph.beta * ph.f * surface.flux(j) * float(1.0 / (n * double(ph.kernelArea)));
-        }
-    });
-    if (const VolumePhotonMap* volume = maps.volume()) {
+    if (n > 0)
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, surface.photons().size()), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t j = r.begin(); j != r.end(); ++j) {
+                const BackwardPhoton& ph = surface.photons()[j];
+                const Rgb scale = ph.beta * ph.f * float(1.0 / (n * double(ph.kernelArea)));
+                for (LightComponent c : {LightComponent::Indirect, LightComponent::Caustics, LightComponent::Volume})
+                    L[ph.slot][c] += scale * surface.flux(j, c);
+            }
+        });
+    if (const VolumePhotonMap* volume = maps.volume(); volume && n > 0) {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, volume->photons().size()), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t j = r.begin(); j != r.end(); ++j) {
                 const VolumePhoton& ph = volume->photons()[j];
-                L[ph.slot] += ph.beta * volume->flux(j) * float(1.0 / (n * double(kPi) * double(ph.radius2)));
+                L[ph.slot][LightComponent::Volume] += ph.beta * volume->flux(j) * float(1.0 / (n * double(kPi) * double(ph.radius2)));
             }
         });
     }
     tbb::enumerable_thread_specific<uint64_t> rejected(0);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunk.pixels.size()), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {
-            if (!L[i].isFinite()) {  // no NaN or Inf reaches a pixel
+            if (!L[i].total().isFinite()) {  // no NaN or Inf reaches a pixel
                 ++rejected.local();
-                L[i] = Rgb(0);
+                L[i] = {};
             }
             film.add(chunk.pixels[i], chunk.index, L[i]);
         }

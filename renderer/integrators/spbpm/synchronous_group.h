@@ -79,7 +79,7 @@ private:
     struct OpenChunk {
         int64_t index;
         std::span<const uint32_t> pixels;
-        std::vector<Rgb> direct;  // Le_seen + Ld of its pixels
+        std::vector<ComponentRgb> direct;  // Le_seen + Ld of its pixels
         int buffer;
         uint64_t nextForwardRay;  // forward-ray streams of the iteration not used yet
     };

@@ -1,0 +1,94 @@
+// Light components ("effects"): what a scene can produce, each component of SPBPM
+// against the same component of the path tracer, a render restricted to one
+// component against that layer of the full render, layers that sum to the
+// image, and no work for the effects a scene cannot produce.
+#include <catch2/catch.hpp>
+#include "integrators/render_loop.h"
+#include "render_check.h"
+#include "scene/effect_analysis.h"
+
+using namespace spbpm;
+
+namespace {
+
+constexpr const char* kCaustics = "scenes/cornell-caustics/scene.yaml";
+
+RenderSettings withEffects(RenderSettings s, const std::string& integrator, const std::string& effects) {
+    s.integrator = integrator;
+    s.effects = RenderSettings::parseEffects(effects);
+    s.method = "sync";
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("effects: what each scene can produce, and why", "[effects]") {
+    auto box = test::loadProjectScene("scenes/cornell-box/scene.yaml", 16);
+    const EffectAnalysis a = analyzeEffects(*box);
+    CHECK(a.possible.names() == "direct, indirect");
+    CHECK(a.reason[size_t(LightComponent::Caustics)] == "no specular surface");
+    CHECK(a.reason[size_t(LightComponent::Volume)] == "no medium");
+    CHECK(analyzeEffects(*test::loadProjectScene(kCaustics, 16)).possible.names() == "direct, indirect, caustics");
+    CHECK(analyzeEffects(*test::loadProjectScene("scenes/fog-box/scene.yaml", 16)).possible.names() ==
+          "direct, indirect, volume");
+    CHECK(a.active(RenderSettings::parseEffects("caustics,indirect")).names() == "indirect");
+    CHECK_THROWS_WITH(RenderSettings::parseEffects("direct,caustic"), Catch::Contains("got 'caustic'"));
+    CHECK_THROWS_WITH(test::loadProjectScene("scenes/cornell-box/scene.yaml", 16, {{"render:\\n", "render:\n  effects: [glow]\n"}}),
+                      Catch::Contains("render.effects[0]: must be direct, indirect, caustics or volume, got 'glow'"));
+}
+
+TEST_CASE("effects: each component of SPBPM agrees with the path tracer's", "[effects][slow]") {
+    auto scene = test::loadProjectScene(kCaustics, 32);
+    RenderSettings pt = withEffects(scene->settings, "pt", "direct,indirect,caustics,volume");
+    RenderSettings photon = withEffects(scene->settings, "spbpm", "direct,indirect,caustics,volume");
+    photon.initialRadiusPixels *= 32.0 / 256.0;  // the world radius of a full-size render
+    for (LightComponent c : {LightComponent::Direct, LightComponent::Indirect, LightComponent::Caustics}) {
+        INFO("component " << toString(c));
+        test::checkEstimatesAgree(test::renderBlocks(*scene, pt, 1500, 16, {}, c),
+                                  test::renderBlocks(*scene, photon, 400, 16, {}, c), "pt", "spbpm");
+    }
+}
+
+TEST_CASE("effects: a render of one component is that layer of the full render", "[effects][slow]") {
+    auto scene = test::loadProjectScene(kCaustics, 32);
+    for (const char* integrator : {"spbpm", "pt"}) {
+        INFO(integrator);
+        const RenderSettings all = withEffects(scene->settings, integrator, "direct,indirect,caustics,volume");
+        for (LightComponent c : {LightComponent::Direct, LightComponent::Indirect, LightComponent::Caustics}) {
+            INFO("component " << toString(c));
+            const RenderSettings alone = withEffects(scene->settings, integrator, toString(c));
+            test::checkEstimatesAgree(test::renderBlocks(*scene, all, 300, 16, {}, c),
+                                      test::renderBlocks(*scene, alone, 300, 16), "layer", "alone");
+        }
+    }
+}
+
+TEST_CASE("effects: the layers sum to the image, and what a scene cannot produce costs nothing", "[effects]") {
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 24);
+    RenderSettings s = scene->settings;
+    s.iterations = 20;
+    FilmAccumulator film = makeFilm(*scene, s);
+    const RenderStats stats = renderProgressively(*scene, s, film);
+    CHECK(stats.effects.active.names() == "direct, indirect");
+    CHECK(stats.counts.causticDeposits == 0);
+    CHECK(stats.counts.beamQueries == 0);
+    CHECK(stats.counts.volumeDeposits == 0);
+    CHECK(stats.counts.deposits > 0);
+    const FloatImage image = film.image();
+    FloatImage sum(image.width, image.height);
+    for (int c = 0; c < kLightComponents; ++c) {
+        const FloatImage layer = film.componentImage(LightComponent(c));
+        for (size_t i = 0; i < sum.pixels.size(); ++i) sum.pixels[i] += layer.pixels[i];
+    }
+    for (size_t i = 0; i < sum.pixels.size(); ++i) {
+        CHECK(sum.pixels[i].r == Approx(image.pixels[i].r).epsilon(1e-5).margin(1e-7));
+        CHECK(sum.pixels[i].b == Approx(image.pixels[i].b).epsilon(1e-5).margin(1e-7));
+    }
+
+    s.effects = RenderSettings::parseEffects("direct");  // no forward ray can add to it
+    FilmAccumulator direct = makeFilm(*scene, s);
+    const RenderStats d = renderProgressively(*scene, s, direct);
+    CHECK(d.counts.forwardRays == 0);
+    CHECK(d.counts.deposits == 0);
+    CHECK(luminance(direct.componentImage(LightComponent::Indirect).pixels[300]) == 0);
+}
