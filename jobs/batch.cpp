@@ -17,6 +17,7 @@
 #include "output/atomic_file.h"
 #include "output/exr.h"
 #include "output/progress_line.h"
+#include "output/render_outputs.h"
 #include "output/stats_json.h"
 #include "jobs/report.h"
 #include "scene/scene.h"
@@ -70,8 +71,9 @@ double referenceError(const std::string& reference) {
 
 CheckResult checkAgainstReference(const Job& job, const JobFiles& files, const JobRecord& record) {
     const double error = relativeRmsError(readExr(files.exr), readExr(job.reference));
-    const double claimed = std::isfinite(record.estimatedError) ? record.estimatedError : record.target.value_or(INFINITY);
-    return {error, kCheckMargin * std::hypot(claimed, referenceError(job.reference))};
+    if (!std::isfinite(record.estimatedError))
+        throw std::runtime_error("the render has no error estimate to check against (it needs 64 iterations)");
+    return {error, kCheckMargin * std::hypot(record.estimatedError, referenceError(job.reference))};
 }
 
 /// The finished render's figures, from its NAME.json.
@@ -109,6 +111,16 @@ bool batchRunning(const Queue& queue) {
     return held;
 }
 
+/// Temporaries of writes that a kill -9 cut short. Only ours can be there:
+/// the lock keeps every other batch, and every job's process, away.
+void removeStaleTemporaries(const Queue& queue) {
+    for (const std::string& folder : {queue.outputDir, JobFiles::stateFolder(queue)}) {
+        std::error_code ec;
+        for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
+            if (entry.path().filename().string().find(".tmp.") != std::string::npos) std::filesystem::remove(entry.path(), ec);
+    }
+}
+
 class BatchRun {
 public:
     BatchRun(const Queue& queue, const BatchOptions& options)
@@ -118,7 +130,16 @@ public:
 
     int run() {
         const int n = int(queue_.jobs.size());
-        for (int i = 0; i < n && !stopSignal(); ++i) runJob(queue_.jobs[size_t(i)], i + 1, n);
+        for (int i = 0; i < n && !stopSignal(); ++i) {
+            const Job& job = queue_.jobs[size_t(i)];
+            try {
+                runJob(job, i + 1, n);
+            } catch (const std::exception& e) {  // the batch's own trouble with one job ends only that job
+                fail(journal_[job.name], e.what());
+                std::printf("    failed: %s\n", e.what());
+                save();
+            }
+        }
         save();
         return exitStatus();
     }
@@ -137,6 +158,7 @@ private:
         std::fflush(stdout);
         r.spec = job.specText();
         r.started = localTimeNow();
+        r.check.reset();
         for (int attempt = 1;; ++attempt) {
             r.state = JobState::Running;
             ++r.attempts;
@@ -279,8 +301,9 @@ int printPlan(const Queue& queue) {
 int runBatch(const std::string& queueFile, const BatchOptions& options) {
     const Queue queue = loadQueue(queueFile, options);
     if (options.dryRun) return printPlan(queue);
-    std::filesystem::create_directories(JobFiles::stateFolder(queue));
+    prepareOutputFolder(lockPath(queue));  // the output folder and its .spbpm, writable
     const BatchLock lock(lockPath(queue));
+    removeStaleTemporaries(queue);
     installStopHandlers();
     BatchRun batch(queue, options);
     const int status = batch.run();

@@ -33,9 +33,24 @@ constexpr double kHangGraceSeconds = 120, kHangGraceShare = 0.25;
 volatile std::sig_atomic_t gStopSignal = 0;
 volatile pid_t gChild = 0;  // the running job's process, in the batch
 
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};  // Ctrl-C, kill, a dropped terminal
+/// A job asked to stop that is still running this long after is killed.
+constexpr double kStopGraceSeconds = 60;
+
 void onStopSignal(int sig) {
+    const int savedErrno = errno;
     gStopSignal = sig;
     if (gChild > 0) ::kill(gChild, sig);
+    errno = savedErrno;
+}
+
+/// Blocks (or unblocks) the stop signals: around reaping the job, so that a
+/// signal cannot be passed on to a pid that was reused.
+void blockStopSignals(bool block) {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int sig : kStopSignals) sigaddset(&set, sig);
+    ::sigprocmask(block ? SIG_BLOCK : SIG_UNBLOCK, &set, nullptr);
 }
 
 /// The child's end of the pipe to the batch: one line per message.
@@ -70,14 +85,14 @@ void logLine(const char* format, ...) {
 class JobProgress {
 public:
     JobProgress(const Queue& queue, const Job& job, const JobFiles& files, const std::string& fingerprint,
-                std::optional<double> target, int terminal)
-        : queue_(queue), job_(job), files_(files), fingerprint_(fingerprint), target_(target), terminal_(terminal) {}
+                std::optional<double> target, int terminal, double resumedSeconds)
+        : queue_(queue), job_(job), files_(files), fingerprint_(fingerprint), target_(target), terminal_(terminal),
+          lastCheckpoint_(resumedSeconds), lastStatus_(resumedSeconds) {}
 
     void phaseDone(const RenderStats& stats, const FilmAccumulator& film) {
-        if (stats.seconds - lastCheckpoint_ >= queue_.checkpointInterval) {
-            checkpoint(stats, film);
+        // After a failed write, try again at the next phase rather than an interval later.
+        if (stats.seconds - lastCheckpoint_ >= queue_.checkpointInterval && checkpoint(stats, film))
             lastCheckpoint_ = stats.seconds;
-        }
         if (stats.seconds - lastStatus_ >= kStatusInterval) {
             writeStatus(stats);
             logLine("%s", progressLine(stats, target_).c_str());
@@ -114,7 +129,7 @@ private:
     const std::string& fingerprint_;
     std::optional<double> target_;
     int terminal_;
-    double lastCheckpoint_ = 0, lastStatus_ = 0;
+    double lastCheckpoint_, lastStatus_;
 };
 
 /// Everything the job's process does; returns its exit status.
@@ -129,8 +144,8 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
         return kExitInputError;
     }
     parent.send("time_limit", std::to_string(settings.timeLimit));
-    logLine("%s", describeEffects(analyzeEffects(*scene), settings.effects).c_str());
     try {
+        logLine("%s", describeEffects(analyzeEffects(*scene), settings.effects).c_str());
         FilmAccumulator film = makeFilm(*scene, settings);
         const std::string fingerprint = estimatorFingerprint(job.scene, scene->film.width, scene->film.height, settings);
         RenderStats resumed;
@@ -143,7 +158,7 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
         } catch (const CheckpointError& e) {
             logLine("%s: starting over", e.what());
         }
-        JobProgress progress(queue, job, files, fingerprint, settings.accuracy, terminal);
+        JobProgress progress(queue, job, files, fingerprint, settings.accuracy, terminal, resumed.seconds);
         RenderHooks hooks;
         hooks.interrupted = [] { return gStopSignal != 0; };
         hooks.phaseDone = [&](const RenderStats& s, const FilmAccumulator& f) { progress.phaseDone(s, f); };
@@ -176,8 +191,8 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // a batch killed with -9 still stops its job, after a checkpoint
     if (::getppid() != batch) ::raise(SIGTERM);
     gChild = 0;
-    std::signal(SIGINT, onStopSignal);
-    std::signal(SIGTERM, onStopSignal);
+    for (int sig : kStopSignals) std::signal(sig, onStopSignal);
+    blockStopSignals(false);
     std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit is a write error, not death
     std::signal(SIGPIPE, SIG_IGN);  // nor is a batch that is gone
     const int terminal = ::isatty(STDERR_FILENO) ? ::dup(STDERR_FILENO) : -1;
@@ -192,18 +207,29 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
     ::dup2(log, STDOUT_FILENO);
     ::close(log);
     logLine("job %s, attempt %d: %s", job.name.c_str(), attempt, job.scene.c_str());
-    const int status = renderJob(queue, job, files, parent, terminal);
+    int status = kExitFailed;
+    try {
+        status = renderJob(queue, job, files, parent, terminal);
+    } catch (...) {  // (out of memory while reporting an error): never unwind into the batch's code
+    }
     std::fflush(nullptr);
     ::_exit(status);
 }
 
-/// The batch's side: reads the child's messages until it exits, killing it if it
-/// runs far past its time limit; returns its wait status and its error message.
+/// The batch's side: reads the child's messages until it exits; returns its
+/// wait status and its error message. It kills the child when it runs far past
+/// its time limit (counted from when it has loaded its scene and said its limit),
+/// or when it has not stopped kStopGraceSeconds after a stop signal.
 int superviseChild(pid_t child, int readFd, std::string& error) {
     std::string buffer;
     double limit = -1;
-    Timer clock;
-    bool killed = false;
+    Timer sinceLimit, sinceStop;
+    bool killed = false, stopping = false;
+    auto kill = [&](std::string why) {
+        error = std::move(why);
+        ::kill(child, SIGKILL);
+        killed = true;
+    };
     for (bool open = true; open;) {
         pollfd p{readFd, POLLIN, 0};
         if (::poll(&p, 1, 1000) > 0) {
@@ -214,18 +240,29 @@ int superviseChild(pid_t child, int readFd, std::string& error) {
         }
         for (size_t eol; (eol = buffer.find('\n')) != std::string::npos; buffer.erase(0, eol + 1)) {
             const std::string line = buffer.substr(0, eol);
-            if (line.rfind("time_limit ", 0) == 0) limit = std::stod(line.substr(11));
-            else if (line.rfind("error ", 0) == 0) error = line.substr(6);
+            if (line.rfind("time_limit ", 0) == 0) {
+                limit = std::strtod(line.c_str() + 11, nullptr);
+                sinceLimit.reset();
+            } else if (line.rfind("error ", 0) == 0) {
+                error = line.substr(6);
+            }
         }
-        if (!killed && limit >= 0 && clock.seconds() > limit * (1 + kHangGraceShare) + kHangGraceSeconds) {
-            error = "still running " + std::to_string(int(clock.seconds())) + " s after it started, far past its time limit: killed as hung";
-            ::kill(child, SIGKILL);
-            killed = true;
+        if (stopSignal() && !stopping) {
+            stopping = true;
+            sinceStop.reset();
         }
+        if (killed) continue;
+        if (limit >= 0 && sinceLimit.seconds() > limit * (1 + kHangGraceShare) + kHangGraceSeconds)
+            kill("still rendering " + std::to_string(int(sinceLimit.seconds())) + " s after it started, far past its time limit: killed as hung");
+        else if (stopping && sinceStop.seconds() > kStopGraceSeconds)
+            kill("did not stop within " + std::to_string(int(kStopGraceSeconds)) + " s of the signal: killed");
     }
+    blockStopSignals(true);
     int status = 0;
     while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
     }
+    gChild = 0;
+    blockStopSignals(false);
     return status;
 }
 
@@ -261,8 +298,7 @@ void installStopHandlers() {
     struct sigaction action {};
     action.sa_handler = onStopSignal;
     sigemptyset(&action.sa_mask);
-    ::sigaction(SIGINT, &action, nullptr);
-    ::sigaction(SIGTERM, &action, nullptr);
+    for (int sig : kStopSignals) ::sigaction(sig, &action, nullptr);
     std::signal(SIGXFSZ, SIG_IGN);
 }
 
@@ -285,7 +321,6 @@ JobOutcome runJobProcess(const Queue& queue, const Job& job, int attempt) {
     if (gStopSignal) ::kill(child, gStopSignal);  // a signal that came just before the fork
     std::string error;
     const int status = superviseChild(child, fds[0], error);
-    gChild = 0;
     ::close(fds[0]);
     return outcomeOf(status, error);
 }

@@ -26,8 +26,9 @@ RenderSettings settingsOf(const Job& job) {
     try {
         const SceneNode scene = SceneNode::loadFile(job.scene);
         if (auto render = scene.optionalChild("render")) base.read(*render);
-    } catch (const SceneError&) {
-        // The job will fail on this; until then, the queue's settings alone.
+    } catch (const std::exception&) {
+        // The job will fail on this (a broken or unreadable scene); until then,
+        // the queue's settings alone.
     }
     return job.settingsOver(base);
 }
@@ -35,7 +36,8 @@ RenderSettings settingsOf(const Job& job) {
 }  // namespace
 
 bool JobSummary::upToDate() const {
-    return record.state == JobState::Done && record.spec == job->specText() && std::filesystem::exists(files.json);
+    std::error_code ec;
+    return record.state == JobState::Done && record.spec == job->specText() && std::filesystem::exists(files.json, ec);
 }
 
 TimeLeft JobSummary::timeLeft() const {

@@ -19,14 +19,20 @@ JobState stateFrom(const std::string& name) {
     throw std::runtime_error("unknown job state '" + name + "'");
 }
 
+/// JSON has no infinity: a value not known (an error not estimated) is null.
+nlohmann::json numberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+double numberFrom(const nlohmann::json& j) { return j.is_null() ? INFINITY : j.get<double>(); }
+
 nlohmann::json toJson(const JobRecord& r) {
     nlohmann::json j = {{"state", toString(r.state)}, {"attempts", r.attempts}, {"reason", r.reason},
                         {"spec", r.spec}, {"started", r.started}, {"ended", r.ended},
                         {"stop_reason", r.stopReason}, {"met_target", r.metTarget},
-                        {"estimated_error", std::isfinite(r.estimatedError) ? nlohmann::json(r.estimatedError) : nlohmann::json()},
+                        {"estimated_error", numberOrNull(r.estimatedError)},
                         {"seconds", r.seconds}, {"iterations", r.iterations}, {"rays", r.rays}};
     j["target"] = r.target ? nlohmann::json(*r.target) : nlohmann::json();
-    if (r.check) j["check"] = {{"error", r.check->error}, {"tolerance", r.check->tolerance}, {"passed", r.check->passed()}};
+    if (r.check)
+        j["check"] = {{"error", numberOrNull(r.check->error)}, {"tolerance", numberOrNull(r.check->tolerance)},
+                      {"passed", r.check->passed()}};
     return j;
 }
 
@@ -40,12 +46,12 @@ JobRecord recordFrom(const nlohmann::json& j) {
     r.ended = j.at("ended");
     r.stopReason = j.at("stop_reason");
     r.metTarget = j.at("met_target");
-    r.estimatedError = j.at("estimated_error").is_null() ? INFINITY : j["estimated_error"].get<double>();
+    r.estimatedError = numberFrom(j.at("estimated_error"));
     r.seconds = j.at("seconds");
     r.iterations = j.at("iterations");
     r.rays = j.at("rays");
     if (!j.at("target").is_null()) r.target = j["target"].get<double>();
-    if (j.contains("check")) r.check = CheckResult{j["check"].at("error"), j["check"].at("tolerance")};
+    if (j.contains("check")) r.check = CheckResult{numberFrom(j["check"].at("error")), numberFrom(j["check"].at("tolerance"))};
     return r;
 }
 
@@ -94,7 +100,7 @@ void Journal::save() {
     }
     nlohmann::json jobs = nlohmann::json::object();
     for (const auto& [name, record] : records_) jobs[name] = toJson(record);
-    const std::string text = nlohmann::json({{"version", 1}, {"jobs", jobs}}).dump(2) + "\n";
+    const std::string text = nlohmann::json({{"version", 1}, {"jobs", jobs}}).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     writeTextFileAtomically(path_, text);
 }
 

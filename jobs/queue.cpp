@@ -1,6 +1,9 @@
 #include "jobs/queue.h"
 #include <algorithm>
+#include <cstdio>
 #include <set>
+#include "core/hash.h"
+#include "output/atomic_file.h"
 
 namespace spbpm {
 
@@ -12,6 +15,10 @@ void checkName(const SceneNode& entry, const std::string& name) {
         return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-';
     });
     if (!ok) entry.failAt("name", "must be letters, digits, '.', '_' or '-' (it names the output files), got '" + name + "'");
+    std::string lower = name;
+    for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (lower == "journal" || lower == "report")
+        entry.failAt("name", "'" + name + "' would overwrite the batch's own " + lower + ".json");
 }
 
 OutputSet readOutputs(const SceneNode& node, OutputSet outputs) {
@@ -51,9 +58,11 @@ RenderSettings Job::settingsOver(const RenderSettings& sceneSettings) const {
 }
 
 std::string Job::specText() const {
-    std::string text;
-    for (const SceneNode& layer : settingLayers) text += layer.text() + "\n---\n";
-    return text;
+    const auto scene = readFileText(this->scene);
+    char hash[32];
+    std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)(scene ? fnv1a(*scene) : 0));
+    return "scene " + this->scene + " " + hash + "; outputs" + (outputs.exr ? " exr" : "") + (outputs.png ? " png" : "") +
+           "; reference " + reference + "; " + settingsOver(RenderSettings{}).text();
 }
 
 Queue Queue::load(const std::string& path) {

@@ -23,8 +23,9 @@ struct Job {
 
     /// The scene's own `render:` settings, then the queue's defaults, then the job's.
     RenderSettings settingsOver(const RenderSettings& sceneSettings) const;
-    /// The queue's defaults and the job's entry as text: a finished job whose
-    /// text changed is rendered again.
+    /// What the job's render depends on, as text: the scene file (its path and
+    /// the hash of its bytes), the outputs and the settings the queue gives it
+    /// (not priority or retries). A finished job whose text changed is rendered again.
     std::string specText() const;
 
     std::vector<SceneNode> settingLayers;  // the defaults, then the job's entry

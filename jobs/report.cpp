@@ -156,7 +156,7 @@ std::string reportJson(const Queue& queue, const std::vector<JobSummary>& jobs) 
     nlohmann::json list = nlohmann::json::array();
     for (const JobSummary& s : jobs) list.push_back(jobJson(s));
     return nlohmann::json({{"queue", queue.file}, {"output_dir", queue.outputDir}, {"generated", localTimeNow()}, {"jobs", list}})
-               .dump(2) +
+               .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
            "\n";
 }
 

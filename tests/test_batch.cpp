@@ -138,6 +138,7 @@ TEST_CASE("A queue file's errors name the file, line, column and key", "[batch][
     CHECK(queueError(head + "  - {name: a, scene: s.yaml, accuracy: -1}\n").find("jobs[0].accuracy: must lie in") != std::string::npos);
     CHECK(queueError(head + "  - {name: a, scene: s.yaml, priority: high}\n").find("jobs[0].priority") != std::string::npos);
     CHECK(queueError("output_dir: out\njobs: []\n") == "queue.yaml:2:7: jobs: must be a list of at least one job");
+    CHECK(queueError(head + "  - {name: Journal, scene: s.yaml}\n").find("would overwrite the batch's own journal.json") != std::string::npos);
     CHECK(queueError("output_dir: out\njobs: [{name: a, scene: s.yaml}\n").find("YAML syntax") != std::string::npos);
 }
 
@@ -168,6 +169,18 @@ TEST_CASE("Queue jobs run by priority, then in file order, with defaults under t
     CHECK(c.timeLimit == 3600);
     CHECK(q.jobs[2].outputs.exr);
     CHECK(!q.jobs[2].outputs.png);
+
+    // What decides whether a finished job renders again: its settings, not its place in the queue.
+    auto specOf = [&](const std::string& entry) {
+        writeText(dir.file("q.yaml"), "output_dir: out\njobs: [" + entry + "]\n");
+        return Queue::load(dir.file("q.yaml")).jobs[0].specText();
+    };
+    const std::string spec = specOf("{name: a, scene: a.yaml, accuracy: 0.02}");
+    CHECK(specOf("{name: a, scene: a.yaml, accuracy: 0.02, priority: 5, retries: 0}") == spec);
+    CHECK(specOf("{name: a, scene: a.yaml, accuracy: 0.01}") != spec);
+    CHECK(specOf("{name: a, scene: a.yaml, accuracy: 0.02, outputs: [exr]}") != spec);
+    writeText(dir.file("a.yaml"), "changed");
+    CHECK(specOf("{name: a, scene: a.yaml, accuracy: 0.02}") != spec);  // the scene file's bytes count
 }
 
 TEST_CASE("A batch killed with SIGKILL in its second job resumes: the first job's files unchanged, the "

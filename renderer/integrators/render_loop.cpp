@@ -28,10 +28,12 @@ HistoryPoint historyPoint(const RenderStats& s, double estimatedError, const Fil
 
 /// How many iterations the next phase renders: whole rounds of about
 /// kPhaseSeconds, no more than the iteration limit leaves, and none that would
-/// end past the time limit (0: stop). secondsPerIteration is 0 before the first phase.
+/// end past the time limit (0: stop). secondsPerIteration is 0 before the first
+/// phase, which renders a round, unless a resumed render has no time left.
 int64_t phaseLength(const RenderSettings& settings, const RenderStats& stats, int64_t perRound,
                     double secondsPerIteration) {
     int64_t n = perRound;
+    if (stats.iterations > 0 && stats.seconds >= settings.timeLimit) return 0;  // resumed with its time spent
     if (secondsPerIteration > 0) {
         auto rounds = [&](double seconds) { return int64_t(seconds / (secondsPerIteration * double(perRound))); };
         n = std::max<int64_t>(1, rounds(kPhaseSeconds)) * perRound;

@@ -28,15 +28,26 @@ void syncToDisk(const std::string& path) {
 
 }  // namespace
 
+void renameDurably(const std::string& from, const std::string& to) {
+    std::error_code ec;
+    std::filesystem::rename(from, to, ec);
+    if (ec) throw std::runtime_error("cannot write '" + to + "': " + ec.message());
+    // The rename itself reaches the disk only with its folder.
+    std::string folder = std::filesystem::path(to).parent_path().string();
+    const int fd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY);
+    if (fd >= 0) {
+        ::fsync(fd);
+        ::close(fd);
+    }
+}
+
 void writeFileAtomically(const std::string& path,
                          const std::function<void(const std::string& tmpPath)>& write) {
     const std::string tmpPath = path + ".tmp." + std::to_string(::getpid());
     try {
         write(tmpPath);
         syncToDisk(tmpPath);
-        std::error_code ec;
-        std::filesystem::rename(tmpPath, path, ec);
-        if (ec) throw std::runtime_error("cannot write '" + path + "': " + ec.message());
+        renameDurably(tmpPath, path);
     } catch (...) {
         std::error_code ignored;
         std::filesystem::remove(tmpPath, ignored);

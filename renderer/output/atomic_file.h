@@ -13,6 +13,10 @@ namespace spbpm {
 void writeFileAtomically(const std::string& path,
                          const std::function<void(const std::string& tmpPath)>& write);
 
+/// Renames `from` onto `to` and flushes the folder, so that the rename survives
+/// a power cut. Throws std::runtime_error naming `to`.
+void renameDurably(const std::string& from, const std::string& to);
+
 /// writeFileAtomically for a text (or any bytes): throws std::runtime_error
 /// naming path and the system's reason (a full disk, a file-size limit).
 void writeTextFileAtomically(const std::string& path, const std::string& text);

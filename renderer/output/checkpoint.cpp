@@ -1,4 +1,5 @@
 #include "output/checkpoint.h"
+#include "core/hash.h"
 #include <cstring>
 #include <filesystem>
 #include <sstream>
@@ -10,12 +11,6 @@ namespace spbpm {
 namespace {
 
 constexpr const char* kMagic = "spbpm-checkpoint 2\n";
-
-uint64_t fnv1a(const char* data, size_t size) {
-    uint64_t h = 0xcbf29ce484222325ULL;
-    for (size_t i = 0; i < size; ++i) h = (h ^ uint8_t(data[i])) * 0x100000001b3ULL;
-    return h;
-}
 
 std::string readWholeFile(const std::string& path) {
     auto text = readFileText(path);
@@ -31,7 +26,7 @@ std::string estimatorFingerprint(const std::string& sceneFile, int width, int he
     std::snprintf(buf, sizeof buf,
                   "scene %016llx film %dx%d integrator %s seed %llu max_depth %d forward_rays_per_pixel %.17g "
                   "alpha %.17g initial_radius %.17g edge_probes %d effects %s",
-                  (unsigned long long)fnv1a(scene.data(), scene.size()), width, height, s.integrator.c_str(),
+                  (unsigned long long)fnv1a(scene), width, height, s.integrator.c_str(),
                   (unsigned long long)s.seed, s.maxDepth, s.forwardRaysPerPixel, s.alpha, s.initialRadiusPixels,
                   s.edgeProbes, s.effects.names().c_str());
     return buf;
@@ -47,7 +42,7 @@ void writeCheckpoint(const std::string& path, const std::string& fingerprint, co
     body << json;
     film.write(body);
     std::string bytes = body.str();
-    const uint64_t sum = fnv1a(bytes.data(), bytes.size());
+    const uint64_t sum = fnv1a(bytes);
     bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
     writeTextFileAtomically(path, bytes);
 }
@@ -61,16 +56,16 @@ std::optional<RenderStats> readCheckpoint(const std::string& path, const std::st
     if (bytes.size() < head.size() + 2 * sizeof(uint64_t) || bytes.compare(0, std::strlen(kMagic), kMagic) != 0)
         throw CheckpointError("'" + path + "' is not an spbpm checkpoint");
     std::memcpy(&sum, bytes.data() + bytes.size() - sizeof sum, sizeof sum);
-    if (sum != fnv1a(bytes.data(), bytes.size() - sizeof sum))
+    if (sum != fnv1a(std::string_view(bytes).substr(0, bytes.size() - sizeof sum)))
         throw CheckpointError("checkpoint '" + path + "' is corrupt (its checksum does not match)");
     if (bytes.compare(0, head.size(), head) != 0)
         throw CheckpointError("checkpoint '" + path + "' was rendered from another scene file or estimator settings");
     std::istringstream in(bytes.substr(head.size(), bytes.size() - head.size() - sizeof sum));
     uint64_t jsonSize = 0;
     in.read(reinterpret_cast<char*>(&jsonSize), sizeof jsonSize);
+    if (!in || jsonSize > bytes.size()) throw CheckpointError("checkpoint '" + path + "' is cut short");
     std::string json(jsonSize, '\0');
-    if (!in || jsonSize > bytes.size() || !in.read(json.data(), std::streamsize(jsonSize)))
-        throw CheckpointError("checkpoint '" + path + "' is cut short");
+    if (!in.read(json.data(), std::streamsize(jsonSize))) throw CheckpointError("checkpoint '" + path + "' is cut short");
     try {
         RenderStats stats = statsFromJson(json);
         FilmAccumulator restored = film;

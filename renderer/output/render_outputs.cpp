@@ -4,11 +4,34 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include "output/atomic_file.h"
 #include "output/exr.h"
 #include "output/png.h"
 #include "output/stats_json.h"
 
 namespace spbpm {
+
+namespace {
+
+/// The EXR's extra layers: the error, and a layer per light component computed.
+std::vector<NamedChannel> exrLayers(const FilmAccumulator& film, const RenderStats& stats) {
+    std::vector<NamedChannel> layers;
+    if (std::isfinite(stats.estimatedError)) layers.push_back({"error.Y", film.errorImage()});
+    for (int c = 0; c < kLightComponents; ++c) {
+        if (!stats.effects.active.has(LightComponent(c))) continue;
+        const FloatImage layer = film.componentImage(LightComponent(c));
+        const std::string name = kLightComponentNames[size_t(c)];
+        for (int channel = 0; channel < 3; ++channel) {
+            NamedChannel plane{name + "." + "RGB"[channel], std::vector<float>(layer.pixels.size())};
+            for (size_t i = 0; i < layer.pixels.size(); ++i) plane.values[i] = (&layer.pixels[i].r)[channel];
+            layers.push_back(std::move(plane));
+        }
+    }
+    return layers;
+}
+
+}  // namespace
 
 std::string ocioConfigPath() {
     const char* dir = std::getenv("SPBPM_CONFIG_DIR");
@@ -34,24 +57,22 @@ void prepareOutputFolder(const std::string& path) {
 
 void writeRenderOutputs(const std::string& exrPath, const FilmAccumulator& film, const RenderStats& stats,
                         const std::string& scenePath, OutputSet which) {
-    const FloatImage image = film.image();
-    if (which.exr) {
-        std::vector<NamedChannel> layers;
-        if (std::isfinite(stats.estimatedError)) layers.push_back({"error.Y", film.errorImage()});
-        for (int c = 0; c < kLightComponents; ++c) {
-            if (!stats.effects.active.has(LightComponent(c))) continue;
-            const FloatImage layer = film.componentImage(LightComponent(c));
-            const std::string name = kLightComponentNames[size_t(c)];
-            for (int channel = 0; channel < 3; ++channel) {
-                NamedChannel plane{name + "." + "RGB"[channel], std::vector<float>(layer.pixels.size())};
-                for (size_t i = 0; i < layer.pixels.size(); ++i) plane.values[i] = (&layer.pixels[i].r)[channel];
-                layers.push_back(std::move(plane));
-            }
-        }
-        writeExr(exrPath, image, layers);
+    // Each file is written whole beside its final name first; only then are all
+    // renamed, the JSON last. So a failed write (a full disk) leaves every
+    // previous output as it was, not a new EXR beside an old JSON.
+    std::vector<std::pair<std::string, std::string>> staged;  // (temporary, final)
+    auto stage = [&](const std::string& path) { return staged.emplace_back(path + ".tmp.staged", path).first; };
+    try {
+        const FloatImage image = film.image();
+        if (which.exr) writeExr(stage(exrPath), image, exrLayers(film, stats));
+        if (which.png) writePng(stage(withExtension(exrPath, ".png")), image, ocioConfigPath());
+        writeStatsJson(stage(withExtension(exrPath, ".json")), stats, scenePath);
+    } catch (...) {
+        std::error_code ignored;
+        for (const auto& file : staged) std::filesystem::remove(file.first, ignored);
+        throw;
     }
-    if (which.png) writePng(withExtension(exrPath, ".png"), image, ocioConfigPath());
-    writeStatsJson(withExtension(exrPath, ".json"), stats, scenePath);
+    for (const auto& [temporary, path] : staged) renameDurably(temporary, path);
 }
 
 }  // namespace spbpm

@@ -120,7 +120,7 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
                         {"waiting", s.time.waiting}}},
         {"history", history},
     };
-    return j.dump(2) + "\n";
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 void writeStatsJson(const std::string& path, const RenderStats& stats, const std::string& scenePath) {

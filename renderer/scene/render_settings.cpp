@@ -1,6 +1,7 @@
 #include "scene/render_settings.h"
 #include <tbb/info.h>
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 #include "scene/scene_node.h"
 
@@ -52,6 +53,19 @@ Effects RenderSettings::parseEffects(const std::string& commaList) {
         start = end + 1;
     }
     return e;
+}
+
+std::string RenderSettings::text() const {
+    char buf[768];
+    std::snprintf(buf, sizeof buf,
+                  "integrator %s method %s threads %d groups %d map_sharing %s photon_budget %llu accuracy %.17g "
+                  "time_limit %.17g iterations %lld max_depth %d seed %llu effects %s forward_rays_per_pixel %.17g "
+                  "alpha %.17g initial_radius %.17g edge_probes %d",
+                  integrator.c_str(), method.c_str(), threads, groups, mapSharing.c_str(),
+                  (unsigned long long)photonBudget, accuracy.value_or(-1), timeLimit, (long long)iterations.value_or(-1),
+                  maxDepth, (unsigned long long)seed, effects.names().c_str(), forwardRaysPerPixel, alpha,
+                  initialRadiusPixels, edgeProbes);
+    return buf;
 }
 
 int RenderSettings::resolvedThreads() const { return threads > 0 ? threads : tbb::info::default_concurrency(); }

@@ -35,6 +35,8 @@ struct RenderSettings {
 
     /// Reads the keys present in node into *this (leaving the others as they are).
     void read(const SceneNode& node);
+    /// Every setting as one line of text, in a fixed order (to tell whether two differ).
+    std::string text() const;
     /// The threads to use: `threads`, or every core when it is 0.
     int resolvedThreads() const;
 };

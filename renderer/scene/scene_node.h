@@ -31,9 +31,6 @@ public:
     std::string directory() const;
     std::string resolvePath(const std::string& relative) const;
 
-    /// The node written back as YAML (to tell whether an entry changed between runs).
-    std::string text() const { return YAML::Dump(node_); }
-
     bool isMap() const { return node_.IsMap(); }
     bool isNull() const { return node_.IsNull(); }
     bool isSequence() const { return node_.IsSequence(); }
