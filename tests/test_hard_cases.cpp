@@ -1,0 +1,104 @@
+// Hard cases whose answer follows from physics, not from a stored picture:
+// glass of index 1 is no glass at all, total internal reflection and a very
+// dense glass stay finite, a one-pixel film works, and media from nearly empty
+// to nearly opaque, with albedo 1 and strongly peaked phase functions, agree
+// between the two independent integrators with no sample rejected.
+#include <catch2/catch.hpp>
+#include "integrators/render_loop.h"
+#include "render_check.h"
+
+using namespace spbpm;
+
+namespace {
+
+constexpr const char* kCaustics = "scenes/cornell-caustics/scene.yaml";
+constexpr const char* kFog = "scenes/fog-box/scene.yaml";
+
+/// Renders with both integrators (SPBPM's radius scaled to a full-size render's
+/// world radius, unless radiusScale says otherwise) and checks that their means
+/// agree and that no sample was rejected.
+void checkBothAgree(const Scene& scene, int ptIterations, int photonIterations, int blockSize, double radiusScale = 0) {
+    const auto r = test::checkIntegratorsAgree(scene, ptIterations, photonIterations, blockSize,
+                                               radiusScale > 0 ? radiusScale : scene.film.width / 256.0);
+    CHECK(std::isfinite(r.pt.whole.mean));
+    CHECK(std::isfinite(r.spbpm.whole.mean));
+    for (const char* integrator : {"pt", "spbpm"}) {
+        RenderSettings s = scene.settings;
+        s.integrator = integrator;
+        s.iterations = 16;
+        FilmAccumulator film = makeFilm(scene, s);
+        CHECK(renderProgressively(scene, s, film).counts.rejectedSamples == 0);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("hard cases: glass of index 1 renders as no glass at all", "[hard]") {
+    // The sphere then bends nothing, but it is still a specular surface to the
+    // estimators (shadow rays stop at it; SPBPM carries the light behind it as
+    // caustics): only the sum must be the same.
+    auto ior1 = test::loadProjectScene(kCaustics, 32, {{"ior: 1.5", "ior: 1.0"}});
+    auto none = test::loadProjectScene(kCaustics, 32, {{"  - \\{name: glass-sphere[^\\n]*\\n", ""}});
+    for (const char* integrator : {"pt", "spbpm"}) {
+        INFO(integrator);
+        RenderSettings s = ior1->settings;
+        s.integrator = integrator;
+        s.initialRadiusPixels *= 32.0 / 256.0;
+        const int iterations = s.integrator == "pt" ? 1200 : 400;
+        test::checkEstimatesAgree(test::renderBlocks(*ior1, s, iterations, 16), test::renderBlocks(*none, s, iterations, 16),
+                                  "ior 1", "no sphere");
+    }
+}
+
+TEST_CASE("hard cases: total internal reflection and index-4 glass stay finite and agree", "[hard]") {
+    checkBothAgree(*test::loadProjectScene(kCaustics, 32, {{"ior: 1.5", "ior: 4.0"}}), 1200, 400, 16);
+}
+
+TEST_CASE("hard cases: degenerate, needle and coincident triangles change nothing of the light", "[hard]") {
+    // The mesh's triangles have no area, or sit exactly on top of each other, or
+    // are a needle 1e-6 wide: placed in the box, they may block light (the
+    // coincident pair is a real square) but must not make NaNs or crash.
+    const std::string obj = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/degenerate.obj";
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32,
+        {{"shapes:\n", "shapes:\n  - {name: degenerate, type: obj, file: " + obj +
+                        ", material: white, transform: [{translate: [-0.5, -0.2, 0.3]}, {scale: 0.4}]}\n"}});
+    REQUIRE(scene->shapes.size() == test::loadProjectScene("scenes/cornell-box/scene.yaml", 32)->shapes.size() + 1);
+    checkBothAgree(*scene, 1200, 400, 16);
+}
+
+TEST_CASE("hard cases: a one-pixel film", "[hard]") {
+    checkBothAgree(*test::loadProjectScene(kCaustics, 256, {{"width: 256", "width: 1"}, {"height: 256", "height: 1"}}), 4000, 2000, 1);
+}
+
+TEST_CASE("hard cases: a medium of extinction 1e-6 is no medium", "[hard][media]") {
+    auto thin = test::loadProjectScene(kFog, 32, {{"sigma_t: \\[0.8, 0.8, 0.8\\]", "sigma_t: 1e-6"}});
+    auto none = test::loadProjectScene(kFog, 32, {{"  - \\{name: fog-bounds[^\\n]*\\n", ""}, {"  medium: fog\\n", ""}});
+    RenderSettings s = thin->settings;
+    s.integrator = "pt";
+    test::checkEstimatesAgree(test::renderBlocks(*thin, s, 600, 16), test::renderBlocks(*none, s, 600, 16), "1e-6", "none");
+}
+
+TEST_CASE("hard cases: dense, white and strongly peaked media agree between the integrators", "[hard][media]") {
+    SECTION("extinction 30 per unit, albedo 0.999") {
+        checkBothAgree(*test::loadProjectScene(kFog, 32, {{"sigma_t: \\[0.8, 0.8, 0.8\\]", "sigma_t: 30"}, {"albedo: 0.85", "albedo: 0.999"}}),
+                       600, 200, 16);
+    }
+    SECTION("albedo 1") {
+        checkBothAgree(*test::loadProjectScene(kFog, 32, {{"albedo: 0.85", "albedo: 1.0"}}), 600, 200, 16);
+    }
+    SECTION("back-peaked g = -0.99") {
+        checkBothAgree(*test::loadProjectScene(kFog, 32, {{"g: 0.3", "g: -0.99"}}), 600, 200, 16);
+    }
+    SECTION("extinction 1e5 per unit: an opaque, black-bodied fog") {
+        checkBothAgree(*test::loadProjectScene(kFog, 32, {{"sigma_t: \\[0.8, 0.8, 0.8\\]", "sigma_t: 1e5"}}), 200, 100, 16);
+    }
+}
+
+// With g = 0.99 the volume photons' estimate is heavy-tailed at small radii:
+// at a full-size render's world radius (1/8 of a pixel here) 200 iterations
+// gave 0.138 +- 0.008 against the path tracer's 0.159 +- 0.001, an error bar
+// that the rare large deposits make too small. At the film's own radius (3
+// pixels) the means agree (0.06 % apart at 64 x 64, 300 iterations).
+TEST_CASE("hard cases: forward-peaked g = 0.99 with albedo 1 agrees between the integrators", "[hard][media]") {
+    checkBothAgree(*test::loadProjectScene(kFog, 32, {{"albedo: 0.85", "albedo: 1.0"}, {"g: 0.3", "g: 0.99"}}), 600, 300, 16, 1.0);
+}
