@@ -66,6 +66,20 @@ TEST_CASE("hard cases: degenerate, needle and coincident triangles change nothin
     checkBothAgree(*scene, 1200, 400, 16);
 }
 
+TEST_CASE("hard cases: grazing light and a grazing view", "[hard]") {
+    // The light a thin strip just above the floor, facing along it; the camera
+    // level with the floor, looking along it.
+    auto scene = test::loadProjectScene(
+        "scenes/cornell-box/scene.yaml", 32,
+        {{"transform: \\[\\{translate: \\[0, 0.99, 0.01\\]\\}, \\{rotate: \\{axis: \\[1, 0, 0\\], angle: 90\\}\\}, \\{scale: \\[0.23, 0.19, 0.19\\]\\}\\]",
+          "transform: [{translate: [-0.9, -0.985, 0]}, {rotate: {axis: [0, 1, 0], angle: 90}}, {scale: [0.5, 0.01, 1]}]"},
+         {"origin: \\[0, 0, 3.9\\], target: \\[0, 0, 0\\]", "origin: [0, -0.97, 3.9], target: [0, -0.97, 0]"}});
+    REQUIRE(scene->camera.position().y == Approx(-0.97f));
+    for (const Shape& shape : scene->shapes)
+        if (shape.isEmitter()) REQUIRE(shape.bounds().upper.y < -0.97f);
+    checkBothAgree(*scene, 1200, 400, 16);
+}
+
 TEST_CASE("hard cases: a one-pixel film", "[hard]") {
     checkBothAgree(*test::loadProjectScene(kCaustics, 256, {{"width: 256", "width: 1"}, {"height: 256", "height: 1"}}), 4000, 2000, 1);
 }
@@ -76,6 +90,13 @@ TEST_CASE("hard cases: a medium of extinction 1e-6 is no medium", "[hard][media]
     RenderSettings s = thin->settings;
     s.integrator = "pt";
     test::checkEstimatesAgree(test::renderBlocks(*thin, s, 600, 16), test::renderBlocks(*none, s, 600, 16), "1e-6", "none");
+}
+
+TEST_CASE("hard cases: the camera inside the medium, with the light", "[hard][media]") {
+    auto scene = test::loadProjectScene(kFog, 32, {{"origin: \\[0, 0, 3.9\\]", "origin: [0, 0, 0.9]"},
+                                                   {"fov: 39.3077", "fov: 80\n  medium: fog"}});
+    REQUIRE(scene->cameraMedium != nullptr);
+    checkBothAgree(*scene, 600, 200, 16);
 }
 
 TEST_CASE("hard cases: dense, white and strongly peaked media agree between the integrators", "[hard][media]") {
