@@ -50,6 +50,8 @@ openvdb::GridPtrVecPtr readGrids(const std::string& path, const std::string& gri
         return stream.getGrids();
     } catch (const std::ios_base::failure&) {
         throw gridError(path, gridName, "cannot read the file: it ends too soon (truncated?)");
+    } catch (const std::bad_alloc&) {  // a corrupt size asks for petabytes
+        throw gridError(path, gridName, "cannot read the file: it asks for more memory than there is (corrupt?)");
     } catch (const std::exception& e) {  // openvdb::Exception, or a corrupt size
         throw gridError(path, gridName, std::string("cannot read the file: ") + e.what());
     }

@@ -2,7 +2,8 @@
 # The test suite on a fresh Debian 12 machine: installs what spbpm and its tests
 # need, builds it and runs every test through ctest (the short regression queue
 # among them); then the map-sharing tests again in a ThreadSanitizer build
-# (std::thread only: Debian's TBB is not instrumented).
+# (std::thread only: Debian's TBB is not instrumented); then the fuzzers of the
+# scene loader and the VDB reader, 30 s each (scripts/fuzz.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh --test
@@ -12,3 +13,5 @@ bash scripts/build.sh
 cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPBPM_SANITIZE=thread >/dev/null
 cmake --build build-tsan -j"$(nproc)" --target spbpm_tests
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" build-tsan/tests/spbpm_tests "[tsan]"
+
+bash scripts/fuzz.sh 30

@@ -214,6 +214,11 @@ TEST_CASE("density grid: unreadable files and missing grids are refused with cle
     writeBytes(truncated, bytes.substr(0, bytes.size() - 256));
     CHECK_THAT(loadErrorOf(truncated), Contains(truncated + ": grid 'density': cannot read the file"));
 
+    // Found by the fuzzer (scripts/fuzz.sh): a flipped bit in a compressed
+    // block's size makes OpenVDB ask for 2^54 bytes.
+    const std::string huge = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/corrupt-huge-size.vdb";
+    CHECK_THAT(loadErrorOf(huge), Contains("it asks for more memory than there is (corrupt?)"));
+
     std::string wrongName = loadErrorOf(valid, "smoke");
     CHECK_THAT(wrongName, Contains(valid + ": grid 'smoke': the file holds no grid of that name"));
     CHECK_THAT(wrongName, Contains("'density'"));

@@ -14,6 +14,8 @@ double triangleArea(const TriangleMesh& m, size_t i) {
 
 template <typename... F>
 struct Overloaded : F... { using F::operator()...; };
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;  // (clang 14 does not deduce aggregates yet)
 
 }  // namespace
 
