@@ -216,8 +216,11 @@ TEST_CASE("density grid: unreadable files and missing grids are refused with cle
 
     // Found by the fuzzer (scripts/fuzz.sh): a flipped bit in a compressed
     // block's size makes OpenVDB ask for 2^54 bytes.
+    // (Not under ASan, whose operator new aborts on such a size instead of throwing.)
+#ifndef __SANITIZE_ADDRESS__
     const std::string huge = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/corrupt-huge-size.vdb";
     CHECK_THAT(loadErrorOf(huge), Contains("it asks for more memory than there is (corrupt?)"));
+#endif
 
     std::string wrongName = loadErrorOf(valid, "smoke");
     CHECK_THAT(wrongName, Contains(valid + ": grid 'smoke': the file holds no grid of that name"));
