@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include "output/atomic_file.h"
+#include "output/json_number.h"
 
 namespace spbpm {
 
@@ -18,10 +19,6 @@ JobState stateFrom(const std::string& name) {
         if (name == kStates[i]) return JobState(i);
     throw std::runtime_error("unknown job state '" + name + "'");
 }
-
-/// JSON has no infinity: a value not known (an error not estimated) is null.
-nlohmann::json numberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-double numberFrom(const nlohmann::json& j) { return j.is_null() ? INFINITY : j.get<double>(); }
 
 nlohmann::json toJson(const JobRecord& r) {
     nlohmann::json j = {{"state", toString(r.state)}, {"attempts", r.attempts}, {"reason", r.reason},
@@ -46,12 +43,12 @@ JobRecord recordFrom(const nlohmann::json& j) {
     r.ended = j.at("ended");
     r.stopReason = j.at("stop_reason");
     r.metTarget = j.at("met_target");
-    r.estimatedError = numberFrom(j.at("estimated_error"));
+    r.estimatedError = numberOrInfinity(j.at("estimated_error"));
     r.seconds = j.at("seconds");
     r.iterations = j.at("iterations");
     r.rays = j.at("rays");
     if (!j.at("target").is_null()) r.target = j["target"].get<double>();
-    if (j.contains("check")) r.check = CheckResult{numberFrom(j["check"].at("error")), numberFrom(j["check"].at("tolerance"))};
+    if (j.contains("check")) r.check = CheckResult{numberOrInfinity(j["check"].at("error")), numberOrInfinity(j["check"].at("tolerance"))};
     return r;
 }
 

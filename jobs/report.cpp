@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include "output/atomic_file.h"
+#include "output/json_number.h"
 #include "output/cost_curve.h"
 #include "output/progress_line.h"
 
@@ -12,7 +13,6 @@ namespace spbpm {
 
 namespace {
 
-nlohmann::json numberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 /// What the report says a job's state is: done splits by whether it met its target.
 std::string verdict(const JobSummary& s) {
@@ -46,7 +46,7 @@ nlohmann::json jobJson(const JobSummary& s) {
         if (s.job->outputs.png) files["png"] = fileName(s.files.png);
         j["files"] = files;
     }
-    if (r.check) j["check"] = {{"error", numberOrNull(r.check->error)}, {"tolerance", r.check->tolerance}, {"passed", r.check->passed()}};
+    if (r.check) j["check"] = {{"error", numberOrNull(r.check->error)}, {"tolerance", numberOrNull(r.check->tolerance)}, {"passed", r.check->passed()}};
     return j;
 }
 

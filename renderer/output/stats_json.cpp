@@ -3,15 +3,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include "output/atomic_file.h"
+#include "output/json_number.h"
 
 namespace spbpm {
 
 namespace {
-
-/// JSON has no infinity: an estimate not yet available is null.
-nlohmann::json errorValue(double e) { return std::isfinite(e) ? nlohmann::json(e) : nlohmann::json(); }
-
-double errorFrom(const nlohmann::json& j) { return j.is_null() ? INFINITY : j.get<double>(); }
 
 nlohmann::json effectList(Effects e) {
     nlohmann::json list = nlohmann::json::array();
@@ -53,7 +49,7 @@ RenderStats statsFromJson(const std::string& text) {
         s.threads = j.at("threads");
         s.seconds = j.at("seconds");
         s.iterations = j.at("iterations");
-        s.estimatedError = errorFrom(j.at("estimated_error"));
+        s.estimatedError = numberOrInfinity(j.at("estimated_error"));
         s.stopReason = j.at("stop_reason");
         s.effects = effectsRecordFrom(j.at("effects"));
         const nlohmann::json &p = j.at("parallel"), &rays = j.at("rays"), &t = j.at("time_split");
@@ -75,8 +71,8 @@ RenderStats statsFromJson(const std::string& text) {
                   t.at("volume_deposits"), t.at("image_forming"), t.at("waiting")};
         for (const nlohmann::json& h : j.at("history")) {
             HistoryPoint point{h.at("seconds"), h.at("iterations"), h.at("forward_rays"), h.at("backward_paths"),
-                               errorFrom(h.at("estimated_error"))};
-            if (h.contains("reference_error")) point.referenceError = errorFrom(h["reference_error"]);
+                               numberOrInfinity(h.at("estimated_error"))};
+            if (h.contains("reference_error")) point.referenceError = numberOrInfinity(h["reference_error"]);
             s.history.push_back(point);
         }
         return s;
@@ -90,8 +86,8 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
     nlohmann::json history = nlohmann::json::array();
     for (const HistoryPoint& h : s.history) {
         history.push_back({{"seconds", h.seconds}, {"iterations", h.iterations}, {"forward_rays", h.forwardRays},
-                           {"backward_paths", h.backwardPaths}, {"estimated_error", errorValue(h.estimatedError)}});
-        if (!std::isnan(h.referenceError)) history.back()["reference_error"] = errorValue(h.referenceError);
+                           {"backward_paths", h.backwardPaths}, {"estimated_error", numberOrNull(h.estimatedError)}});
+        if (!std::isnan(h.referenceError)) history.back()["reference_error"] = numberOrNull(h.referenceError);
     }
     nlohmann::json j = {
         {"scene", scenePath},
@@ -105,7 +101,7 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"iterations", s.iterations},
         {"forward_rays", c.forwardRays},
         {"backward_paths", c.backwardPaths},
-        {"estimated_error", errorValue(s.estimatedError)},
+        {"estimated_error", numberOrNull(s.estimatedError)},
         {"stop_reason", s.stopReason},
         {"effects", effectsJson(s.effects)},
         {"rays", {{"backward", c.backwardRays}, {"forward_segments", c.forwardSegments}, {"total", c.totalRays()}}},
