@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include "integrators/common/timer.h"
@@ -59,20 +58,19 @@ private:
 
 /// The error a reference claims for itself: `estimated_error` in its sidecar JSON, or 0.
 double referenceError(const std::string& reference) {
-    std::ifstream in(std::filesystem::path(reference).replace_extension(".json"));
-    if (!in) return 0;
+    const auto text = readFileText(withExtension(reference, ".json"));
+    if (!text) return 0;
     try {
-        const nlohmann::json j = nlohmann::json::parse(in);
-        return j.value("estimated_error", 0.0);
+        return nlohmann::json::parse(*text).value("estimated_error", 0.0);
     } catch (const std::exception&) {
         return 0;
     }
 }
 
 CheckResult checkAgainstReference(const Job& job, const JobFiles& files, const JobRecord& record) {
-    const double error = relativeRmsError(readExr(files.exr), readExr(job.reference));
     if (!std::isfinite(record.estimatedError))
         throw std::runtime_error("the render has no error estimate to check against (it needs 64 iterations)");
+    const double error = relativeRmsError(readExr(files.exr), readExr(job.reference));
     return {error, kCheckMargin * std::hypot(record.estimatedError, referenceError(job.reference))};
 }
 
@@ -146,7 +144,7 @@ public:
 
 private:
     void runJob(const Job& job, int index, int count) {
-        JobSummary summary = summarize(job);
+        const JobSummary summary = summarize(queue_, journal_, job);
         JobRecord& r = journal_[job.name];
         std::printf("[%d/%d] %s: ", index, count, job.name.c_str());
         if (summary.upToDate()) {
@@ -156,7 +154,7 @@ private:
         }
         std::printf("%s\n", r.state == JobState::Pending ? "starting" : ("resuming (was " + std::string(toString(r.state)) + ")").c_str());
         std::fflush(stdout);
-        r.spec = job.specText();
+        r.spec = summary.spec;
         r.started = localTimeNow();
         r.check.reset();
         for (int attempt = 1;; ++attempt) {
@@ -188,12 +186,6 @@ private:
         std::printf("    %s\n", describe(r).c_str());
         if (options_.check && r.state == JobState::Done) check(job, summary.files, r);
         save();
-    }
-
-    JobSummary summarize(const Job& job) const {
-        for (JobSummary& s : spbpm::summarize(queue_, journal_))
-            if (s.job == &job) return s;
-        throw std::logic_error("job not in its queue");
     }
 
     void fail(JobRecord& r, const std::string& reason) {
@@ -234,7 +226,7 @@ private:
             std::fprintf(stderr, "spbpm: warning: %s\n", e.what());
         }
         try {
-            writeReport(queue_, spbpm::summarize(queue_, journal_));
+            writeReport(queue_, summarize(queue_, journal_));
         } catch (const std::exception& e) {
             std::fprintf(stderr, "spbpm: warning: no report: %s\n", e.what());
         }

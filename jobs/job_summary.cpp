@@ -37,7 +37,7 @@ RenderSettings settingsOf(const Job& job) {
 
 bool JobSummary::upToDate() const {
     std::error_code ec;
-    return record.state == JobState::Done && record.spec == job->specText() && std::filesystem::exists(files.json, ec);
+    return record.state == JobState::Done && record.spec == spec && std::filesystem::exists(files.json, ec);
 }
 
 TimeLeft JobSummary::timeLeft() const {
@@ -55,15 +55,17 @@ TimeLeft JobSummary::timeLeft() const {
     return {untilLimit, false};
 }
 
+JobSummary summarize(const Queue& queue, const Journal& journal, const Job& job) {
+    JobSummary s{&job, JobFiles(queue, job), {}, settingsOf(job), std::nullopt, job.specText()};
+    if (const JobRecord* r = journal.find(job.name)) s.record = *r;
+    s.stats = readStats(s.record.state == JobState::Done ? s.files.json : s.files.status);
+    if (!s.stats) s.stats = readStats(s.files.json);  // an earlier run's record, for the cost model
+    return s;
+}
+
 std::vector<JobSummary> summarize(const Queue& queue, const Journal& journal) {
     std::vector<JobSummary> out;
-    for (const Job& job : queue.jobs) {
-        JobSummary s{&job, JobFiles(queue, job), {}, settingsOf(job), std::nullopt};
-        if (const JobRecord* r = journal.find(job.name)) s.record = *r;
-        s.stats = readStats(s.record.state == JobState::Done ? s.files.json : s.files.status);
-        if (!s.stats) s.stats = readStats(s.files.json);  // an earlier run's record, for the cost model
-        out.push_back(std::move(s));
-    }
+    for (const Job& job : queue.jobs) out.push_back(summarize(queue, journal, job));
     return out;
 }
 

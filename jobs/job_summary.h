@@ -21,12 +21,15 @@ struct JobSummary {
     JobRecord record;                   // a pending record when the journal has none
     RenderSettings settings;            // the scene's render block and the queue's layers
     std::optional<RenderStats> stats;   // NAME.json when done, else the live status of its last run
+    std::string spec;                   // the job's Job::specText now (it reads the scene file: once)
     /// The finished job has none; the others what the cost model (or the time limit) gives.
     TimeLeft timeLeft() const;
     /// The job is done, and rendered from the queue entry it has now.
     bool upToDate() const;
 };
 
+/// One job of the queue.
+JobSummary summarize(const Queue& queue, const Journal& journal, const Job& job);
 /// The queue's jobs, in the order they run.
 std::vector<JobSummary> summarize(const Queue& queue, const Journal& journal);
 

@@ -1,11 +1,22 @@
-// A fresh empty folder for one test, removed with everything in it at scope exit.
+// Files for tests: a fresh empty folder for one test, removed with everything
+// in it at scope exit, and whole files read and written.
 #pragma once
 #include <unistd.h>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
 namespace spbpm::test {
+
+/// The whole file's bytes ("" when it cannot be read).
+inline std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+inline void writeText(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 struct TempDir {
     std::filesystem::path path;

@@ -29,12 +29,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+using spbpm::test::readText;
+using spbpm::test::writeText;
 
 /// The project's Cornell box at size x size pixels, written into dir as NAME.yaml.
 std::string writeCornellBox(const TempDir& dir, const std::string& name, int size) {

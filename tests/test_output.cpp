@@ -35,12 +35,8 @@ namespace {
 
 const std::string kOcioConfig = std::string(SPBPM_CONFIG_DIR) + "/ocio/config.ocio";
 
-void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-std::string readText(const std::string& path) {
-    std::ifstream in(path);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using spbpm::test::readText;
+using spbpm::test::writeText;
 
 FloatImage image2x1(Rgb a, Rgb b) {
     FloatImage im(2, 1);

@@ -2,11 +2,7 @@
 // `compare` two images with the accuracy metric.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
-#include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
 #include "integrators/render_loop.h"
 #include "jobs/batch.h"
 #include "output/accuracy.h"

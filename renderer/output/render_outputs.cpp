@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <functional>
 #include "output/atomic_file.h"
 #include "output/exr.h"
 #include "output/png.h"

@@ -12,8 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         spbpm::Scene::fromText(text, "fuzz/scene.yaml");
     } catch (const std::exception& e) {
-        if (std::string(e.what()).find("fuzz/scene.yaml") == std::string::npos &&
-            std::string(e.what()).find("fuzz/") == std::string::npos)
+        if (std::string(e.what()).find("fuzz/") == std::string::npos)  // the scene or a file it names
             throw std::logic_error(std::string("a rejection that does not name the file: ") + e.what());
     }
     return 0;
