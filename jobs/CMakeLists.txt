@@ -1,5 +1,6 @@
 # spbpm_jobs: the batch runner (`spbpm batch`): queue files, the journal, a
-# process per job with checkpoints, and the morning report.
+# process per job with checkpoints, the morning report, and the Slurm backend
+# (split renders and their merge).
 add_library(spbpm_jobs STATIC
   queue.cpp
   journal.cpp
@@ -7,6 +8,8 @@ add_library(spbpm_jobs STATIC
   job_summary.cpp
   report.cpp
   batch.cpp
+  split_job.cpp
+  slurm_backend.cpp
 )
 target_include_directories(spbpm_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(spbpm_jobs PUBLIC spbpm_renderer PRIVATE nlohmann_json::nlohmann_json)

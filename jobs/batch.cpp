@@ -19,6 +19,7 @@
 #include "output/render_outputs.h"
 #include "output/stats_json.h"
 #include "jobs/report.h"
+#include "jobs/slurm_backend.h"
 #include "scene/scene.h"
 
 namespace spbpm {
@@ -74,27 +75,10 @@ CheckResult checkAgainstReference(const Job& job, const JobFiles& files, const J
     return {error, kCheckMargin * std::hypot(record.estimatedError, referenceError(job.reference))};
 }
 
-/// The finished render's figures, from its NAME.json.
-void recordFinished(JobRecord& r, const JobFiles& files, const RenderSettings& settings) {
-    const auto text = readFileText(files.json);
-    if (!text) throw std::runtime_error("'" + files.json + "' is missing");
-    const RenderStats stats = statsFromJson(*text);
-    r.state = JobState::Done;
-    r.reason.clear();
-    r.stopReason = stats.stopReason;
-    r.target = settings.accuracy;
-    r.metTarget = !settings.accuracy || stats.stopReason == "accuracy";
-    r.estimatedError = stats.estimatedError;
-    r.seconds = stats.seconds;
-    r.iterations = stats.iterations;
-    r.rays = stats.counts.totalRays();
-}
-
-std::string journalPath(const Queue& queue) { return (std::filesystem::path(queue.outputDir) / "journal.json").string(); }
-
 Queue loadQueue(const std::string& file, const BatchOptions& options) {
     Queue queue = Queue::load(file);
-    if (!options.outputDir.empty()) queue.outputDir = options.outputDir;
+    if (!options.outputDir.empty()) queue.outputDir = std::filesystem::absolute(options.outputDir).lexically_normal().string();
+    if (!options.backend.empty()) queue.backend = options.backend;
     return queue;
 }
 
@@ -295,6 +279,7 @@ int runBatch(const std::string& queueFile, const BatchOptions& options) {
     if (options.dryRun) return printPlan(queue);
     prepareOutputFolder(lockPath(queue));  // the output folder and its .spbpm, writable
     const BatchLock lock(lockPath(queue));
+    if (queue.backend == "slurm") return submitToSlurm(queue);
     removeStaleTemporaries(queue);
     installStopHandlers();
     BatchRun batch(queue, options);
@@ -307,9 +292,13 @@ int runBatch(const std::string& queueFile, const BatchOptions& options) {
 int printBatchStatus(const std::string& queueFile, const BatchOptions& options) {
     const Queue queue = loadQueue(queueFile, options);
     const Journal journal = Journal::open(journalPath(queue));
-    const bool running = batchRunning(queue);
-    std::printf("%s\n", running ? "a batch is running on this queue's output folder" : "no batch is running on this queue's output folder");
-    std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", "job", "state", "error", "target", "time used", "time left", "note");
+    const bool slurm = queue.backend == "slurm";
+    const bool running = slurm || batchRunning(queue);  // on Slurm, the tasks speak for themselves
+    const auto slurmStates = slurm ? slurmView(queue, journal) : std::map<std::string, std::string>{};
+    if (!slurm)
+        std::printf("%s\n", running ? "a batch is running on this queue's output folder" : "no batch is running on this queue's output folder");
+    std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", "job", "state", "error", "target", "time used", "time left",
+                slurm ? "slurm; note" : "note");
     for (const JobSummary& s : summarize(queue, journal)) {
         const JobRecord& r = s.record;
         const double error = s.stats ? s.stats->estimatedError : INFINITY;
@@ -317,11 +306,27 @@ int printBatchStatus(const std::string& queueFile, const BatchOptions& options) 
         std::string note = r.state == JobState::Failed ? r.reason : r.state == JobState::Done ? r.stopReason : "";
         if (r.state == JobState::Done && !s.upToDate()) note = "queue entry changed: renders again";
         if (r.state == JobState::Running && !running) note = "stopped without a word (killed?): resumes on the next run";
+        if (slurm) {
+            const auto it = slurmStates.find(s.job->name);
+            note = (it == slurmStates.end() ? std::string("-") : it->second) + (note.empty() ? "" : "; " + note);
+        }
         std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", s.job->name.c_str(), toString(r.state), percentText(error).c_str(),
                     s.settings.accuracy ? percentText(*s.settings.accuracy).c_str() : "-", used.c_str(),
                     s.upToDate() || r.state == JobState::Failed ? "-" : timeLeftText(s).c_str(), note.c_str());
     }
     return 0;
+}
+
+int runBatchTask(const std::string& queueFile, const BatchOptions& options, const std::string& job, int64_t task) {
+    return runSlurmTask(loadQueue(queueFile, options), job, task);
+}
+
+int runBatchMerge(const std::string& queueFile, const BatchOptions& options, const std::string& job) {
+    return runSlurmMerge(loadQueue(queueFile, options), job);
+}
+
+int cancelBatch(const std::string& queueFile, const BatchOptions& options) {
+    return cancelOnSlurm(loadQueue(queueFile, options));
 }
 
 }  // namespace spbpm

@@ -16,10 +16,20 @@ struct BatchOptions {
     bool dryRun = false;    // show the plan and predicted times; render nothing
     bool check = false;     // compare each job that names a reference with it
     std::string outputDir;  // instead of the queue's output_dir, when not empty
+    std::string backend;    // instead of the queue's backend (local | slurm), when not empty
 };
 
+/// Runs the queue here (local), or submits it to Slurm and returns (slurm).
 int runBatch(const std::string& queueFile, const BatchOptions& options);
-/// Prints a table of the queue's jobs: state, accuracy reached, time used and left.
+/// Prints a table of the queue's jobs: state, accuracy reached, time used and
+/// left, and Slurm's view of those on Slurm.
 int printBatchStatus(const std::string& queueFile, const BatchOptions& options);
+
+/// What a Slurm batch script runs on a node (slurm_backend.h): one task of a
+/// job (task: the split job's task index), a split job's merge, or, from the
+/// command line, the cancellation of the queue's Slurm jobs.
+int runBatchTask(const std::string& queueFile, const BatchOptions& options, const std::string& job, int64_t task);
+int runBatchMerge(const std::string& queueFile, const BatchOptions& options, const std::string& job);
+int cancelBatch(const std::string& queueFile, const BatchOptions& options);
 
 }  // namespace spbpm

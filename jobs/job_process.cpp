@@ -15,6 +15,7 @@
 #include "output/stats_json.h"
 #include "output/atomic_file.h"
 #include "jobs/journal.h"
+#include "jobs/split_job.h"
 #include "scene/effect_analysis.h"
 #include "scene/scene.h"
 
@@ -84,21 +85,27 @@ void logLine(const char* format, ...) {
 /// more often: the batch's `status` reads the one, a person tailing the log the other.
 class JobProgress {
 public:
-    JobProgress(const Queue& queue, const Job& job, const JobFiles& files, const std::string& fingerprint,
-                std::optional<double> target, int terminal, double resumedSeconds)
-        : queue_(queue), job_(job), files_(files), fingerprint_(fingerprint), target_(target), terminal_(terminal),
+    /// checkTogether (for a split job's task): after each checkpoint, whether
+    /// the tasks together meet the target.
+    JobProgress(const Job& job, const JobFiles& files, const std::string& fingerprint, std::optional<double> target,
+                int terminal, double resumedSeconds, double checkpointInterval, std::function<bool()> checkTogether)
+        : job_(job), files_(files), fingerprint_(fingerprint), target_(target), terminal_(terminal),
+          checkpointInterval_(checkpointInterval), checkTogether_(std::move(checkTogether)),
           lastCheckpoint_(resumedSeconds), lastStatus_(resumedSeconds) {}
 
     void phaseDone(const RenderStats& stats, const FilmAccumulator& film) {
         // After a failed write, try again at the next phase rather than an interval later.
-        if (stats.seconds - lastCheckpoint_ >= queue_.checkpointInterval && checkpoint(stats, film))
+        if (stats.seconds - lastCheckpoint_ >= checkpointInterval_ && checkpoint(stats, film)) {
             lastCheckpoint_ = stats.seconds;
+            if (checkTogether_) targetMetTogether_ = checkTogether_();
+        }
         if (stats.seconds - lastStatus_ >= kStatusInterval) {
             writeStatus(stats);
             logLine("%s", progressLine(stats, target_).c_str());
             lastStatus_ = stats.seconds;
         }
     }
+    bool targetMetTogether() const { return targetMetTogether_; }
     void show(const RenderStats& stats) const {
         if (terminal_ < 0) return;
         const std::string line = "\r" + job_.name + ": " + progressLine(stats, target_) + "   ";
@@ -123,26 +130,45 @@ public:
     }
 
 private:
-    const Queue& queue_;
     const Job& job_;
     const JobFiles& files_;
     const std::string& fingerprint_;
     std::optional<double> target_;
     int terminal_;
+    double checkpointInterval_;
+    std::function<bool()> checkTogether_;
+    bool targetMetTogether_ = false;
     double lastCheckpoint_, lastStatus_;
 };
 
+/// A split job's task's test of the target: its checkpoint and the other
+/// tasks' (as far as they have got), combined, against the accuracy target.
+std::function<bool()> targetTestTogether(const Queue& queue, const Job& job, const Scene& scene,
+                                         const RenderSettings& whole) {
+    if (!whole.accuracy) return {};
+    return [&queue, &job, &scene, whole] {
+        const CombinedTasks all = combineTasks(queue, job, scene, whole);
+        const double error = all.film.estimatedError();
+        logLine("together: error %s over %lld iterations of %lld tasks", percentText(error).c_str(),
+                (long long)all.film.iterations(), (long long)(job.split - int64_t(all.problems.size())));
+        return error <= *whole.accuracy;
+    };
+}
+
 /// Everything the job's process does; returns its exit status.
-int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const ParentChannel& parent, int terminal) {
+int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const ParentChannel& parent, int terminal,
+              const IterationSlice& slice) {
     std::unique_ptr<Scene> scene;
-    RenderSettings settings;
+    RenderSettings whole, settings;
     try {
         scene = Scene::load(job.scene);
-        settings = job.settingsOver(scene->settings);
+        whole = settings = job.settingsOver(scene->settings);
     } catch (const std::exception& e) {
         parent.send("error", e.what());
         return kExitInputError;
     }
+    settings.slice = slice;
+    if (settings.iterations) settings.iterations = slice.share(*settings.iterations);
     parent.send("time_limit", std::to_string(settings.timeLimit));
     try {
         logLine("%s", describeEffects(analyzeEffects(*scene), settings.effects).c_str());
@@ -158,9 +184,13 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
         } catch (const CheckpointError& e) {
             logLine("%s: starting over", e.what());
         }
-        JobProgress progress(queue, job, files, fingerprint, settings.accuracy, terminal, resumed.seconds);
+        const bool split = !slice.whole();
+        JobProgress progress(job, files, fingerprint, settings.accuracy, terminal, resumed.seconds,
+                             split ? std::min(queue.checkpointInterval, kSplitShareSeconds) : queue.checkpointInterval,
+                             split ? targetTestTogether(queue, job, *scene, whole) : nullptr);
         RenderHooks hooks;
         hooks.interrupted = [] { return gStopSignal != 0; };
+        hooks.targetMetTogether = [&] { return progress.targetMetTogether(); };
         hooks.phaseDone = [&](const RenderStats& s, const FilmAccumulator& f) { progress.phaseDone(s, f); };
         hooks.progress = [&](const RenderStats& s) { progress.show(s); };
         RenderStats stats = renderProgressively(*scene, settings, film, hooks, std::move(resumed));
@@ -175,6 +205,11 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
             if (!saved) parent.send("error", "stopped by a signal, and its checkpoint could not be written");
             return kExitInterrupted;
         }
+        if (split) {  // the merge writes the outputs, from every task's final checkpoint
+            if (!saved) throw std::runtime_error("its final checkpoint, for the merge, could not be written");
+            logLine("finished %s (%s)", slice.text().c_str(), stats.stopReason.c_str());
+            return kExitFinished;
+        }
         writeRenderOutputs(files.exr, film, stats, job.scene, job.outputs);
         logLine("finished (%s); wrote %s", stats.stopReason.c_str(), files.json.c_str());
         return kExitFinished;
@@ -186,7 +221,7 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
 }
 
 /// The child's side of the fork: signals, log, then the render.
-[[noreturn]] void childMain(const Queue& queue, const Job& job, int attempt, int writeFd) {
+[[noreturn]] void childMain(const Queue& queue, const Job& job, int attempt, const IterationSlice& slice, int writeFd) {
     const pid_t batch = ::getppid();
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // a batch killed with -9 still stops its job, after a checkpoint
     if (::getppid() != batch) ::raise(SIGTERM);
@@ -196,7 +231,7 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
     std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit is a write error, not death
     std::signal(SIGPIPE, SIG_IGN);  // nor is a batch that is gone
     const int terminal = ::isatty(STDERR_FILENO) ? ::dup(STDERR_FILENO) : -1;
-    const JobFiles files(queue, job);
+    const JobFiles files(queue, job, slice);
     const int log = ::open(files.log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     ParentChannel parent(writeFd);
     if (log < 0) {
@@ -206,10 +241,11 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
     ::dup2(log, STDERR_FILENO);
     ::dup2(log, STDOUT_FILENO);
     ::close(log);
-    logLine("job %s, attempt %d: %s", job.name.c_str(), attempt, job.scene.c_str());
+    logLine("job %s%s, attempt %d: %s", job.name.c_str(), slice.whole() ? "" : (", " + slice.text()).c_str(), attempt,
+            job.scene.c_str());
     int status = kExitFailed;
     try {
-        status = renderJob(queue, job, files, parent, terminal);
+        status = renderJob(queue, job, files, parent, terminal, slice);
     } catch (...) {  // (out of memory while reporting an error): never unwind into the batch's code
     }
     std::fflush(nullptr);
@@ -280,14 +316,15 @@ JobOutcome outcomeOf(int status, std::string error) {
 
 }  // namespace
 
-JobFiles::JobFiles(const Queue& queue, const Job& job) {
+JobFiles::JobFiles(const Queue& queue, const Job& job, const IterationSlice& slice) {
     const std::filesystem::path out(queue.outputDir), state(stateFolder(queue));
+    const std::string task = slice.whole() ? job.name : job.name + ".task-" + std::to_string(slice.task);
     exr = (out / (job.name + ".exr")).string();
     png = (out / (job.name + ".png")).string();
     json = (out / (job.name + ".json")).string();
-    log = (out / (job.name + ".log")).string();
-    checkpoint = (state / (job.name + ".checkpoint")).string();
-    status = (state / (job.name + ".status.json")).string();
+    log = (out / (task + ".log")).string();
+    checkpoint = (state / (task + ".checkpoint")).string();
+    status = (state / (task + ".status.json")).string();
 }
 
 std::string JobFiles::stateFolder(const Queue& queue) { return (std::filesystem::path(queue.outputDir) / ".spbpm").string(); }
@@ -302,7 +339,7 @@ void installStopHandlers() {
     std::signal(SIGXFSZ, SIG_IGN);
 }
 
-JobOutcome runJobProcess(const Queue& queue, const Job& job, int attempt) {
+JobOutcome runJobProcess(const Queue& queue, const Job& job, int attempt, const IterationSlice& slice) {
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0) return {JobOutcome::Failed, std::string("cannot start the job: ") + std::strerror(errno)};
     std::fflush(nullptr);
@@ -314,7 +351,7 @@ JobOutcome runJobProcess(const Queue& queue, const Job& job, int attempt) {
     }
     if (child == 0) {
         ::close(fds[0]);
-        childMain(queue, job, attempt, fds[1]);
+        childMain(queue, job, attempt, slice, fds[1]);
     }
     ::close(fds[1]);
     gChild = child;

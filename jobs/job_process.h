@@ -11,13 +11,15 @@
 namespace spbpm {
 
 /// Where a job's files live: the outputs beside each other in the output folder,
-/// the checkpoint and the live status in its .spbpm folder.
+/// the checkpoint and the live status in its .spbpm folder. A task of a split
+/// job has a log, checkpoint and status of its own (NAME.task-K.*); the
+/// outputs are the merge's.
 struct JobFiles {
     std::string exr, png, json, log;
     std::string checkpoint;  // the accumulated film and stats, to resume from
     std::string status;      // the render's stats, rewritten every few seconds while it runs
 
-    JobFiles(const Queue& queue, const Job& job);
+    JobFiles(const Queue& queue, const Job& job, const IterationSlice& slice = {});
     /// The folder of the batch's own files (journal lock, checkpoints).
     static std::string stateFolder(const Queue& queue);
 };
@@ -37,7 +39,15 @@ struct JobOutcome {
 /// Starts the job's process, waits for it and says how it ended. While it
 /// runs, SIGINT and SIGTERM reaching the batch are passed on to it (and it gets
 /// SIGTERM if the batch itself dies). `attempt` numbers the job's processes, for its log.
-JobOutcome runJobProcess(const Queue& queue, const Job& job, int attempt);
+/// A task of a split job renders its slice of the iterations (of `iterations:`,
+/// its share), shares its checkpoint with the other tasks every
+/// kSplitShareSeconds at most, stops once their films together meet the
+/// accuracy target, and leaves its final checkpoint for the merge.
+JobOutcome runJobProcess(const Queue& queue, const Job& job, int attempt, const IterationSlice& slice = {});
+
+/// How often a split job's tasks checkpoint, and so see each other's progress
+/// (the queue's checkpoint_interval, when shorter).
+constexpr double kSplitShareSeconds = 20;
 
 /// The signal (SIGINT or SIGTERM) that asked the batch to stop, or 0.
 int stopSignal();

@@ -35,6 +35,24 @@ RenderSettings settingsOf(const Job& job) {
 
 }  // namespace
 
+/// The finished render's figures, from its NAME.json.
+void recordFinished(JobRecord& r, const JobFiles& files, const RenderSettings& settings) {
+    const auto text = readFileText(files.json);
+    if (!text) throw std::runtime_error("'" + files.json + "' is missing");
+    const RenderStats stats = statsFromJson(*text);
+    r.state = JobState::Done;
+    r.reason.clear();
+    r.stopReason = stats.stopReason;
+    r.target = settings.accuracy;
+    r.metTarget = !settings.accuracy || stats.stopReason == "accuracy";
+    r.estimatedError = stats.estimatedError;
+    r.seconds = stats.seconds;
+    r.iterations = stats.iterations;
+    r.rays = stats.counts.totalRays();
+}
+
+std::string journalPath(const Queue& queue) { return (std::filesystem::path(queue.outputDir) / "journal.json").string(); }
+
 bool JobSummary::upToDate() const {
     std::error_code ec;
     return record.state == JobState::Done && record.spec == spec && std::filesystem::exists(files.json, ec);

@@ -28,6 +28,13 @@ struct JobSummary {
     bool upToDate() const;
 };
 
+/// OUTPUT_DIR/journal.json.
+std::string journalPath(const Queue& queue);
+
+/// Marks the job done, with the figures of its NAME.json; throws when that
+/// cannot be read.
+void recordFinished(JobRecord& record, const JobFiles& files, const RenderSettings& settings);
+
 /// One job of the queue.
 JobSummary summarize(const Queue& queue, const Journal& journal, const Job& job);
 /// The queue's jobs, in the order they run.

@@ -1,5 +1,10 @@
 #include "jobs/journal.h"
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +32,9 @@ nlohmann::json toJson(const JobRecord& r) {
                         {"estimated_error", numberOrNull(r.estimatedError)},
                         {"seconds", r.seconds}, {"iterations", r.iterations}, {"rays", r.rays}};
     j["target"] = r.target ? nlohmann::json(*r.target) : nlohmann::json();
+    if (!r.slurmJob.empty()) j["slurm_job"] = r.slurmJob;
+    if (!r.slurmMerge.empty()) j["slurm_merge"] = r.slurmMerge;
+    if (r.failures) j["failures"] = r.failures;
     if (r.check)
         j["check"] = {{"error", numberOrNull(r.check->error)}, {"tolerance", numberOrNull(r.check->tolerance)},
                       {"passed", r.check->passed()}};
@@ -48,6 +56,9 @@ JobRecord recordFrom(const nlohmann::json& j) {
     r.iterations = j.at("iterations");
     r.rays = j.at("rays");
     if (!j.at("target").is_null()) r.target = j["target"].get<double>();
+    r.slurmJob = j.value("slurm_job", "");
+    r.slurmMerge = j.value("slurm_merge", "");
+    r.failures = j.value("failures", 0);
     if (j.contains("check")) r.check = CheckResult{numberOrInfinity(j["check"].at("error")), numberOrInfinity(j["check"].at("tolerance"))};
     return r;
 }
@@ -99,6 +110,23 @@ void Journal::save() {
     for (const auto& [name, record] : records_) jobs[name] = toJson(record);
     const std::string text = nlohmann::json({{"version", 1}, {"jobs", jobs}}).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     writeTextFileAtomically(path_, text);
+}
+
+void Journal::update(const std::string& path, const std::function<void(Journal&)>& change) {
+    const std::string lockPath = path + ".lock";
+    const int fd = ::open(lockPath.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) throw std::runtime_error("cannot create '" + lockPath + "': " + std::strerror(errno));
+    while (::flock(fd, LOCK_EX) != 0 && errno == EINTR) {
+    }
+    try {
+        Journal journal = open(path);
+        change(journal);
+        journal.save();
+    } catch (...) {
+        ::close(fd);
+        throw;
+    }
+    ::close(fd);  // and with it the lock
 }
 
 }  // namespace spbpm

@@ -3,6 +3,7 @@
 // power loss, the next `spbpm batch` reads it to skip the jobs already done and to
 // resume the one that was running from its checkpoint.
 #pragma once
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -39,6 +40,10 @@ struct JobRecord {
     int64_t iterations = 0;
     uint64_t rays = 0;
     std::optional<CheckResult> check;
+    // On Slurm: the job ID of its task ("57_2", an array's task) or, for a
+    // split job, of its tasks' array ("57") and of its merge ("58").
+    std::string slurmJob, slurmMerge;
+    int failures = 0;  // on Slurm: attempts that crashed or failed, each requeued while at most `retries`
 };
 
 class Journal {
@@ -54,6 +59,10 @@ public:
     /// Writes the whole journal atomically. Throws std::runtime_error when it
     /// cannot be written (a full disk): the caller keeps its records and goes on.
     void save();
+    /// Reads the journal at path, lets `change` edit it and saves it, all under
+    /// an flock of path.lock: on Slurm every task, on whichever node, updates
+    /// its own job's record while the others update theirs. Throws like save().
+    static void update(const std::string& path, const std::function<void(Journal&)>& change);
 
 private:
     std::string path_, warning_;

@@ -1,6 +1,8 @@
 #include "jobs/queue.h"
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <regex>
 #include <set>
 #include "core/hash.h"
 #include "output/atomic_file.h"
@@ -8,6 +10,10 @@
 namespace spbpm {
 
 namespace {
+
+/// Paths as absolute ones: a job's record names its scene the same from any
+/// folder, and so do the Slurm scripts that nodes start elsewhere.
+std::string absolute(const std::string& path) { return std::filesystem::absolute(path).lexically_normal().string(); }
 
 /// A job's name becomes its file names: letters, digits, '.', '_' and '-' only.
 void checkName(const SceneNode& entry, const std::string& name) {
@@ -39,7 +45,28 @@ OutputSet readOutputs(const SceneNode& node, OutputSet outputs) {
 void readJobOptions(const SceneNode& node, Job& job) {
     job.priority = node.getInt("priority", job.priority, -1000000, 1000000);
     job.retries = node.getInt("retries", job.retries, 0, 100);
+    job.split = node.getInt("split", job.split, 1, 4096);
     job.outputs = readOutputs(node, job.outputs);
+}
+
+/// The `slurm:` block. A wall time is checked against sbatch's formats now:
+/// minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS.
+SlurmOptions readSlurmOptions(const SceneNode& node) {
+    SlurmOptions o;
+    if (!node.isMap()) node.fail("must be a mapping of partition, account, time, cpus_per_task and extra_args");
+    o.partition = node.getString("partition", "");
+    o.account = node.getString("account", "");
+    o.time = node.getString("time", "");
+    static const std::regex wallTime(R"(^(\d+|\d+:\d{1,2}|\d+:\d{1,2}:\d{1,2}|\d+-\d+|\d+-\d+:\d{1,2}|\d+-\d+:\d{1,2}:\d{1,2})$)");
+    if (!o.time.empty() && !std::regex_match(o.time, wallTime))
+        node.failAt("time", "must be a Slurm wall time (minutes, HH:MM:SS or D-HH:MM:SS), got '" + o.time + "'");
+    o.cpusPerTask = node.getInt("cpus_per_task", 0, 1, 100000);
+    if (auto extra = node.optionalChild("extra_args")) {
+        if (!extra->isSequence()) extra->fail("must be a list of sbatch arguments, such as [\"--qos=long\"]");
+        for (const SceneNode& arg : extra->elements()) o.extraArgs.push_back(arg.asString());
+    }
+    node.finish();
+    return o;
 }
 
 /// Checks the render settings of a layer now, so that a bad key fails the
@@ -62,15 +89,20 @@ std::string Job::specText() const {
     char hash[32];
     std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)(scene ? fnv1a(*scene) : 0));
     return "scene " + this->scene + " " + hash + "; outputs" + (outputs.exr ? " exr" : "") + (outputs.png ? " png" : "") +
-           "; reference " + reference + "; " + settingsOver(RenderSettings{}).text();
+           "; reference " + reference + (split > 1 ? "; split " + std::to_string(split) : "") + "; " +
+           settingsOver(RenderSettings{}).text();
 }
 
 Queue Queue::load(const std::string& path) {
     const SceneNode root = SceneNode::loadFile(path);
     Queue q;
     q.file = path;
-    q.outputDir = root.resolvePath(root.getString("output_dir"));
+    q.outputDir = absolute(root.resolvePath(root.getString("output_dir")));
     q.checkpointInterval = root.getNumberIn("checkpoint_interval", q.checkpointInterval, 1, 86400);
+    q.backend = root.getString("backend", q.backend);
+    if (q.backend != "local" && q.backend != "slurm")
+        root.failAt("backend", "must be local or slurm, got '" + q.backend + "'");
+    if (auto slurm = root.optionalChild("slurm")) q.slurm = readSlurmOptions(*slurm);
 
     Job defaults;
     std::optional<SceneNode> defaultsNode = root.optionalChild("defaults");
@@ -89,8 +121,8 @@ Queue Queue::load(const std::string& path) {
         job.name = entry.getString("name");
         checkName(entry, job.name);
         if (!names.insert(job.name).second) entry.failAt("name", "another job is already named '" + job.name + "'");
-        job.scene = entry.resolvePath(entry.getString("scene"));
-        if (entry.has("reference")) job.reference = entry.resolvePath(entry.getString("reference"));
+        job.scene = absolute(entry.resolvePath(entry.getString("scene")));
+        if (entry.has("reference")) job.reference = absolute(entry.resolvePath(entry.getString("reference")));
         readJobOptions(entry, job);
         if (!job.outputs.exr && !job.reference.empty())
             entry.failAt("outputs", "a job with a reference must write its EXR (the check reads it)");

@@ -14,10 +14,11 @@ namespace spbpm {
 /// One scene to render, with its own settings over the queue's defaults.
 struct Job {
     std::string name;
-    std::string scene;      // the scene file, resolved against the queue file's folder
+    std::string scene;      // the scene file, resolved against the queue file's folder: an absolute path
     std::string reference;  // an EXR to check the render against (--check); "" for none
     int priority = 0;       // higher runs first; equal priorities run in file order
     int retries = 1;        // re-attempts after a crash or a failed write
+    int split = 1;          // on Slurm, the tasks that render it together (IterationSlice)
     OutputSet outputs;      // which images; NAME.json and NAME.log are always written
     SourceLocation where;   // the job's entry in the queue file
 
@@ -31,10 +32,20 @@ struct Job {
     std::vector<SceneNode> settingLayers;  // the defaults, then the job's entry
 };
 
+/// What `sbatch` is told for every job of the queue (docs/scene-format.md,
+/// "Running on Slurm"); empty: the cluster's default.
+struct SlurmOptions {
+    std::string partition, account, time;  // -p, -A, -t (the wall time of one task)
+    int cpusPerTask = 0;                    // -c; 0: the cluster's default
+    std::vector<std::string> extraArgs;     // passed to sbatch as they are
+};
+
 struct Queue {
     std::string file;       // the queue file itself
-    std::string outputDir;  // resolved against the queue file's folder
+    std::string outputDir;  // resolved against the queue file's folder: an absolute path
     double checkpointInterval = 300;  // seconds between a running job's checkpoints
+    std::string backend = "local";    // local | slurm
+    SlurmOptions slurm;
     std::vector<Job> jobs;  // in the order they run: priority, then file order
 
     /// Reads and validates a queue file; throws SceneError at the first error.

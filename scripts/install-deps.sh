@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs everything spbpm needs to build and run, from Debian 12 packages;
 # with --test, also what the tests need besides (Chromium, to open the report;
-# clang, for the libFuzzer targets).
+# clang, for the libFuzzer targets; Slurm and munge, for the cluster test).
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 SUDO=""
@@ -17,5 +17,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libtinyobjloader-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev \
   libpng-dev >/dev/null
 if [ "${1:-}" = "--test" ]; then
-  $SUDO apt-get install -y -qq --no-install-recommends chromium clang libclang-rt-14-dev >/dev/null
+  $SUDO apt-get install -y -qq --no-install-recommends chromium clang libclang-rt-14-dev slurm-wlm munge >/dev/null
 fi

@@ -3,7 +3,8 @@
 # need, builds it and runs every test through ctest (the short regression queue
 # among them); then the map-sharing tests again in a ThreadSanitizer build
 # (std::thread only: Debian's TBB is not instrumented); then the fuzzers of the
-# scene loader and the VDB reader, 30 s each (scripts/fuzz.sh).
+# scene loader, 30 s (scripts/fuzz.sh); then the Slurm backend on a one-node
+# cluster started for it (tests/slurm/test_slurm.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh --test
@@ -15,3 +16,5 @@ cmake --build build-tsan -j"$(nproc)" --target spbpm_tests
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" build-tsan/tests/spbpm_tests "[tsan]"
 
 bash scripts/fuzz.sh 30
+
+bash tests/slurm/test_slurm.sh build/renderer/spbpm

@@ -22,6 +22,7 @@ add_executable(spbpm_tests
   test_accuracy.cpp
   test_cost_curve.cpp
   test_checkpoint.cpp
+  test_split.cpp
   test_effects.cpp
   test_hard_cases.cpp
   test_batch.cpp

@@ -136,6 +136,34 @@ TEST_CASE("A queue file's errors name the file, line, column and key", "[batch][
     CHECK(queueError("output_dir: out\njobs: []\n") == "queue.yaml:2:7: jobs: must be a list of at least one job");
     CHECK(queueError(head + "  - {name: Journal, scene: s.yaml}\n").find("would overwrite the batch's own journal.json") != std::string::npos);
     CHECK(queueError("output_dir: out\njobs: [{name: a, scene: s.yaml}\n").find("YAML syntax") != std::string::npos);
+    // The Slurm backend's keys.
+    CHECK(queueError("backend: pbs\n" + head + "  - {name: a, scene: s.yaml}\n") ==
+          "queue.yaml:1:10: backend: must be local or slurm, got 'pbs'");
+    CHECK(queueError("slurm: {time: 2h}\n" + head + "  - {name: a, scene: s.yaml}\n") ==
+          "queue.yaml:1:15: slurm.time: must be a Slurm wall time (minutes, HH:MM:SS or D-HH:MM:SS), got '2h'");
+    CHECK(queueError("slurm: {nodes: 4}\n" + head + "  - {name: a, scene: s.yaml}\n") == "queue.yaml:1:9: slurm.nodes: unknown key");
+    CHECK(queueError("slurm: {extra_args: --qos=long}\n" + head + "  - {name: a, scene: s.yaml}\n")
+              .find("slurm.extra_args: must be a list of sbatch arguments") != std::string::npos);
+    CHECK(queueError(head + "  - {name: a, scene: s.yaml, split: 0}\n").find("jobs[0].split: must lie in") != std::string::npos);
+}
+
+TEST_CASE("A queue's Slurm settings: the backend, sbatch's options and split jobs", "[batch][queue]") {
+    TempDir dir;
+    writeText(dir.file("queue.yaml"), "output_dir: out\nbackend: slurm\n"
+                                      "slurm: {partition: render, account: optics, time: \"1-12:00:00\", cpus_per_task: 32,\n"
+                                      "        extra_args: [\"--qos=long\", \"--exclusive\"]}\n"
+                                      "jobs:\n  - {name: a, scene: a.yaml, split: 8}\n  - {name: b, scene: a.yaml}\n");
+    const Queue q = Queue::load(dir.file("queue.yaml"));
+    CHECK(q.backend == "slurm");
+    CHECK(q.slurm.partition == "render");
+    CHECK(q.slurm.account == "optics");
+    CHECK(q.slurm.time == "1-12:00:00");
+    CHECK(q.slurm.cpusPerTask == 32);
+    CHECK(q.slurm.extraArgs == std::vector<std::string>{"--qos=long", "--exclusive"});
+    CHECK(q.jobs[0].split == 8);
+    CHECK(q.jobs[1].split == 1);
+    // Splitting changes which iterations each process traces: a finished job renders again.
+    CHECK(q.jobs[0].specText() != q.jobs[1].specText());
 }
 
 TEST_CASE("Queue jobs run by priority, then in file order, with defaults under their own settings", "[batch][queue]") {

@@ -158,9 +158,20 @@ int main(int argc, char** argv) {
     batch->add_flag("--dry-run", batchOptions.dryRun, "Show the plan and predicted times; render nothing");
     batch->add_flag("--check", batchOptions.check, "Compare each job that names a reference with it; fail on a regression");
     CLI::App* batchStatus = batch->add_subcommand("status", "A table of the queue's jobs: state, accuracy, time used and left");
-    batchStatus->add_option("queue", queueFile, "Queue file (YAML)")->required();
-    for (CLI::App* cmd : {batch, batchStatus})
+    CLI::App* batchCancel = batch->add_subcommand("cancel", "Slurm: cancel the queue's jobs (running tasks checkpoint first)");
+    // What the Slurm batch scripts run on the nodes (not for people: hidden).
+    std::string jobName;
+    int64_t taskIndex = 0;
+    CLI::App* batchTask = batch->add_subcommand("task", "Slurm: render one task of a job (run by the batch scripts)")->group("");
+    CLI::App* batchMerge = batch->add_subcommand("merge", "Slurm: merge a split job's tasks (run by the batch scripts)")->group("");
+    for (CLI::App* cmd : {batchTask, batchMerge}) cmd->add_option("--job", jobName, "The job's name")->required();
+    batchTask->add_option("--task", taskIndex, "The split job's task index (SLURM_ARRAY_TASK_ID)")->check(CLI::NonNegativeNumber);
+    for (CLI::App* cmd : {batchStatus, batchCancel, batchTask, batchMerge}) cmd->add_option("queue", queueFile, "Queue file (YAML)")->required();
+    for (CLI::App* cmd : {batch, batchStatus, batchCancel, batchTask, batchMerge}) {
         cmd->add_option("--output-dir", batchOptions.outputDir, "Instead of the queue's output_dir");
+        cmd->add_option("--backend", batchOptions.backend, "Instead of the queue's backend: local (default) | slurm")
+            ->check(CLI::IsMember({"local", "slurm"}));
+    }
 
     std::string image, reference;
     CLI::App* compare = app.add_subcommand("compare", "Accuracy metric of an image against a reference");
@@ -178,6 +189,9 @@ int main(int argc, char** argv) {
         if (*render) return runRender(r);
         if (*cost) return runCost(r);
         if (*batchStatus) return printBatchStatus(queueFile, batchOptions);
+        if (*batchCancel) return cancelBatch(queueFile, batchOptions);
+        if (*batchTask) return runBatchTask(queueFile, batchOptions, jobName, taskIndex);
+        if (*batchMerge) return runBatchMerge(queueFile, batchOptions, jobName);
         if (*batch) {
             if (queueFile.empty()) throw std::runtime_error("batch: a queue file is required");
             return runBatch(queueFile, batchOptions);

@@ -14,7 +14,8 @@ namespace spbpm {
 class Integrator {
 public:
     virtual ~Integrator() = default;
-    /// Renders global iterations [first, first + count) into the film and completes them.
+    /// Renders the film's iterations [first, first + count), local indices of
+    /// its slice (global iteration film.slice().global(i)), and completes them.
     virtual void render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) = 0;
     /// The iterations that keep every thread busy: phases are made of whole rounds.
     virtual int iterationsPerRound() const { return 1; }

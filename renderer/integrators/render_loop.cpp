@@ -48,7 +48,7 @@ int64_t phaseLength(const RenderSettings& settings, const RenderStats& stats, in
 FilmAccumulator makeFilm(const Scene& scene, const RenderSettings& settings) {
     FilmAccumulator::BiasWeight weight;
     if (settings.integrator == "spbpm") weight = radiusBiasWeight(settings.alpha);
-    return FilmAccumulator(scene.film.width, scene.film.height, std::move(weight));
+    return FilmAccumulator(scene.film.width, scene.film.height, std::move(weight), settings.slice);
 }
 
 RenderStats renderProgressively(const Scene& scene, const RenderSettings& settings, FilmAccumulator& film,
@@ -105,6 +105,8 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
         }
         if (hooks.interrupted && hooks.interrupted()) {
             stats.stopReason = "interrupted";
+        } else if (hooks.targetMetTogether && hooks.targetMetTogether()) {
+            stats.stopReason = "accuracy";
         } else if (settings.iterations && stats.iterations >= *settings.iterations) {
             stats.stopReason = "iterations";
         } else if (checkError && stats.estimatedError <= *settings.accuracy) {

@@ -17,6 +17,10 @@ struct RenderHooks {
     /// Polled after every phase (about a second): true stops the render, with
     /// stop reason "interrupted" (a signal asked the render to stop).
     std::function<bool()> interrupted;
+    /// Polled after every phase: true stops the render with stop reason
+    /// "accuracy", the target being met by this render's film with others (the
+    /// tasks of a split job, together).
+    std::function<bool()> targetMetTogether;
     /// Called after every phase with the state so far, while the film holds
     /// whole iterations only: the moment to checkpoint.
     std::function<void(const RenderStats&, const FilmAccumulator&)> phaseDone;

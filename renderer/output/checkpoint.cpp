@@ -25,10 +25,10 @@ std::string estimatorFingerprint(const std::string& sceneFile, int width, int he
     char buf[512];
     std::snprintf(buf, sizeof buf,
                   "scene %016llx film %dx%d integrator %s seed %llu max_depth %d forward_rays_per_pixel %.17g "
-                  "alpha %.17g initial_radius %.17g edge_probes %d effects %s",
+                  "alpha %.17g initial_radius %.17g edge_probes %d effects %s slice %lld/%lld",
                   (unsigned long long)fnv1a(scene), width, height, s.integrator.c_str(),
                   (unsigned long long)s.seed, s.maxDepth, s.forwardRaysPerPixel, s.alpha, s.initialRadiusPixels,
-                  s.edgeProbes, s.effects.names().c_str());
+                  s.edgeProbes, s.effects.names().c_str(), (long long)s.slice.task, (long long)s.slice.tasks);
     return buf;
 }
 

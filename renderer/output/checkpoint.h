@@ -16,8 +16,8 @@
 namespace spbpm {
 
 /// What every iteration's estimate depends on: the scene file's bytes, the film
-/// size and the settings that change an iteration (integrator, seed, depth,
-/// effects and SPBPM's own). Iterations rendered under one fingerprint may be summed into
+/// size, the settings that change an iteration (integrator, seed, depth,
+/// effects and SPBPM's own) and the slice of iterations traced. Iterations rendered under one fingerprint may be summed into
 /// one film whatever the method, threads, time limit or target; resuming under
 /// another would mix two estimators. (The meshes and grids a scene names are
 /// not hashed: replacing one under the same name is not detected.)

@@ -1,4 +1,5 @@
 #include "scene/render_settings.h"
+#include <cstdlib>
 #include <tbb/info.h>
 #include <algorithm>
 #include <cstdio>
@@ -68,6 +69,12 @@ std::string RenderSettings::text() const {
     return buf;
 }
 
-int RenderSettings::resolvedThreads() const { return threads > 0 ? threads : tbb::info::default_concurrency(); }
+int RenderSettings::resolvedThreads() const {
+    if (threads > 0) return threads;
+    // Inside a Slurm allocation, the CPUs it gave this task: the node's other
+    // cores may be another job's.
+    if (const char* slurm = std::getenv("SLURM_CPUS_PER_TASK"); slurm && std::atoi(slurm) > 0) return std::atoi(slurm);
+    return tbb::info::default_concurrency();
+}
 
 }  // namespace spbpm

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include "integrators/common/iteration_slice.h"
 #include "integrators/common/light_component.h"
 
 namespace spbpm {
@@ -30,6 +31,10 @@ struct RenderSettings {
     double initialRadiusPixels = 3.0;  // r_1 in pixel footprints at the backward photon
     int edgeProbes = 2;                // directions probed for the kernel's area at each backward photon
 
+    /// The iterations this process traces: all, or a split job's task's share
+    /// (set by the batch, never read from a scene).
+    IterationSlice slice;
+
     /// Parses a list of component names ("direct,caustics", as --effects takes it).
     static Effects parseEffects(const std::string& commaList);
 
@@ -37,7 +42,8 @@ struct RenderSettings {
     void read(const SceneNode& node);
     /// Every setting as one line of text, in a fixed order (to tell whether two differ).
     std::string text() const;
-    /// The threads to use: `threads`, or every core when it is 0.
+    /// The threads to use: `threads`, or when it is 0 the CPUs Slurm gave the
+    /// task (SLURM_CPUS_PER_TASK), else every core.
     int resolvedThreads() const;
 };
 

@@ -15,8 +15,9 @@ std::atomic<uint64_t> nextFilmId{1};
 
 }  // namespace
 
-FilmAccumulator::FilmAccumulator(int width, int height, BiasWeight biasWeight)
-    : id_(nextFilmId.fetch_add(1, std::memory_order_relaxed)), width_(width), height_(height), biasWeight_(std::move(biasWeight)), sum_(size_t(width) * height),
+FilmAccumulator::FilmAccumulator(int width, int height, BiasWeight biasWeight, IterationSlice slice)
+    : id_(nextFilmId.fetch_add(1, std::memory_order_relaxed)), width_(width), height_(height),
+      biasWeight_(std::move(biasWeight)), slice_(slice), sum_(size_t(width) * height),
       buckets_(size_t(width) * height * kBuckets) {}
 
 /// w_i, computed once per thread and iteration: every pixel of an iteration has the same.
@@ -35,7 +36,7 @@ double FilmAccumulator::weightOf(int64_t iteration) const {
 
 void FilmAccumulator::add(size_t pixel, int64_t iteration, const ComponentRgb& value) {
     for (int c = 0; c < kLightComponents; ++c) sum_[pixel][size_t(c)].add(value.c[size_t(c)]);
-    Bucket& b = buckets_[pixel * kBuckets + size_t(iteration % kBuckets)];
+    Bucket& b = buckets_[pixel * kBuckets + size_t(slice_.local(iteration) % kBuckets)];
     const double y = luminance(value.total());
     b.y += y;
     b.wy += weightOf(iteration) * y;
@@ -44,7 +45,7 @@ void FilmAccumulator::add(size_t pixel, int64_t iteration, const ComponentRgb& v
 void FilmAccumulator::completeIterations(int64_t n) {
     for (int64_t i = iterations_; i < iterations_ + n; ++i) {
         BucketWeights& b = weights_[i % kBuckets];
-        const double w = biasWeight_ ? biasWeight_(i) : 0;
+        const double w = biasWeight_ ? biasWeight_(slice_.global(i)) : 0;
         b.n += 1;
         b.w += w;
         b.w2 += w * w;
@@ -59,6 +60,16 @@ void FilmAccumulator::merge(const FilmAccumulator& other) {
         buckets_[i].y += other.buckets_[i].y;
         buckets_[i].wy += other.buckets_[i].wy;
     }
+}
+
+void FilmAccumulator::combine(const FilmAccumulator& task) {
+    merge(task);
+    for (int b = 0; b < kBuckets; ++b) {
+        weights_[b].n += task.weights_[b].n;
+        weights_[b].w += task.weights_[b].w;
+        weights_[b].w2 += task.weights_[b].w2;
+    }
+    iterations_ += task.iterations_;
 }
 
 void FilmAccumulator::clear() {

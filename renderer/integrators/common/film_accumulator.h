@@ -8,6 +8,11 @@
 // (radiusBiasWeight: r_i / r_1). Each bucket then holds, besides sum Y_i, the
 // sum w_i Y_i, so that beta_p can be fitted and the bias of the mean,
 // beta_p * mean(w_i), estimated along with its variance.
+//
+// A film holds the iterations of one IterationSlice: i above is the global
+// index (it sets w_i), the buckets take the slice's local index, so the K
+// tasks' films of a split job, combined, again have K times the iterations in
+// each bucket.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -15,6 +20,7 @@
 #include <iosfwd>
 #include <vector>
 #include "core/rgb.h"
+#include "integrators/common/iteration_slice.h"
 #include "integrators/common/light_component.h"
 #include "output/image.h"
 
@@ -26,19 +32,24 @@ public:
     /// The error estimate exists from this many iterations on (eight in every
     /// bucket: fewer leave the fitted bias too noisy to stop a render on).
     static constexpr int64_t kMinIterationsForError = 8 * kBuckets;
-    /// w_i of iteration i (0-based); empty for an unbiased estimator.
+    /// w_i of global iteration i (0-based); empty for an unbiased estimator.
     using BiasWeight = std::function<double(int64_t iteration)>;
 
-    FilmAccumulator(int width, int height, BiasWeight biasWeight = {});
+    FilmAccumulator(int width, int height, BiasWeight biasWeight = {}, IterationSlice slice = {});
 
-    /// Adds iteration `iteration`'s estimate for one pixel, split by light
-    /// component (thread-safe across pixels).
+    /// Adds global iteration `iteration`'s estimate for one pixel, split by
+    /// light component (thread-safe across pixels).
     void add(size_t pixel, int64_t iteration, const ComponentRgb& value);
-    /// Completes the next n iterations, once every pixel of each was added.
+    /// Completes the slice's next n iterations, once every pixel of each was added.
     void completeIterations(int64_t n);
     /// Adds another film's pixel sums (the asynchronous method's private films);
     /// the iterations they hold are completed on this film by the caller.
     void merge(const FilmAccumulator& other);
+    /// Adds the whole film of another task of a split job: its pixel sums, its
+    /// iterations and their weights. The result is the film one render of every
+    /// iteration of both would hold (up to the order of the sums); it is to be
+    /// read, not rendered on.
+    void combine(const FilmAccumulator& task);
     /// Back to no sums and no iterations.
     void clear();
     /// The whole state, for checkpoints: read() on a film of the same size and
@@ -47,7 +58,9 @@ public:
     void write(std::ostream& out) const;
     void read(std::istream& in);
 
+    /// The iterations held (of this slice, or of every combined task).
     int64_t iterations() const { return iterations_; }
+    const IterationSlice& slice() const { return slice_; }
     /// The average over the iterations so far: the sum of the components.
     FloatImage image() const;
     /// The average of one light component (the EXR's layers).
@@ -84,6 +97,7 @@ private:
     int width_, height_;
     int64_t iterations_ = 0;
     BiasWeight biasWeight_;
+    IterationSlice slice_;
     std::vector<std::array<RgbSum, kLightComponents>> sum_;  // per pixel, per component
     std::vector<Bucket> buckets_;  // [pixel * kBuckets + bucket]
     BucketWeights weights_[kBuckets];

@@ -96,7 +96,7 @@ ComponentRgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
 
 void PathTracer::render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) {
     Timer timer;
-    for (int64_t i = first; i < first + count; ++i) iterate(i, film, counts);
+    for (int64_t i = first; i < first + count; ++i) iterate(film.slice().global(i), film, counts);
     film.completeIterations(count);
     time.backward += timer.seconds();
 }

@@ -63,12 +63,14 @@ void SpbpmIntegrator::assignMasks(int64_t phase) {
 
 void SpbpmIntegrator::render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) {
     const int K = layout_.groups;
-    if (method_ == ParallelMethod::SemiSync) assignMasks(first);
+    const IterationSlice& slice = film.slice();
+    if (method_ == ParallelMethod::SemiSync) assignMasks(slice.global(first));
     if (method_ == ParallelMethod::Async) {
         // Thread g renders iterations first + g, first + g + T, ...: the radii
         // shrink with the global iteration index, as in one long run.
         runGroups([&](int g) {
-            for (int64_t i = first + g; i < first + count; i += K) groups_[g]->iterate(i, privateFilms_[size_t(g)]);
+            for (int64_t i = first + g; i < first + count; i += K)
+                groups_[g]->iterate(slice.global(i), privateFilms_[size_t(g)]);
             groups_[g]->finishPhase(privateFilms_[size_t(g)]);
         }, counts, time);
         for (FilmAccumulator& f : privateFilms_) {  // the main thread gathers the results
@@ -80,7 +82,7 @@ void SpbpmIntegrator::render(int64_t first, int64_t count, FilmAccumulator& film
         // then helps the others until all are done.
         std::atomic<int> working{K};
         runGroups([&](int g) {
-            for (int64_t i = first; i < first + count; ++i) groups_[g]->iterate(i, film);
+            for (int64_t i = first; i < first + count; ++i) groups_[g]->iterate(slice.global(i), film);
             groups_[g]->finishPhase(film);
             working.fetch_sub(1, std::memory_order_release);
             groups_[g]->helpOthers(working);
