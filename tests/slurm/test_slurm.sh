@@ -7,8 +7,8 @@
 #      seed and total iterations: the merged image must be the unsplit one (the
 #      tasks trace its iterations between them); and a split job with a target,
 #      which its tasks must meet together;
-#   3. cancels a task mid-render (scancel): it must requeue itself and resume
-#      from its checkpoint.
+#   3. cancels a task mid-render (scancel), then crashes its render: each
+#      time it must requeue itself and resume from its checkpoint.
 # Prints the time per task and the merge's; stops the cluster however it ends.
 #
 #   test_slurm.sh PATH/TO/spbpm
@@ -116,36 +116,62 @@ for job in halves together; do
 done
 grep -h "merged" "$work/split"/slurm-*.log
 
-# 3. A task cancelled mid-render requeues itself and resumes from its checkpoint.
+# 3. A task cancelled mid-render requeues itself and resumes from its
+#    checkpoint; so does one whose render crashes (within its retries).
 cat > "$work/cancel.yaml" <<EOF
 output_dir: cancel
 backend: slurm
 checkpoint_interval: 2
 slurm: {cpus_per_task: 2}
 jobs:
-  - {name: long, scene: cornell-box.yaml, time_limit: 24, method: sync}
+  - {name: long, scene: cornell-box.yaml, time_limit: 40, method: sync, retries: 1}
 EOF
 "$spbpm" batch "$work/cancel.yaml"
 id=$(record "$work/cancel/journal.json" long slurm_job)
-deadline=$((SECONDS + 120))
-until [ -s "$work/cancel/.spbpm/long.checkpoint" ] && grep -q "it [0-9]" "$work/cancel/long.log" 2>/dev/null; do
-  [ "$SECONDS" -lt "$deadline" ] || fail "job long did not start rendering"
-  sleep 1
-done
-sleep 4
+
+# Waits until the job renders (its attempt $1) and has checkpointed.
+wait_for_rendering() {
+  local deadline=$((SECONDS + 120))
+  until [ "$(record "$work/cancel/journal.json" long attempts)" = "$1" ] &&
+        [ "$(record "$work/cancel/journal.json" long state)" = running ] &&
+        [ "$(grep -c "attempt $1:" "$work/cancel/long.log" 2>/dev/null)" -ge 1 ] &&
+        [ "$(grep -c " it [0-9]" "$work/cancel/long.log" 2>/dev/null)" -ge "$1" ]; do
+    [ "$SECONDS" -lt "$deadline" ] || fail "job long did not render (attempt $1)"
+    sleep 1
+  done
+  sleep 3  # a checkpoint or two more
+}
+
+# Waits until the task has requeued itself for the $1-th time, then lets it start at once.
+wait_for_requeue() {
+  local deadline=$((SECONDS + 60))
+  until [ "$(record "$work/cancel/journal.json" long state)" = interrupted ] &&
+        [ "$(squeue --noheader --states=pending -O RestartCnt -j "$id" 2>/dev/null | tr -d ' ')" = "$1" ]; do
+    [ "$SECONDS" -lt "$deadline" ] || fail "task $id was not requeued (restart $1)"
+    sleep 1
+  done
+  echo "task $id requeued: $(record "$work/cancel/journal.json" long reason)"
+  scontrol update JobId="$id" StartTime=now  # skip Slurm's hold of a requeued job (two minutes): a test has no time for it
+}
+
+wait_for_rendering 1
 scancel "$id"
-deadline=$((SECONDS + 60))
-until [ "$(record "$work/cancel/journal.json" long state)" = interrupted ] &&
-      squeue --noheader --states=pending -O RestartCnt -j "$id" 2>/dev/null | grep -q '[1-9]'; do
-  [ "$SECONDS" -lt "$deadline" ] || fail "task $id was not requeued after scancel"
-  sleep 1
+wait_for_requeue 1
+wait_for_rendering 2
+# The render's process (the task's child, also spbpm) dies of a segfault.
+render=""
+for pid in $(pgrep -f "batch task $work/cancel.yaml"); do
+  [ "$(ps -o comm= -p "$(ps -o ppid= -p "$pid" | tr -d ' ')")" = spbpm ] && render=$pid
 done
-echo "task $id requeued after scancel: $(record "$work/cancel/journal.json" long reason)"
-scontrol update JobId="$id" StartTime=now  # skip Slurm's hold of a requeued job (two minutes), a test has no time for it
+[ -n "$render" ] || fail "no render process to crash"
+kill -SEGV "$render"
+wait_for_requeue 2
+record "$work/cancel/journal.json" long reason | grep -q "Segmentation fault; requeued" || fail "the crash is not the reason"
 wait_for_slurm 180
-[ "$(record "$work/cancel/journal.json" long state)" = done ] || fail "the cancelled job did not finish: $(cat "$work/cancel/journal.json")"
-[ "$(record "$work/cancel/journal.json" long attempts)" = 2 ] || fail "the cancelled job did not run twice"
-grep "resuming from the checkpoint" "$work/cancel/long.log" || fail "the requeued task did not resume from its checkpoint"
+[ "$(record "$work/cancel/journal.json" long state)" = done ] || fail "job long did not finish: $(cat "$work/cancel/journal.json")"
+[ "$(record "$work/cancel/journal.json" long attempts)" = 3 ] || fail "job long did not run three times"
+[ "$(grep -c "resuming from the checkpoint" "$work/cancel/long.log")" = 2 ] || fail "the requeued task did not resume from its checkpoint, twice"
+grep "resuming from the checkpoint" "$work/cancel/long.log"
 grep -q '"stop_reason": "time_limit"' "$work/cancel/long.json" || fail "the resumed job did not stop at its time limit"
-echo "long: $(json_number "$work/cancel/long.json" seconds) s rendered in all, of a 24 s time limit"
+echo "long: $(json_number "$work/cancel/long.json" seconds) s rendered in all, of a 40 s time limit"
 echo "test_slurm: all passed"
