@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -233,7 +234,8 @@ private:
             r.failures = 0;
             r.slurmJob = id;
             r.slurmMerge = mergeId;
-            for (int64_t k = 0; k < s.job->split && s.job->split > 1; ++k) journal[taskKey(*s.job, k)] = {};
+            if (s.job->split > 1)
+                for (int64_t k = 0; k < s.job->split; ++k) journal[taskKey(*s.job, k)] = {};
         });
     }
 

@@ -3,8 +3,9 @@
 # need, builds it and runs every test through ctest (the short regression queue
 # among them); then the map-sharing tests again in a ThreadSanitizer build
 # (std::thread only: Debian's TBB is not instrumented); then the fuzzers of the
-# scene loader, 30 s (scripts/fuzz.sh); then the Slurm backend on a one-node
-# cluster started for it (tests/slurm/test_slurm.sh).
+# scene loader, 30 s (scripts/fuzz.sh), and a part of the suite under ASan+UBSan;
+# then the Slurm backend on a one-node cluster started for it
+# (tests/slurm/test_slurm.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh --test
@@ -16,5 +17,12 @@ cmake --build build-tsan -j"$(nproc)" --target spbpm_tests
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" build-tsan/tests/spbpm_tests "[tsan]"
 
 bash scripts/fuzz.sh 30
+
+# The tests of the film, checkpoints, queues, photon maps, media, grids and
+# sampling again under ASan+UBSan, in the fuzzing build (its libraries are
+# instrumented already). tests/sanitizers/ubsan.supp: library headers' own UB.
+cmake --build build-fuzz -j"$(nproc)" --target spbpm_tests
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$PWD/tests/sanitizers/ubsan.supp" \
+  build-fuzz/tests/spbpm_tests "[checkpoint],[queue],[photonmap],[output],[density_grid],[split],[media]~[hard],[sampling]"
 
 bash tests/slurm/test_slurm.sh build/renderer/spbpm

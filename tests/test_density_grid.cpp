@@ -20,6 +20,18 @@
 #include "core/transform.h"
 #include "media/density_grid.h"
 
+
+// ASan's operator new aborts on an impossible size where a normal build throws.
+#if defined(__SANITIZE_ADDRESS__)  // gcc
+#define SPBPM_UNDER_ASAN 1
+#elif defined(__has_feature)        // clang
+#if __has_feature(address_sanitizer)
+#define SPBPM_UNDER_ASAN 1
+#endif
+#endif
+#ifndef SPBPM_UNDER_ASAN
+#define SPBPM_UNDER_ASAN 0
+#endif
 using namespace spbpm;
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
@@ -217,7 +229,7 @@ TEST_CASE("density grid: unreadable files and missing grids are refused with cle
     // Found by the fuzzer (scripts/fuzz.sh): a flipped bit in a compressed
     // block's size makes OpenVDB ask for 2^54 bytes.
     // (Not under ASan, whose operator new aborts on such a size instead of throwing.)
-#ifndef __SANITIZE_ADDRESS__
+#if !SPBPM_UNDER_ASAN
     const std::string huge = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/corrupt-huge-size.vdb";
     CHECK_THAT(loadErrorOf(huge), Contains("it asks for more memory than there is (corrupt?)"));
 #endif

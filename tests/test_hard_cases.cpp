@@ -4,8 +4,10 @@
 // to nearly opaque, with albedo 1 and strongly peaked phase functions, agree
 // between the two independent integrators with no sample rejected.
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include "integrators/render_loop.h"
 #include "render_check.h"
+#include "temp_dir.h"
 
 using namespace spbpm;
 
@@ -122,4 +124,95 @@ TEST_CASE("hard cases: dense, white and strongly peaked media agree between the 
 // pixels) the means agree (0.06 % apart at 64 x 64, 300 iterations).
 TEST_CASE("hard cases: forward-peaked g = 0.99 with albedo 1 agrees between the integrators", "[hard][media]") {
     checkBothAgree(*test::loadProjectScene(kFog, 32, {{"albedo: 0.85", "albedo: 1.0"}, {"g: 0.3", "g: 0.99"}}), 600, 300, 16, 1.0);
+}
+
+namespace {
+
+/// The unit rectangle ([-1,1]^2 in z = 0, facing +z) as an OBJ of n x n
+/// squares, two triangles each, wound as the rectangle faces.
+std::string writeTessellatedRectangle(const test::TempDir& dir, int n) {
+    const std::string path = dir.file("floor.obj");
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    REQUIRE(f);
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) std::fprintf(f, "v %.9g %.9g 0\n", -1 + 2.0 * i / n, -1 + 2.0 * j / n);
+    auto vertex = [n](int i, int j) { return 1 + i + (n + 1) * j; };
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            std::fprintf(f, "f %d %d %d\n", vertex(i, j), vertex(i + 1, j), vertex(i + 1, j + 1));
+            std::fprintf(f, "f %d %d %d\n", vertex(i, j), vertex(i + 1, j + 1), vertex(i, j + 1));
+        }
+    REQUIRE(std::fclose(f) == 0);
+    return path;
+}
+
+}  // namespace
+
+TEST_CASE("hard cases: a floor of a million triangles renders as the one rectangle", "[hard][slow]") {
+    // 708^2 squares: 1,002,528 triangles a fifth of a pixel wide. Acne on the
+    // tiny triangles, light through their shared edges, or SPBPM's kernel-area
+    // probes taking their edges for the surface's would change the image.
+    test::TempDir dir;
+    const std::string obj = writeTessellatedRectangle(dir, 708);
+    auto rectangle = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32);
+    auto mesh = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32,
+                                       {{"name: floor,      type: rectangle,", "name: floor, type: obj, file: " + obj + ","}});
+    REQUIRE(mesh->shapes.size() == rectangle->shapes.size());
+    REQUIRE(mesh->shapes[0].name == "floor");
+    REQUIRE(std::get<TriangleMesh>(mesh->shapes[0].geometry).triangleCount() == 2 * 708 * 708);
+    CHECK(mesh->shapes[0].area() == Approx(rectangle->shapes[0].area()).epsilon(1e-5));
+    for (const char* integrator : {"pt", "spbpm"}) {
+        RenderSettings settings = rectangle->settings;
+        settings.integrator = integrator;
+        settings.initialRadiusPixels *= 32.0 / 256.0;  // the full render's radius in world units
+        const auto flat = test::renderBlocks(*rectangle, settings, 300, 8);
+        settings.seed += 1;  // independent samples, so the errors add
+        const auto meshed = test::renderBlocks(*mesh, settings, 300, 8);
+        INFO(integrator << ": " << meshed.whole.mean << " +- " << meshed.whole.standardError << " against "
+                        << flat.whole.mean << " +- " << flat.whole.standardError);
+        CHECK(test::sigmas(meshed.whole, flat.whole) < 4);
+        CHECK(meshed.whole.standardError < 0.01 * flat.whole.mean);  // the check has power
+        for (size_t b = 0; b < flat.blocks.size(); ++b) {
+            INFO("block " << b << ": " << meshed.blocks[b].mean << " against " << flat.blocks[b].mean);
+            CHECK(test::sigmas(meshed.blocks[b], flat.blocks[b]) < 4);
+        }
+    }
+}
+
+TEST_CASE("hard cases: a 4096 x 4096 film renders the mean of a small one", "[hard][slow]") {
+    // 16.8 million pixels: the film's sums, the pixel indices, the photon map's
+    // slots and the forward-ray streams all at sizes a 256 x 256 test never
+    // reaches. One iteration at 4096^2 has the samples of 256 at 256^2 (and
+    // the same world radius), so the two image means have the same standard
+    // error, estimated from the small render's iterations. SPBPM is kept to
+    // short paths and few forward rays to bound the test's time and memory.
+    for (const char* integrator : {"pt", "spbpm"}) {
+        auto small = test::loadProjectScene("scenes/cornell-box/scene.yaml", 256);
+        auto large = test::loadProjectScene("scenes/cornell-box/scene.yaml", 4096);
+        RenderSettings s = small->settings;
+        s.integrator = integrator;
+        s.maxDepth = std::string(integrator) == "pt" ? 64 : 2;
+        s.forwardRaysPerPixel = 0.05;
+        s.photonBudget = 1 << 20;
+        s.initialRadiusPixels = 3.0 / 16;  // at 256^2: the world radius of 3 pixels at 4096^2
+        const auto reference = test::renderBlocks(*small, s, 256, 256);
+        s.initialRadiusPixels = 3.0;
+        s.iterations = 1;
+        s.seed += 1;
+        FilmAccumulator film = makeFilm(*large, s);
+        const RenderStats stats = renderProgressively(*large, s, film);
+        CHECK(stats.counts.rejectedSamples == 0);
+        const FloatImage image = film.image();
+        double sum = 0;
+        bool finite = true;
+        for (const Rgb& p : image.pixels) {
+            finite &= p.isFinite();
+            sum += luminance(p);
+        }
+        CHECK(finite);
+        const test::Estimate big{sum / double(image.pixels.size()), reference.whole.standardError};
+        INFO(integrator << ": " << big.mean << " at 4096^2 against " << reference.whole.mean << " +- "
+                        << reference.whole.standardError << " at 256^2");
+        CHECK(test::sigmas(big, reference.whole) < 4);
+    }
 }
