@@ -78,6 +78,24 @@ TEST_CASE("photon map: each light component's flux is summed apart", "[photonmap
     CHECK(counts.causticDeposits == 1);
 }
 
+TEST_CASE("photon map: a photon's flux keeps every small deposit after a large one", "[photonmap][hard]") {
+    // The precision of long renders: a float sum stops growing once it is 2^24
+    // times the deposits added to it (2^24 + 1 rounds to 2^24), so a photon
+    // that met one bright forward ray would lose the million dim ones after
+    // it. The sums are double: exact here, and within 1e10 * 2^-53 ~ 1e-6
+    // relative after the 1e10 deposits of a very long iteration.
+    BackwardPhotonMap map;
+    map.build({photonAt({0, 0, 0}, {0, 0, 1}, 0.1f)});
+    RayCounts counts;
+    std::vector<ForwardHit> bright(1, hitAt({0.01f, 0, 0}, {0, 0, 1}));
+    bright[0].flux = Rgb(float(1 << 24));
+    map.deposit(bright, 64, counts);
+    const std::vector<ForwardHit> dim(1 << 20, hitAt({0.01f, 0, 0}, {0, 0, 1}));
+    map.deposit(dim, 64, counts);
+    CHECK(counts.deposits == (1u << 20) + 1);
+    CHECK(map.flux(0, LightComponent::Indirect).r == float((1 << 24) + (1 << 20)));  // exact in float too
+}
+
 TEST_CASE("photon map: a non-finite flux is counted and kept out", "[photonmap]") {
     BackwardPhotonMap map;
     map.build({photonAt({0, 0, 0}, {0, 0, 1}, 0.1f)});
