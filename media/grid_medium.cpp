@@ -46,12 +46,23 @@ Rgb GridMedium::transmittance(Vec3 o, Vec3 d, float tMax, Rng& rng) const {
 /// L = activeLower - 1; trilinear interpolation there reads voxels up to
 /// L + (c + 1) B, so the cell's bound is the maximum over that inclusive box.
 /// Density is zero outside (activeLower - 1, activeUpper + 1).
+///
+/// B is as small as the cell budget allows: a cell's bound holds over its
+/// whole box, so a ray through the empty part of a cell that a dense wisp
+/// touches takes (bound x length) null collisions. With 8-voxel cells, a sheet
+/// of extinction 1e4 one voxel thick made the empty box around it 50 times
+/// slower to render (bench/medium_cliff.cpp); a finer cell costs one DDA step.
 void GridMedium::buildMajorants() {
     IndexCoord lo = grid_->activeLower(), hi = grid_->activeUpper();
     if (lo[0] > hi[0]) return;  // no active voxel: an empty medium
-    constexpr int B = kMajorantCell;
-    std::array<int, 3> res;
-    for (int a = 0; a < 3; ++a) res[a] = (hi[a] + 1 - (lo[a] - 1) + B - 1) / B;
+    auto resolution = [&](int B) {
+        std::array<int, 3> res;
+        for (int a = 0; a < 3; ++a) res[a] = (hi[a] + 1 - (lo[a] - 1) + B - 1) / B;
+        return res;
+    };
+    int B = 1;
+    for (std::array<int, 3> r = resolution(B); int64_t(r[0]) * r[1] * r[2] > kMaxMajorantCells; r = resolution(B)) B *= 2;
+    const std::array<int, 3> res = resolution(B);
     std::vector<float> mu(size_t(res[0]) * res[1] * res[2]);
     float sigmaMax = sigmaT_.maxValue();
     size_t i = 0;

@@ -21,8 +21,9 @@ public:
     MajorantIterator majorants(Vec3 o, Vec3 d, float tMax) const override { return {majorants_, o, d, tMax}; }
     Rgb transmittance(Vec3 o, Vec3 d, float tMax, Rng& rng) const override;
 
-    /// Voxels per side of a majorant cell.
-    static constexpr int kMajorantCell = 8;
+    /// The most majorant cells a grid gets (16 MiB of bounds): its cells are
+    /// the finest power-of-two number of voxels on a side within this many.
+    static constexpr int64_t kMaxMajorantCells = int64_t(1) << 22;
 
 private:
     void buildMajorants();
