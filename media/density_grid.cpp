@@ -1,4 +1,5 @@
-// DensityGrid: an OpenVDB float grid copied, at load, into a dense array over its
+// DensityGrid: an OpenVDB float grid copied, at load and in a process of its
+// own (see load), into a dense array over its
 // active voxels' bounding box padded by one voxel of zeros on every side. Trilinear
 // interpolation of that array is OpenVDB's box sampler with every inactive voxel
 // read as 0, and it falls to 0 across the padding, so the density is zero outside
@@ -11,8 +12,15 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Prune.h>
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -99,12 +107,10 @@ void checkDensity(float v, const openvdb::Coord& ijk, const std::string& path, c
     throw gridError(path, gridName, reason.str());
 }
 
-}  // namespace
-
-struct DensityGrid::Impl {
-    /// values[x + dims[0] * (y + dims[1] * z)] is the density at index origin + (x, y, z);
-    /// the box is the active bounding box grown by one voxel on every side, and every
-    /// entry that is not an active voxel is 0 (so the outermost layer is all 0).
+/// values[x + dims[0] * (y + dims[1] * z)] is the density at index origin + (x, y, z);
+/// the box is the active bounding box grown by one voxel on every side, and every
+/// entry that is not an active voxel is 0 (so the outermost layer is all 0).
+struct DenseVoxels {
     IndexCoord origin{};
     std::array<std::int64_t, 3> dims{};
     std::vector<float> values;
@@ -114,9 +120,9 @@ struct DensityGrid::Impl {
     }
 
     /// The dense copy of `grid`'s active voxels over `active`, their bounding box.
-    static std::unique_ptr<Impl> copy(const openvdb::FloatGrid& grid, const openvdb::CoordBBox& active,
-                                      const std::string& path, const std::string& gridName) {
-        auto impl = std::make_unique<Impl>();
+    static std::unique_ptr<DenseVoxels> copy(const openvdb::FloatGrid& grid, const openvdb::CoordBBox& active,
+                                             const std::string& path, const std::string& gridName) {
+        auto impl = std::make_unique<DenseVoxels>();
         if (active.empty()) return impl;
         std::int64_t count = 1;
         for (int a = 0; a < 3; ++a) {
@@ -147,22 +153,141 @@ struct DensityGrid::Impl {
     }
 };
 
+}  // namespace
+
+struct DensityGrid::Impl : DenseVoxels {};
+
 DensityGrid::DensityGrid(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DensityGrid::~DensityGrid() = default;
 
+namespace {
+
+/// What the reading process sends after 'G': the grid's frame, then its dense values.
+struct GridHeader {
+    Transform::Matrix indexToWorld;
+    IndexCoord origin, lower, upper;
+    std::int64_t dims[3];
+};
+
+/// The bounding box of the active voxels and tiles, walked in this thread:
+/// the reading process is a fork, where TBB's workers (which OpenVDB's
+/// evalActiveVoxelBoundingBox would use) do not exist.
+openvdb::CoordBBox activeBoundingBox(const openvdb::FloatGrid& grid) {
+    openvdb::CoordBBox all;
+    for (auto it = grid.cbeginValueOn(); it; ++it) {
+        openvdb::CoordBBox box;
+        it.getBoundingBox(box);
+        all.expand(box);
+    }
+    return all;
+}
+
+void writeAll(int fd, const void* data, std::size_t size) {
+    const char* p = static_cast<const char*>(data);
+    while (size > 0) {
+        const ssize_t n = ::write(fd, p, size);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) ::_exit(3);  // the parent is gone
+        p += n;
+        size -= std::size_t(n);
+    }
+}
+
+/// Reads up to size bytes; returns how many (fewer only at the end of the stream).
+std::size_t readAll(int fd, void* data, std::size_t size) {
+    char* p = static_cast<char*>(data);
+    std::size_t got = 0;
+    while (got < size) {
+        const ssize_t n = ::read(fd, p + got, size - got);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        got += std::size_t(n);
+    }
+    return got;
+}
+
+/// The reading process: reads and checks the grid, sends 'G', the header and
+/// the values, or 'E' and the error, and exits. A fatal signal (OpenVDB 10
+/// corrupts its heap on some damaged files) kills it plainly, for the parent to tell.
+[[noreturn]] void readInChild(int fd, const std::string& path, const std::string& gridName) {
+    for (int sig : {SIGSEGV, SIGABRT, SIGBUS, SIGILL, SIGFPE}) std::signal(sig, SIG_DFL);
+    // glibc's last words on a corrupt heap ("free(): invalid next size") are
+    // not the user's concern: the parent's error says what happened.
+    if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, STDERR_FILENO);
+    try {
+        openvdb::FloatGrid::Ptr grid = readFloatGrid(path, gridName);
+        GridHeader h{indexToWorldOf(*grid, path, gridName).matrix(), {}, {0, 0, 0}, {-1, -1, -1}, {}};
+        const openvdb::CoordBBox active = activeBoundingBox(*grid);
+        const auto impl = DenseVoxels::copy(*grid, active, path, gridName);
+        if (!active.empty()) {
+            h.lower = {active.min().x(), active.min().y(), active.min().z()};
+            h.upper = {active.max().x(), active.max().y(), active.max().z()};
+        }
+        h.origin = impl->origin;
+        for (int a = 0; a < 3; ++a) h.dims[a] = impl->dims[a];
+        writeAll(fd, "G", 1);
+        writeAll(fd, &h, sizeof h);
+        writeAll(fd, impl->values.data(), impl->values.size() * sizeof(float));
+        ::_exit(0);
+    } catch (const std::exception& e) {
+        writeAll(fd, "E", 1);
+        writeAll(fd, e.what(), std::strlen(e.what()));
+        ::_exit(0);
+    }
+}
+
+}  // namespace
+
+/// The grid is read in a child process: a damaged file that makes OpenVDB's
+/// reader crash, or corrupt the heap, ends that process only, and the load
+/// fails with an error naming the file, as for any other bad file.
 std::unique_ptr<DensityGrid> DensityGrid::load(const std::string& path, const std::string& gridName) {
     initializeOpenVdb();
-    openvdb::FloatGrid::Ptr grid = readFloatGrid(path, gridName);
-    const Transform indexToWorld = indexToWorldOf(*grid, path, gridName);
-    const openvdb::CoordBBox active = grid->evalActiveVoxelBoundingBox();
-    std::unique_ptr<DensityGrid> result(new DensityGrid(Impl::copy(*grid, active, path, gridName)));
-    result->indexToWorld_ = indexToWorld;
-    result->lower_ = {0, 0, 0};
-    result->upper_ = {-1, -1, -1};  // empty, unless a voxel is active
-    if (!active.empty()) {
-        result->lower_ = {active.min().x(), active.min().y(), active.min().z()};
-        result->upper_ = {active.max().x(), active.max().y(), active.max().z()};
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw gridError(path, gridName, std::string("cannot read the file: ") + std::strerror(errno));
+    std::fflush(nullptr);
+    const pid_t child = ::fork();
+    if (child < 0) {
+        ::close(fds[0]);
+        ::close(fds[1]);
+        throw gridError(path, gridName, std::string("cannot read the file: ") + std::strerror(errno));
     }
+    if (child == 0) {
+        ::close(fds[0]);
+        readInChild(fds[1], path, gridName);
+    }
+    ::close(fds[1]);
+    char kind = 0;
+    GridHeader h{};
+    auto impl = std::make_unique<Impl>();
+    std::string message;
+    bool complete = false;
+    if (readAll(fds[0], &kind, 1) == 1 && kind == 'G' && readAll(fds[0], &h, sizeof h) == sizeof h) {
+        impl->origin = h.origin;
+        std::size_t count = 1;
+        for (int a = 0; a < 3; ++a) count *= std::size_t(impl->dims[a] = h.dims[a]);
+        impl->values.resize(h.lower[0] <= h.upper[0] ? count : 0);
+        const std::size_t bytes = impl->values.size() * sizeof(float);
+        complete = readAll(fds[0], impl->values.data(), bytes) == bytes;
+    } else if (kind == 'E') {
+        char chunk[4096];
+        for (std::size_t n; (n = readAll(fds[0], chunk, sizeof chunk)) > 0;) message.append(chunk, n);
+    }
+    ::close(fds[0]);
+    int status = 0;
+    while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (kind == 'E') throw std::runtime_error(message);
+    if (!complete || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        throw gridError(path, gridName,
+                        "cannot read the file: OpenVDB's reader " +
+                            (WIFSIGNALED(status) ? std::string("crashed (") + strsignal(WTERMSIG(status)) + ")"
+                                                 : "failed (status " + std::to_string(WEXITSTATUS(status)) + ")") +
+                            " on it (corrupt?)");
+    std::unique_ptr<DensityGrid> result(new DensityGrid(std::move(impl)));
+    result->indexToWorld_ = Transform(h.indexToWorld);
+    result->lower_ = h.lower;
+    result->upper_ = h.upper;
     return result;
 }
 

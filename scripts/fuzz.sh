@@ -6,13 +6,13 @@
 # input that caused it in the build folder.
 #   bash scripts/fuzz.sh [SECONDS [TARGET...]]    (default target: scene-loader)
 #
-# The VDB reader is not in the default set: within a minute it finds corrupt
-# files on which OpenVDB 10's own readCompressedValues corrupts the heap (a bug
-# in the library, not in spbpm's checks; see docs/architecture.md, "Robustness").
-# The VDB reader runs without ASan: a corrupt size makes OpenVDB ask for
-# terabytes, and ASan's operator new aborts where a normal build throws
-# std::bad_alloc, which the reader turns into an error
-# (tests/scenes/corrupt-huge-size.vdb is such a file, found this way).
+# OpenVDB reads a grid in a child process (DensityGrid::load): on some damaged
+# files OpenVDB 10's own readCompressedValues corrupts the heap; that ends the
+# child only, and the load is refused with an error naming the file. Each
+# input forks, and ASan's shadow memory makes a fork slow (a few inputs a
+# second), so the VDB reader runs under UBSan alone, and is not in the default
+# set (CI runs the default). Set SPBPM_FUZZ_KEEP_CRASHES=DIR to collect the
+# inputs on which OpenVDB's reader crashed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-30}"
@@ -38,7 +38,7 @@ for target in "${targets[@]}"; do
     scene-loader)
       build build-fuzz address,undefined spbpm-fuzz-scene-loader
       run build-fuzz scene-loader 4096 scenes/*/scene.yaml tests/scenes/*.yaml configs/*.yaml ;;
-    vdb-reader)  # no memory limit: a huge allocation must reach the reader as bad_alloc
+    vdb-reader)  # UBSan only: each input forks a reader, and ASan's shadow memory makes a fork slow
       build build-fuzz-vdb undefined spbpm-fuzz-vdb-reader
       run build-fuzz-vdb vdb-reader 0 scenes/smoke/smoke.vdb ;;
     *) echo "fuzz.sh: unknown target '$target' (scene-loader, vdb-reader)" >&2; exit 2 ;;

@@ -234,6 +234,16 @@ TEST_CASE("density grid: unreadable files and missing grids are refused with cle
     CHECK_THAT(loadErrorOf(huge), Contains("it asks for more memory than there is (corrupt?)"));
 #endif
 
+    // Found by flipping bits of smoke.vdb: OpenVDB 10's own reader aborts on a
+    // corrupted heap (readCompressedValues) or segfaults. It reads in a child
+    // process, so either is an error naming the file, and the test goes on.
+    for (const char* name : {"corrupt-heap.vdb", "corrupt-segfault.vdb"}) {
+        const std::string corrupt = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/" + name;
+        const std::string error = loadErrorOf(corrupt);
+        CHECK_THAT(error, Contains(corrupt + ": grid 'density': cannot read the file: OpenVDB's reader"));
+        CHECK_THAT(error, Contains("on it (corrupt?)"));
+    }
+
     std::string wrongName = loadErrorOf(valid, "smoke");
     CHECK_THAT(wrongName, Contains(valid + ": grid 'smoke': the file holds no grid of that name"));
     CHECK_THAT(wrongName, Contains("'density'"));
