@@ -125,12 +125,14 @@ struct DenseVoxels {
         auto impl = std::make_unique<DenseVoxels>();
         if (active.empty()) return impl;
         std::int64_t count = 1;
+        bool tooMany = false;
         for (int a = 0; a < 3; ++a) {
             impl->origin[a] = active.min()[a] - 1;
             impl->dims[a] = std::int64_t(active.max()[a]) - active.min()[a] + 3;
-            count *= impl->dims[a];
+            tooMany |= impl->dims[a] > kMaxDenseVoxels / count;  // (so that the product cannot overflow)
+            if (!tooMany) count *= impl->dims[a];
         }
-        if (count > kMaxDenseVoxels) {
+        if (tooMany || count > kMaxDenseVoxels) {
             std::ostringstream reason;
             reason << "its active voxels' bounding box, padded by one voxel, spans " << impl->dims[0] << " x "
                    << impl->dims[1] << " x " << impl->dims[2] << " voxels: more than 2^28, the most spbpm holds";
@@ -230,8 +232,10 @@ std::size_t readAll(int fd, void* data, std::size_t size) {
         writeAll(fd, impl->values.data(), impl->values.size() * sizeof(float));
         ::_exit(0);
     } catch (const std::exception& e) {
+        std::string message = e.what();  // every error names the file
+        if (message.rfind(path + ": ", 0) != 0) message = gridError(path, gridName, "cannot read the file: " + message).what();
         writeAll(fd, "E", 1);
-        writeAll(fd, e.what(), std::strlen(e.what()));
+        writeAll(fd, message.data(), message.size());
         ::_exit(0);
     }
 }

@@ -24,23 +24,26 @@ build() {  # FOLDER SANITIZERS TARGET
   cmake --build "$1" -j"$(nproc)" --target "$3"
 }
 
-run() {  # FOLDER NAME RSS_LIMIT_MB SEEDS...
-  local folder="$1" name="$2" rss="$3"; shift 3
+run() {  # FOLDER NAME RSS_LIMIT_MB MAX_LEN EXTRA_OPTIONS SEEDS...
+  local folder="$1" name="$2" rss="$3" len="$4" extra="$5"; shift 5
   mkdir -p "$folder/corpus-$name"
   cp -n "$@" "$folder/corpus-$name"/ 2>/dev/null || true
   echo "fuzzing $name for $seconds s"
+  # shellcheck disable=SC2086
   (cd "$folder" && "./tests/fuzz/spbpm-fuzz-$name" -max_total_time="$seconds" -timeout=20 -rss_limit_mb="$rss" \
-      -max_len=65536 -print_final_stats=1 "corpus-$name" 2>&1 | tail -25)
+      -max_len="$len" -print_final_stats=1 $extra "corpus-$name" 2>&1 | tail -25)
 }
 
 for target in "${targets[@]}"; do
   case "$target" in
     scene-loader)
       build build-fuzz address,undefined spbpm-fuzz-scene-loader
-      run build-fuzz scene-loader 4096 scenes/*/scene.yaml tests/scenes/*.yaml configs/*.yaml ;;
-    vdb-reader)  # UBSan only: each input forks a reader, and ASan's shadow memory makes a fork slow
+      run build-fuzz scene-loader 4096 65536 "" scenes/*/scene.yaml tests/scenes/*.yaml configs/*.yaml ;;
+    vdb-reader)  # UBSan only: each input forks a reader, and ASan's shadow memory makes a fork slow.
+      # OpenVDB's coverage, in the child, is not the fuzzer's to see: keep the
+      # whole smoke.vdb and mutate it, rather than shrink it to what covers as much.
       build build-fuzz-vdb undefined spbpm-fuzz-vdb-reader
-      run build-fuzz-vdb vdb-reader 0 scenes/smoke/smoke.vdb ;;
+      run build-fuzz-vdb vdb-reader 0 262144 "-reduce_inputs=0 -len_control=0" scenes/smoke/smoke.vdb ;;
     *) echo "fuzz.sh: unknown target '$target' (scene-loader, vdb-reader)" >&2; exit 2 ;;
   esac
 done

@@ -244,6 +244,12 @@ TEST_CASE("density grid: unreadable files and missing grids are refused with cle
         CHECK_THAT(error, Contains("on it (corrupt?)"));
     }
 
+    // Found by the fuzzer: a corrupt tile whose box spans 4e9 voxels a side,
+    // whose voxel count overflowed 64 bits and was refused with no file named.
+    const std::string box = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/corrupt-huge-box.vdb";
+    CHECK_THAT(loadErrorOf(box), Contains(box + ": grid 'density': its active voxels' bounding box") &&
+                                     Contains("more than 2^28, the most spbpm holds"));
+
     std::string wrongName = loadErrorOf(valid, "smoke");
     CHECK_THAT(wrongName, Contains(valid + ": grid 'smoke': the file holds no grid of that name"));
     CHECK_THAT(wrongName, Contains("'density'"));
