@@ -294,7 +294,12 @@ int printBatchStatus(const std::string& queueFile, const BatchOptions& options) 
     const Journal journal = Journal::open(journalPath(queue));
     const bool slurm = queue.backend == "slurm";
     const bool running = slurm || batchRunning(queue);  // on Slurm, the tasks speak for themselves
-    const auto slurmStates = slurm ? slurmView(queue, journal) : std::map<std::string, std::string>{};
+    std::map<std::string, std::string> slurmStates;
+    try {
+        if (slurm) slurmStates = slurmView(queue, journal);
+    } catch (const std::exception& e) {  // the journal's view is still worth printing
+        std::printf("Slurm's view is not available: %s\n", e.what());
+    }
     if (!slurm)
         std::printf("%s\n", running ? "a batch is running on this queue's output folder" : "no batch is running on this queue's output folder");
     std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", "job", "state", "error", "target", "time used", "time left",
