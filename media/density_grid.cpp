@@ -215,7 +215,9 @@ std::size_t readAll(int fd, void* data, std::size_t size) {
     for (int sig : {SIGSEGV, SIGABRT, SIGBUS, SIGILL, SIGFPE}) std::signal(sig, SIG_DFL);
     // glibc's last words on a corrupt heap ("free(): invalid next size") are
     // not the user's concern: the parent's error says what happened.
-    if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, STDERR_FILENO);
+    // (SPBPM_DEBUG_GRID_READER=1 keeps them, and a sanitizer's report.)
+    if (!std::getenv("SPBPM_DEBUG_GRID_READER"))
+        if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, STDERR_FILENO);
     try {
         openvdb::FloatGrid::Ptr grid = readFloatGrid(path, gridName);
         GridHeader h{indexToWorldOf(*grid, path, gridName).matrix(), {}, {0, 0, 0}, {-1, -1, -1}, {}};

@@ -246,9 +246,14 @@ TEST_CASE("density grid: unreadable files and missing grids are refused with cle
 
     // Found by the fuzzer: a corrupt tile whose box spans 4e9 voxels a side,
     // whose voxel count overflowed 64 bits and was refused with no file named.
+    // (Under the sanitizers, UBSan stops OpenVDB's reader first, on the
+    // invalid bool the file holds: another refusal, naming the file too.)
     const std::string box = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/corrupt-huge-box.vdb";
-    CHECK_THAT(loadErrorOf(box), Contains(box + ": grid 'density': its active voxels' bounding box") &&
-                                     Contains("more than 2^28, the most spbpm holds"));
+    const std::string boxError = loadErrorOf(box);
+    CHECK_THAT(boxError, Contains(box + ": grid 'density': "));
+#if !SPBPM_UNDER_ASAN
+    CHECK_THAT(boxError, Contains("its active voxels' bounding box") && Contains("more than 2^28, the most spbpm holds"));
+#endif
 
     std::string wrongName = loadErrorOf(valid, "smoke");
     CHECK_THAT(wrongName, Contains(valid + ": grid 'smoke': the file holds no grid of that name"));
