@@ -17,5 +17,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libtinyobjloader-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev \
   libpng-dev >/dev/null
 if [ "${1:-}" = "--test" ]; then
-  $SUDO apt-get install -y -qq --no-install-recommends chromium clang libclang-rt-14-dev slurm-wlm munge >/dev/null
+  $SUDO apt-get install -y -qq --no-install-recommends chromium clang libclang-rt-14-dev slurm-wlm munge procps >/dev/null
 fi
