@@ -1,9 +1,11 @@
 #include "jobs/job_summary.h"
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include "output/atomic_file.h"
 #include "output/cost_curve.h"
 #include "output/stats_json.h"
+#include "jobs/split_job.h"
 
 namespace spbpm {
 
@@ -73,10 +75,29 @@ TimeLeft JobSummary::timeLeft() const {
     return {untilLimit, false};
 }
 
+/// A split job's tasks' live statuses together (no error: that is the
+/// combined film's, known once the tasks share or merge).
+std::optional<RenderStats> taskStatuses(const Queue& queue, const Job& job) {
+    std::optional<RenderStats> all;
+    for (int64_t k = 0; k < job.split; ++k)
+        if (auto task = readStats(JobFiles(queue, job, {k, job.split}).status)) {
+            const bool first = !all;
+            if (first) all.emplace();
+            addTaskStats(*all, *task, first);
+        }
+    if (all) {
+        all->estimatedError = INFINITY;
+        all->history.clear();
+    }
+    return all;
+}
+
 JobSummary summarize(const Queue& queue, const Journal& journal, const Job& job) {
     JobSummary s{&job, JobFiles(queue, job), {}, settingsOf(job), std::nullopt, job.specText()};
     if (const JobRecord* r = journal.find(job.name)) s.record = *r;
-    s.stats = readStats(s.record.state == JobState::Done ? s.files.json : s.files.status);
+    const bool running = s.record.state != JobState::Done;
+    s.stats = running && job.split > 1 ? taskStatuses(queue, job)
+                                       : readStats(s.record.state == JobState::Done ? s.files.json : s.files.status);
     if (!s.stats) s.stats = readStats(s.files.json);  // an earlier run's record, for the cost model
     return s;
 }

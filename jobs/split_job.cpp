@@ -7,10 +7,7 @@
 
 namespace spbpm {
 
-namespace {
-
-/// Adds one task's figures to the sums of those before it.
-void addTask(RenderStats& all, const RenderStats& task, bool first) {
+void addTaskStats(RenderStats& all, const RenderStats& task, bool first) {
     if (first) {
         all = task;
         all.history.clear();
@@ -22,6 +19,8 @@ void addTask(RenderStats& all, const RenderStats& task, bool first) {
     all.counts += task.counts;
     all.time += task.time;
 }
+
+namespace {
 
 /// Why the merged render ended: at its target when the combined estimate
 /// meets it; at the iteration count when the tasks traced every iteration of
@@ -49,7 +48,7 @@ CombinedTasks combineTasks(const Queue& queue, const Job& job, const Scene& scen
                 continue;
             }
             all.film.combine(film);
-            addTask(all.stats, *stats, first);
+            addTaskStats(all.stats, *stats, first);
             first = false;
         } catch (const CheckpointError& e) {
             all.problems.push_back(task.slice.text() + ": " + e.what());

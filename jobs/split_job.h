@@ -21,6 +21,10 @@ struct CombinedTasks {
     std::vector<std::string> problems;  // per task without a usable checkpoint, why
 };
 
+/// Adds one task's figures to those of the tasks before it (first: the first
+/// task): iterations, rays and busy time summed, seconds the longest task's.
+void addTaskStats(RenderStats& all, const RenderStats& task, bool first);
+
 /// The job's tasks' checkpoints as they are now, combined; `settings` are the
 /// job's (for the whole render).
 CombinedTasks combineTasks(const Queue& queue, const Job& job, const Scene& scene, const RenderSettings& settings);
