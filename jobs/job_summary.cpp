@@ -85,19 +85,15 @@ std::optional<RenderStats> taskStatuses(const Queue& queue, const Job& job) {
             if (first) all.emplace();
             addTaskStats(*all, *task, first);
         }
-    if (all) {
-        all->estimatedError = INFINITY;
-        all->history.clear();
-    }
+    if (all) all->estimatedError = INFINITY;
     return all;
 }
 
 JobSummary summarize(const Queue& queue, const Journal& journal, const Job& job) {
     JobSummary s{&job, JobFiles(queue, job), {}, settingsOf(job), std::nullopt, job.specText()};
     if (const JobRecord* r = journal.find(job.name)) s.record = *r;
-    const bool running = s.record.state != JobState::Done;
-    s.stats = running && job.split > 1 ? taskStatuses(queue, job)
-                                       : readStats(s.record.state == JobState::Done ? s.files.json : s.files.status);
+    if (s.record.state == JobState::Done) s.stats = readStats(s.files.json);
+    else s.stats = job.split > 1 ? taskStatuses(queue, job) : readStats(s.files.status);
     if (!s.stats) s.stats = readStats(s.files.json);  // an earlier run's record, for the cost model
     return s;
 }

@@ -272,7 +272,7 @@ std::unique_ptr<DensityGrid> DensityGrid::load(const std::string& path, const st
         impl->origin = h.origin;
         std::size_t count = 1;
         for (int a = 0; a < 3; ++a) count *= std::size_t(impl->dims[a] = h.dims[a]);
-        impl->values.resize(h.lower[0] <= h.upper[0] ? count : 0);
+        impl->values.resize(count);  // 0 for a grid with no active voxel (its dims are 0)
         const std::size_t bytes = impl->values.size() * sizeof(float);
         complete = readAll(fds[0], impl->values.data(), bytes) == bytes;
     } else if (kind == 'E') {
