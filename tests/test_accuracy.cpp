@@ -1,9 +1,10 @@
-// The render's own error estimate against the true error, measured with the
-// Mitsuba references (box-filtered down to the test film, which also divides
-// their own noise by the 16 pixels each test pixel averages): it must stay
-// within [0.7, 1.4] of the truth over the whole run, for SPBPM (whose photon
-// estimate is biased while the radii are large) and for the path tracer; and a
-// render told to stop at an accuracy target must have reached it.
+// The render's own error estimate against the true error, measured against the
+// exact image of the closed emitting sphere and against the Mitsuba references
+// (box-filtered down to the test film, which also divides their own noise by
+// the pixels each test pixel averages): it must stay within [0.7, 1.4] of the
+// truth over the whole run, for SPBPM (whose photon estimate is biased while
+// the radii are large) and for the path tracer; and a render told to stop at
+// an accuracy target must have reached it.
 #include <catch2/catch.hpp>
 #include <tbb/global_control.h>
 #include <cmath>
@@ -60,10 +61,31 @@ void checkEstimateTracksTruth(const Scene& scene, const RenderSettings& settings
 
 }  // namespace
 
+TEST_CASE("accuracy: the estimate follows the true error in the closed emitting sphere", "[accuracy]") {
+    // L = Le / (1 - rho) = 2 in every pixel, and SPBPM's estimate has no bias
+    // at all there (the part of a sphere within distance r of one of its points
+    // has area pi r^2 exactly): the noise of the bias term must not be taken for
+    // bias. At the 256 x 256 of the project's scenes; the synchronous method,
+    // for a run that repeats.
+    const int size = 256;
+    auto scene = Scene::fromText(R"(
+camera: {fov: 60, look_at: {origin: [0, 0, 0], target: [0, 0, -1], up: [0, 1, 0]}}
+film: {width: 256, height: 256}
+materials: {wall: {type: diffuse, reflectance: 0.5}}
+shapes:
+  - {type: sphere, center: [0, 0, 0], radius: 1, material: wall, emission: 1, two_sided: true}
+render: {max_depth: 1000, method: sync}
+)",
+                                 "/tmp/spbpm-tests/closed-sphere.yaml");
+    FloatImage exact(size, size);
+    std::fill(exact.pixels.begin(), exact.pixels.end(), Rgb(2.0f));
+    checkEstimateTracksTruth(*scene, scene->settings, exact, 256, 16);
+}
+
 TEST_CASE("accuracy: the estimate follows the true error on the Cornell box, for SPBPM and the path tracer",
           "[accuracy]") {
-    // 128 x 128 for SPBPM: its bias is fitted on 8 x 8 tiles, and a smaller
-    // film has too few of them for a steady estimate.
+    // 128 x 128 for SPBPM: a smaller film has too few pixels for a steady
+    // estimate of its bias.
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 128);
     const FloatImage ref = reference("cornell-box", 128);
     RenderSettings s = scene->settings;

@@ -139,13 +139,17 @@ bool FilmAccumulator::errorAvailable() const { return iterations_ >= kMinIterati
 /// bucket spans the whole run),
 ///   per bucket, the least-squares slope of Y_i on w_i,
 ///     beta_b = (sum w Y - n_b wbar_b Ybar_b) / (sum w^2 - n_b wbar_b^2);
-///   beta = mean_b beta_b, with var(beta) = sum_b (beta_b - beta)^2 / (B (B - 1));
-///   the bias of the mean is beta * wbar (wbar: mean w over every iteration), and
-///   (beta^2 - var(beta)) wbar^2 estimates its square without the fit's noise;
+///   the bias of the mean is beta wbar, beta = mean_b beta_b (wbar: mean w over
+///   every iteration), and its square is estimated without the fit's noise by
+///   the products of independent buckets' slopes,
+///     bias2 = wbar^2 sum_{a != b} beta_a beta_b / (B (B - 1))
+///           = (beta^2 - sum_b (beta_b - beta)^2 / (B (B - 1))) wbar^2,
+///   and the same again with each bucket k left out (the jackknife of the
+///   image's bias term);
 ///   the variance of the mean is the spread of the bucket means, each first
 ///   moved to the common wbar along the fitted slope:
 ///     c_b = Ybar_b - beta (wbar_b - wbar),  var = sum_b (c_b - c)^2 / (B (B - 1)).
-/// Unbiased estimators have w = 0: no slope, and the bias term is 0.
+/// Unbiased estimators have w = 0: no slope, and the bias terms are 0.
 FilmAccumulator::PixelError FilmAccumulator::pixelError(size_t pixel) const {
     const Bucket* buckets = &buckets_[pixel * kBuckets];
     constexpr double B = kBuckets;
@@ -156,52 +160,71 @@ FilmAccumulator::PixelError FilmAccumulator::pixelError(size_t pixel) const {
         ySum += buckets[b].y;
     }
     const double wbar = wSum / n;
-    double slopes[kBuckets], beta = 0;
+    double slopes[kBuckets], slopeSum = 0, slopeSquares = 0;
     for (int b = 0; b < kBuckets; ++b) {
         const BucketWeights& w = weights_[b];
         const double wb = w.w / w.n, yb = buckets[b].y / w.n, sxx = w.w2 - w.n * wb * wb;
         slopes[b] = sxx > 0 ? (buckets[b].wy - w.n * wb * yb) / sxx : 0;
-        beta += slopes[b] / B;
+        slopeSum += slopes[b];
+        slopeSquares += slopes[b] * slopes[b];
     }
-    double slopeSpread = 0, c[kBuckets], cMean = 0;
-    for (int b = 0; b < kBuckets; ++b) {
-        slopeSpread += (slopes[b] - beta) * (slopes[b] - beta);
-        c[b] = buckets[b].y / weights_[b].n - beta * (weights_[b].w / weights_[b].n - wbar);
-        cMean += c[b] / B;
+    const double beta = slopeSum / B;
+    PixelError e;
+    e.mean = ySum / n;
+    // sum_{a != b} beta_a beta_b = (sum beta)^2 - sum beta^2, over all buckets or all but k.
+    e.bias2 = (slopeSum * slopeSum - slopeSquares) / (B * (B - 1)) * wbar * wbar;
+    double c[kBuckets], cMean = 0;
+    for (int k = 0; k < kBuckets; ++k) {
+        const double t = slopeSum - slopes[k], q = slopeSquares - slopes[k] * slopes[k];
+        e.bias2WithoutBucket[k] = (t * t - q) / ((B - 1) * (B - 2)) * wbar * wbar;
+        c[k] = buckets[k].y / weights_[k].n - beta * (weights_[k].w / weights_[k].n - wbar);
+        cMean += c[k] / B;
     }
     double spread = 0;
     for (int b = 0; b < kBuckets; ++b) spread += (c[b] - cMean) * (c[b] - cMean);
-    return {ySum / n, spread / (B * (B - 1)), (beta * beta - slopeSpread / (B * (B - 1))) * wbar * wbar};
-}
-
-std::vector<FilmAccumulator::PixelError> FilmAccumulator::pixelErrors() const {
-    std::vector<PixelError> out(sum_.size());
-    for (size_t p = 0; p < out.size(); ++p) out[p] = pixelError(p);
-    return out;
+    e.variance = spread / (B * (B - 1));
+    return e;
 }
 
 double FilmAccumulator::estimatedError() const {
     if (!errorAvailable()) return INFINITY;
-    const std::vector<PixelError> e = pixelErrors();
-    double meanY = 0;
-    for (const PixelError& p : e) meanY += p.mean;
-    const double eps = accuracyEpsilon(meanY / double(e.size()));
-    // The metric's terms, each (error^2) / (Y^2 + eps^2). A pixel's bias term,
-    // with its fit's noise taken out, is unbiased but noisy and may be negative:
-    // only the image's sum of them is bounded below by 0.
-    double variance = 0, bias2 = 0;
-    for (const PixelError& p : e) {
-        variance += p.variance / (p.mean * p.mean + eps * eps);
-        bias2 += p.bias2 / (p.mean * p.mean + eps * eps);
+    double ySum = 0, n = 0;
+    for (int b = 0; b < kBuckets; ++b) n += weights_[b].n;
+    for (const Bucket& b : buckets_) ySum += b.y;
+    const double eps = accuracyEpsilon(ySum / n / double(sum_.size()));
+    // The metric's terms, each (error^2) / (Y^2 + eps^2), summed over the image.
+    double variance = 0, bias2 = 0, bias2WithoutBucket[kBuckets] = {};
+    for (size_t p = 0; p < sum_.size(); ++p) {
+        const PixelError e = pixelError(p);
+        const double scale = 1 / (e.mean * e.mean + eps * eps);
+        variance += e.variance * scale;
+        bias2 += e.bias2 * scale;
+        for (int k = 0; k < kBuckets; ++k) bias2WithoutBucket[k] += e.bias2WithoutBucket[k] * scale;
     }
-    return std::sqrt((variance + std::max(bias2, 0.0)) / double(e.size()));
+    return std::sqrt((variance + significantBias2(bias2, bias2WithoutBucket)) / double(sum_.size()));
+}
+
+/// The image's bias term counts only beyond its own noise. Unbiased but noisy
+/// (each pixel's extrapolates the fitted slope, and neighbouring pixels share
+/// photons), it alone would make a render without bias look biased: it is taken
+/// less one jackknife standard error (over the buckets left out), and at least 0,
+///   max(0, S - sigma_J),  sigma_J^2 = (B - 1) / B sum_k (S_-k - mean_k S_-k)^2.
+double FilmAccumulator::significantBias2(double bias2, const double (&bias2WithoutBucket)[kBuckets]) {
+    constexpr double B = kBuckets;
+    double mean = 0;
+    for (double s : bias2WithoutBucket) mean += s / B;
+    double spread = 0;
+    for (double s : bias2WithoutBucket) spread += (s - mean) * (s - mean);
+    return std::max(bias2 - std::sqrt((B - 1) / B * spread), 0.0);
 }
 
 std::vector<float> FilmAccumulator::errorImage() const {
     std::vector<float> out(sum_.size(), INFINITY);
     if (!errorAvailable()) return out;
-    const std::vector<PixelError> e = pixelErrors();
-    for (size_t p = 0; p < e.size(); ++p) out[p] = float(std::sqrt(std::max(e[p].variance + e[p].bias2, 0.0)));
+    for (size_t p = 0; p < out.size(); ++p) {
+        const PixelError e = pixelError(p);
+        out[p] = float(std::sqrt(std::max(e.variance + e.bias2, 0.0)));
+    }
     return out;
 }
 

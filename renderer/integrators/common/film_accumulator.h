@@ -68,8 +68,8 @@ public:
     /// The spec's relative RMS error of luminance, estimated from the film
     /// alone: per pixel, the variance of the mean (from the spread of the bucket
     /// means) plus the squared bias (from the fitted beta, its own variance taken
-    /// out; the bias terms are summed over the image first, and a sum below 0,
-    /// which only noise can give, counts as 0).
+    /// out); the bias terms are summed over the image first, and the sum counts
+    /// only as far as it exceeds its own standard error.
     /// Infinite before kMinIterationsForError iterations.
     double estimatedError() const;
     /// The estimated RMS error of each pixel's luminance (the EXR's error layer);
@@ -83,15 +83,16 @@ private:
     struct BucketWeights {
         double n = 0, w = 0, w2 = 0;  // iterations, sum w_i, sum w_i^2
     };
-    /// Mean luminance, variance of the mean and squared bias of a pixel.
+    /// Mean luminance, variance of the mean and squared bias of a pixel, and
+    /// the squared bias again with each bucket left out.
     struct PixelError {
-        double mean, variance, bias2;
+        double mean, variance, bias2, bias2WithoutBucket[kBuckets];
     };
 
     double weightOf(int64_t iteration) const;
     bool errorAvailable() const;
     PixelError pixelError(size_t pixel) const;
-    std::vector<PixelError> pixelErrors() const;
+    static double significantBias2(double bias2, const double (&bias2WithoutBucket)[kBuckets]);
 
     uint64_t id_;  // tells films apart in weightOf's per-thread cache (an address may be reused)
     int width_, height_;

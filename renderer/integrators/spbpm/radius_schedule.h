@@ -25,8 +25,7 @@ inline double radiusSquaredFactor(int64_t i, double alpha) {
 /// r_i / r_1. A kernel estimate's bias is second order in r where the light is
 /// smooth but first order at its discontinuities (shadow edges, a light's
 /// rim), and the first-order model is the one that does not promise accuracy
-/// the image lacks: measured, it follows the true error of the Cornell box and
-/// the fog box within 0.9-1.4 of it (docs/method.md).
+/// the image lacks (docs/method.md has what it gives on each scene).
 inline std::function<double(int64_t)> radiusBiasWeight(double alpha) {
     return [alpha](int64_t i) { return std::sqrt(radiusSquaredFactor(i + 1, alpha)); };
 }
