@@ -31,6 +31,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# A sanitizer's report needs file and line in its stacks, which line tables
+# alone give: they build much faster than full debug information.
+if(SPBPM_SANITIZE OR SPBPM_FUZZ)
+  add_compile_options($<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
+endif()
 if(SPBPM_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -13,16 +13,17 @@ bash scripts/build.sh
 (cd build && ctest --output-on-failure -j"$(nproc)")
 
 cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPBPM_SANITIZE=thread >/dev/null
-cmake --build build-tsan -j"$(nproc)" --target spbpm_tests
-TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" build-tsan/tests/spbpm_tests "[tsan]"
+cmake --build build-tsan -j"$(nproc)" --target spbpm_parallel_tests
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" build-tsan/tests/spbpm_parallel_tests "[tsan]"
 
 bash scripts/fuzz.sh 30
 
 # The tests of the film, checkpoints, queues, photon maps, media, grids and
 # sampling again under ASan+UBSan, in the fuzzing build (its libraries are
-# instrumented already). tests/sanitizers/ubsan.supp: library headers' own UB.
+# instrumented already), less the long renders of the hard cases and scale
+# invariance. tests/sanitizers/ubsan.supp: library headers' own UB.
 cmake --build build-fuzz -j"$(nproc)" --target spbpm_tests
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$PWD/tests/sanitizers/ubsan.supp" \
-  build-fuzz/tests/spbpm_tests "[checkpoint],[queue],[photonmap],[output],[density_grid],[split],[media]~[hard],[sampling]"
+  build-fuzz/tests/spbpm_tests "[checkpoint],[queue],[photonmap],[output],[density_grid],[split],[media]~[hard]~[robustness],[sampling]"
 
 bash tests/slurm/test_slurm.sh build/renderer/spbpm

@@ -4,6 +4,9 @@ include(Catch)
 
 add_library(spbpm_test_main OBJECT main.cpp)
 target_link_libraries(spbpm_test_main PUBLIC Catch2::Catch2)
+# Catch's own runner, the slowest file of the suite to compile: neither
+# optimized nor instrumented, since it is not what the tests test.
+target_compile_options(spbpm_test_main PRIVATE -O0 -fno-sanitize=all)
 
 add_executable(spbpm_tests
   test_output.cpp
@@ -32,9 +35,20 @@ target_link_libraries(spbpm_tests PRIVATE spbpm_test_main spbpm_renderer spbpm_j
   OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO)
 target_compile_definitions(spbpm_tests PRIVATE
   SPBPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPBPM_BINARY="$<TARGET_FILE:spbpm>")
-# The batch tests run the spbpm command itself.
-add_dependencies(spbpm_tests spbpm)
+# Catch's header, parsed once for every test file.
+target_precompile_headers(spbpm_tests PRIVATE <catch2/catch.hpp>)
+# The batch tests run the spbpm command itself (not in a fuzzing build: its
+# part of the suite, scripts/test.sh, has no batch test).
+if(NOT SPBPM_FUZZ)
+  add_dependencies(spbpm_tests spbpm)
+endif()
 catch_discover_tests(spbpm_tests)
+
+# The map-sharing tests alone, for the ThreadSanitizer build (scripts/test.sh),
+# which needs neither the rest of the suite nor the spbpm command.
+add_executable(spbpm_parallel_tests EXCLUDE_FROM_ALL test_parallel.cpp)
+target_link_libraries(spbpm_parallel_tests PRIVATE spbpm_test_main spbpm_renderer Catch2::Catch2)
+target_compile_definitions(spbpm_parallel_tests PRIVATE SPBPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The short regression queue, from a clean folder (so that every ctest renders
 # afresh), checked against the Mitsuba references: exit status 5 on a regression.
