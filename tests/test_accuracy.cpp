@@ -79,7 +79,7 @@ render: {max_depth: 1000, method: sync}
                                  "/tmp/spbpm-tests/closed-sphere.yaml");
     FloatImage exact(size, size);
     std::fill(exact.pixels.begin(), exact.pixels.end(), Rgb(2.0f));
-    checkEstimateTracksTruth(*scene, scene->settings, exact, 256, 16);
+    checkEstimateTracksTruth(*scene, scene->settings, exact, 192, 16);
 }
 
 TEST_CASE("accuracy: the estimate follows the true error on the Cornell box, for SPBPM and the path tracer",

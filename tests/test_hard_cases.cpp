@@ -183,8 +183,8 @@ TEST_CASE("hard cases: a 4096 x 4096 film renders the mean of a small one", "[ha
     // 16.8 million pixels: the film's sums, the pixel indices, the photon map's
     // slots and the forward-ray streams all at sizes a 256 x 256 test never
     // reaches. One iteration at 4096^2 has the samples of 256 at 256^2 (and
-    // the same world radius), so the two image means have the same standard
-    // error, estimated from the small render's iterations. SPBPM is kept to
+    // the same world radius), so its image mean has half the standard error
+    // of 64 small iterations, estimated from their spread. SPBPM is kept to
     // short paths and few forward rays to bound the test's time and memory.
     for (const char* integrator : {"pt", "spbpm"}) {
         auto small = test::loadProjectScene("scenes/cornell-box/scene.yaml", 256);
@@ -195,7 +195,7 @@ TEST_CASE("hard cases: a 4096 x 4096 film renders the mean of a small one", "[ha
         s.forwardRaysPerPixel = 0.05;
         s.photonBudget = 1 << 20;
         s.initialRadiusPixels = 3.0 / 16;  // at 256^2: the world radius of 3 pixels at 4096^2
-        const auto reference = test::renderBlocks(*small, s, 256, 256);
+        const auto reference = test::renderBlocks(*small, s, 64, 256);
         s.initialRadiusPixels = 3.0;
         s.iterations = 1;
         s.seed += 1;
@@ -210,7 +210,7 @@ TEST_CASE("hard cases: a 4096 x 4096 film renders the mean of a small one", "[ha
             sum += luminance(p);
         }
         CHECK(finite);
-        const test::Estimate big{sum / double(image.pixels.size()), reference.whole.standardError};
+        const test::Estimate big{sum / double(image.pixels.size()), reference.whole.standardError / 2};
         INFO(integrator << ": " << big.mean << " at 4096^2 against " << reference.whole.mean << " +- "
                         << reference.whole.standardError << " at 256^2");
         CHECK(test::sigmas(big, reference.whole) < 4);
