@@ -8,7 +8,9 @@
 #include <catch2/catch.hpp>
 #include <tbb/global_control.h>
 #include <cmath>
+#include <random>
 #include "integrators/render_loop.h"
+#include "integrators/spbpm/radius_schedule.h"
 #include "output/accuracy.h"
 #include "output/exr.h"
 #include "render_check.h"
@@ -60,6 +62,34 @@ void checkEstimateTracksTruth(const Scene& scene, const RenderSettings& settings
 }
 
 }  // namespace
+
+TEST_CASE("accuracy: a film of synthetic unbiased iterations estimates their noise, and no bias", "[accuracy]") {
+    // Every pixel of every iteration is 1 + sigma N(0, 1), independent of the
+    // others, on a film with SPBPM's bias weight: the error of the mean is
+    // sigma / sqrt(n), and the estimate must find no bias. Its variance term
+    // averages 4096 pixels' estimates of 7 degrees of freedom each, so it is
+    // known to about 1 %: 10 % is many of its standard errors.
+    const int size = 64, iterations = 400;
+    const double sigma = 0.5;
+    FilmAccumulator film(size, size, radiusBiasWeight(2.0 / 3.0));
+    FloatImage one(size, size);
+    std::fill(one.pixels.begin(), one.pixels.end(), Rgb(1.0f));
+    std::mt19937_64 random(7);
+    std::normal_distribution<double> noise(0.0, sigma);
+    for (int i = 0; i < iterations; ++i) {
+        for (size_t p = 0; p < size_t(size) * size; ++p) {
+            ComponentRgb value;
+            value[LightComponent::Direct] = Rgb(float(1 + noise(random)));
+            film.add(p, i, value);
+        }
+        film.completeIterations(1);
+        if (film.iterations() % 100 != 0) continue;
+        const double n = double(film.iterations()), truth = relativeRmsError(film.image(), one);
+        INFO("after " << n << " iterations: estimated " << film.estimatedError() << ", true " << truth);
+        CHECK(truth == Approx(sigma / std::sqrt(n)).epsilon(0.03));  // the film is as built
+        CHECK(film.estimatedError() == Approx(sigma / std::sqrt(n)).epsilon(0.1));
+    }
+}
 
 TEST_CASE("accuracy: the estimate follows the true error in the closed emitting sphere", "[accuracy]") {
     // L = Le / (1 - rho) = 2 in every pixel, and SPBPM's estimate has no bias
