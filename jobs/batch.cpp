@@ -28,8 +28,8 @@ namespace {
 
 /// How far the check lets a render's error against its reference exceed what
 /// both claim: e <= kCheckMargin * sqrt(e_render^2 + e_reference^2), the
-/// margin being the measured spread of the estimated error about the true one
-/// (docs/method.md, "Known limits": 0.92 to 1.38 on the Cornell box).
+/// margin covering the measured spread of the estimated error about the true
+/// one (docs/method.md, "Error estimate": 0.7 to 1.4 of it on the project's scenes).
 constexpr double kCheckMargin = 1.5;
 constexpr double kLockWaitSeconds = 15;
 
