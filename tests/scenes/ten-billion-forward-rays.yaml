@@ -1,4 +1,4 @@
-# A hard case run by hand, not by CI (about 35 minutes on two cores):
+# A hard case run by hand, not by CI (3,795 s of CPU: about half an hour on two cores):
 #   build/renderer/spbpm render tests/scenes/ten-billion-forward-rays.yaml -o OUT.exr
 # 3907 iterations of 16 x 16 x 10,000 forward rays: 1.0e10 forward rays, and
 # each visible point's flux summed from millions of deposits per iteration.
