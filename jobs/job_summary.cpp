@@ -35,6 +35,20 @@ RenderSettings settingsOf(const Job& job) {
     return job.settingsOver(base);
 }
 
+/// A split job's tasks' live statuses together (no error: that is the
+/// combined film's, known once the tasks share or merge).
+std::optional<RenderStats> taskStatuses(const Queue& queue, const Job& job) {
+    std::optional<RenderStats> all;
+    for (int64_t k = 0; k < job.split; ++k)
+        if (auto task = readStats(JobFiles(queue, job, {k, job.split}).status)) {
+            const bool first = !all;
+            if (first) all.emplace();
+            addTaskStats(*all, *task, first);
+        }
+    if (all) all->estimatedError = INFINITY;
+    return all;
+}
+
 }  // namespace
 
 /// The finished render's figures, from its NAME.json.
@@ -73,20 +87,6 @@ TimeLeft JobSummary::timeLeft() const {
         return {std::min(untilLimit, perIteration * double(std::max<int64_t>(0, *settings.iterations - stats->iterations))), true};
     }
     return {untilLimit, false};
-}
-
-/// A split job's tasks' live statuses together (no error: that is the
-/// combined film's, known once the tasks share or merge).
-std::optional<RenderStats> taskStatuses(const Queue& queue, const Job& job) {
-    std::optional<RenderStats> all;
-    for (int64_t k = 0; k < job.split; ++k)
-        if (auto task = readStats(JobFiles(queue, job, {k, job.split}).status)) {
-            const bool first = !all;
-            if (first) all.emplace();
-            addTaskStats(*all, *task, first);
-        }
-    if (all) all->estimatedError = INFINITY;
-    return all;
 }
 
 JobSummary summarize(const Queue& queue, const Journal& journal, const Job& job) {

@@ -32,6 +32,13 @@ FloatImage downsampled(const FloatImage& image, int factor) {
     return out;
 }
 
+/// A size x size image of luminance `value` everywhere.
+FloatImage uniformImage(int size, float value) {
+    FloatImage image(size, size);
+    std::fill(image.pixels.begin(), image.pixels.end(), Rgb(value));
+    return image;
+}
+
 FloatImage reference(const std::string& name, int size) {
     FloatImage full = readExr(std::string(SPBPM_SOURCE_DIR) + "/tests/references/" + name + ".exr");
     return downsampled(full, full.width / size);
@@ -72,8 +79,7 @@ TEST_CASE("accuracy: a film of synthetic unbiased iterations estimates their noi
     const int size = 64, iterations = 400;
     const double sigma = 0.5;
     FilmAccumulator film(size, size, radiusBiasWeight(2.0 / 3.0));
-    FloatImage one(size, size);
-    std::fill(one.pixels.begin(), one.pixels.end(), Rgb(1.0f));
+    const FloatImage one = uniformImage(size, 1.0f);
     std::mt19937_64 random(7);
     std::normal_distribution<double> noise(0.0, sigma);
     for (int i = 0; i < iterations; ++i) {
@@ -107,9 +113,7 @@ shapes:
 render: {max_depth: 1000, method: sync}
 )",
                                  "/tmp/spbpm-tests/closed-sphere.yaml");
-    FloatImage exact(size, size);
-    std::fill(exact.pixels.begin(), exact.pixels.end(), Rgb(2.0f));
-    checkEstimateTracksTruth(*scene, scene->settings, exact, 192, 16);
+    checkEstimateTracksTruth(*scene, scene->settings, uniformImage(size, 2.0f), 192, 16);
 }
 
 TEST_CASE("accuracy: the estimate follows the true error on the Cornell box, for SPBPM and the path tracer",

@@ -188,10 +188,9 @@ FilmAccumulator::PixelError FilmAccumulator::pixelError(size_t pixel) const {
 
 double FilmAccumulator::estimatedError() const {
     if (!errorAvailable()) return INFINITY;
-    double ySum = 0, n = 0;
-    for (int b = 0; b < kBuckets; ++b) n += weights_[b].n;
+    double ySum = 0;
     for (const Bucket& b : buckets_) ySum += b.y;
-    const double eps = accuracyEpsilon(ySum / n / double(sum_.size()));
+    const double eps = accuracyEpsilon(ySum / double(iterations_) / double(sum_.size()));
     // The metric's terms, each (error^2) / (Y^2 + eps^2), summed over the image.
     double variance = 0, bias2 = 0, bias2WithoutBucket[kBuckets] = {};
     for (size_t p = 0; p < sum_.size(); ++p) {
