@@ -99,8 +99,8 @@ int main(int argc, char** argv) {
         for (const char* integrator : {"spbpm", "pt"}) {
             double base = 0;
             for (const Case& c : cases) {
-                RenderSettings s = c.scene->settings;
-                s.integrator = integrator;
+                RenderSettings s = RenderSettings::ofScene(*c.scene);
+                s.integrator = *kIntegratorNames.find(integrator);
                 s.iterations = iterations;
                 s.threads = threads;
                 const Timing t = time(*c.scene, s);

@@ -14,7 +14,7 @@
 #include <tbb/parallel_for.h>
 #include <cstdio>
 #include "core/random.h"
-#include "integrators/common/timer.h"
+#include "core/timer.h"
 #include "integrators/render_loop.h"
 #include "scene/scene.h"
 
@@ -88,8 +88,8 @@ int main(int argc, char** argv) {
                         embreeCeiling(*scene, seconds / 2) / 1e6);
         }
         auto run = [&](const char* name, const char* integrator, Effects effects) {
-            RenderSettings s = scene->settings;
-            s.integrator = integrator;
+            RenderSettings s = RenderSettings::ofScene(*scene);
+            s.integrator = *kIntegratorNames.find(integrator);
             s.effects = effects;
             s.threads = n;
             s.timeLimit = seconds;
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
         const double all = run("spbpm", "spbpm", Effects{});
         run("pt", "pt", Effects{});
         if (!effects.empty()) {
-            const double only = run("spbpm*", "spbpm", RenderSettings::parseEffects(effects));
+            const double only = run("spbpm*", "spbpm", Effects::parse(effects));
             std::printf("spbpm* = spbpm with effects %s only: rays/s ratio spbpm / spbpm* = %.3f\n", effects.c_str(), all / only);
         }
     } catch (const std::exception& e) {

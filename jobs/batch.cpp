@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <thread>
-#include "integrators/common/timer.h"
+#include "core/timer.h"
 #include "jobs/job_process.h"
 #include "jobs/job_summary.h"
 #include "jobs/journal.h"
-#include "output/accuracy.h"
+#include "film/accuracy.h"
 #include "output/atomic_file.h"
 #include "output/exr.h"
 #include "output/progress_line.h"

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include "integrators/render_loop.h"
-#include "integrators/common/timer.h"
+#include "core/timer.h"
 #include "output/checkpoint.h"
 #include "output/progress_line.h"
 #include "output/stats_json.h"
@@ -162,7 +162,7 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
     RenderSettings whole, settings;
     try {
         scene = Scene::load(job.scene);
-        whole = settings = job.settingsOver(scene->settings);
+        whole = settings = job.settingsOver(RenderSettings::ofScene(*scene));
     } catch (const std::exception& e) {
         parent.send("error", e.what());
         return kExitInputError;

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 #include "output/render_outputs.h"
-#include "scene/render_settings.h"
-#include "scene/scene_node.h"
+#include "integrators/render_settings.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 

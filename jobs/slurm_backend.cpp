@@ -11,7 +11,7 @@
 #include <map>
 #include <vector>
 #include "core/hash.h"
-#include "integrators/common/timer.h"
+#include "core/timer.h"
 #include "jobs/job_process.h"
 #include "jobs/job_summary.h"
 #include "jobs/report.h"

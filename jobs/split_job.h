@@ -6,7 +6,7 @@
 #pragma once
 #include <string>
 #include <vector>
-#include "integrators/common/film_accumulator.h"
+#include "film/film_accumulator.h"
 #include "integrators/common/render_stats.h"
 #include "jobs/queue.h"
 #include "scene/scene.h"

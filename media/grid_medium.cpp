@@ -1,7 +1,7 @@
 #include "media/grid_medium.h"
 #include <stdexcept>
 #include "media/tracking.h"
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 

@@ -2,7 +2,7 @@
 #include <cmath>
 #include "core/frame.h"
 #include "core/warp.h"
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 

@@ -2,7 +2,7 @@
 #include "core/registry.h"
 #include "media/grid_medium.h"
 #include "media/homogeneous_medium.h"
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 

@@ -3,7 +3,7 @@
 # on it, and the renderer on both.
 add_library(spbpm_core STATIC
   core/transform.cpp
-  scene/scene_node.cpp
+  core/scene_node.cpp
 )
 target_include_directories(spbpm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spbpm_core PUBLIC yaml-cpp)
@@ -11,7 +11,6 @@ target_link_libraries(spbpm_core PUBLIC yaml-cpp)
 # The renderer library: every step of the method, and the spbpm command on top.
 add_library(spbpm_renderer STATIC
   scene/camera.cpp
-  scene/render_settings.cpp
   scene/scene_loader.cpp
   scene/effect_analysis.cpp
   geometry/shape.cpp
@@ -28,7 +27,7 @@ add_library(spbpm_renderer STATIC
   lights/registry.cpp
   integrators/common/direct_light.cpp
   integrators/common/media_tracing.cpp
-  integrators/common/film_accumulator.cpp
+  integrators/common/trace_settings.cpp
   integrators/path/path_tracer.cpp
   integrators/spbpm/backward_pass.cpp
   integrators/spbpm/kernel_area.cpp
@@ -37,10 +36,15 @@ add_library(spbpm_renderer STATIC
   integrators/spbpm/synchronous_group.cpp
   integrators/spbpm/volume_photon_map.cpp
   integrators/spbpm/spbpm_integrator.cpp
+  integrators/spbpm/spbpm_settings.cpp
+  integrators/render_settings.cpp
+  integrators/registry.cpp
   integrators/render_loop.cpp
   parallel/parallel_method.cpp
   parallel/pixel_masks.cpp
-  output/accuracy.cpp
+  film/film_accumulator.cpp
+  film/accuracy.cpp
+  film/accuracy.cpp
   output/atomic_file.cpp
   output/checkpoint.cpp
   output/render_outputs.cpp

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
-#include "integrators/integrator.h"
+#include "integrators/registry.h"
 #include "scene/scene.h"
 
 namespace spbpm::test {
@@ -122,10 +122,10 @@ struct Agreement {
 /// image and in every block.
 inline Agreement checkIntegratorsAgree(const Scene& scene, int ptIterations, int photonIterations, int blockSize,
                                        double radiusScale = 1) {
-    RenderSettings pt = scene.settings, photon = scene.settings;
-    pt.integrator = "pt";
-    photon.integrator = "spbpm";
-    photon.initialRadiusPixels *= radiusScale;
+    RenderSettings pt = RenderSettings::ofScene(scene), photon = pt;
+    pt.integrator = IntegratorType::PathTracer;
+    photon.integrator = IntegratorType::Spbpm;
+    photon.spbpm.initialRadiusPixels *= radiusScale;
     Agreement r{renderBlocks(scene, pt, ptIterations, blockSize), renderBlocks(scene, photon, photonIterations, blockSize)};
     checkEstimatesAgree(r.pt, r.spbpm, "pt", "spbpm");
     return r;

@@ -11,7 +11,7 @@
 #include <random>
 #include "integrators/render_loop.h"
 #include "integrators/spbpm/radius_schedule.h"
-#include "output/accuracy.h"
+#include "film/accuracy.h"
 #include "output/exr.h"
 #include "render_check.h"
 
@@ -59,7 +59,7 @@ void checkEstimateTracksTruth(const Scene& scene, const RenderSettings& settings
     while (film.iterations() < iterations) {
         integrator->render(film.iterations(), phase, film, counts, time);
         const double estimated = film.estimatedError(), truth = relativeRmsError(film.image(), ref);
-        INFO(settings.integrator << " after " << film.iterations() << " iterations: estimated " << estimated
+        INFO(kIntegratorNames.name(settings.integrator) << " after " << film.iterations() << " iterations: estimated " << estimated
                                  << ", true " << truth);
         if (film.iterations() >= iterations / 10 && std::isfinite(estimated)) {
             CHECK(estimated >= 0.7 * truth);
@@ -113,7 +113,7 @@ shapes:
 render: {max_depth: 1000, method: sync}
 )",
                                  "/tmp/spbpm-tests/closed-sphere.yaml");
-    checkEstimateTracksTruth(*scene, scene->settings, uniformImage(size, 2.0f), 192, 16);
+    checkEstimateTracksTruth(*scene, RenderSettings::ofScene(*scene), uniformImage(size, 2.0f), 192, 16);
 }
 
 TEST_CASE("accuracy: the estimate follows the true error on the Cornell box, for SPBPM and the path tracer",
@@ -122,19 +122,19 @@ TEST_CASE("accuracy: the estimate follows the true error on the Cornell box, for
     // estimate of its bias.
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 128);
     const FloatImage ref = reference("cornell-box", 128);
-    RenderSettings s = scene->settings;
+    RenderSettings s = RenderSettings::ofScene(*scene);
     checkEstimateTracksTruth(*scene, s, ref, 320, 16);
 
     auto small = test::loadProjectScene("scenes/cornell-box/scene.yaml", 64);
-    RenderSettings pt = small->settings;
-    pt.integrator = "pt";
+    RenderSettings pt = RenderSettings::ofScene(*small);
+    pt.integrator = IntegratorType::PathTracer;
     checkEstimateTracksTruth(*small, pt, reference("cornell-box", 64), 320, 16);
 }
 
 TEST_CASE("accuracy: the estimate follows the true error in the fog box", "[accuracy][media]") {
     const int size = 64;
     auto scene = test::loadProjectScene("scenes/fog-box/scene.yaml", size);
-    checkEstimateTracksTruth(*scene, scene->settings, reference("fog-box", size), 160, 16);
+    checkEstimateTracksTruth(*scene, RenderSettings::ofScene(*scene), reference("fog-box", size), 160, 16);
 }
 
 TEST_CASE("accuracy: a render stops once the estimate meets the target, and has met it", "[accuracy]") {
@@ -142,7 +142,7 @@ TEST_CASE("accuracy: a render stops once the estimate meets the target, and has 
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", size);
     const FloatImage ref = reference("cornell-box", size);
     for (double target : {0.08, 0.04}) {
-        RenderSettings s = scene->settings;
+        RenderSettings s = RenderSettings::ofScene(*scene);
         s.accuracy = target;
         s.timeLimit = 120;
         FilmAccumulator film = makeFilm(*scene, s);

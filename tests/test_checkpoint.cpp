@@ -17,8 +17,8 @@ namespace {
 struct ShortRender {
     std::unique_ptr<Scene> scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 24);
     RenderSettings settings = [this] {
-        RenderSettings s = scene->settings;
-        s.method = "sync";  // one group: the image does not depend on where phases end
+        RenderSettings s = RenderSettings::ofScene(*scene);
+        s.spbpm.method = ParallelMethod::Sync;  // one group: the image does not depend on where phases end
         s.threads = 2;
         return s;
     }();
@@ -83,7 +83,7 @@ TEST_CASE("A damaged checkpoint, or one of another estimator, is refused and the
                       Catch::Contains("another scene file or estimator settings"));
     RenderSettings moreThreads = r.settings;
     moreThreads.threads = 1;
-    moreThreads.method = "semisync";
+    moreThreads.spbpm.method = ParallelMethod::SemiSync;
     CHECK(estimatorFingerprint(r.sceneFile, 24, 24, moreThreads) == r.fingerprint);  // how it is parallelized does not matter
     CHECK(estimatorFingerprint(r.sceneFile, 24, 32, r.settings) != r.fingerprint);
 

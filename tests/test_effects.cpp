@@ -14,9 +14,9 @@ namespace {
 constexpr const char* kCaustics = "scenes/cornell-caustics/scene.yaml";
 
 RenderSettings withEffects(RenderSettings s, const std::string& integrator, const std::string& effects) {
-    s.integrator = integrator;
-    s.effects = RenderSettings::parseEffects(effects);
-    s.method = "sync";
+    s.integrator = *kIntegratorNames.find(integrator);
+    s.effects = Effects::parse(effects);
+    s.spbpm.method = ParallelMethod::Sync;
     return s;
 }
 
@@ -31,17 +31,18 @@ TEST_CASE("effects: what each scene can produce, and why", "[effects]") {
     CHECK(analyzeEffects(*test::loadProjectScene(kCaustics, 16)).possible.names() == "direct, indirect, caustics");
     CHECK(analyzeEffects(*test::loadProjectScene("scenes/fog-box/scene.yaml", 16)).possible.names() ==
           "direct, indirect, volume");
-    CHECK(a.active(RenderSettings::parseEffects("caustics,indirect")).names() == "indirect");
-    CHECK_THROWS_WITH(RenderSettings::parseEffects("direct,caustic"), Catch::Contains("got 'caustic'"));
-    CHECK_THROWS_WITH(test::loadProjectScene("scenes/cornell-box/scene.yaml", 16, {{"render:\\n", "render:\n  effects: [glow]\n"}}),
+    CHECK(a.active(Effects::parse("caustics,indirect")).names() == "indirect");
+    CHECK_THROWS_WITH(Effects::parse("direct,caustic"), Catch::Contains("got 'caustic'"));
+    CHECK_THROWS_WITH(RenderSettings::ofScene(*test::loadProjectScene("scenes/cornell-box/scene.yaml", 16,
+                                                                      {{"render:\\n", "render:\n  effects: [glow]\n"}})),
                       Catch::Contains("render.effects[0]: must be direct, indirect, caustics or volume, got 'glow'"));
 }
 
 TEST_CASE("effects: each component of SPBPM agrees with the path tracer's", "[effects][slow]") {
     auto scene = test::loadProjectScene(kCaustics, 32);
-    RenderSettings pt = withEffects(scene->settings, "pt", "direct,indirect,caustics,volume");
-    RenderSettings photon = withEffects(scene->settings, "spbpm", "direct,indirect,caustics,volume");
-    photon.initialRadiusPixels *= 32.0 / 256.0;  // the world radius of a full-size render
+    RenderSettings pt = withEffects(RenderSettings::ofScene(*scene), "pt", "direct,indirect,caustics,volume");
+    RenderSettings photon = withEffects(RenderSettings::ofScene(*scene), "spbpm", "direct,indirect,caustics,volume");
+    photon.spbpm.initialRadiusPixels *= 32.0 / 256.0;  // the world radius of a full-size render
     for (LightComponent c : {LightComponent::Direct, LightComponent::Indirect, LightComponent::Caustics}) {
         INFO("component " << toString(c));
         test::checkEstimatesAgree(test::renderBlocks(*scene, pt, 1500, 16, {}, c),
@@ -53,10 +54,10 @@ TEST_CASE("effects: a render of one component is that layer of the full render",
     auto scene = test::loadProjectScene(kCaustics, 32);
     for (const char* integrator : {"spbpm", "pt"}) {
         INFO(integrator);
-        const RenderSettings all = withEffects(scene->settings, integrator, "direct,indirect,caustics,volume");
+        const RenderSettings all = withEffects(RenderSettings::ofScene(*scene), integrator, "direct,indirect,caustics,volume");
         for (LightComponent c : {LightComponent::Direct, LightComponent::Indirect, LightComponent::Caustics}) {
             INFO("component " << toString(c));
-            const RenderSettings alone = withEffects(scene->settings, integrator, toString(c));
+            const RenderSettings alone = withEffects(RenderSettings::ofScene(*scene), integrator, std::string(toString(c)));
             test::checkEstimatesAgree(test::renderBlocks(*scene, all, 300, 16, {}, c),
                                       test::renderBlocks(*scene, alone, 300, 16), "layer", "alone");
         }
@@ -65,7 +66,7 @@ TEST_CASE("effects: a render of one component is that layer of the full render",
 
 TEST_CASE("effects: the layers sum to the image, and what a scene cannot produce costs nothing", "[effects]") {
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 24);
-    RenderSettings s = scene->settings;
+    RenderSettings s = RenderSettings::ofScene(*scene);
     s.iterations = 20;
     FilmAccumulator film = makeFilm(*scene, s);
     const RenderStats stats = renderProgressively(*scene, s, film);
@@ -85,7 +86,7 @@ TEST_CASE("effects: the layers sum to the image, and what a scene cannot produce
         CHECK(sum.pixels[i].b == Approx(image.pixels[i].b).epsilon(1e-5).margin(1e-7));
     }
 
-    s.effects = RenderSettings::parseEffects("direct");  // no forward ray can add to it
+    s.effects = Effects::parse("direct");  // no forward ray can add to it
     FilmAccumulator direct = makeFilm(*scene, s);
     const RenderStats d = renderProgressively(*scene, s, direct);
     CHECK(d.counts.forwardRays == 0);

@@ -50,8 +50,8 @@ std::unique_ptr<Scene> load(const char* text) { return Scene::fromText(text, "/t
 TEST_CASE("closed emitting sphere: radiance is Le / (1 - rho) for every integrator", "[furnace]") {
     auto scene = load(kClosedSphere);
     for (const char* integrator : {"pt", "spbpm"}) {
-        RenderSettings s = scene->settings;
-        s.integrator = integrator;
+        RenderSettings s = RenderSettings::ofScene(*scene);
+        s.integrator = *kIntegratorNames.find(integrator);
         auto result = test::renderBlocks(*scene, s, 512, 16);
         INFO(integrator << ": mean " << result.whole.mean << " +- " << result.whole.standardError);
         CHECK(test::sigmas(result.whole, 2.0) < 4);
@@ -65,8 +65,8 @@ TEST_CASE("convex diffuse sphere under a constant sky: radiance is rho L", "[fur
     for (const char* text : {kSphereUnderSky, kSphereUnderSkyInNullBox}) {
         auto scene = load(text);
         for (const char* integrator : {"pt", "spbpm"}) {
-            RenderSettings s = scene->settings;
-            s.integrator = integrator;
+            RenderSettings s = RenderSettings::ofScene(*scene);
+            s.integrator = *kIntegratorNames.find(integrator);
             auto result = test::renderBlocks(*scene, s, 256, 16, inside);
             INFO(integrator << ": mean " << result.whole.mean << " +- " << result.whole.standardError);
             CHECK(test::sigmas(result.whole, 0.6) < 4);

@@ -25,8 +25,8 @@ void checkBothAgree(const Scene& scene, int ptIterations, int photonIterations, 
     CHECK(std::isfinite(r.pt.whole.mean));
     CHECK(std::isfinite(r.spbpm.whole.mean));
     for (const char* integrator : {"pt", "spbpm"}) {
-        RenderSettings s = scene.settings;
-        s.integrator = integrator;
+        RenderSettings s = RenderSettings::ofScene(scene);
+        s.integrator = *kIntegratorNames.find(integrator);
         s.iterations = 16;
         FilmAccumulator film = makeFilm(scene, s);
         CHECK(renderProgressively(scene, s, film).counts.rejectedSamples == 0);
@@ -43,10 +43,10 @@ TEST_CASE("hard cases: glass of index 1 renders as no glass at all", "[hard]") {
     auto none = test::loadProjectScene(kCaustics, 32, {{"  - \\{name: glass-sphere[^\\n]*\\n", ""}});
     for (const char* integrator : {"pt", "spbpm"}) {
         INFO(integrator);
-        RenderSettings s = ior1->settings;
-        s.integrator = integrator;
-        s.initialRadiusPixels *= 32.0 / 256.0;
-        const int iterations = s.integrator == "pt" ? 1200 : 400;
+        RenderSettings s = RenderSettings::ofScene(*ior1);
+        s.integrator = *kIntegratorNames.find(integrator);
+        s.spbpm.initialRadiusPixels *= 32.0 / 256.0;
+        const int iterations = s.integrator == IntegratorType::PathTracer ? 1200 : 400;
         test::checkEstimatesAgree(test::renderBlocks(*ior1, s, iterations, 16), test::renderBlocks(*none, s, iterations, 16),
                                   "ior 1", "no sphere");
     }
@@ -89,8 +89,8 @@ TEST_CASE("hard cases: a one-pixel film", "[hard]") {
 TEST_CASE("hard cases: a medium of extinction 1e-6 is no medium", "[hard][media]") {
     auto thin = test::loadProjectScene(kFog, 32, {{"sigma_t: \\[0.8, 0.8, 0.8\\]", "sigma_t: 1e-6"}});
     auto none = test::loadProjectScene(kFog, 32, {{"  - \\{name: fog-bounds[^\\n]*\\n", ""}, {"  medium: fog\\n", ""}});
-    RenderSettings s = thin->settings;
-    s.integrator = "pt";
+    RenderSettings s = RenderSettings::ofScene(*thin);
+    s.integrator = IntegratorType::PathTracer;
     test::checkEstimatesAgree(test::renderBlocks(*thin, s, 600, 16), test::renderBlocks(*none, s, 600, 16), "1e-6", "none");
 }
 
@@ -162,9 +162,9 @@ TEST_CASE("hard cases: a floor of a million triangles renders as the one rectang
     REQUIRE(std::get<TriangleMesh>(mesh->shapes[0].geometry).triangleCount() == 2 * 708 * 708);
     CHECK(mesh->shapes[0].area() == Approx(rectangle->shapes[0].area()).epsilon(1e-5));
     for (const char* integrator : {"pt", "spbpm"}) {
-        RenderSettings settings = rectangle->settings;
-        settings.integrator = integrator;
-        settings.initialRadiusPixels *= 32.0 / 256.0;  // the full render's radius in world units
+        RenderSettings settings = RenderSettings::ofScene(*rectangle);
+        settings.integrator = *kIntegratorNames.find(integrator);
+        settings.spbpm.initialRadiusPixels *= 32.0 / 256.0;  // the full render's radius in world units
         const auto flat = test::renderBlocks(*rectangle, settings, 300, 8);
         settings.seed += 1;  // independent samples, so the errors add
         const auto meshed = test::renderBlocks(*mesh, settings, 300, 8);
@@ -189,14 +189,14 @@ TEST_CASE("hard cases: a 4096 x 4096 film renders the mean of a small one", "[ha
     for (const char* integrator : {"pt", "spbpm"}) {
         auto small = test::loadProjectScene("scenes/cornell-box/scene.yaml", 256);
         auto large = test::loadProjectScene("scenes/cornell-box/scene.yaml", 4096);
-        RenderSettings s = small->settings;
-        s.integrator = integrator;
+        RenderSettings s = RenderSettings::ofScene(*small);
+        s.integrator = *kIntegratorNames.find(integrator);
         s.maxDepth = std::string(integrator) == "pt" ? 64 : 2;
-        s.forwardRaysPerPixel = 0.05;
-        s.photonBudget = 1 << 20;
-        s.initialRadiusPixels = 3.0 / 16;  // at 256^2: the world radius of 3 pixels at 4096^2
+        s.spbpm.forwardRaysPerPixel = 0.05;
+        s.spbpm.photonBudget = 1 << 20;
+        s.spbpm.initialRadiusPixels = 3.0 / 16;  // at 256^2: the world radius of 3 pixels at 4096^2
         const auto reference = test::renderBlocks(*small, s, 64, 256);
-        s.initialRadiusPixels = 3.0;
+        s.spbpm.initialRadiusPixels = 3.0;
         s.iterations = 1;
         s.seed += 1;
         FilmAccumulator film = makeFilm(*large, s);

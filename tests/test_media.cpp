@@ -11,7 +11,7 @@
 #include "integrators/common/media_tracing.h"
 #include "media/tracking.h"
 #include "render_check.h"
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 using namespace spbpm;
 
@@ -245,9 +245,9 @@ TEST_CASE("media: the volumetric furnace renders the sky everywhere, for every i
     for (float g : {0.0f, 0.6f}) {
         auto scene = volumetricFurnace(g);
         for (const char* integrator : {"pt", "spbpm"}) {
-            RenderSettings s = scene->settings;
-            s.integrator = integrator;
-            s.method = "sync";  // the estimator's power, apart from how groups share maps on a tiny image
+            RenderSettings s = RenderSettings::ofScene(*scene);
+            s.integrator = *kIntegratorNames.find(integrator);
+            s.spbpm.method = ParallelMethod::Sync;  // the estimator's power, apart from how groups share maps on a tiny image
             auto result = test::renderBlocks(*scene, s, 512, 16);
             INFO(integrator << ", g " << g << ": mean " << result.whole.mean << " +- " << result.whole.standardError);
             CHECK(test::sigmas(result.whole, 1.0) < 4);
@@ -331,9 +331,9 @@ shapes:
     auto plain = Scene::fromText(scene, "/tmp/spbpm-tests/plain.yaml");
     auto withMedia = Scene::fromText(scene + "media: {unused: {type: homogeneous, sigma_t: 1}}\n", "/tmp/spbpm-tests/media.yaml");
     for (const char* integrator : {"pt", "spbpm"}) {
-        RenderSettings s = plain->settings;
-        s.integrator = integrator;
-        s.method = "sync";  // deterministic: semisync's sharing depends on timing
+        RenderSettings s = RenderSettings::ofScene(*plain);
+        s.integrator = *kIntegratorNames.find(integrator);
+        s.spbpm.method = ParallelMethod::Sync;  // deterministic: semisync's sharing depends on timing
         double a = test::renderBlocks(*plain, s, 16, 8).whole.mean, b = test::renderBlocks(*withMedia, s, 16, 8).whole.mean;
         INFO(integrator << ": " << a << " without media, " << b << " with");
         CHECK(b == Approx(a).epsilon(1e-5));

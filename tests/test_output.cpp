@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "output/accuracy.h"
+#include "film/accuracy.h"
 #include "output/atomic_file.h"
 #include "output/exr.h"
 #include "temp_dir.h"

@@ -9,7 +9,7 @@
 #include <thread>
 #include "integrators/render_loop.h"
 #include "integrators/spbpm/photon_map.h"
-#include "output/accuracy.h"
+#include "film/accuracy.h"
 #include "parallel/map_sharing.h"
 #include "parallel/parallel_method.h"
 #include "parallel/pixel_masks.h"
@@ -200,25 +200,28 @@ TEST_CASE("map sharing, overlapped: no map rebuilt while held, every ray counted
 TEST_CASE("the three methods converge to the path tracer's image on the Cornell box, and to each other",
           "[parallel][agreement]") {
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 64);
-    RenderSettings pt = scene->settings;
-    pt.integrator = "pt";
+    RenderSettings pt = RenderSettings::ofScene(*scene);
+    pt.integrator = IntegratorType::PathTracer;
     const test::BlockEstimates reference = test::renderBlocks(*scene, pt, 400, 16);
     struct Arrangement {
-        const char *name, *method, *sharing;
+        const char* name;
+        ParallelMethod method;
+        MapSharingOrder sharing;
     };
-    const Arrangement arrangements[] = {
-        {"sync", "sync", "paper"}, {"async", "async", "paper"}, {"semisync", "semisync", "overlapped"},
-        {"semisync (paper)", "semisync", "paper"}};
+    const Arrangement arrangements[] = {{"sync", ParallelMethod::Sync, MapSharingOrder::Paper},
+                                        {"async", ParallelMethod::Async, MapSharingOrder::Paper},
+                                        {"semisync", ParallelMethod::SemiSync, MapSharingOrder::Overlapped},
+                                        {"semisync (paper)", ParallelMethod::SemiSync, MapSharingOrder::Paper}};
     std::vector<test::BlockEstimates> renders;
     uint64_t seed = 11;
     for (const Arrangement& a : arrangements) {
-        RenderSettings s = scene->settings;
-        s.method = a.method;
-        s.mapSharing = a.sharing;
+        RenderSettings s = RenderSettings::ofScene(*scene);
+        s.spbpm.method = a.method;
+        s.spbpm.mapSharing = a.sharing;
         s.threads = 4;
-        s.groups = 2;
+        s.spbpm.groups = 2;
         s.seed = seed++;  // independent of each other and of the path tracer
-        s.initialRadiusPixels *= 64.0 / 256.0;  // the world radius of the full-size render
+        s.spbpm.initialRadiusPixels *= 64.0 / 256.0;  // the world radius of the full-size render
         renders.push_back(test::renderBlocks(*scene, s, 200, 16));
         test::checkEstimatesAgree(reference, renders.back(), "pt", a.name);
     }
@@ -229,8 +232,8 @@ TEST_CASE("the three methods converge to the path tracer's image on the Cornell 
 
 TEST_CASE("a semisync render of one-thread groups", "[parallel]") {
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32);
-    RenderSettings s = scene->settings;
-    s.method = "semisync";
+    RenderSettings s = RenderSettings::ofScene(*scene);
+    s.spbpm.method = ParallelMethod::SemiSync;
     s.threads = 4;
     s.iterations = 6;
     FilmAccumulator film = makeFilm(*scene, s);

@@ -31,9 +31,9 @@ void checkScaleInvariance(const char* path, std::vector<double> scales, int iter
                           const std::function<std::vector<std::pair<std::string, std::string>>(double)>& edits) {
     for (const char* integrator : {"pt", "spbpm"}) {
         auto reference = sceneScaledBy(path, 1, 32, edits(1));
-        RenderSettings settings = reference->settings;
-        settings.integrator = integrator;
-        settings.initialRadiusPixels *= 32.0 / 256.0;  // the full render's radius in world units
+        RenderSettings settings = RenderSettings::ofScene(*reference);
+        settings.integrator = *kIntegratorNames.find(integrator);
+        settings.spbpm.initialRadiusPixels *= 32.0 / 256.0;  // the full render's radius in world units
         auto base = test::renderBlocks(*reference, settings, iterations, 8);
         for (double s : scales) {
             auto scene = sceneScaledBy(path, s, 32, edits(s));

@@ -18,10 +18,10 @@
 #include "geometry/geometry.h"
 #include "geometry/shape.h"
 #include "scene/camera.h"
-#include "scene/render_settings.h"
+#include "integrators/render_settings.h"
 #include "scene/scene.h"
-#include "scene/scene_error.h"
-#include "scene/scene_node.h"
+#include "core/scene_error.h"
+#include "core/scene_node.h"
 
 using namespace spbpm;
 using Catch::Matchers::Contains;
@@ -53,10 +53,11 @@ void requireNear(Vec3 a, Vec3 b, double eps = 1e-5) {
     REQUIRE(std::abs(a.z - b.z) <= eps);
 }
 
-// The message of the SceneError that loading `text` throws (fails if none is thrown).
+// The message of the SceneError that loading `text`, and reading its render
+// settings, throws (fails if none is thrown).
 std::string errorOf(const std::string& text, const std::string& file = kScenePath) {
     try {
-        Scene::fromText(text, file);
+        RenderSettings::ofScene(*Scene::fromText(text, file));
     } catch (const SceneError& e) {
         return e.what();
     }
@@ -1053,8 +1054,8 @@ TEST_CASE("camera errors", "[scene][camera][errors]") {
 TEST_CASE("render: keys are read", "[scene][settings]") {
     SECTION("defaults when absent") {
         auto scene = load(lines({kCamera.c_str(), "shapes:", "  - {type: rectangle}"}));
-        const RenderSettings& s = scene->settings;
-        REQUIRE(s.method == "semisync");
+        const RenderSettings& s = RenderSettings::ofScene(*scene);
+        REQUIRE(s.spbpm.method == ParallelMethod::SemiSync);
         REQUIRE(s.threads == 0);
         REQUIRE(!s.accuracy.has_value());
         REQUIRE(s.timeLimit == 600);
@@ -1074,8 +1075,8 @@ TEST_CASE("render: keys are read", "[scene][settings]") {
             "  max_depth: 7",
             "  seed: 4294967297",
         }));
-        const RenderSettings& s = scene->settings;
-        REQUIRE(s.method == "async");
+        const RenderSettings& s = RenderSettings::ofScene(*scene);
+        REQUIRE(s.spbpm.method == ParallelMethod::Async);
         REQUIRE(s.threads == 3);
         REQUIRE(s.accuracy.has_value());
         REQUIRE(*s.accuracy == 0.05);
@@ -1086,7 +1087,7 @@ TEST_CASE("render: keys are read", "[scene][settings]") {
     SECTION("each method") {
         for (const char* m : {"sync", "async", "semisync"}) {
             auto scene = load(kCamera + "\nshapes:\n  - {type: rectangle}\nrender: {method: " + m + "}\n");
-            REQUIRE(scene->settings.method == m);
+            REQUIRE(kParallelMethodNames.name(RenderSettings::ofScene(*scene).spbpm.method) == m);
         }
     }
 }
@@ -1128,7 +1129,7 @@ TEST_CASE("the project's scene files load", "[scene][files]") {
         REQUIRE(scene->materials.size() == 3 + 1);  // and the fallback
         REQUIRE(scene->film.width == 256);
         REQUIRE(scene->film.height == 256);
-        REQUIRE(scene->settings.maxDepth == 64);
+        REQUIRE(RenderSettings::ofScene(*scene).maxDepth == 64);
         requireNear(scene->camera.generateRay(128, 128).d, {0, 0, -1}, 1e-7);
         auto hit = scene->geometry->intersect(scene->camera.generateRay(10.5f, 128.5f));
         REQUIRE(hit.has_value());

@@ -47,9 +47,9 @@ TEST_CASE("The slices of a split render cover every iteration once", "[split]") 
 TEST_CASE("A render split in tasks, combined, is the render of one machine", "[split]") {
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 24);
     for (const char* integrator : {"spbpm", "pt"}) {
-        RenderSettings settings = scene->settings;
-        settings.integrator = integrator;
-        settings.method = "sync";  // one group: the image does not depend on how iterations fall into phases
+        RenderSettings settings = RenderSettings::ofScene(*scene);
+        settings.integrator = *kIntegratorNames.find(integrator);
+        settings.spbpm.method = ParallelMethod::Sync;  // one group: the image does not depend on how iterations fall into phases
         settings.threads = 2;
         constexpr int64_t total = 600;
         settings.iterations = total;

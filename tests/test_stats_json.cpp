@@ -11,9 +11,9 @@ using namespace spbpm;
 
 TEST_CASE("OUT.json has the spec's fields and the convergence history", "[output]") {
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32);
-    RenderSettings settings = scene->settings;
+    RenderSettings settings = RenderSettings::ofScene(*scene);
     settings.iterations = 80;  // the error estimate exists from 64 on
-    settings.method = "sync";  // a fixed count of forward rays per iteration
+    settings.spbpm.method = ParallelMethod::Sync;  // a fixed count of forward rays per iteration
     FilmAccumulator film = makeFilm(*scene, settings);
     RenderStats stats = renderProgressively(*scene, settings, film);
     auto j = nlohmann::json::parse(statsToJson(stats, "scene.yaml"));
@@ -22,7 +22,7 @@ TEST_CASE("OUT.json has the spec's fields and the convergence history", "[output
         CHECK(j.contains(key));
     CHECK(j["iterations"] == 80);
     CHECK(j["stop_reason"] == "iterations");
-    CHECK(j["forward_rays"].get<uint64_t>() == 80 * uint64_t(std::ceil(settings.forwardRaysPerPixel * 32 * 32)));
+    CHECK(j["forward_rays"].get<uint64_t>() == 80 * uint64_t(std::ceil(settings.spbpm.forwardRaysPerPixel * 32 * 32)));
     CHECK(j["backward_paths"] == 80 * 32 * 32);
     CHECK(j["estimated_error"].is_number());
     // the last history point is the end of the render; all are in order
@@ -40,11 +40,11 @@ TEST_CASE("OUT.json has the spec's fields and the convergence history", "[output
 
 TEST_CASE("OUT.json: semisync reports its groups, and every forward ray it traced", "[output][parallel]") {
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32);
-    RenderSettings settings = scene->settings;
+    RenderSettings settings = RenderSettings::ofScene(*scene);
     settings.iterations = 20;
-    settings.method = "semisync";
+    settings.spbpm.method = ParallelMethod::SemiSync;
     settings.threads = 4;
-    settings.groups = 2;
+    settings.spbpm.groups = 2;
     FilmAccumulator film = makeFilm(*scene, settings);
     auto j = nlohmann::json::parse(statsToJson(renderProgressively(*scene, settings, film), "scene.yaml"));
     CHECK(j["parallel"]["groups"] == 2);

@@ -2,10 +2,14 @@
 // `compare` two images with the accuracy metric.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 #include <cstdio>
+#include <map>
+#include <sstream>
 #include "integrators/render_loop.h"
 #include "jobs/batch.h"
-#include "output/accuracy.h"
+#include "core/scene_node.h"
+#include "film/accuracy.h"
 #include "output/cost_curve.h"
 #include "output/atomic_file.h"
 #include "output/exr.h"
@@ -17,16 +21,54 @@
 namespace spbpm {
 namespace {
 
+/// The options of `render` and `cost` that set a render setting: each is the
+/// key of a settings layer applied over the scene's `render:` block, read and
+/// validated by the settings themselves, as a queue's layers are
+/// (integrators/render_settings.h). --effects takes the list comma-separated.
+struct SettingOption {
+    const char* flag;
+    const char* key;
+    const char* help;
+};
+constexpr SettingOption kSettingOptions[] = {
+    {"--time-limit", "time_limit", "Seconds; stop then whatever the accuracy"},
+    {"--accuracy", "accuracy", "Stop once the estimated relative error is at or below this"},
+    {"--iterations", "iterations", "Stop after this many iterations"},
+    {"--threads", "threads", "Threads (0 = every core)"},
+    {"--method", "method", "Parallelization: sync | async | semisync"},
+    {"--groups", "groups", "semisync: synchronous groups (0 = one per thread)"},
+    {"--map-sharing", "map_sharing", "semisync: paper | overlapped (maps stay open through the next backward paths)"},
+    {"--photon-budget", "photon_budget", "Most backward photons held at once, all maps together (0 = one per pixel)"},
+    {"--integrator", "integrator", "spbpm (default) | pt (plain path tracer)"},
+    {"--seed", "seed", "Random seed"},
+    {"--max-depth", "max_depth", "Longest path, in segments"},
+    {"--effects", "effects", "Only these light components, comma-separated: direct, indirect, caustics, volume"},
+};
+
 struct RenderOptions {
     std::string scene, output;
-    std::optional<double> timeLimit, accuracy;
-    std::optional<int64_t> iterations;
-    std::optional<int> threads, groups, maxDepth;
-    std::optional<std::string> method, integrator, mapSharing, effects;
-    std::optional<uint64_t> seed, photonBudget;
+    std::map<std::string, std::optional<std::string>> settings;  // by key: the values given
     std::string reference;
     bool quiet = false;
 };
+
+/// The settings given on the command line as one settings layer; its errors
+/// read "command line: KEY: ...".
+SceneNode commandLineLayer(const RenderOptions& o) {
+    YAML::Node layer(YAML::NodeType::Map);
+    for (const auto& [key, value] : o.settings) {
+        if (!value) continue;
+        if (key != "effects") {
+            layer[key] = *value;
+            continue;
+        }
+        YAML::Node list(YAML::NodeType::Sequence);
+        std::stringstream names(*value);
+        for (std::string name; std::getline(names, name, ',');) list.push_back(name);
+        layer[key] = list;
+    }
+    return SceneNode(layer, std::make_shared<const std::string>("command line"), "");
+}
 
 /// The progress line, redrawn in place on a terminal.
 void showProgress(const RenderStats& s, std::optional<double> target) {
@@ -43,19 +85,8 @@ struct RenderResult {
 RenderResult renderScene(const RenderOptions& o) {
     prepareOutputFolder(o.output);
     auto scene = Scene::load(o.scene);
-    RenderSettings settings = scene->settings;
-    if (o.timeLimit) settings.timeLimit = *o.timeLimit;
-    if (o.accuracy) settings.accuracy = *o.accuracy;
-    if (o.iterations) settings.iterations = *o.iterations;
-    if (o.threads) settings.threads = *o.threads;
-    if (o.method) settings.method = *o.method;
-    if (o.groups) settings.groups = *o.groups;
-    if (o.mapSharing) settings.mapSharing = *o.mapSharing;
-    if (o.photonBudget) settings.photonBudget = *o.photonBudget;
-    if (o.integrator) settings.integrator = *o.integrator;
-    if (o.seed) settings.seed = *o.seed;
-    if (o.maxDepth) settings.maxDepth = *o.maxDepth;
-    if (o.effects) settings.effects = RenderSettings::parseEffects(*o.effects);
+    RenderSettings settings = RenderSettings::ofScene(*scene);
+    settings.read(commandLineLayer(o));
 
     if (!o.quiet) std::fprintf(stderr, "%s\n", describeEffects(analyzeEffects(*scene), settings.effects).c_str());
     FilmAccumulator film = makeFilm(*scene, settings);
@@ -126,26 +157,8 @@ int main(int argc, char** argv) {
     for (CLI::App* cmd : {render, cost}) {
         cmd->add_option("scene", r.scene, "Scene file (YAML)")->required();
         cmd->add_option("-o,--output", r.output, "Output EXR path")->required();
-        cmd->add_option("--time-limit", r.timeLimit, "Seconds; stop then whatever the accuracy")
-            ->check(CLI::Range(0.0, 1e9));
-        cmd->add_option("--accuracy", r.accuracy, "Stop once the estimated relative error is at or below this")
-            ->check(CLI::Range(1e-6, 10.0));
-        cmd->add_option("--iterations", r.iterations, "Stop after this many iterations")->check(CLI::PositiveNumber);
-        cmd->add_option("--threads", r.threads, "Threads (0 = every core)")->check(CLI::Range(0, 4096));
-        cmd->add_option("--method", r.method, "Parallelization: sync | async | semisync")
-            ->check(CLI::IsMember({"sync", "async", "semisync"}));
-        cmd->add_option("--groups", r.groups, "semisync: synchronous groups (0 = one per thread)")
-            ->check(CLI::Range(0, 1024));
-        cmd->add_option("--map-sharing", r.mapSharing, "semisync: paper | overlapped (maps stay open through the next backward paths)")
-            ->check(CLI::IsMember({"paper", "overlapped"}));
-        cmd->add_option("--photon-budget", r.photonBudget,
-                           "Most backward photons held at once, all maps together (0 = one per pixel)");
-        cmd->add_option("--integrator", r.integrator, "spbpm (default) | pt (plain path tracer)")
-            ->check(CLI::IsMember({"spbpm", "pt"}));
-        cmd->add_option("--seed", r.seed, "Random seed");
-        cmd->add_option("--max-depth", r.maxDepth, "Longest path, in segments")->check(CLI::Range(1, 65535));
-        cmd->add_option("--effects", r.effects,
-                           "Only these light components, comma-separated: direct, indirect, caustics, volume");
+        for (const SettingOption& option : kSettingOptions)
+            cmd->add_option(option.flag, r.settings[option.key], option.help);
         cmd->add_option("--reference", r.reference,
                            "A reference EXR: the history then records the true error against it too");
         cmd->add_flag("-q,--quiet", r.quiet, "No progress line");

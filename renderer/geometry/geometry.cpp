@@ -3,7 +3,6 @@
 #include <stdexcept>
 #include <string>
 #include <variant>
-#include "materials/material.h"
 
 namespace spbpm {
 namespace {
@@ -52,7 +51,7 @@ Geometry::Geometry(const std::vector<Shape>& shapes) : shapes_(shapes) {
     for (unsigned id = 0; id < shapes.size(); ++id) {
         const Shape& shape = shapes[id];
         RTCGeometry g = makeGeometry(shape);
-        if (shape.material->isNull()) rtcSetGeometryOccludedFilterFunction(g, &passThrough);
+        if (shape.isNullSurface) rtcSetGeometryOccludedFilterFunction(g, &passThrough);
         rtcCommitGeometry(g);
         rtcAttachGeometryByID(scene_, g, id);
         rtcReleaseGeometry(g);
@@ -171,7 +170,7 @@ bool Geometry::intersectSurface(const Ray& ray, uint64_t& rays, SurfaceHit& out)
         ++rays;
         if (!hit) return false;
         travelled += hit->t;
-        if (!hit->shape->material->isNull()) {
+        if (!hit->shape->isNullSurface) {
             out = *hit;
             out.t = travelled;
             return true;

@@ -38,6 +38,9 @@ struct Shape {
     std::string name;  // for messages
     std::variant<TriangleMesh, Sphere> geometry;
     const Material* material = nullptr;
+    /// Its material is `null`: no surface at all, only a medium boundary. Rays,
+    /// shadow rays included, pass through it without a bounce.
+    bool isNullSurface = false;
     Rgb emission;            // radiance leaving the front side (both with twoSided)
     bool twoSided = false;
     const AreaLight* light = nullptr;  // set when emission is non-zero

@@ -4,7 +4,7 @@
 #include "core/registry.h"
 #include "core/transform.h"
 #include "geometry/shape.h"
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 namespace {

@@ -1,10 +1,9 @@
 #include "integrators/render_loop.h"
 #include <tbb/global_control.h>
 #include <algorithm>
-#include "integrators/common/timer.h"
-#include "integrators/integrator.h"
-#include "output/accuracy.h"
-#include "integrators/spbpm/radius_schedule.h"
+#include "core/timer.h"
+#include "film/accuracy.h"
+#include "integrators/registry.h"
 #include "scene/effect_analysis.h"
 
 namespace spbpm {
@@ -45,12 +44,6 @@ int64_t phaseLength(const RenderSettings& settings, const RenderStats& stats, in
 
 }  // namespace
 
-FilmAccumulator makeFilm(const Scene& scene, const RenderSettings& settings) {
-    FilmAccumulator::BiasWeight weight;
-    if (settings.integrator == "spbpm") weight = radiusBiasWeight(settings.alpha);
-    return FilmAccumulator(scene.film.width, scene.film.height, std::move(weight), settings.slice);
-}
-
 RenderStats renderProgressively(const Scene& scene, const RenderSettings& settings, FilmAccumulator& film,
                                 const RenderHooks& hooks, RenderStats resumed) {
     const int threads = settings.resolvedThreads();
@@ -64,8 +57,8 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
     const FloatImage* reference = hooks.reference;
 
     RenderStats stats = std::move(resumed);
-    stats.integrator = settings.integrator;
-    stats.method = settings.method;
+    stats.integrator = std::string(kIntegratorNames.name(settings.integrator));
+    stats.method = std::string(kParallelMethodNames.name(settings.spbpm.method));
     stats.threads = threads;
     stats.layout = integrator->layout();
     stats.effects = {settings.effects, effective.effects, analysis.reason};

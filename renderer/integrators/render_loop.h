@@ -2,8 +2,10 @@
 // time limit, the iteration count or the accuracy target is reached.
 #pragma once
 #include <functional>
-#include "integrators/common/film_accumulator.h"
+#include "film/film_accumulator.h"
 #include "integrators/common/render_stats.h"
+#include "integrators/registry.h"
+#include "integrators/render_settings.h"
 #include "scene/scene.h"
 
 namespace spbpm {
@@ -27,10 +29,6 @@ struct RenderHooks {
     /// With a reference image, every history point also records the true error against it.
     const FloatImage* reference = nullptr;
 };
-
-/// An empty film for the scene, whose error estimate models the bias of
-/// settings.integrator (none for the path tracer).
-FilmAccumulator makeFilm(const Scene& scene, const RenderSettings& settings);
 
 /// Renders scene with settings into film; returns what happened. To resume a
 /// render, pass the film and the stats of a checkpoint: the render goes on from

@@ -1,7 +1,7 @@
 #include "lights/point_lights.h"
 #include <cmath>
 #include "core/warp.h"
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 namespace {

@@ -1,5 +1,5 @@
 #include "materials/conductor.h"
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 

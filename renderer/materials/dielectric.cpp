@@ -1,6 +1,6 @@
 #include "materials/dielectric.h"
 #include "materials/fresnel.h"
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 

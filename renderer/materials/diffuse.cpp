@@ -1,6 +1,6 @@
 #include "materials/diffuse.h"
 #include "core/warp.h"
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 namespace {

@@ -4,7 +4,7 @@
 #include "materials/dielectric.h"
 #include "materials/diffuse.h"
 #include "materials/null_material.h"
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 

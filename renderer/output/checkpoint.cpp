@@ -22,14 +22,13 @@ std::string readWholeFile(const std::string& path) {
 
 std::string estimatorFingerprint(const std::string& sceneFile, int width, int height, const RenderSettings& s) {
     const std::string scene = readWholeFile(sceneFile);
-    char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "scene %016llx film %dx%d integrator %s seed %llu max_depth %d forward_rays_per_pixel %.17g "
-                  "alpha %.17g initial_radius %.17g edge_probes %d effects %s slice %lld/%lld",
-                  (unsigned long long)fnv1a(scene), width, height, s.integrator.c_str(),
-                  (unsigned long long)s.seed, s.maxDepth, s.forwardRaysPerPixel, s.alpha, s.initialRadiusPixels,
-                  s.edgeProbes, s.effects.names().c_str(), (long long)s.slice.task, (long long)s.slice.tasks);
-    return buf;
+    char head[192], tail[128];
+    std::snprintf(head, sizeof head, "scene %016llx film %dx%d integrator %s seed %llu max_depth %d ",
+                  (unsigned long long)fnv1a(scene), width, height, std::string(kIntegratorNames.name(s.integrator)).c_str(),
+                  (unsigned long long)s.seed, s.maxDepth);
+    std::snprintf(tail, sizeof tail, " effects %s slice %lld/%lld", s.effects.names().c_str(), (long long)s.slice.task,
+                  (long long)s.slice.tasks);
+    return head + s.spbpm.estimatorText() + tail;
 }
 
 void writeCheckpoint(const std::string& path, const std::string& fingerprint, const RenderStats& stats,

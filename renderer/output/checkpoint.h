@@ -9,9 +9,9 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include "integrators/common/film_accumulator.h"
+#include "film/film_accumulator.h"
 #include "integrators/common/render_stats.h"
-#include "scene/render_settings.h"
+#include "integrators/render_settings.h"
 
 namespace spbpm {
 

@@ -2,7 +2,7 @@
 #pragma once
 #include <string>
 #include <vector>
-#include "output/image.h"
+#include "core/image.h"
 
 namespace spbpm {
 

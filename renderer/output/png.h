@@ -1,7 +1,7 @@
 // Display-referred PNG output through OpenColorIO.
 #pragma once
 #include <string>
-#include "output/image.h"
+#include "core/image.h"
 
 namespace spbpm {
 

@@ -4,7 +4,7 @@
 // display image through the OpenColorIO config) and OUT.json (what the render did).
 #pragma once
 #include <string>
-#include "integrators/common/film_accumulator.h"
+#include "film/film_accumulator.h"
 #include "integrators/common/render_stats.h"
 
 namespace spbpm {

@@ -12,14 +12,14 @@ namespace {
 nlohmann::json effectList(Effects e) {
     nlohmann::json list = nlohmann::json::array();
     for (int c = 0; c < kLightComponents; ++c)
-        if (e.has(LightComponent(c))) list.push_back(kLightComponentNames[size_t(c)]);
+        if (e.has(LightComponent(c))) list.push_back(std::string(toString(LightComponent(c))));
     return list;
 }
 
 Effects effectsFrom(const nlohmann::json& list) {
     Effects e = Effects::none();
     for (const nlohmann::json& name : list) {
-        auto c = lightComponentNamed(name.get<std::string>());
+        auto c = kLightComponentNames.find(name.get<std::string>());
         if (!c) throw std::runtime_error("unknown effect " + name.dump());
         e.add(*c);
     }
@@ -28,14 +28,20 @@ Effects effectsFrom(const nlohmann::json& list) {
 
 nlohmann::json effectsJson(const EffectsRecord& e) {
     nlohmann::json reasons = nlohmann::json::object();
-    for (int c = 0; c < kLightComponents; ++c) reasons[kLightComponentNames[size_t(c)]] = e.reasons[size_t(c)];
+    for (int c = 0; c < kLightComponents; ++c) reasons[std::string(toString(LightComponent(c)))] = e.reasons[size_t(c)];
     return {{"requested", effectList(e.requested)}, {"active", effectList(e.active)}, {"reasons", reasons}};
 }
 
 EffectsRecord effectsRecordFrom(const nlohmann::json& j) {
     EffectsRecord e{effectsFrom(j.at("requested")), effectsFrom(j.at("active")), {}};
-    for (int c = 0; c < kLightComponents; ++c) e.reasons[size_t(c)] = j.at("reasons").at(kLightComponentNames[size_t(c)]);
+    for (int c = 0; c < kLightComponents; ++c) e.reasons[size_t(c)] = j.at("reasons").at(std::string(toString(LightComponent(c))));
     return e;
+}
+
+/// "paper" or "overlapped", or "none" where every group's maps are its own
+/// (read back by kMapSharingOrderNames.find, which finds no "none").
+std::string mapSharingName(const ParallelLayout& layout) {
+    return layout.mapSharing ? std::string(kMapSharingOrderNames.name(*layout.mapSharing)) : "none";
 }
 
 }  // namespace
@@ -53,7 +59,8 @@ RenderStats statsFromJson(const std::string& text) {
         s.stopReason = j.at("stop_reason");
         s.effects = effectsRecordFrom(j.at("effects"));
         const nlohmann::json &p = j.at("parallel"), &rays = j.at("rays"), &t = j.at("time_split");
-        s.layout = {p.at("groups"), p.at("threads_per_group"), p.at("photon_budget"), p.at("map_sharing")};
+        s.layout = {p.at("groups"), p.at("threads_per_group"), p.at("photon_budget"),
+                    kMapSharingOrderNames.find(p.at("map_sharing").get<std::string>())};
         RayCounts& c = s.counts;
         c.forwardRays = j.at("forward_rays");
         c.backwardPaths = j.at("backward_paths");
@@ -94,7 +101,7 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"integrator", s.integrator},
         {"method", s.method},
         {"threads", s.threads},
-        {"parallel", {{"groups", s.layout.groups}, {"map_sharing", s.layout.mapSharing}, {"threads_per_group", s.layout.threadsPerGroup},
+        {"parallel", {{"groups", s.layout.groups}, {"map_sharing", mapSharingName(s.layout)}, {"threads_per_group", s.layout.threadsPerGroup},
                       {"photon_budget", s.layout.photonBudget}, {"shared_processings", c.sharedProcessings},
                       {"close_wait_rays", c.closeWaitRays}, {"help_rays", c.helpRays}}},
         {"seconds", s.seconds},

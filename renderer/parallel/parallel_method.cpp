@@ -4,13 +4,6 @@
 
 namespace spbpm {
 
-ParallelMethod parseParallelMethod(const std::string& name) {
-    if (name == "sync") return ParallelMethod::Sync;
-    if (name == "async") return ParallelMethod::Async;
-    if (name == "semisync") return ParallelMethod::SemiSync;
-    throw std::invalid_argument("unknown parallelization method '" + name + "' (sync, async or semisync)");
-}
-
 ParallelLayout arrangeThreads(ParallelMethod method, int threads, int groups, uint64_t photonBudget,
                               uint64_t pixelCount) {
     ParallelLayout layout;

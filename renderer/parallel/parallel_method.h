@@ -8,14 +8,30 @@
 //             with the budget share of its mask, sharing their maps (map_sharing.h).
 #pragma once
 #include <cstdint>
-#include <string>
-#include "integrators/common/render_stats.h"
+#include <optional>
+#include "core/enum_names.h"
 
 namespace spbpm {
 
 enum class ParallelMethod { Sync, Async, SemiSync };
+inline constexpr EnumNames<ParallelMethod, 3> kParallelMethodNames{
+    {{{ParallelMethod::Sync, "sync"}, {ParallelMethod::Async, "async"}, {ParallelMethod::SemiSync, "semisync"}}}};
 
-ParallelMethod parseParallelMethod(const std::string& name);  // sync | async | semisync
+/// The order in which semisync groups open and close their maps
+/// (map_sharing.h): the paper's (open, quota, close, then the next backward
+/// paths), or overlapped (a group's maps stay open through its next backward paths).
+enum class MapSharingOrder { Paper, Overlapped };
+inline constexpr EnumNames<MapSharingOrder, 2> kMapSharingOrderNames{
+    {{{MapSharingOrder::Paper, "paper"}, {MapSharingOrder::Overlapped, "overlapped"}}}};
+
+/// How the threads were arranged: K synchronous groups of M threads each (the
+/// first groups get one more where the threads do not divide), and the most
+/// backward photons held at once, all maps together.
+struct ParallelLayout {
+    int groups = 1, threadsPerGroup = 1;
+    uint64_t photonBudget = 0;
+    std::optional<MapSharingOrder> mapSharing;  // none: every group's maps are its own
+};
 
 /// The groups, their threads and the photon budget for a method on T threads:
 /// `groups` is semisync's K (0: one group per thread), `photonBudget` the most

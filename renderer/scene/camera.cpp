@@ -1,6 +1,6 @@
 #include "scene/camera.h"
 #include <cmath>
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 

@@ -1,10 +1,10 @@
-// Which components of light (integrators/common/light_component.h) a scene can
+// Which components of light (scene/light_component.h) a scene can
 // produce at all, read from its lights, materials and media when it is loaded:
 // a render computes only those, of the ones asked for, and says why.
 #pragma once
 #include <array>
 #include <string>
-#include "integrators/common/light_component.h"
+#include "scene/light_component.h"
 
 namespace spbpm {
 

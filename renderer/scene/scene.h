@@ -1,6 +1,7 @@
 // Everything a render needs, built from a scene file: camera and film, the
-// materials, shapes and their Embree geometry, the lights and their sampler, and
-// the render settings.
+// materials, shapes and their Embree geometry, the lights and their sampler,
+// the media, and the file's `render:` block as it was written (the integrators
+// read their settings from it: integrators/render_settings.h).
 #pragma once
 #include <memory>
 #include <string>
@@ -13,7 +14,6 @@
 #include "materials/material.h"
 #include "media/medium.h"
 #include "scene/camera.h"
-#include "scene/render_settings.h"
 
 namespace spbpm {
 
@@ -33,7 +33,7 @@ public:
 
     Film film;
     Camera camera;
-    RenderSettings settings;
+    std::shared_ptr<const SceneNode> renderBlock;  // the `render:` mapping; null when the file has none
     std::vector<std::unique_ptr<Material>> materials;
     std::vector<Shape> shapes;
     std::vector<std::unique_ptr<Light>> lights;  // area lights included

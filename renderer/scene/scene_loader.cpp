@@ -3,7 +3,7 @@
 #include <map>
 #include "materials/diffuse.h"
 #include "scene/scene.h"
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 
 namespace spbpm {
 namespace {
@@ -79,8 +79,9 @@ Shape readShape(const SceneNode& node, const MaterialTable& materials, const Med
         if (it == materials.end()) node.failAt("material", "no material is named '" + name + "'");
         shape.material = it->second;
     }
+    shape.isNullSurface = shape.material->isNull();
     shape.emission = node.getRgbIn("emission", Rgb(0), 0, INFINITY);
-    if (shape.isEmitter() && shape.material->isNull())
+    if (shape.isEmitter() && shape.isNullSurface)
         node.failAt("emission", "a shape with the null material has no surface to emit from");
     shape.twoSided = node.getBool("two_sided", false);
     readMediumSides(node, media, shape);
@@ -106,7 +107,10 @@ std::unique_ptr<Scene> Scene::build(const SceneNode& root) {
     SceneNode camera = root.child("camera");
     if (camera.has("medium")) scene->cameraMedium = mediumNamed(camera, "medium", media);
     scene->camera = Camera::create(camera, scene->film.width, scene->film.height);
-    if (auto render = root.optionalChild("render")) scene->settings.read(*render);
+    if (auto render = root.optionalChild("render")) {
+        if (!render->isMap()) render->fail("expected a mapping of render settings");
+        scene->renderBlock = std::make_shared<const SceneNode>(*render);
+    }
 
     MaterialTable materials;
     if (auto section = root.optionalChild("materials")) materials = readMaterials(*section, scene->materials);

@@ -21,7 +21,7 @@ std::optional<SurfaceHit> traceTransmittance(const Scene& scene, const Ray& star
         if (medium) T *= medium->transmittance(ray.o, ray.d / scale, (hit ? hit->t : ray.tMax) * scale, rng);
         if (!hit) return std::nullopt;
         travelled += hit->t * scale / scale0;
-        if (!hit->shape->material->isNull()) {
+        if (!hit->shape->isNullSurface) {
             hit->t = travelled;
             return hit;
         }

@@ -70,7 +70,7 @@ template <typename OnPiece>
         if (!closest) return s;
         travelled += closest->t;
         // The hit's geometry only now that the ray has reached it.
-        if (!closest->shape->material->isNull()) {
+        if (!closest->shape->isNullSurface) {
             s.kind = Scattering::Kind::Surface;
             scene.geometry->surfaceHit(ray, *closest, s.hit);
             s.hit.t = s.distance = travelled;

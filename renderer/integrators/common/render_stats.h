@@ -5,7 +5,8 @@
 #include <cstdint>
 #include <string>
 #include <vector>
-#include "integrators/common/light_component.h"
+#include "parallel/parallel_method.h"
+#include "scene/light_component.h"
 
 namespace spbpm {
 
@@ -64,15 +65,6 @@ struct TimeSplit {
         return {backward * s, mapBuild * s, forward * s, deposits * s, volumeDeposits * s, imageForming * s, waiting * s};
     }
     double busy() const { return backward + mapBuild + forward + deposits + volumeDeposits + imageForming; }
-};
-
-/// How the threads were arranged: K synchronous groups of M threads each (the
-/// first groups get one more where the threads do not divide), and the most
-/// backward photons held at once, all maps together.
-struct ParallelLayout {
-    int groups = 1, threadsPerGroup = 1;
-    uint64_t photonBudget = 0;
-    std::string mapSharing = "none";  // none (maps private) | paper | overlapped
 };
 
 /// One point of the convergence history, recorded about every second.

@@ -4,7 +4,7 @@
 #include <tbb/parallel_for.h>
 #include "integrators/common/direct_light.h"
 #include "integrators/common/media_tracing.h"
-#include "integrators/common/timer.h"
+#include "core/timer.h"
 
 namespace spbpm {
 
@@ -43,7 +43,7 @@ struct PathVertices {
 }  // namespace
 
 ComponentRgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
-    const Effects effects = settings_.effects;
+    const Effects effects = trace_.effects;
     ComponentRgb L;
     Rgb beta(1);
     PathVertices path;
@@ -55,7 +55,7 @@ ComponentRgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
     Vec3 from = ray.o;
     const Medium* medium = scene_.cameraMedium;
     // max_depth counts path segments, as Mitsuba's does: 1 shows only emitters.
-    for (int segments = 1; segments <= settings_.maxDepth; ++segments) {
+    for (int segments = 1; segments <= trace_.maxDepth; ++segments) {
         // Delta tracking: reaching a surface (or escaping) through a medium happens
         // with the probability of the transmittance, so no T factor appears here.
         Scattering event = nextScattering(scene_, ray, medium, rng, beta, counts.backwardRays);
@@ -68,7 +68,7 @@ ComponentRgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
             if (!hit) break;
             vertex = ScatteringVertex::onSurface(*hit, medium);
         }
-        if (segments == settings_.maxDepth || beta.isBlack()) break;
+        if (segments == trace_.maxDepth || beta.isBlack()) break;
         Vec3 wo = -ray.d;
         bool diffuse = !vertex.hit || !vertex.hit->shape->material->isSpecular();
         if (diffuse && effects.has(path.ofDirectLight(!vertex.hit)))
@@ -107,7 +107,7 @@ void PathTracer::iterate(int64_t index, FilmAccumulator& film, RayCounts& counts
     tbb::parallel_for(tbb::blocked_range<int>(0, scene_.film.pixelCount(), 256), [&](const tbb::blocked_range<int>& r) {
         RayCounts& c = local.local();
         for (int p = r.begin(); p != r.end(); ++p) {
-            Rng rng = rngFor(settings_.seed, index, uint64_t(p));
+            Rng rng = rngFor(trace_.seed, index, uint64_t(p));
             float x = float(p % width) + rng.uniform(), y = float(p / width) + rng.uniform();
             ComponentRgb L = radiance(scene_.camera.generateRay(x, y), rng, c);
             ++c.backwardPaths;

@@ -4,26 +4,26 @@
 // It classifies each path by its vertices as SPBPM does (light_component.h), so
 // that each component of one can be checked against the other's.
 #pragma once
-#include "integrators/integrator.h"
+#include "integrators/common/integrator.h"
+#include "integrators/common/trace_settings.h"
 
 namespace spbpm {
 
 class PathTracer final : public Integrator {
 public:
-    PathTracer(const Scene& scene, const RenderSettings& settings, int threads)
-        : scene_(scene), settings_(settings), threads_(threads) {}
+    PathTracer(const Scene& scene, const TraceSettings& trace, int threads) : scene_(scene), trace_(trace), threads_(threads) {}
     /// One sample per pixel and iteration, every thread on the pixels of one iteration.
     void render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
-    ParallelLayout layout() const override { return {1, threads_, 0}; }
+    ParallelLayout layout() const override { return {1, threads_, 0, std::nullopt}; }
     /// The radiance arriving along one camera ray, split by light component
-    /// (only those in settings.effects).
+    /// (only those in trace.effects).
     ComponentRgb radiance(Ray ray, Rng& rng, RayCounts& counts) const;
 
 private:
     void iterate(int64_t index, FilmAccumulator& film, RayCounts& counts) const;
 
     const Scene& scene_;
-    const RenderSettings& settings_;
+    const TraceSettings& trace_;
     const int threads_;
 };
 

@@ -3,14 +3,14 @@
 #include <tbb/parallel_for.h>
 #include "integrators/common/direct_light.h"
 #include "integrators/common/media_tracing.h"
-#include "integrators/integrator.h"
+#include "integrators/common/integrator.h"
 #include "integrators/spbpm/kernel_area.h"
 
 namespace spbpm {
 
 ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const {
     const int width = scene_.film.width;
-    const Effects effects = settings_.effects;
+    const Effects effects = trace_.effects;
     const bool direct = effects.has(LightComponent::Direct), volume = effects.has(LightComponent::Volume);
     Ray ray = scene_.camera.generateRay(float(pixel % width) + rng.uniform(), float(pixel / width) + rng.uniform());
     const Medium* medium = scene_.cameraMedium;
@@ -18,18 +18,18 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
     Rgb beta(1);
     double pathLength = 0;  // for the pixel footprint at the backward photon
     auto radius2 = [&] {
-        float footprint = float(pathLength) * scene_.camera.pixelAngle() * float(settings_.initialRadiusPixels);
+        float footprint = float(pathLength) * scene_.camera.pixelAngle() * float(spbpm_.initialRadiusPixels);
         return footprint * footprint * radius2Factor;
     };
     end.kind = PathEnd::Kind::None;
-    for (int segments = 1; segments <= settings_.maxDepth; ++segments) {
+    for (int segments = 1; segments <= trace_.maxDepth; ++segments) {
         Scattering event = nextScattering(scene_, ray, medium, rng, beta, counts.backwardRays);
         pathLength += double(event.distance);
         Vec3 wo = -ray.d;
         if (event.kind == Scattering::Kind::Medium) {
             // A real collision: direct in-scattered light, and a volume backward
             // photon; all of it volume light.
-            if (segments == settings_.maxDepth || !volume) break;
+            if (segments == trace_.maxDepth || !volume) break;
             L[LightComponent::Volume] += beta * directLight(scene_, ScatteringVertex::inMedium(event.p, medium), wo, rng, counts.backwardRays);
             end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), radius2(), 0, uint16_t(segments)};
             end.kind = end.volume.radius2 > 0 ? PathEnd::Kind::Volume : PathEnd::Kind::None;
@@ -39,7 +39,7 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
         // Everything before the first non-specular vertex is a specular chain from
         // the camera: emission seen on it takes full weight.
         if (direct) L[LightComponent::Direct] += beta * emissionSeen(scene_, ray.o, ray.d, hit, 0, true);
-        if (!hit || segments == settings_.maxDepth) break;
+        if (!hit || segments == trace_.maxDepth) break;
         const Material& material = *hit->shape->material;
         if (!material.isSpecular()) {
             if (direct)
@@ -53,7 +53,7 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
             photon.f = material.eval(*hit, wo, wo);  // Kind::Diffuse is Lambertian: any wi of the hemisphere
             photon.radius2 = radius2();
             photon.segments = uint16_t(segments);  // max_depth is at most 65535
-            photon.kernelArea = kernelArea(*scene_.geometry, photon, settings_.edgeProbes, rng, counts.backwardRays);
+            photon.kernelArea = kernelArea(*scene_.geometry, photon, spbpm_.edgeProbes, rng, counts.backwardRays);
             end.kind = photon.radius2 > 0 ? PathEnd::Kind::Surface : PathEnd::Kind::None;
             break;
         }
@@ -83,7 +83,7 @@ BackwardPass::Result BackwardPass::trace(std::span<const uint32_t> pixels, int64
         RayCounts& c = f.counts;
         PathEnd end;
         for (size_t i = r.begin(); i != r.end(); ++i) {
-            Rng rng = rngFor(settings_.seed, index, pixels[i]);
+            Rng rng = rngFor(trace_.seed, index, pixels[i]);
             ComponentRgb L = tracePath(pixels[i], rng, float(radius2Factor), end, c);
             if (!L.total().isFinite()) {
                 ++c.rejectedSamples;

@@ -3,16 +3,18 @@
 // non-specular vertex: a diffuse surface, or a real collision in a medium. It adds
 // the emission seen on the way and the direct light there (MIS of light and BSDF
 // or phase sampling), and leaves a surface or a volume backward photon there.
-// Only the effects asked for are computed (settings.effects): no direct light
+// Only the effects asked for are computed (trace.effects): no direct light
 // without `direct`, no photon when no forward ray is wanted, and a path that
 // collides in a medium without `volume` ends there with nothing.
 #pragma once
 #include <span>
 #include <vector>
 #include "core/random.h"
-#include "integrators/common/light_component.h"
+#include "scene/light_component.h"
 #include "integrators/common/render_stats.h"
+#include "integrators/common/trace_settings.h"
 #include "integrators/spbpm/backward_photon.h"
+#include "integrators/spbpm/spbpm_settings.h"
 #include "integrators/spbpm/volume_photon.h"
 #include "scene/scene.h"
 
@@ -20,7 +22,8 @@ namespace spbpm {
 
 class BackwardPass {
 public:
-    BackwardPass(const Scene& scene, const RenderSettings& settings) : scene_(scene), settings_(settings) {}
+    BackwardPass(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm)
+        : scene_(scene), trace_(trace), spbpm_(spbpm) {}
 
     struct Result {
         std::vector<ComponentRgb> direct;      // per traced pixel: Le_seen + Ld, in `pixels` order
@@ -44,7 +47,8 @@ private:
     ComponentRgb tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const;
 
     const Scene& scene_;
-    const RenderSettings& settings_;
+    const TraceSettings& trace_;
+    const SpbpmSettings& spbpm_;
 };
 
 }  // namespace spbpm

@@ -4,11 +4,12 @@
 // backward photon maps: at every non-specular surface hit to the surface map, and
 // along every stretch inside a medium to the volume map. The first segment from
 // the light is direct light, which the backward paths already have. Each
-// deposit carries its light component; only those in settings.effects are made,
+// deposit carries its light component; only those in trace.effects are made,
 // and a path stops once none of what it could still deposit is wanted.
 #pragma once
 #include <functional>
 #include "integrators/common/render_stats.h"
+#include "integrators/common/trace_settings.h"
 #include "integrators/spbpm/photon_map.h"
 #include "integrators/spbpm/volume_photon_map.h"
 #include "scene/scene.h"
@@ -17,7 +18,7 @@ namespace spbpm {
 
 class ForwardPass {
 public:
-    ForwardPass(const Scene& scene, const RenderSettings& settings) : scene_(scene), settings_(settings) {}
+    ForwardPass(const Scene& scene, const TraceSettings& trace) : scene_(scene), trace_(trace) {}
 
     /// Traces forward ray `rayIndex` of group `group` in iteration `index`, calling
     /// deposit for each of its depositing surface hits and depositBeam for each
@@ -28,7 +29,7 @@ public:
 
 private:
     const Scene& scene_;
-    const RenderSettings& settings_;
+    const TraceSettings& trace_;
 };
 
 }  // namespace spbpm

@@ -1,7 +1,7 @@
 // ForwardPass::trace, inline so that the deposit call compiles into the loop.
 #pragma once
 #include "integrators/common/media_tracing.h"
-#include "integrators/integrator.h"
+#include "integrators/common/integrator.h"
 
 namespace spbpm {
 
@@ -15,7 +15,7 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
                         DepositBeam&& depositBeam) const {
     ++counts.forwardRays;
     if (scene_.lightSampler.empty()) return;
-    Rng rng = rngFor(settings_.seed, index, kForwardStreamBase + (uint64_t(group) << kForwardStreamGroupShift) + rayIndex);
+    Rng rng = rngFor(trace_.seed, index, kForwardStreamBase + (uint64_t(group) << kForwardStreamGroupShift) + rayIndex);
     float uLight = rng.uniform();
     auto [light, pick] = scene_.lightSampler.sample(uLight);
     auto e = light->sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, uLight);
@@ -23,13 +23,13 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
     Rgb flux = e->flux / pick;  // Phi_0 = Le |cos| / (P(light) p(y_0) p(w_0))
     Ray ray{e->o, e->d};
     const Medium* medium = light->medium;
-    const Effects effects = settings_.effects;
+    const Effects effects = trace_.effects;
     const bool volume = effects.has(LightComponent::Volume);
     int scatterings = 0;
     // What the path has met since the light: they decide the component of its
     // deposits (light_component.h), and end it once no deposit can be wanted.
     bool scatteredInMedium = false, nonSpecularBounce = false;
-    for (int segments = 1; segments < settings_.maxDepth; ++segments) {
+    for (int segments = 1; segments < trace_.maxDepth; ++segments) {
         const Rgb before = flux;
         // The pieces of this segment inside media go to the volume photons once the
         // ray has scattered: the first segment from the light is direct light.

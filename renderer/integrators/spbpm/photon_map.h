@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 #include "core/rgb.h"
-#include "integrators/common/light_component.h"
+#include "scene/light_component.h"
 #include "integrators/common/render_stats.h"
 #include "integrators/spbpm/backward_photon.h"
 

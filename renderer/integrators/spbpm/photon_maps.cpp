@@ -1,6 +1,6 @@
 #include "integrators/spbpm/photon_maps.h"
 #include "geometry/geometry.h"
-#include "integrators/common/timer.h"
+#include "core/timer.h"
 
 namespace spbpm {
 

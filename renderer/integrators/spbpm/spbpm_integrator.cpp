@@ -3,9 +3,8 @@
 #include <exception>
 #include <numeric>
 #include <thread>
-#include "integrators/common/timer.h"
-#include "integrators/path/path_tracer.h"
-#include "integrators/render_loop.h"
+#include "core/timer.h"
+#include "integrators/spbpm/radius_schedule.h"
 #include "parallel/pixel_masks.h"
 
 namespace spbpm {
@@ -22,26 +21,28 @@ std::vector<uint32_t> everyPixel(const Film& film) {
 
 }  // namespace
 
-SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const RenderSettings& settings, int threads)
-    : scene_(scene), settings_(settings), method_(parseParallelMethod(settings.method)), threads_(threads),
-      layout_(arrangeThreads(method_, threads, settings.groups, settings.photonBudget, uint64_t(scene.film.pixelCount()))) {
+FilmAccumulator::BiasWeight SpbpmIntegrator::biasWeight(const SpbpmSettings& spbpm) { return radiusBiasWeight(spbpm.alpha); }
+
+SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int threads)
+    : scene_(scene), trace_(trace), spbpm_(spbpm), method_(spbpm.method), threads_(threads),
+      layout_(arrangeThreads(method_, threads, spbpm.groups, spbpm.photonBudget, uint64_t(scene.film.pixelCount()))) {
     const int K = layout_.groups;
     const bool sharing = method_ == ParallelMethod::SemiSync && K > 1;  // one group alone has nobody to share with
-    const int mapSets = sharing && settings.mapSharing == "overlapped" ? 2 : 1;
+    const int mapSets = sharing && spbpm.mapSharing == MapSharingOrder::Overlapped ? 2 : 1;
     for (int g = 0; g < K; ++g)
-        groups_.push_back(std::make_unique<SynchronousGroup>(scene, settings, g, threadsOfGroup(g, threads, K), mapSets));
+        groups_.push_back(std::make_unique<SynchronousGroup>(scene, trace, spbpm, g, threadsOfGroup(g, threads, K), mapSets));
     switch (method_) {
         case ParallelMethod::Sync: groups_[0]->assign(everyPixel(scene.film), layout_.photonBudget); break;
         case ParallelMethod::Async:
             // Every thread renders the whole image with private memory: its own
             // film, and maps of a T-th of the budget.
             for (auto& group : groups_) group->assign(everyPixel(scene.film), std::max<uint64_t>(1, layout_.photonBudget / K));
-            privateFilms_.assign(size_t(K), makeFilm(scene, settings));
+            privateFilms_.assign(size_t(K), FilmAccumulator(scene.film.width, scene.film.height, biasWeight(spbpm), trace.slice));
             break;
         case ParallelMethod::SemiSync:
             if (!sharing) break;
             sharing_.emplace(K, mapSets);
-            layout_.mapSharing = settings.mapSharing;
+            layout_.mapSharing = spbpm.mapSharing;
             for (auto& group : groups_)  // slot order: set m of group g is slot g * mapSets + m
                 for (int m = 0; m < mapSets; ++m) maps_.push_back(&group->maps(m));
             for (auto& group : groups_) group->share(*sharing_, maps_);
@@ -52,7 +53,7 @@ SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const RenderSettings& setti
 /// New masks for every group at every synchronization, each with the share of
 /// the photon budget its pixels need.
 void SpbpmIntegrator::assignMasks(int64_t phase) {
-    Rng rng = rngFor(settings_.seed, phase, kMaskStream);
+    Rng rng = rngFor(trace_.seed, phase, kMaskStream);
     auto masks = makePixelMasks(scene_.film.width, scene_.film.height, layout_.groups, rng);
     const double share = double(layout_.photonBudget) / double(scene_.film.pixelCount());
     for (size_t g = 0; g < masks.size(); ++g) {
@@ -120,11 +121,6 @@ void SpbpmIntegrator::runGroups(Body&& body, RayCounts& counts, TimeSplit& time)
         t.waiting = std::max(0.0, seconds - t.busy());
         time += t.scaled(share);
     }
-}
-
-std::unique_ptr<Integrator> makeIntegrator(const Scene& scene, const RenderSettings& settings, int threads) {
-    if (settings.integrator == "pt") return std::make_unique<PathTracer>(scene, settings, threads);
-    return std::make_unique<SpbpmIntegrator>(scene, settings, threads);
 }
 
 }  // namespace spbpm

@@ -7,7 +7,8 @@
 #include <memory>
 #include <optional>
 #include <vector>
-#include "integrators/integrator.h"
+#include "integrators/common/integrator.h"
+#include "integrators/spbpm/spbpm_settings.h"
 #include "integrators/spbpm/synchronous_group.h"
 #include "parallel/map_sharing.h"
 #include "parallel/parallel_method.h"
@@ -16,7 +17,10 @@ namespace spbpm {
 
 class SpbpmIntegrator final : public Integrator {
 public:
-    SpbpmIntegrator(const Scene& scene, const RenderSettings& settings, int threads);
+    SpbpmIntegrator(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int threads);
+    /// w_i of the film's bias model for iteration i: r_i / r_1, the radius's
+    /// shrinking (radius_schedule.h).
+    static FilmAccumulator::BiasWeight biasWeight(const SpbpmSettings& spbpm);
     void render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
     int iterationsPerRound() const override { return method_ == ParallelMethod::Async ? layout_.groups : 1; }
     ParallelLayout layout() const override { return layout_; }
@@ -29,7 +33,8 @@ private:
     void runGroups(Body&& body, RayCounts& counts, TimeSplit& time);
 
     const Scene& scene_;
-    const RenderSettings& settings_;
+    const TraceSettings& trace_;
+    const SpbpmSettings& spbpm_;
     const ParallelMethod method_;
     const int threads_;
     ParallelLayout layout_;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <thread>
 #include "core/warp.h"
-#include "integrators/common/timer.h"
+#include "core/timer.h"
 #include "integrators/spbpm/radius_schedule.h"
 
 namespace spbpm {
@@ -15,9 +15,10 @@ constexpr uint64_t kCloseBlock = 256;     // forward rays per thread between two
 
 }  // namespace
 
-SynchronousGroup::SynchronousGroup(const Scene& scene, const RenderSettings& settings, int id, int threads, int mapSets)
-    : settings_(settings), id_(id), threads_(threads), arena_(threads, 1), backward_(scene, settings),
-      forward_(scene, settings) {
+SynchronousGroup::SynchronousGroup(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int id,
+                                   int threads, int mapSets)
+    : trace_(trace), spbpm_(spbpm), id_(id), threads_(threads), arena_(threads, 1), backward_(scene, trace, spbpm),
+      forward_(scene, trace) {
     for (int m = 0; m < mapSets; ++m) maps_.push_back(std::make_unique<PhotonMaps>(scene));
 }
 
@@ -51,7 +52,7 @@ void SynchronousGroup::iterateChunk(int64_t index, std::span<const uint32_t> pix
 
     // 1. Backward paths: direct light, and the backward photons.
     BackwardPass::Result backward =
-        backward_.trace(pixels, index, radiusSquaredFactor(index + 1, settings_.alpha), counts_);
+        backward_.trace(pixels, index, radiusSquaredFactor(index + 1, spbpm_.alpha), counts_);
     time_.backward += timer.seconds();
     timer.reset();
 
@@ -67,8 +68,8 @@ void SynchronousGroup::iterateChunk(int64_t index, std::span<const uint32_t> pix
     if (open_) sharing_->retire(slot(open_->buffer));
     if (sharing_) sharing_->open(slot(buffer));
     // (None when no effect asked for is carried by forward rays.)
-    const auto quota = settings_.effects.needsForwardRays()
-                           ? uint64_t(std::ceil(settings_.forwardRaysPerPixel * double(pixels.size())))
+    const auto quota = trace_.effects.needsForwardRays()
+                           ? uint64_t(std::ceil(spbpm_.forwardRaysPerPixel * double(pixels.size())))
                            : 0;
     traceQuota(index, nextForwardRay, quota, buffer);
     nextForwardRay += quota;
@@ -98,7 +99,7 @@ void SynchronousGroup::finishPhase(FilmAccumulator& film) {
 /// paper's order a helper could hold the maps of an owner waiting to close
 /// again and again; there a group stops using other maps after its quota.)
 void SynchronousGroup::helpOthers(const std::atomic<int>& working) {
-    if (!overlapped_ || !settings_.effects.needsForwardRays()) return;
+    if (!overlapped_ || !trace_.effects.needsForwardRays()) return;
     arena_.execute([&] {
         forwardStep([&] {
             while (working.load(std::memory_order_acquire) > 0) {
@@ -131,7 +132,7 @@ uint64_t SynchronousGroup::closeAndFormImage(OpenChunk& chunk, int64_t index, ui
 /// other group's maps open when the block starts: decided before the block is
 /// traced, so which maps see a ray never depends on what the ray does.
 void SynchronousGroup::traceQuota(int64_t index, uint64_t first, uint64_t quota, int buffer) {
-    const int maxDepth = settings_.maxDepth;
+    const int maxDepth = trace_.maxDepth;
     PhotonMaps& own = *maps_[size_t(buffer)];
     forwardStep([&] {
         tbb::parallel_for(tbb::blocked_range<uint64_t>(first, first + quota, kForwardBlock),
@@ -150,7 +151,7 @@ void SynchronousGroup::traceQuota(int64_t index, uint64_t first, uint64_t quota,
 /// so that nobody waits on anybody. Returns the first forward-ray index unused.
 uint64_t SynchronousGroup::closeMaps(int64_t index, uint64_t next, int buffer) {
     if (!sharing_) return next;
-    const int maxDepth = settings_.maxDepth;
+    const int maxDepth = trace_.maxDepth;
     PhotonMaps& own = *maps_[size_t(buffer)];
     forwardStep([&] {
         while (!sharing_->tryClose(slot(buffer))) {
@@ -171,7 +172,7 @@ uint64_t SynchronousGroup::closeMaps(int64_t index, uint64_t next, int buffer) {
 /// Processes the worker's batch against the other groups' maps it holds, then
 /// releases them.
 void SynchronousGroup::processHeldAndRelease(ForwardWorker& w) {
-    for (int s : w.held) allMaps_[size_t(s)]->process(w.batch, settings_.maxDepth, w.counts, w.deposits);
+    for (int s : w.held) allMaps_[size_t(s)]->process(w.batch, trace_.maxDepth, w.counts, w.deposits);
     w.counts.sharedProcessings += w.held.size() * w.batch.rays;
     sharing_->releaseAll(w.held);
 }

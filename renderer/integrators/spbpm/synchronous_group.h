@@ -30,7 +30,7 @@
 #include <optional>
 #include <span>
 #include <vector>
-#include "integrators/common/film_accumulator.h"
+#include "film/film_accumulator.h"
 #include "integrators/spbpm/forward_pass.h"
 #include "integrators/spbpm/photon_maps.h"
 #include "parallel/map_sharing.h"
@@ -40,7 +40,8 @@ namespace spbpm {
 class SynchronousGroup {
 public:
     /// mapSets: 1, or 2 for overlapped sharing.
-    SynchronousGroup(const Scene& scene, const RenderSettings& settings, int id, int threads, int mapSets);
+    SynchronousGroup(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int id, int threads,
+                     int mapSets);
 
     PhotonMaps& maps(int set) { return *maps_[size_t(set)]; }
     /// Makes the group share maps through `sharing` (overlapped with two sets of
@@ -95,7 +96,8 @@ private:
     void formImage(OpenChunk& chunk, FilmAccumulator& film);
     int slot(int buffer) const { return sharing_->slot(id_, buffer); }
 
-    const RenderSettings& settings_;
+    const TraceSettings& trace_;
+    const SpbpmSettings& spbpm_;
     const int id_, threads_;
     tbb::task_arena arena_;
     BackwardPass backward_;

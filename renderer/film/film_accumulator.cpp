@@ -1,11 +1,11 @@
-#include "integrators/common/film_accumulator.h"
+#include "film/film_accumulator.h"
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
-#include "output/accuracy.h"
+#include "film/accuracy.h"
 
 namespace spbpm {
 

@@ -2,7 +2,7 @@
 //     sqrt( (1/P) sum_p (Yhat_p - Y_p)^2 / (Y_p^2 + eps^2) ),  eps = 0.01 mean_p(Y_p),
 // with Y the exact (reference) image and Yhat the estimate.
 #pragma once
-#include "output/image.h"
+#include "core/image.h"
 
 namespace spbpm {
 

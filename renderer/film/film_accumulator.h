@@ -20,9 +20,9 @@
 #include <iosfwd>
 #include <vector>
 #include "core/rgb.h"
-#include "integrators/common/iteration_slice.h"
-#include "integrators/common/light_component.h"
-#include "output/image.h"
+#include "scene/iteration_slice.h"
+#include "scene/light_component.h"
+#include "core/image.h"
 
 namespace spbpm {
 

@@ -1,4 +1,4 @@
-#include "scene/scene_node.h"
+#include "core/scene_node.h"
 #include <algorithm>
 #include <cmath>
 #include <filesystem>

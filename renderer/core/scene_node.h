@@ -9,10 +9,11 @@
 #include <set>
 #include <string>
 #include <vector>
+#include "core/enum_names.h"
 #include "core/rgb.h"
 #include "core/transform.h"
 #include "core/vector.h"
-#include "scene/scene_error.h"
+#include "core/scene_error.h"
 
 namespace spbpm {
 
@@ -70,6 +71,15 @@ public:
     /// A colour whose components must lie in [lo, hi].
     Rgb getRgbIn(const std::string& key, Rgb fallback, float lo, float hi) const;
     Transform getTransform(const std::string& key) const;  // identity when absent
+    /// One of the names of an enum's table.
+    template <typename E, size_t N>
+    E getEnum(const std::string& key, E fallback, const EnumNames<E, N>& names) const {
+        auto c = optionalChild(key);
+        if (!c) return fallback;
+        const std::string name = c->asString();
+        if (auto value = names.find(name)) return *value;
+        c->fail("must be " + names.alternatives() + ", got '" + name + "'");
+    }
 
     /// Rejects every key of this mapping that no getter has read.
     void finish() const;

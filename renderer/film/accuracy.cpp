@@ -1,4 +1,4 @@
-#include "output/accuracy.h"
+#include "film/accuracy.h"
 
 #include <cmath>
 #include <stdexcept>

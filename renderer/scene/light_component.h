@@ -12,28 +12,40 @@
 #pragma once
 #include <array>
 #include <cstdint>
-#include <optional>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include "core/enum_names.h"
 #include "core/rgb.h"
 
 namespace spbpm {
 
 enum class LightComponent : uint8_t { Direct, Indirect, Caustics, Volume };
 inline constexpr int kLightComponents = 4;
-inline constexpr std::array<const char*, kLightComponents> kLightComponentNames = {"direct", "indirect", "caustics", "volume"};
-
-inline const char* toString(LightComponent c) { return kLightComponentNames[size_t(c)]; }
-inline std::optional<LightComponent> lightComponentNamed(const std::string& name) {
-    for (int c = 0; c < kLightComponents; ++c)
-        if (name == kLightComponentNames[size_t(c)]) return LightComponent(c);
-    return std::nullopt;
-}
+inline constexpr EnumNames<LightComponent, kLightComponents> kLightComponentNames{
+    {{{LightComponent::Direct, "direct"},
+      {LightComponent::Indirect, "indirect"},
+      {LightComponent::Caustics, "caustics"},
+      {LightComponent::Volume, "volume"}}}};
+inline std::string_view toString(LightComponent c) { return kLightComponentNames.name(c); }
 
 /// A set of components (a bit per component).
 struct Effects {
     uint8_t bits = (1 << kLightComponents) - 1;  // all of them
 
     static Effects none() { return Effects{0}; }
+    /// The components a comma-separated list names ("direct,caustics");
+    /// throws std::invalid_argument naming the first name that is none of them.
+    static Effects parse(const std::string& commaList) {
+        Effects e = none();
+        std::stringstream names(commaList);
+        for (std::string name; std::getline(names, name, ',');) {
+            auto c = kLightComponentNames.find(name);
+            if (!c) throw std::invalid_argument("must be a comma-separated list of " + kLightComponentNames.alternatives("and") + ", got '" + name + "'");
+            e.add(*c);
+        }
+        return e;
+    }
     bool has(LightComponent c) const { return bits & (1 << int(c)); }
     void add(LightComponent c) { bits = uint8_t(bits | 1 << int(c)); }
     bool operator==(const Effects&) const = default;
@@ -43,7 +55,7 @@ struct Effects {
     std::string names() const {
         std::string s;
         for (int c = 0; c < kLightComponents; ++c)
-            if (has(LightComponent(c))) s += (s.empty() ? "" : ", ") + std::string(kLightComponentNames[size_t(c)]);
+            if (has(LightComponent(c))) s += (s.empty() ? "" : ", ") + std::string(toString(LightComponent(c)));
         return s.empty() ? "none" : s;
     }
 };

@@ -1,11 +1,11 @@
 // What the render loop drives: an integrator renders iterations (independent
 // estimates of every pixel) into the film, a phase of several at a time; its
 // threads synchronize only at the end of a phase. The plain path tracer and
-// SPBPM are the two kinds.
+// SPBPM are the two kinds (integrators/registry.h makes them).
 #pragma once
 #include <memory>
 #include "core/random.h"
-#include "integrators/common/film_accumulator.h"
+#include "film/film_accumulator.h"
 #include "integrators/common/render_stats.h"
 #include "scene/scene.h"
 
@@ -21,9 +21,6 @@ public:
     virtual int iterationsPerRound() const { return 1; }
     virtual ParallelLayout layout() const = 0;
 };
-
-/// The integrator of settings.integrator on `threads` threads.
-std::unique_ptr<Integrator> makeIntegrator(const Scene& scene, const RenderSettings& settings, int threads);
 
 /// A seed per (render seed, iteration, stream): iterations and pixels draw from
 /// decorrelated PCG streams, so an image does not depend on thread scheduling.

@@ -1,0 +1,33 @@
+#include "integrators/spbpm/spbpm_settings.h"
+#include <cstdio>
+#include "core/scene_node.h"
+
+namespace spbpm {
+
+void SpbpmSettings::read(const SceneNode& node) {
+    method = node.getEnum("method", method, kParallelMethodNames);
+    groups = node.getInt("groups", groups, 0, 1024);
+    mapSharing = node.getEnum("map_sharing", mapSharing, kMapSharingOrderNames);
+    photonBudget = uint64_t(node.getInt64("photon_budget", int64_t(photonBudget), 0, int64_t(1) << 40));
+    forwardRaysPerPixel = node.getNumberIn("forward_rays_per_pixel", forwardRaysPerPixel, 1e-3, 1e4);
+    alpha = node.getNumberIn("alpha", alpha, 0.01, 0.99);
+    initialRadiusPixels = node.getNumberIn("initial_radius", initialRadiusPixels, 1e-3, 1e3);
+    edgeProbes = node.getInt("edge_probes", edgeProbes, 0, 64);
+}
+
+std::string SpbpmSettings::text() const {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "method %s groups %d map_sharing %s photon_budget %llu ",
+                  std::string(kParallelMethodNames.name(method)).c_str(), groups,
+                  std::string(kMapSharingOrderNames.name(mapSharing)).c_str(), (unsigned long long)photonBudget);
+    return buf + estimatorText();
+}
+
+std::string SpbpmSettings::estimatorText() const {
+    char buf[192];
+    std::snprintf(buf, sizeof buf, "forward_rays_per_pixel %.17g alpha %.17g initial_radius %.17g edge_probes %d",
+                  forwardRaysPerPixel, alpha, initialRadiusPixels, edgeProbes);
+    return buf;
+}
+
+}  // namespace spbpm

@@ -1,0 +1,44 @@
+// SPBPM's own render settings (extensions of the spec), beside the settings
+// every integrator reads (integrators/common/trace_settings.h): how the threads
+// are arranged and share their maps, and the estimator's constants.
+//
+// | key                    | default    | range                       | meaning                                                         |
+// |------------------------|------------|-----------------------------|-----------------------------------------------------------------|
+// | method                 | semisync   | sync, async, semisync       | the parallelization method                                      |
+// | groups                 | 0          | [0, 1024], at most threads  | semisync's synchronous groups; 0 = one per thread               |
+// | map_sharing            | overlapped | paper, overlapped           | the order in which semisync groups open and close their maps    |
+// | photon_budget          | 0          | [0, 2^40]                   | the most backward photons held at once; 0 = one per pixel       |
+// | forward_rays_per_pixel | 4          | [0.001, 10000]              | forward rays per iteration, per pixel of the film               |
+// | alpha                  | 2/3        | [0.01, 0.99]                | the radius reduction of the progressive radius sequence         |
+// | initial_radius         | 3          | [0.001, 1000]               | the first iteration's photon radius, in pixel footprints        |
+// | edge_probes            | 2          | [0, 64]                     | directions probed for the kernel's area; 0 uses pi r^2          |
+#pragma once
+#include <cstdint>
+#include <string>
+#include "parallel/parallel_method.h"
+
+namespace spbpm {
+
+class SceneNode;
+
+struct SpbpmSettings {
+    ParallelMethod method = ParallelMethod::SemiSync;
+    int groups = 0;                    // semisync's synchronous groups; 0 = one per thread
+    MapSharingOrder mapSharing = MapSharingOrder::Overlapped;  // semisync
+    uint64_t photonBudget = 0;         // most backward photons held at once, all maps together; 0 = one per pixel
+    double forwardRaysPerPixel = 4.0;  // forward rays per iteration, per pixel of the image
+    double alpha = 2.0 / 3.0;          // radius reduction of probabilistic PPM
+    double initialRadiusPixels = 3.0;  // r_1 in pixel footprints at the backward photon
+    int edgeProbes = 2;                // directions probed for the kernel's area at each backward photon
+
+    /// Reads the keys of the table above that node has (leaving the others as
+    /// they are); the caller finishes the node.
+    void read(const SceneNode& node);
+    /// Every setting as text, in a fixed order (to tell whether two differ).
+    std::string text() const;
+    /// The settings that change an iteration's estimate (not how it is
+    /// parallelized), as text: what a checkpoint's fingerprint holds of them.
+    std::string estimatorText() const;
+};
+
+}  // namespace spbpm
