@@ -18,6 +18,7 @@
 #include "jobs/split_job.h"
 #include "scene/effect_analysis.h"
 #include "scene/scene.h"
+#include "film/error_estimate.h"
 
 namespace spbpm {
 
@@ -148,7 +149,7 @@ std::function<bool()> targetTestTogether(const Queue& queue, const Job& job, con
     if (!whole.accuracy) return {};
     return [&queue, &job, &scene, whole] {
         const CombinedTasks all = combineTasks(queue, job, scene, whole);
-        const double error = all.film.estimatedError();
+        const double error = estimatedError(all.film);
         logLine("together: error %s over %lld iterations of %lld tasks", percentText(error).c_str(),
                 (long long)all.film.iterations(), (long long)(job.split - int64_t(all.problems.size())));
         return error <= *whole.accuracy;

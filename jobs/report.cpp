@@ -8,6 +8,7 @@
 #include "output/json_number.h"
 #include "output/cost_curve.h"
 #include "output/progress_line.h"
+#include "film/error_estimate.h"
 
 namespace spbpm {
 
@@ -88,7 +89,7 @@ std::string convergencePlot(const JobSummary& s) {
     if (!s.stats) return "";
     if (estimated < 2)
         return "<p class=\"noplot\">No convergence plot: the error is estimated from " +
-               std::to_string(FilmAccumulator::kMinIterationsForError) + " iterations on, once a second.</p>";
+               std::to_string(kMinIterationsForError) + " iterations on, once a second.</p>";
     return costPlotSvg(history, fitCostCurve(history), {}, s.settings.accuracy);
 }
 

@@ -4,6 +4,7 @@
 #include "jobs/job_process.h"
 #include "output/checkpoint.h"
 #include "output/render_outputs.h"
+#include "film/error_estimate.h"
 
 namespace spbpm {
 
@@ -68,7 +69,7 @@ RenderStats mergeSplitJob(const Queue& queue, const Job& job) {
         throw std::runtime_error("cannot merge: " + why);
     }
     RenderStats& stats = all.stats;
-    stats.estimatedError = all.film.estimatedError();
+    stats.estimatedError = estimatedError(all.film);
     stats.stopReason = mergedStopReason(settings, stats);
     stats.history.push_back({stats.seconds, stats.iterations, stats.counts.forwardRays, stats.counts.backwardPaths,
                              stats.estimatedError});

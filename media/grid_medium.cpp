@@ -14,6 +14,16 @@ GridMedium::GridMedium(std::string name, std::unique_ptr<DensityGrid> grid, cons
 
 GridMedium::~GridMedium() = default;
 
+// Keys of the `vdb` medium:
+// | key       | default   | range         | meaning                                   |
+// |-----------|-----------|---------------|-------------------------------------------|
+// | file      | required  |               | the OpenVDB file                          |
+// | grid      | density   |               | the name of the float grid in it          |
+// | scale     | 1         | [0, inf)      | multiplies the density                    |
+// | sigma_t   | 1         | [0, inf)      | extinction at density 1, a colour         |
+// | albedo    | 1         | [0, 1]        | a colour: sigma_s = albedo * sigma_t      |
+// | phase     | isotropic | isotropic, hg | the phase function, a mapping with a type |
+// | transform | identity  |               | applied after the grid's own transform    |
 std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneNode& node) {
     std::string file = node.resolvePath(node.getString("file"));
     std::string gridName = node.getString("grid", "density");

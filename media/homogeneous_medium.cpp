@@ -7,6 +7,15 @@ namespace spbpm {
 HomogeneousMedium::HomogeneousMedium(std::string name, MediumCoefficients c, PhaseFunction phase)
     : Medium(std::move(name), phase, c.sigmaT.r == c.sigmaT.g && c.sigmaT.g == c.sigmaT.b), c_(c) {}
 
+// Keys of the `homogeneous` medium:
+// | key     | default   | range         | meaning                                   |
+// |---------|-----------|---------------|-------------------------------------------|
+// | sigma_t | 1         | [0, inf)      | extinction, a colour; with albedo         |
+// | albedo  | 1         | [0, 1]        | a colour: sigma_s = albedo * sigma_t      |
+// | sigma_a | 0         | [0, inf)      | absorption, a colour; instead of sigma_t  |
+// | sigma_s | 0         | [0, inf)      | scattering, a colour; instead of albedo   |
+// | scale   | 1         | [0, inf)      | multiplies sigma_t and sigma_s            |
+// | phase   | isotropic | isotropic, hg | the phase function, a mapping with a type |
 std::unique_ptr<Medium> HomogeneousMedium::create(const std::string& name, const SceneNode& node) {
     MediumCoefficients c;
     if (node.has("sigma_t") || node.has("albedo")) {

@@ -6,6 +6,11 @@
 
 namespace spbpm {
 
+// Keys of the `isotropic` phase function: none.
+// Keys of the `hg` phase function:
+// | key | default | range   | meaning                                           |
+// |-----|---------|---------|---------------------------------------------------|
+// | g   | 0       | (-1, 1) | Henyey-Greenstein asymmetry; > 0 scatters forward |
 PhaseFunction PhaseFunction::create(const SceneNode& node) {
     std::string type = node.getString("type");
     if (type == "isotropic") {

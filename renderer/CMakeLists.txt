@@ -31,8 +31,8 @@ add_library(spbpm_renderer STATIC
   integrators/path/path_tracer.cpp
   integrators/spbpm/backward_pass.cpp
   integrators/spbpm/kernel_area.cpp
-  integrators/spbpm/photon_map.cpp
-  integrators/spbpm/photon_maps.cpp
+  integrators/spbpm/surface_photon_map.cpp
+  integrators/spbpm/map_set.cpp
   integrators/spbpm/synchronous_group.cpp
   integrators/spbpm/volume_photon_map.cpp
   integrators/spbpm/spbpm_integrator.cpp
@@ -43,7 +43,8 @@ add_library(spbpm_renderer STATIC
   parallel/parallel_method.cpp
   parallel/pixel_masks.cpp
   film/film_accumulator.cpp
-  film/accuracy.cpp
+  film/film_state.cpp
+  film/error_estimate.cpp
   film/accuracy.cpp
   output/atomic_file.cpp
   output/checkpoint.cpp

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs everything spbpm needs to build and run, from Debian 12 packages;
-# with --test, also what the tests need besides (Chromium, to open the report;
+# with --test, also what the tests need besides (Python, for the layer and
+# scene-key checks; Chromium, to open the report;
 # clang, for the libFuzzer targets; Slurm and munge, for the cluster test).
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
@@ -17,5 +18,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libtinyobjloader-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev \
   libpng-dev >/dev/null
 if [ "${1:-}" = "--test" ]; then
-  $SUDO apt-get install -y -qq --no-install-recommends chromium clang libclang-rt-14-dev slurm-wlm munge procps >/dev/null
+  $SUDO apt-get install -y -qq --no-install-recommends python3 chromium clang libclang-rt-14-dev slurm-wlm munge procps >/dev/null
 fi

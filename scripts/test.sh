@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The test suite on a fresh Debian 12 machine: installs what spbpm and its tests
-# need, builds it and runs every test through ctest (the short regression queue
-# among them); then the map-sharing tests again in a ThreadSanitizer build
+# need; checks that every include runs down the layers (scripts/check_layers.py)
+# and that each plugin's key table matches its code and the scene-format doc
+# (scripts/check_scene_keys.py); builds it and runs every test through ctest
+# (the short regression queue among them); then the map-sharing tests again in a ThreadSanitizer build
 # (std::thread only: Debian's TBB is not instrumented); then the fuzzers of the
 # scene loader, 30 s (scripts/fuzz.sh), and a part of the suite under ASan+UBSan;
 # then the Slurm backend on a one-node cluster started for it
@@ -9,6 +11,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh --test
+python3 scripts/check_layers.py       # every include runs down the layers (docs/architecture.md)
+python3 scripts/check_scene_keys.py   # each plugin's key table against its code and docs/scene-format.md
 bash scripts/build.sh
 (cd build && ctest --output-on-failure -j"$(nproc)")
 

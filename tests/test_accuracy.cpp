@@ -14,6 +14,7 @@
 #include "film/accuracy.h"
 #include "output/exr.h"
 #include "render_check.h"
+#include "film/error_estimate.h"
 
 using namespace spbpm;
 
@@ -58,7 +59,7 @@ void checkEstimateTracksTruth(const Scene& scene, const RenderSettings& settings
     TimeSplit time;
     while (film.iterations() < iterations) {
         integrator->render(film.iterations(), phase, film, counts, time);
-        const double estimated = film.estimatedError(), truth = relativeRmsError(film.image(), ref);
+        const double estimated = estimatedError(film), truth = relativeRmsError(film.image(), ref);
         INFO(kIntegratorNames.name(settings.integrator) << " after " << film.iterations() << " iterations: estimated " << estimated
                                  << ", true " << truth);
         if (film.iterations() >= iterations / 10 && std::isfinite(estimated)) {
@@ -91,9 +92,9 @@ TEST_CASE("accuracy: a film of synthetic unbiased iterations estimates their noi
         film.completeIterations(1);
         if (film.iterations() % 100 != 0) continue;
         const double n = double(film.iterations()), truth = relativeRmsError(film.image(), one);
-        INFO("after " << n << " iterations: estimated " << film.estimatedError() << ", true " << truth);
+        INFO("after " << n << " iterations: estimated " << estimatedError(film) << ", true " << truth);
         CHECK(truth == Approx(sigma / std::sqrt(n)).epsilon(0.03));  // the film is as built
-        CHECK(film.estimatedError() == Approx(sigma / std::sqrt(n)).epsilon(0.1));
+        CHECK(estimatedError(film) == Approx(sigma / std::sqrt(n)).epsilon(0.1));
     }
 }
 

@@ -8,6 +8,7 @@
 #include "output/stats_json.h"
 #include "render_check.h"
 #include "temp_dir.h"
+#include "film/error_estimate.h"
 
 using namespace spbpm;
 using spbpm::test::TempDir;
@@ -63,8 +64,8 @@ TEST_CASE("A checkpoint restores the film and the stats exactly", "[checkpoint]"
     REQUIRE(back);
     CHECK(restored.iterations() == 70);
     CHECK(samePixels(restored.image(), film.image()));
-    CHECK(restored.estimatedError() == film.estimatedError());
-    CHECK(restored.errorImage() == film.errorImage());
+    CHECK(estimatedError(restored) == estimatedError(film));
+    CHECK(errorImage(restored) == errorImage(film));
     CHECK(statsToJson(*back, "s") == statsToJson(stats, "s"));  // every field, every history point
     CHECK(!readCheckpoint(dir.file("none"), r.fingerprint, restored));
 }
@@ -111,7 +112,7 @@ TEST_CASE("A render resumed from a checkpoint is the render that was never stopp
 
     CHECK(rest.iterations == 96);
     CHECK(samePixels(resumedFilm.image(), whole.image()));
-    CHECK(resumedFilm.estimatedError() == whole.estimatedError());
+    CHECK(estimatedError(resumedFilm) == estimatedError(whole));
     CHECK(rest.counts.backwardPaths == straight.counts.backwardPaths);
     CHECK(rest.counts.forwardRays == straight.counts.forwardRays);
     CHECK(rest.seconds >= part.seconds);

@@ -8,7 +8,7 @@
 #include <memory>
 #include <thread>
 #include "integrators/render_loop.h"
-#include "integrators/spbpm/photon_map.h"
+#include "integrators/spbpm/surface_photon_map.h"
 #include "film/accuracy.h"
 #include "parallel/map_sharing.h"
 #include "parallel/parallel_method.h"
@@ -72,7 +72,7 @@ struct StressMaps {
     std::atomic<uint64_t> rays{0};                   // N: rays processed against these maps
     std::atomic<int> holders{0};                     // other threads inside the maps now
     uint64_t generation = 0;                         // written by the owner while closed
-    BackwardPhotonMap real;                          // every ray deposits flux 1 into its photon
+    SurfacePhotonMap real;                          // every ray deposits flux 1 into its photon
 
     void rebuild() {
         cells.reset(new std::atomic<uint64_t>[kCells]);

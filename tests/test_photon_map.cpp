@@ -2,7 +2,7 @@
 // backward photons, and the progressive radius sequence.
 #include <catch2/catch.hpp>
 #include "core/random.h"
-#include "integrators/spbpm/photon_map.h"
+#include "integrators/spbpm/surface_photon_map.h"
 #include "integrators/spbpm/radius_schedule.h"
 
 using namespace spbpm;
@@ -30,7 +30,7 @@ TEST_CASE("photon map: a hit deposits into exactly the photons within their radi
     std::vector<BackwardPhoton> photons;
     for (int i = 0; i < 2000; ++i)
         photons.push_back(photonAt({rng.uniform(), rng.uniform(), 0}, {0, 0, 1}, 0.01f + 0.05f * rng.uniform()));
-    BackwardPhotonMap map;
+    SurfacePhotonMap map;
     map.build(photons);
     std::vector<ForwardHit> hits;
     for (int j = 0; j < 3000; ++j) hits.push_back(hitAt({1.2f * rng.uniform() - 0.1f, 1.2f * rng.uniform() - 0.1f, 0}, {0, 0, 1}));
@@ -47,7 +47,7 @@ TEST_CASE("photon map: a hit deposits into exactly the photons within their radi
 }
 
 TEST_CASE("photon map: the far side, a parallel surface nearby and long paths do not deposit", "[photonmap]") {
-    BackwardPhotonMap map;
+    SurfacePhotonMap map;
     map.build({photonAt({0, 0, 0}, {0, 0, 1}, 0.1f, 3)});
     RayCounts counts;
     std::vector<ForwardHit> hits = {
@@ -63,7 +63,7 @@ TEST_CASE("photon map: the far side, a parallel surface nearby and long paths do
 }
 
 TEST_CASE("photon map: each light component's flux is summed apart", "[photonmap]") {
-    BackwardPhotonMap map;
+    SurfacePhotonMap map;
     map.build({photonAt({0, 0, 0}, {0, 0, 1}, 0.1f, 3)});
     RayCounts counts;
     std::vector<ForwardHit> hits(3, hitAt({0.01f, 0, 0}, {0, 0, 1}));
@@ -84,7 +84,7 @@ TEST_CASE("photon map: a photon's flux keeps every small deposit after a large o
     // that met one bright forward ray would lose the million dim ones after
     // it. The sums are double: exact here, and within 1e10 * 2^-53 ~ 1e-6
     // relative after the 1e10 deposits of a very long iteration.
-    BackwardPhotonMap map;
+    SurfacePhotonMap map;
     map.build({photonAt({0, 0, 0}, {0, 0, 1}, 0.1f)});
     RayCounts counts;
     std::vector<ForwardHit> bright(1, hitAt({0.01f, 0, 0}, {0, 0, 1}));
@@ -97,7 +97,7 @@ TEST_CASE("photon map: a photon's flux keeps every small deposit after a large o
 }
 
 TEST_CASE("photon map: a non-finite flux is counted and kept out", "[photonmap]") {
-    BackwardPhotonMap map;
+    SurfacePhotonMap map;
     map.build({photonAt({0, 0, 0}, {0, 0, 1}, 0.1f)});
     RayCounts counts;
     std::vector<ForwardHit> hits = {ForwardHit{{0, 0, 0}, {0, 0, 1}, {0, 0, 1}, Rgb(NAN), 2}};

@@ -6,6 +6,7 @@
 #include "integrators/render_loop.h"
 #include "output/checkpoint.h"
 #include "render_check.h"
+#include "film/error_estimate.h"
 
 using namespace spbpm;
 
@@ -66,7 +67,7 @@ TEST_CASE("A render split in tasks, combined, is the render of one machine", "[s
             // The buckets group other iterations, so the estimate is another
             // draw of the same quantity, not the same number (a noisy one at
             // a few hundred iterations: 600, so that a 35% margin holds).
-            const double split = combined.estimatedError(), one = whole.estimatedError();
+            const double split = estimatedError(combined), one = estimatedError(whole);
             CHECK(std::isfinite(split));
             CHECK(split == Approx(one).epsilon(0.35));
         }

@@ -28,21 +28,22 @@ namespace {
 struct SettingOption {
     const char* flag;
     const char* key;
+    const char* value;  // what --help calls the value
     const char* help;
 };
 constexpr SettingOption kSettingOptions[] = {
-    {"--time-limit", "time_limit", "Seconds; stop then whatever the accuracy"},
-    {"--accuracy", "accuracy", "Stop once the estimated relative error is at or below this"},
-    {"--iterations", "iterations", "Stop after this many iterations"},
-    {"--threads", "threads", "Threads (0 = every core)"},
-    {"--method", "method", "Parallelization: sync | async | semisync"},
-    {"--groups", "groups", "semisync: synchronous groups (0 = one per thread)"},
-    {"--map-sharing", "map_sharing", "semisync: paper | overlapped (maps stay open through the next backward paths)"},
-    {"--photon-budget", "photon_budget", "Most backward photons held at once, all maps together (0 = one per pixel)"},
-    {"--integrator", "integrator", "spbpm (default) | pt (plain path tracer)"},
-    {"--seed", "seed", "Random seed"},
-    {"--max-depth", "max_depth", "Longest path, in segments"},
-    {"--effects", "effects", "Only these light components, comma-separated: direct, indirect, caustics, volume"},
+    {"--time-limit", "time_limit", "S", "Seconds; stop then whatever the accuracy"},
+    {"--accuracy", "accuracy", "A", "Stop once the estimated relative error is at or below this"},
+    {"--iterations", "iterations", "N", "Stop after this many iterations"},
+    {"--threads", "threads", "N", "Threads (0 = every core)"},
+    {"--method", "method", "M", "Parallelization: sync | async | semisync"},
+    {"--groups", "groups", "K", "semisync: synchronous groups (0 = one per thread)"},
+    {"--map-sharing", "map_sharing", "S", "semisync: paper | overlapped (maps stay open through the next backward paths)"},
+    {"--photon-budget", "photon_budget", "N", "Most backward photons held at once, all maps together (0 = one per pixel)"},
+    {"--integrator", "integrator", "I", "spbpm (default) | pt (plain path tracer)"},
+    {"--seed", "seed", "N", "Random seed"},
+    {"--max-depth", "max_depth", "N", "Longest path, in segments"},
+    {"--effects", "effects", "LIST", "Only these light components, comma-separated: direct, indirect, caustics, volume"},
 };
 
 struct RenderOptions {
@@ -158,7 +159,7 @@ int main(int argc, char** argv) {
         cmd->add_option("scene", r.scene, "Scene file (YAML)")->required();
         cmd->add_option("-o,--output", r.output, "Output EXR path")->required();
         for (const SettingOption& option : kSettingOptions)
-            cmd->add_option(option.flag, r.settings[option.key], option.help);
+            cmd->add_option(option.flag, r.settings[option.key], option.help)->type_name(option.value);
         cmd->add_option("--reference", r.reference,
                            "A reference EXR: the history then records the true error against it too");
         cmd->add_flag("-q,--quiet", r.quiet, "No progress line");

@@ -24,11 +24,19 @@ TriangleMesh unitRectangle() {
     return {{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, {}, {0, 1, 2, 0, 2, 3}};
 }
 
+// Keys of the `rectangle` shape:
+// | key       | default  | range | meaning                   |
+// |-----------|----------|-------|---------------------------|
+// | transform | identity |       | places [-1, 1]^2 in z = 0 |
 void rectangle(const SceneNode& node, Shape& shape) {
     shape.geometry = transformed(unitRectangle(), node.getTransform("transform"));
 }
 
 /// [-1, 1]^3 with outward fronts: six faces, each the unit rectangle turned outward.
+// Keys of the `cube` shape:
+// | key       | default  | range | meaning          |
+// |-----------|----------|-------|------------------|
+// | transform | identity |       | places [-1, 1]^3 |
 void cube(const SceneNode& node, Shape& shape) {
     const Transform faces[6] = {
         Transform::translate({0, 0, 1}),
@@ -50,6 +58,10 @@ void cube(const SceneNode& node, Shape& shape) {
 
 /// The unit disk in z = 0, front +z, as a fan of 256 triangles: its area is pi to
 /// within 1e-4 (relative), well below any render's noise.
+// Keys of the `disk` shape:
+// | key       | default  | range | meaning                       |
+// |-----------|----------|-------|-------------------------------|
+// | transform | identity |       | places the unit disk in z = 0 |
 void disk(const SceneNode& node, Shape& shape) {
     constexpr int kSegments = 256;
     TriangleMesh mesh;
@@ -62,6 +74,12 @@ void disk(const SceneNode& node, Shape& shape) {
     shape.geometry = transformed(std::move(mesh), node.getTransform("transform"));
 }
 
+// Keys of the `sphere` shape:
+// | key       | default   | range             | meaning                                        |
+// |-----------|-----------|-------------------|------------------------------------------------|
+// | center    | [0, 0, 0] |                   | the centre                                     |
+// | radius    | 1         | (0, inf)          | the radius                                     |
+// | transform | identity  | similarities only | extension: moves the centre, scales the radius |
 void sphere(const SceneNode& node, Shape& shape) {
     Sphere s{node.getVec3("center", {0, 0, 0}), float(node.getNumberIn("radius", 1.0, 0, INFINITY))};
     if (s.radius <= 0) node.failAt("radius", "must be positive");
@@ -81,6 +99,11 @@ void sphere(const SceneNode& node, Shape& shape) {
 }
 
 /// Triangles and polygons (fan-split); vertex normals where the file has them.
+// Keys of the `obj` shape:
+// | key       | default  | range | meaning                |
+// |-----------|----------|-------|------------------------|
+// | file      | required |       | the Wavefront OBJ file |
+// | transform | identity |       | places the mesh        |
 void obj(const SceneNode& node, Shape& shape) {
     std::string path = node.resolvePath(node.getString("file"));
     tinyobj::ObjReaderConfig config;

@@ -5,6 +5,7 @@
 #include "film/accuracy.h"
 #include "integrators/registry.h"
 #include "scene/effect_analysis.h"
+#include "film/error_estimate.h"
 
 namespace spbpm {
 namespace {
@@ -73,7 +74,7 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
     int64_t errorIteration = -1;
     auto currentError = [&] {
         if (errorIteration != stats.iterations) {
-            stats.estimatedError = film.estimatedError();
+            stats.estimatedError = estimatedError(film);
             errorIteration = stats.iterations;
         }
         return stats.estimatedError;
@@ -90,7 +91,7 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
             if (hooks.phaseDone) hooks.phaseDone(stats, film);
         }
 
-        bool checkError = settings.accuracy && stats.iterations >= FilmAccumulator::kMinIterationsForError &&
+        bool checkError = settings.accuracy && stats.iterations >= kMinIterationsForError &&
                           stats.seconds - lastErrorCheck >= kProgressInterval;
         if (checkError) {
             currentError();

@@ -5,6 +5,7 @@
 // spbpm_settings.h); every layer may hold any integrator's keys, so that one
 // scene renders with either integrator.
 //
+// Keys of the `render` block:
 // | key        | default | range       | meaning                           |
 // |------------|---------|-------------|-----------------------------------|
 // | integrator | spbpm   | spbpm, pt   | pt is the plain path tracer       |

@@ -29,6 +29,11 @@ LightSample towardsInfinity(Vec3 ref, Vec3 wi, Rgb Li, float pdf, bool delta) {
 
 }  // namespace
 
+// Keys of the `directional` light:
+// | key        | default  | range    | meaning                                 |
+// |------------|----------|----------|-----------------------------------------|
+// | direction  | required | not zero | the direction the light travels in      |
+// | irradiance | 1        | [0, inf) | a colour, on a surface facing the light |
 std::unique_ptr<Light> DirectionalLight::create(const SceneNode& node) {
     Vec3 d = node.getVec3("direction");
     if (lengthSquared(d) == 0) node.failAt("direction", "must not be zero");
@@ -47,6 +52,10 @@ std::optional<EmissionSample> DirectionalLight::sampleEmission(Vec2 uPosition, V
 
 Rgb DirectionalLight::power() const { return irradiance_ * diskArea(sphere_); }
 
+// Keys of the `constant` light:
+// | key      | default | range    | meaning                                 |
+// |----------|---------|----------|-----------------------------------------|
+// | radiance | 1       | [0, inf) | a colour, the same from every direction |
 std::unique_ptr<Light> ConstantEnvironment::create(const SceneNode& node) {
     auto light = std::make_unique<ConstantEnvironment>(node.getRgbIn("radiance", Rgb(1), 0, INFINITY));
     node.finish();

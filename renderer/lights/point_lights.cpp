@@ -22,6 +22,11 @@ std::optional<LightSample> fromPoint(Vec3 position, Vec3 ref, Rgb intensityTowar
 
 }  // namespace
 
+// Keys of the `point` light:
+// | key       | default  | range    | meaning                 |
+// |-----------|----------|----------|-------------------------|
+// | position  | required |          | where the light is      |
+// | intensity | 1        | [0, inf) | a colour, per steradian |
 std::unique_ptr<Light> PointLight::create(const SceneNode& node) {
     auto light = std::make_unique<PointLight>(node.getVec3("position"), node.getRgbIn("intensity", Rgb(1), 0, INFINITY));
     node.finish();
@@ -43,6 +48,14 @@ SpotLight::SpotLight(Vec3 position, Vec3 target, Rgb intensity, float cutoffDegr
       cutoff_(cutoffDegrees * kPi / 180), beamWidth_(beamWidthDegrees * kPi / 180),
       cosCutoff_(std::cos(cutoff_)), cosBeamWidth_(std::cos(beamWidth_)) {}
 
+// Keys of the `spot` light:
+// | key          | default             | range             | meaning                                    |
+// |--------------|---------------------|-------------------|--------------------------------------------|
+// | position     | required            |                   | where the light is                         |
+// | target       | required            | not position      | a point on the light's axis                |
+// | intensity    | 1                   | [0, inf)          | a colour, per steradian, within beam_width |
+// | cutoff_angle | 20                  | [0.001, 90]       | degrees from the axis where the light ends |
+// | beam_width   | 0.75 x cutoff_angle | [0, cutoff_angle] | degrees from the axis of full intensity    |
 std::unique_ptr<Light> SpotLight::create(const SceneNode& node) {
     Vec3 position = node.getVec3("position");
     Vec3 target = node.getVec3("target");

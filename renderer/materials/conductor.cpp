@@ -3,6 +3,10 @@
 
 namespace spbpm {
 
+// Keys of the `conductor` material:
+// | key         | default | range  | meaning                                  |
+// |-------------|---------|--------|------------------------------------------|
+// | reflectance | 1       | [0, 1] | a colour multiplying the reflected light |
 std::unique_ptr<Material> Conductor::create(const SceneNode& node) {
     Rgb rho = node.getRgbIn("reflectance", Rgb(1), 0.0f, 1.0f);
     node.finish();

@@ -4,6 +4,11 @@
 
 namespace spbpm {
 
+// Keys of the `dielectric` material:
+// | key     | default | range         | meaning                               |
+// |---------|---------|---------------|---------------------------------------|
+// | ior     | 1.5046  | [0.001, 1000] | index of refraction on the back side  |
+// | ext_ior | 1       | [0.001, 1000] | index of refraction on the front side |
 std::unique_ptr<Material> Dielectric::create(const SceneNode& node) {
     double ior = node.getNumberIn("ior", 1.5046, 1e-3, 1e3);
     double extIor = node.getNumberIn("ext_ior", 1.0, 1e-3, 1e3);

@@ -13,6 +13,10 @@ bool sameSide(const SurfaceHit& hit, Vec3 wo, Vec3 wi) {
 
 }  // namespace
 
+// Keys of the `diffuse` material:
+// | key         | default | range  | meaning                        |
+// |-------------|---------|--------|--------------------------------|
+// | reflectance | 0.5     | [0, 1] | a colour: f = reflectance / pi |
 std::unique_ptr<Material> Diffuse::create(const SceneNode& node) {
     Rgb rho = node.getRgbIn("reflectance", Rgb(0.5f), 0.0f, 1.0f);
     node.finish();

@@ -8,6 +8,7 @@
 
 namespace spbpm {
 
+// Keys of the `null` material: none.
 std::unique_ptr<Material> NullMaterial::create(const SceneNode& node) {
     node.finish();
     return std::make_unique<NullMaterial>();

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <sstream>
 #include "output/atomic_file.h"
+#include "film/film_state.h"
 #include "output/stats_json.h"
 
 namespace spbpm {
@@ -39,7 +40,7 @@ void writeCheckpoint(const std::string& path, const std::string& fingerprint, co
     body << kMagic << fingerprint << '\n';
     body.write(reinterpret_cast<const char*>(&jsonSize), sizeof jsonSize);
     body << json;
-    film.write(body);
+    writeFilmState(body, film);
     std::string bytes = body.str();
     const uint64_t sum = fnv1a(bytes);
     bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
@@ -67,9 +68,7 @@ std::optional<RenderStats> readCheckpoint(const std::string& path, const std::st
     if (!in.read(json.data(), std::streamsize(jsonSize))) throw CheckpointError("checkpoint '" + path + "' is cut short");
     try {
         RenderStats stats = statsFromJson(json);
-        FilmAccumulator restored = film;
-        restored.read(in);
-        film = std::move(restored);
+        readFilmState(in, film);  // the film unchanged if it throws
         return stats;
     } catch (const std::runtime_error& e) {
         throw CheckpointError("checkpoint '" + path + "': " + e.what());

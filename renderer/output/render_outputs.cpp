@@ -8,6 +8,7 @@
 #include "output/exr.h"
 #include "output/png.h"
 #include "output/stats_json.h"
+#include "film/error_estimate.h"
 
 namespace spbpm {
 
@@ -16,7 +17,7 @@ namespace {
 /// The EXR's extra layers: the error, and a layer per light component computed.
 std::vector<NamedChannel> exrLayers(const FilmAccumulator& film, const RenderStats& stats) {
     std::vector<NamedChannel> layers;
-    if (std::isfinite(stats.estimatedError)) layers.push_back({"error.Y", film.errorImage()});
+    if (std::isfinite(stats.estimatedError)) layers.push_back({"error.Y", errorImage(film)});
     for (int c = 0; c < kLightComponents; ++c) {
         if (!stats.effects.active.has(LightComponent(c))) continue;
         const FloatImage layer = film.componentImage(LightComponent(c));

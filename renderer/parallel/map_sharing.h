@@ -1,6 +1,7 @@
 // The semi-synchronous method's access protocol to the backward photon maps of
 // K synchronous groups (the paper's section 2.3), on one active-thread counter
-// per map and atomic operations only: no locks, no waiting.
+// per map set (a group's surface and volume maps of one iteration) and atomic
+// operations only: no locks, no waiting. A counter's index is its slot.
 //
 //   owner opens    counter 0 -> 1, atomic increment, once the maps are built;
 //   others gain    compare-and-swap c -> c + 1, only from a non-zero c;
@@ -27,7 +28,7 @@ namespace spbpm {
 
 class MapSharing {
 public:
-    /// Counters for `groups` groups of `mapsPerGroup` maps each; map m of group g is slot g * mapsPerGroup + m.
+    /// Counters for `groups` groups of `mapsPerGroup` map sets each; set m of group g is slot g * mapsPerGroup + m.
     MapSharing(int groups, int mapsPerGroup)
         : groups_(groups), mapsPerGroup_(mapsPerGroup), counters_(new Counter[size_t(groups) * mapsPerGroup]) {}
 
@@ -64,9 +65,9 @@ public:
     /// Releases maps gained with tryAcquire; the release publishes the deposits.
     void release(int slot) { counters_[slot].value.fetch_sub(1, std::memory_order_release); }
 
-    /// Gains, into `held`, an open set of maps of every other group that has
-    /// one open at this moment: at most one per group, so that no ray is
-    /// processed against two sets of one group (two iterations of its pixels).
+    /// Gains, into `held`, an open map set of every other group that has one
+    /// open at this moment: at most one per group, so that no ray is processed
+    /// against two map sets of one group (two iterations of its pixels).
     void acquireOpen(int group, std::vector<int>& held) {
         held.clear();
         for (int g = 0; g < groups_; ++g)

@@ -15,6 +15,20 @@ Camera::Camera(const Transform& cameraToWorld, float fovDegrees, char fovAxis, i
     pixelAngle_ = 2 * tanHalfX_ / float(width);
 }
 
+// Keys of the `perspective` camera:
+// | key            | default     | range                 | meaning                                        |
+// |----------------|-------------|-----------------------|------------------------------------------------|
+// | type           | perspective | perspective           | the only camera type                           |
+// | fov            | 39.3077     | [0.001, 179.9]        | full field of view in degrees, along fov_axis  |
+// | fov_axis       | x           | x, y, smaller, larger | the film side fov spans                        |
+// | look_at        | none        |                       | places the camera: origin, target, up          |
+// | look_at.origin | required    |                       | the camera's position                          |
+// | look_at.target | required    | not origin            | the point it looks at                          |
+// | look_at.up     | [0, 1, 0]   | not along the view    | the image's up                                 |
+// | transform      | identity    |                       | extension: camera to world, instead of look_at |
+// | medium         | vacuum      | a medium's name       | the medium it sits in                          |
+// `medium` is read by Scene::build (scene_loader.cpp), which holds the media
+// (scripts/check_scene_keys.py's EXTRA_READERS says so).
 Camera Camera::create(const SceneNode& node, int width, int height) {
     std::string type = node.getString("type", "perspective");
     if (type != "perspective") node.failAt("type", "unknown camera type '" + type + "' (perspective)");

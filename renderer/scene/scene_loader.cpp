@@ -15,6 +15,11 @@ void checkTopLevelKeys(const SceneNode& root) {
     root.allowOnly({"camera", "film", "materials", "shapes", "lights", "media", "render"});
 }
 
+// Keys of the `film` block:
+// | key    | default | range      | meaning                |
+// |--------|---------|------------|------------------------|
+// | width  | 256     | [1, 65536] | pixels, a whole number |
+// | height | 256     | [1, 65536] | pixels, a whole number |
 Film readFilm(const SceneNode& node) {
     Film film;
     film.width = node.getInt("width", film.width, 1, 65536);
@@ -65,6 +70,15 @@ void readMediumSides(const SceneNode& node, const MediumTable& media, Shape& sha
     shape.isMediumBoundary = node.has("interior") || node.has("exterior");
 }
 
+// Keys of the `shape` block (common to every shape type):
+// | key       | default                  | range             | meaning                                            |
+// |-----------|--------------------------|-------------------|----------------------------------------------------|
+// | material  | diffuse, reflectance 0.5 | a material's name | the surface; extension: may be left out            |
+// | emission  | 0                        | [0, inf)          | radiance from the front side; not 0: an area light |
+// | two_sided | false                    | true, false       | an emitting shape emits from both sides            |
+// | name      | TYPE at line N           |                   | used only in messages                              |
+// | interior  | vacuum                   | a medium's name   | the medium on the back side                        |
+// | exterior  | vacuum                   | a medium's name   | the medium on the front side                       |
 Shape readShape(const SceneNode& node, const MaterialTable& materials, const MediumTable& media,
                 const Material* fallback) {
     Shape shape;

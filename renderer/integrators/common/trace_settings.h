@@ -5,6 +5,7 @@
 // of them, read from a scene's `render:` block, a queue's layers and the
 // command line alike.
 //
+// Keys of the `render` block:
 // | key          | default  | range                               | meaning                                      |
 // |--------------|----------|-------------------------------------|----------------------------------------------|
 // | threads      | 0        | [0, 4096]                           | worker threads; 0 = every core               |

@@ -10,7 +10,7 @@
 #include <functional>
 #include "integrators/common/render_stats.h"
 #include "integrators/common/trace_settings.h"
-#include "integrators/spbpm/photon_map.h"
+#include "integrators/spbpm/surface_photon_map.h"
 #include "integrators/spbpm/volume_photon_map.h"
 #include "scene/scene.h"
 

@@ -44,8 +44,8 @@ SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const TraceSettings& trace,
             sharing_.emplace(K, mapSets);
             layout_.mapSharing = spbpm.mapSharing;
             for (auto& group : groups_)  // slot order: set m of group g is slot g * mapSets + m
-                for (int m = 0; m < mapSets; ++m) maps_.push_back(&group->maps(m));
-            for (auto& group : groups_) group->share(*sharing_, maps_);
+                for (int m = 0; m < mapSets; ++m) mapSets_.push_back(&group->mapSet(m));
+            for (auto& group : groups_) group->share(*sharing_, mapSets_);
             break;
     }
 }

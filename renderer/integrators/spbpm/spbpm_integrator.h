@@ -40,7 +40,7 @@ private:
     ParallelLayout layout_;
     std::vector<std::unique_ptr<SynchronousGroup>> groups_;
     std::optional<MapSharing> sharing_;  // semisync with more than one group
-    std::vector<PhotonMaps*> maps_;      // every group's maps, for sharing
+    std::vector<MapSet*> mapSets_;        // every group's map sets, in slot order, for sharing
     std::vector<FilmAccumulator> privateFilms_;  // async: one per group
 };
 

@@ -2,6 +2,7 @@
 // every integrator reads (integrators/common/trace_settings.h): how the threads
 // are arranged and share their maps, and the estimator's constants.
 //
+// Keys of the `render` block:
 // | key                    | default    | range                       | meaning                                                         |
 // |------------------------|------------|-----------------------------|-----------------------------------------------------------------|
 // | method                 | semisync   | sync, async, semisync       | the parallelization method                                      |

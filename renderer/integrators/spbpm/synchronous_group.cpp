@@ -19,13 +19,13 @@ SynchronousGroup::SynchronousGroup(const Scene& scene, const TraceSettings& trac
                                    int threads, int mapSets)
     : trace_(trace), spbpm_(spbpm), id_(id), threads_(threads), arena_(threads, 1), backward_(scene, trace, spbpm),
       forward_(scene, trace) {
-    for (int m = 0; m < mapSets; ++m) maps_.push_back(std::make_unique<PhotonMaps>(scene));
+    for (int m = 0; m < mapSets; ++m) mapSets_.push_back(std::make_unique<MapSet>(scene));
 }
 
-void SynchronousGroup::share(MapSharing& sharing, std::span<PhotonMaps* const> allMaps) {
+void SynchronousGroup::share(MapSharing& sharing, std::span<MapSet* const> allMapSets) {
     sharing_ = &sharing;
-    allMaps_ = allMaps;
-    overlapped_ = maps_.size() == 2;
+    allMapSets_ = allMapSets;
+    overlapped_ = mapSets_.size() == 2;
 }
 
 void SynchronousGroup::assign(std::vector<uint32_t> pixels, uint64_t photonBudget) {
@@ -58,20 +58,20 @@ void SynchronousGroup::iterateChunk(int64_t index, std::span<const uint32_t> pix
 
     // 2. The backward photon maps and their acceleration structures, in the set
     // of maps not still open from the previous chunk.
-    const int buffer = open_ ? 1 - open_->buffer : 0;
-    maps_[size_t(buffer)]->build(backward);
+    const int set = open_ ? 1 - open_->set : 0;
+    mapSets_[size_t(set)]->build(backward);
     time_.mapBuild += timer.seconds();
 
     // 3. Forward rays from the lights, depositing into the maps. Overlapped:
     // retire the previous maps first, so that no ray is processed against two
     // maps of this group (two estimates of one pixel stay independent).
-    if (open_) sharing_->retire(slot(open_->buffer));
-    if (sharing_) sharing_->open(slot(buffer));
+    if (open_) sharing_->retire(slot(open_->set));
+    if (sharing_) sharing_->open(slot(set));
     // (None when no effect asked for is carried by forward rays.)
     const auto quota = trace_.effects.needsForwardRays()
                            ? uint64_t(std::ceil(spbpm_.forwardRaysPerPixel * double(pixels.size())))
                            : 0;
-    traceQuota(index, nextForwardRay, quota, buffer);
+    traceQuota(index, nextForwardRay, quota, set);
     nextForwardRay += quota;
 
     // 4. Image forming, from closed maps: overlapped, those of the previous
@@ -80,7 +80,7 @@ void SynchronousGroup::iterateChunk(int64_t index, std::span<const uint32_t> pix
         nextForwardRay = closeAndFormImage(*open_, index, nextForwardRay, film);
         open_.reset();
     }
-    OpenChunk chunk{index, pixels, std::move(backward.direct), buffer, nextForwardRay};
+    OpenChunk chunk{index, pixels, std::move(backward.direct), set, nextForwardRay};
     if (overlapped_) open_ = std::move(chunk);
     else nextForwardRay = closeAndFormImage(chunk, index, nextForwardRay, film);
 }
@@ -122,8 +122,8 @@ void SynchronousGroup::helpOthers(const std::atomic<int>& working) {
 /// Closes a chunk's maps, tracing rays of iteration `index` from `next` on while
 /// they are held, and forms the chunk's image. Returns the next ray unused.
 uint64_t SynchronousGroup::closeAndFormImage(OpenChunk& chunk, int64_t index, uint64_t next, FilmAccumulator& film) {
-    if (overlapped_) sharing_->retire(slot(chunk.buffer));
-    next = closeMaps(index, next, chunk.buffer);
+    if (overlapped_) sharing_->retire(slot(chunk.set));
+    next = closeMaps(index, next, chunk.set);
     formImage(chunk, film);
     return next;
 }
@@ -131,9 +131,9 @@ uint64_t SynchronousGroup::closeAndFormImage(OpenChunk& chunk, int64_t index, ui
 /// The quota, each block of rays processed against our maps and against every
 /// other group's maps open when the block starts: decided before the block is
 /// traced, so which maps see a ray never depends on what the ray does.
-void SynchronousGroup::traceQuota(int64_t index, uint64_t first, uint64_t quota, int buffer) {
+void SynchronousGroup::traceQuota(int64_t index, uint64_t first, uint64_t quota, int set) {
     const int maxDepth = trace_.maxDepth;
-    PhotonMaps& own = *maps_[size_t(buffer)];
+    MapSet& own = *mapSets_[size_t(set)];
     forwardStep([&] {
         tbb::parallel_for(tbb::blocked_range<uint64_t>(first, first + quota, kForwardBlock),
                           [&](const tbb::blocked_range<uint64_t>& r) {
@@ -149,12 +149,12 @@ void SynchronousGroup::traceQuota(int64_t index, uint64_t first, uint64_t quota,
 /// Closes our maps (compare-and-swap 1 -> 0); while others still hold them,
 /// traces more rays against them alone, no longer against other groups' maps,
 /// so that nobody waits on anybody. Returns the first forward-ray index unused.
-uint64_t SynchronousGroup::closeMaps(int64_t index, uint64_t next, int buffer) {
+uint64_t SynchronousGroup::closeMaps(int64_t index, uint64_t next, int set) {
     if (!sharing_) return next;
     const int maxDepth = trace_.maxDepth;
-    PhotonMaps& own = *maps_[size_t(buffer)];
+    MapSet& own = *mapSets_[size_t(set)];
     forwardStep([&] {
-        while (!sharing_->tryClose(slot(buffer))) {
+        while (!sharing_->tryClose(slot(set))) {
             const uint64_t n = kCloseBlock * uint64_t(threads_);
             tbb::parallel_for(tbb::blocked_range<uint64_t>(next, next + n, kCloseBlock),
                               [&](const tbb::blocked_range<uint64_t>& r) {
@@ -172,7 +172,7 @@ uint64_t SynchronousGroup::closeMaps(int64_t index, uint64_t next, int buffer) {
 /// Processes the worker's batch against the other groups' maps it holds, then
 /// releases them.
 void SynchronousGroup::processHeldAndRelease(ForwardWorker& w) {
-    for (int s : w.held) allMaps_[size_t(s)]->process(w.batch, trace_.maxDepth, w.counts, w.deposits);
+    for (int s : w.held) allMapSets_[size_t(s)]->process(w.batch, trace_.maxDepth, w.counts, w.deposits);
     w.counts.sharedProcessings += w.held.size() * w.batch.rays;
     sharing_->releaseAll(w.held);
 }
@@ -213,10 +213,10 @@ void SynchronousGroup::forwardStep(Step&& step) {
 /// each to the component of the light it holds.
 void SynchronousGroup::formImage(OpenChunk& chunk, FilmAccumulator& film) {
     Timer timer;
-    const PhotonMaps& maps = *maps_[size_t(chunk.buffer)];
+    const MapSet& maps = *mapSets_[size_t(chunk.set)];
     const double n = double(maps.forwardRays());
     std::vector<ComponentRgb>& L = chunk.direct;
-    const BackwardPhotonMap& surface = maps.surface();
+    const SurfacePhotonMap& surface = maps.surface();
     if (n > 0)
         tbb::parallel_for(tbb::blocked_range<size_t>(0, surface.photons().size()), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t j = r.begin(); j != r.end(); ++j) {

@@ -32,24 +32,23 @@
 #include <vector>
 #include "film/film_accumulator.h"
 #include "integrators/spbpm/forward_pass.h"
-#include "integrators/spbpm/photon_maps.h"
+#include "integrators/spbpm/map_set.h"
 #include "parallel/map_sharing.h"
 
 namespace spbpm {
 
 class SynchronousGroup {
 public:
-    /// mapSets: 1, or 2 for overlapped sharing.
+    /// mapSets: how many map sets the group has: 1, or 2 for overlapped sharing.
     SynchronousGroup(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int id, int threads,
                      int mapSets);
 
-    PhotonMaps& maps(int set) { return *maps_[size_t(set)]; }
-    /// Makes the group share maps through `sharing` (overlapped with two sets of
-    /// maps): it opens and closes its own, and processes its forward rays against
-    /// every other group's open maps too (allMaps[s]: the maps of slot s).
-    void share(MapSharing& sharing, std::span<PhotonMaps* const> allMaps);
+    MapSet& mapSet(int set) { return *mapSets_[size_t(set)]; }
+    /// Makes the group share maps through `sharing` (overlapped with two map    /// maps): it opens and closes its own, and processes its forward rays against
+    /// every other group's open maps too (allMapSets[s]: the maps of slot s).
+    void share(MapSharing& sharing, std::span<MapSet* const> allMapSets);
     /// The pixels the group covers from now on, and the most backward photons it
-    /// may hold in one set of maps: an iteration over more pixels than that traces
+    /// may hold in one map set: an iteration over more pixels than that traces
     /// them in chunks, each with its own maps and forward rays.
     void assign(std::vector<uint32_t> pixels, uint64_t photonBudget);
 
@@ -81,20 +80,20 @@ private:
         int64_t index;
         std::span<const uint32_t> pixels;
         std::vector<ComponentRgb> direct;  // Le_seen + Ld of its pixels
-        int buffer;
+        int set;
         uint64_t nextForwardRay;  // forward-ray streams of the iteration not used yet
     };
 
     void iterateChunk(int64_t index, std::span<const uint32_t> pixels, uint64_t& nextForwardRay, FilmAccumulator& film);
-    void traceQuota(int64_t index, uint64_t first, uint64_t quota, int buffer);
-    uint64_t closeMaps(int64_t index, uint64_t next, int buffer);
+    void traceQuota(int64_t index, uint64_t first, uint64_t quota, int set);
+    uint64_t closeMaps(int64_t index, uint64_t next, int set);
     void traceBlock(int64_t index, uint64_t begin, uint64_t end, ForwardWorker& worker) const;
     void processHeldAndRelease(ForwardWorker& worker);
     template <typename Step>
     void forwardStep(Step&& step);
     uint64_t closeAndFormImage(OpenChunk& chunk, int64_t index, uint64_t next, FilmAccumulator& film);
     void formImage(OpenChunk& chunk, FilmAccumulator& film);
-    int slot(int buffer) const { return sharing_->slot(id_, buffer); }
+    int slot(int set) const { return sharing_->slot(id_, set); }
 
     const TraceSettings& trace_;
     const SpbpmSettings& spbpm_;
@@ -102,9 +101,9 @@ private:
     tbb::task_arena arena_;
     BackwardPass backward_;
     ForwardPass forward_;
-    std::vector<std::unique_ptr<PhotonMaps>> maps_;
+    std::vector<std::unique_ptr<MapSet>> mapSets_;
     MapSharing* sharing_ = nullptr;  // null: the maps are private
-    std::span<PhotonMaps* const> allMaps_;
+    std::span<MapSet* const> allMapSets_;
     bool overlapped_ = false;
     std::optional<OpenChunk> open_;  // overlapped: the chunk whose maps are open now
     int64_t lastIndex_ = 0;          // the last iteration rendered, and its first

@@ -1,6 +1,6 @@
 // The backward photon map: one iteration's backward photons, a hashed uniform
 // grid over them (the paper's "voxelization"), and the flux that forward rays add
-// to each. With N the forward rays processed against it (PhotonMaps counts them):
+// to each. With N the forward rays processed against it (MapSet counts them):
 //   Lphot(v) = beta_v f_v / (N pi r_v^2) * sum_j Phi_j,  |x_v - y_j| < r_v,
 // where f_v is the photon's (Lambertian) BSDF value, the same for every arriving
 // direction in its hemisphere, so only the flux needs summing.
@@ -27,7 +27,7 @@ struct ForwardHit {
     LightComponent component = LightComponent::Indirect;  // or caustics, or volume (after a medium)
 };
 
-class BackwardPhotonMap {
+class SurfacePhotonMap {
 public:
     /// Takes this iteration's photons and builds the grid over them in parallel.
     void build(std::vector<BackwardPhoton> photons);

@@ -1,20 +1,20 @@
-#include "integrators/spbpm/photon_maps.h"
+#include "integrators/spbpm/map_set.h"
 #include "geometry/geometry.h"
 #include "core/timer.h"
 
 namespace spbpm {
 
-PhotonMaps::PhotonMaps(const Scene& scene) {
+MapSet::MapSet(const Scene& scene) {
     if (scene.hasMedia()) volume_ = std::make_unique<VolumePhotonMap>(scene.geometry->device());
 }
 
-void PhotonMaps::build(BackwardPass::Result& backward) {
+void MapSet::build(BackwardPass::Result& backward) {
     surface_.build(std::move(backward.photons));
     if (volume_) volume_->build(std::move(backward.volumePhotons));
     forwardRays_.store(0, std::memory_order_relaxed);
 }
 
-void PhotonMaps::process(const ForwardBatch& batch, int maxDepth, RayCounts& counts, DepositTime& time) {
+void MapSet::process(const ForwardBatch& batch, int maxDepth, RayCounts& counts, DepositTime& time) {
     Timer timer;
     surface_.deposit(batch.hits, maxDepth, counts);
     time.surface += timer.seconds();

@@ -1,15 +1,16 @@
-// One synchronous group's backward photon maps: the surface map, the volume
-// map (in scenes with media), and N, the count of forward rays processed
+// A map set: one synchronous group's backward photon maps of one iteration, the
+// surface map, the volume map (in scenes with media), and N, the count of forward rays processed
 // against them, which normalizes both. Every forward ray processed against the
 // maps counts in N whether or not it deposits, whichever group traced it, and
 // N and the flux sums grow by atomic adds only, so the estimate stays unbiased
-// while other groups share the maps.
+// while other groups share the maps. A group has one map set, or two with
+// overlapped sharing (one open to the other groups while it fills the other).
 #pragma once
 #include <atomic>
 #include <memory>
 #include <span>
 #include "integrators/spbpm/backward_pass.h"
-#include "integrators/spbpm/photon_map.h"
+#include "integrators/spbpm/surface_photon_map.h"
 #include "integrators/spbpm/volume_photon_map.h"
 
 namespace spbpm {
@@ -32,9 +33,9 @@ struct DepositTime {
     double surface = 0, volume = 0;
 };
 
-class PhotonMaps {
+class MapSet {
 public:
-    explicit PhotonMaps(const Scene& scene);
+    explicit MapSet(const Scene& scene);
 
     /// Takes one iteration's backward photons and builds both maps; N := 0.
     void build(BackwardPass::Result& backward);
@@ -44,11 +45,11 @@ public:
     void process(const ForwardBatch& batch, int maxDepth, RayCounts& counts, DepositTime& time);
 
     uint64_t forwardRays() const { return forwardRays_.load(std::memory_order_relaxed); }
-    const BackwardPhotonMap& surface() const { return surface_; }
+    const SurfacePhotonMap& surface() const { return surface_; }
     const VolumePhotonMap* volume() const { return volume_.get(); }
 
 private:
-    BackwardPhotonMap surface_;
+    SurfacePhotonMap surface_;
     std::unique_ptr<VolumePhotonMap> volume_;  // only in scenes with media
     std::atomic<uint64_t> forwardRays_{0};
 };

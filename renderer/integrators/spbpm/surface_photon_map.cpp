@@ -1,4 +1,4 @@
-#include "integrators/spbpm/photon_map.h"
+#include "integrators/spbpm/surface_photon_map.h"
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/parallel_scan.h>
@@ -18,17 +18,17 @@ constexpr float kSlabThickness2 = 0.1f * 0.1f;
 
 }  // namespace
 
-size_t BackwardPhotonMap::cellHash(int x, int y, int z) const {
+size_t SurfacePhotonMap::cellHash(int x, int y, int z) const {
     return ((uint32_t(x) * 73856093u) ^ (uint32_t(y) * 19349663u) ^ (uint32_t(z) * 83492791u)) & hashMask_;
 }
 
 /// The grid coordinate along one axis, clamped so that a far-away point cannot
 /// overflow the integer (it then hashes to some cell and fails the distance test).
-int BackwardPhotonMap::cellCoordinate(float x, int axis) const {
+int SurfacePhotonMap::cellCoordinate(float x, int axis) const {
     return int(std::clamp(std::floor((x - origin_[axis]) * invCellSize_), -1e9f, 1e9f));
 }
 
-void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
+void SurfacePhotonMap::build(std::vector<BackwardPhoton> photons) {
     photons_ = std::move(photons);
     const size_t n = photons_.size();
     targets_.reset(new Target[n]);
@@ -121,11 +121,11 @@ void BackwardPhotonMap::build(std::vector<BackwardPhoton> photons) {
     });
 }
 
-size_t BackwardPhotonMap::slotOf(Vec3 p) const {
+size_t SurfacePhotonMap::slotOf(Vec3 p) const {
     return cellHash(cellCoordinate(p.x, 0), cellCoordinate(p.y, 1), cellCoordinate(p.z, 2));
 }
 
-void BackwardPhotonMap::deposit(std::span<const ForwardHit> batch, int maxDepth, RayCounts& counts) {
+void SurfacePhotonMap::deposit(std::span<const ForwardHit> batch, int maxDepth, RayCounts& counts) {
     if (photons_.empty()) return;
     // A non-finite hit is counted and dropped before anything hashes its position.
     std::span<const ForwardHit> hits = batch;
@@ -161,7 +161,7 @@ void BackwardPhotonMap::deposit(std::span<const ForwardHit> batch, int maxDepth,
     }
 }
 
-void BackwardPhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDepth, RayCounts& counts) {
+void SurfacePhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDepth, RayCounts& counts) {
     for (uint32_t k = cellStart_[slot]; k < cellStart_[slot + 1]; ++k) {
         const Entry& e = entries_[k];
         if (lengthSquared(e.p - hit.p) >= e.radius2) continue;
@@ -188,7 +188,7 @@ void BackwardPhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDe
     }
 }
 
-Rgb BackwardPhotonMap::flux(size_t i, LightComponent component) const {
+Rgb SurfacePhotonMap::flux(size_t i, LightComponent component) const {
     const std::atomic<double>* sum = targets_[i].flux[fluxIndex(component)];
     return {float(sum[0].load(std::memory_order_relaxed)), float(sum[1].load(std::memory_order_relaxed)),
             float(sum[2].load(std::memory_order_relaxed))};
