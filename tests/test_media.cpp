@@ -4,11 +4,13 @@
 // extinction, and the volumetric furnace for both integrators.
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <numeric>
 #include "chi_square.h"
 #include "core/warp.h"
 #include "media/grid_medium.h"
 #include "media/homogeneous_medium.h"
 #include "integrators/common/media_tracing.h"
+#include "integrators/spbpm/backward_pass.h"
 #include "media/tracking.h"
 #include "render_check.h"
 #include "core/scene_node.h"
@@ -338,4 +340,92 @@ shapes:
         INFO(integrator << ": " << a << " without media, " << b << " with");
         CHECK(b == Approx(a).epsilon(1e-5));
     }
+}
+
+namespace {
+
+/// A closed room whose walls emit Le = 1 on both sides and reflect with albedo
+/// 0.5, filled with albedo-1 fog whose boundary is the walls themselves: the
+/// radiance is Le / (1 - rho) = 2 everywhere, whatever the phase function
+/// (uniform isotropic radiance is unchanged by scattering without absorption).
+const char* kFoggyRoom = R"(
+camera: {fov: 70, look_at: {origin: [0.3, -0.2, 0.6], target: [-0.4, -0.5, -1], up: [0, 1, 0]}, medium: fog}
+film: {width: 16, height: 16}
+materials: {wall: {type: diffuse, reflectance: 0.5}}
+media: {fog: {type: homogeneous, sigma_t: 3, albedo: 1, phase: {type: hg, g: 0.5}}}
+shapes:
+  - {type: cube, material: wall, emission: 1, two_sided: true, interior: fog}
+render: {max_depth: 1000}
+)";
+
+}  // namespace
+
+TEST_CASE("media: an emitter that bounds a medium emits into the medium of the side it emits from", "[media][boundaries]") {
+    auto scene = Scene::fromText(kFoggyRoom, "/tmp/spbpm-tests/foggy-room.yaml");
+    REQUIRE(scene->lights.size() == 1);
+    const Light& walls = *scene->lights[0];
+    const Medium* fog = scene->cameraMedium;
+    REQUIRE(fog != nullptr);
+    Rng rng(3);
+    int inward = 0, outward = 0;
+    for (int i = 0; i < 4000; ++i) {
+        auto e = walls.sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, rng.uniform());
+        if (!e) continue;
+        REQUIRE(e->medium.has_value());
+        // The cube is [-1, 1]^3: o lies just off a face, whose axis is o's largest
+        // coordinate; a ray into the room runs against that coordinate's sign.
+        const int axis = std::abs(e->o.x) > std::abs(e->o.y) ? (std::abs(e->o.x) > std::abs(e->o.z) ? 0 : 2)
+                                                               : (std::abs(e->o.y) > std::abs(e->o.z) ? 1 : 2);
+        const bool intoRoom = e->d[axis] * e->o[axis] < 0;
+        CHECK(*e->medium == (intoRoom ? fog : nullptr));
+        ++(intoRoom ? inward : outward);
+    }
+    CHECK(inward > 1800);  // both sides emit, half each
+    CHECK(outward > 1800);
+}
+
+TEST_CASE("media: a closed room of emitting walls filled with albedo-1 fog renders Le / (1 - rho)", "[media][furnace]") {
+    auto scene = Scene::fromText(kFoggyRoom, "/tmp/spbpm-tests/foggy-room.yaml");
+    // Before the fix of each, SPBPM rendered 0.52 of the answer (forward rays
+    // from the walls started outside the fog) and then 2.0 +- 2.1 over 2000
+    // iterations (fireflies of volume photons near the camera).
+    for (auto [integrator, iterations] : {std::pair{"pt", 800}, std::pair{"spbpm", 3000}}) {
+        RenderSettings s = RenderSettings::ofScene(*scene);
+        s.integrator = *kIntegratorNames.find(integrator);
+        s.spbpm.method = ParallelMethod::Sync;
+        auto result = test::renderBlocks(*scene, s, iterations, 16);
+        INFO(integrator << ": mean " << result.whole.mean << " +- " << result.whole.standardError);
+        CHECK(test::sigmas(result.whole, 2.0) < 4);
+        CHECK(result.whole.standardError < 0.0125 * 2.0);  // the check sees a 5 % bias
+    }
+}
+
+TEST_CASE("media: a volume photon's kernel is the footprint at its distance, or at one mean free path if nearer",
+          "[media][photonmap]") {
+    // A camera inside fog of mean free path 0.1, in a room of radius ~17: the
+    // kernel of a collision nearer than 0.1 is the footprint at 0.1, so that the
+    // ever smaller kernels near the camera cannot make an iteration's variance
+    // infinite.
+    auto scene = Scene::fromText(R"(
+camera: {fov: 40, look_at: {origin: [0, 0, 0], target: [0, 0, -1], up: [0, 1, 0]}, medium: fog}
+film: {width: 32, height: 32}
+media: {fog: {type: homogeneous, sigma_t: 10, albedo: 1}}
+shapes:
+  - {type: cube, emission: 1, two_sided: true, interior: fog, transform: [{scale: 10}]}
+)", "/tmp/spbpm-tests/fog-footprint.yaml");
+    const RenderSettings s = RenderSettings::ofScene(*scene);
+    const BackwardPass pass(*scene, s, s.spbpm);
+    std::vector<uint32_t> pixels(32 * 32);
+    std::iota(pixels.begin(), pixels.end(), 0u);
+    RayCounts counts;
+    const auto result = pass.trace(pixels, 0, 1.0, counts);
+    REQUIRE(result.volumePhotons.size() > 900);
+    const double perDistance = scene->camera.pixelAngle() * s.spbpm.initialRadiusPixels;
+    int near = 0;
+    for (const VolumePhoton& photon : result.volumePhotons) {
+        const double distance = length(photon.p), expected = perDistance * std::max(distance, 0.1);
+        near += distance < 0.1;
+        CHECK(std::sqrt(photon.radius2) == Approx(expected).epsilon(1e-4));
+    }
+    CHECK(near > 50);  // about 1 - exp(-1) of them lie nearer than one mean free path
 }

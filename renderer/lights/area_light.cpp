@@ -45,7 +45,9 @@ std::optional<EmissionSample> AreaLight::sampleEmission(Vec2 uPosition, Vec2 uDi
     Vec3 d = Frame(n).toWorld(local);
     // Phi = Le cos / ((1/A) (cos/pi) p(side)) = Le pi A / p(side)
     float sides = shape_.twoSided ? 2.0f : 1.0f;
-    return EmissionSample{s.p + n * shape_.offsetScale(), d, shape_.emission * float(kPi * shape_.area() * sides)};
+    EmissionSample e{s.p + n * shape_.offsetScale(), d, shape_.emission * float(kPi * shape_.area() * sides), {}};
+    if (shape_.isMediumBoundary) e.medium = dot(n, s.n) > 0 ? shape_.exterior : shape_.interior;
+    return e;
 }
 
 Rgb AreaLight::power() const {

@@ -27,6 +27,10 @@ struct LightSample {
 struct EmissionSample {
     Vec3 o, d;
     Rgb flux;
+    /// The medium the ray starts in, where the sample decides it: an emitter that
+    /// is a medium boundary emits into the medium of the side the ray leaves
+    /// from. Otherwise (none) the ray starts in the light's `medium`.
+    std::optional<const Medium*> medium;
 };
 
 /// The sphere that bounds the scene, for lights at infinity.

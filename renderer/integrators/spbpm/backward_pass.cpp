@@ -8,6 +8,19 @@
 
 namespace spbpm {
 
+/// The distance whose pixel footprint is a volume photon's kernel: the path's
+/// length, but never less than one mean free path at the collision (nor more
+/// than the scene's radius, for a thin medium). Collisions have density
+/// sigma_t right from the camera, and a kernel that shrank with the distance
+/// to 0 would give an iteration infinite variance: ever smaller kernels caught
+/// by ever fewer beams, each with ever more weight (fireflies for a camera in
+/// fog). From one mean free path on, the footprint is the plain one.
+double BackwardPass::volumeFootprintDistance(Vec3 p, const Medium* medium, double pathLength) const {
+    const float sigmaT = medium->at(p).sigmaT.maxValue();
+    const double meanFreePath = sigmaT > 0 ? 1.0 / double(sigmaT) : INFINITY;
+    return std::max(pathLength, std::min(meanFreePath, double(scene_.sphere.radius)));
+}
+
 ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const {
     const int width = scene_.film.width;
     const Effects effects = trace_.effects;
@@ -17,8 +30,8 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
     ComponentRgb L;
     Rgb beta(1);
     double pathLength = 0;  // for the pixel footprint at the backward photon
-    auto radius2 = [&] {
-        float footprint = float(pathLength) * scene_.camera.pixelAngle() * float(spbpm_.initialRadiusPixels);
+    auto radius2 = [&](double distance) {
+        float footprint = float(distance) * scene_.camera.pixelAngle() * float(spbpm_.initialRadiusPixels);
         return footprint * footprint * radius2Factor;
     };
     end.kind = PathEnd::Kind::None;
@@ -31,7 +44,8 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
             // photon; all of it volume light.
             if (segments == trace_.maxDepth || !volume) break;
             L[LightComponent::Volume] += beta * directLight(scene_, ScatteringVertex::inMedium(event.p, medium), wo, rng, counts.backwardRays);
-            end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), radius2(), 0, uint16_t(segments)};
+            end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), radius2(volumeFootprintDistance(event.p, medium, pathLength)),
+                                      0, uint16_t(segments)};
             end.kind = end.volume.radius2 > 0 ? PathEnd::Kind::Volume : PathEnd::Kind::None;
             break;
         }
@@ -51,7 +65,7 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
             photon.ns = faceForward(hit->ns, wo);
             photon.beta = beta;
             photon.f = material.eval(*hit, wo, wo);  // Kind::Diffuse is Lambertian: any wi of the hemisphere
-            photon.radius2 = radius2();
+            photon.radius2 = radius2(pathLength);
             photon.segments = uint16_t(segments);  // max_depth is at most 65535
             photon.kernelArea = kernelArea(*scene_.geometry, photon, spbpm_.edgeProbes, rng, counts.backwardRays);
             end.kind = photon.radius2 > 0 ? PathEnd::Kind::Surface : PathEnd::Kind::None;

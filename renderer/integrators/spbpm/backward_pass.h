@@ -45,6 +45,7 @@ private:
     /// One backward path: returns Le_seen + Ld (direct; volume at a collision)
     /// and says where it ended.
     ComponentRgb tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const;
+    double volumeFootprintDistance(Vec3 p, const Medium* medium, double pathLength) const;
 
     const Scene& scene_;
     const TraceSettings& trace_;
