@@ -31,6 +31,7 @@ add_library(spbpm_renderer STATIC
   integrators/path/path_tracer.cpp
   integrators/spbpm/backward_pass.cpp
   integrators/spbpm/kernel_area.cpp
+  integrators/spbpm/beam_kernel.cpp
   integrators/spbpm/surface_photon_map.cpp
   integrators/spbpm/map_set.cpp
   integrators/spbpm/synchronous_group.cpp

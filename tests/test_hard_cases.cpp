@@ -185,13 +185,15 @@ TEST_CASE("hard cases: a 4096 x 4096 film renders the mean of a small one", "[ha
     // reaches. One iteration at 4096^2 has the samples of 256 at 256^2 (and
     // the same world radius), so its image mean has half the standard error
     // of 64 small iterations, estimated from their spread. SPBPM is kept to
-    // short paths and few forward rays to bound the test's time and memory.
+    // short paths and few forward rays to bound the test's time and memory:
+    // max_depth 3 is the shortest whose forward rays deposit (light, a bounce,
+    // the photon's surface: two segments, and the camera path's one).
     for (const char* integrator : {"pt", "spbpm"}) {
         auto small = test::loadProjectScene("scenes/cornell-box/scene.yaml", 256);
         auto large = test::loadProjectScene("scenes/cornell-box/scene.yaml", 4096);
         RenderSettings s = RenderSettings::ofScene(*small);
         s.integrator = *kIntegratorNames.find(integrator);
-        s.maxDepth = std::string(integrator) == "pt" ? 64 : 2;
+        s.maxDepth = std::string(integrator) == "pt" ? 64 : 3;
         s.spbpm.forwardRaysPerPixel = 0.05;
         s.spbpm.photonBudget = 1 << 20;
         s.spbpm.initialRadiusPixels = 3.0 / 16;  // at 256^2: the world radius of 3 pixels at 4096^2
@@ -202,6 +204,7 @@ TEST_CASE("hard cases: a 4096 x 4096 film renders the mean of a small one", "[ha
         FilmAccumulator film = makeFilm(*large, s);
         const RenderStats stats = renderProgressively(*large, s, film);
         CHECK(stats.counts.rejectedSamples == 0);
+        if (s.integrator == IntegratorType::Spbpm) CHECK(stats.counts.deposits > 100000);
         const FloatImage image = film.image();
         double sum = 0;
         bool finite = true;

@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <numeric>
 #include "chi_square.h"
+#include "core/frame.h"
 #include "core/warp.h"
 #include "media/grid_medium.h"
 #include "media/homogeneous_medium.h"
 #include "integrators/common/media_tracing.h"
 #include "integrators/spbpm/backward_pass.h"
+#include "integrators/spbpm/beam_kernel.h"
 #include "media/tracking.h"
 #include "render_check.h"
 #include "core/scene_node.h"
@@ -225,7 +227,7 @@ namespace {
 /// An albedo-1 medium sphere (behind a null boundary) under a uniform sky L:
 /// scattering without absorption in a uniform radiance field leaves it uniform,
 /// so every pixel sees L, through the sphere or not.
-std::unique_ptr<Scene> volumetricFurnace(float g) {
+std::unique_ptr<Scene> volumetricFurnace(float g, float initialRadius = 0.5f) {
     std::string text = R"(
 camera: {fov: 30, look_at: {origin: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 0]}}
 film: {width: 16, height: 16}
@@ -235,9 +237,10 @@ shapes:
   - {type: sphere, center: [0, 0, 0], radius: 1, material: bounds, interior: cloud}
 lights:
   - {type: constant, radiance: 1}
-render: {max_depth: 1000, initial_radius: 0.5}
+render: {max_depth: 1000, initial_radius: R}
 )";
     text.replace(text.find("g: G"), 4, "g: " + std::to_string(g));
+    text.replace(text.find("initial_radius: R"), 17, "initial_radius: " + std::to_string(initialRadius));
     return Scene::fromText(text, "/tmp/spbpm-tests/volumetric-furnace.yaml");
 }
 
@@ -256,6 +259,21 @@ TEST_CASE("media: the volumetric furnace renders the sky everywhere, for every i
             CHECK(result.whole.standardError < 0.005);  // the check has power
         }
     }
+}
+
+TEST_CASE("media: the volumetric furnace at the default radius: kernels cut by the boundary lose no light", "[media][furnace][hard]") {
+    // At 16^2 and the default initial radius 3 a volume photon's kernel is
+    // about a tenth of the sphere's radius, and a third of the photons lie
+    // within it of the boundary: dividing their beams by the whole disk made
+    // the sphere 1.5 % dark (beam_kernel.h).
+    auto scene = volumetricFurnace(0.6f, 3.0f);
+    RenderSettings s = RenderSettings::ofScene(*scene);
+    s.spbpm.method = ParallelMethod::Sync;
+    const auto inside = [](int x, int y) { return (x - 7.5) * (x - 7.5) + (y - 7.5) * (y - 7.5) < 5.0 * 5.0; };
+    auto result = test::renderBlocks(*scene, s, 8192, 16, inside);
+    INFO("mean " << result.whole.mean << " +- " << result.whole.standardError);
+    CHECK(test::sigmas(result.whole, 1.0) < 4);
+    CHECK(result.whole.standardError < 0.002);  // the check sees a 0.8 % bias
 }
 
 TEST_CASE("media: SPBPM and the volumetric path tracer agree on the fog box", "[media][agreement]") {
@@ -384,7 +402,7 @@ TEST_CASE("media: an emitter that bounds a medium emits into the medium of the s
     CHECK(outward > 1800);
 }
 
-TEST_CASE("media: a closed room of emitting walls filled with albedo-1 fog renders Le / (1 - rho)", "[media][furnace]") {
+TEST_CASE("media: a closed room of emitting walls filled with albedo-1 fog renders Le / (1 - rho)", "[media][furnace][hard]") {
     auto scene = Scene::fromText(kFoggyRoom, "/tmp/spbpm-tests/foggy-room.yaml");
     // Before the fix of each, SPBPM rendered 0.52 of the answer (forward rays
     // from the walls started outside the fog) and then 2.0 +- 2.1 over 2000
@@ -428,4 +446,49 @@ shapes:
         CHECK(std::sqrt(photon.radius2) == Approx(expected).epsilon(1e-4));
     }
     CHECK(near > 50);  // about 1 - exp(-1) of them lie nearer than one mean free path
+}
+
+TEST_CASE("media: the part of a beam's disk on the photon's side of a boundary", "[media][photonmap]") {
+    // Against counting points drawn uniformly on the disk.
+    Rng rng(5);
+    const float r = 0.3f;
+    for (int trial = 0; trial < 40; ++trial) {
+        const KernelBoundary boundary{sampleUniformSphere({rng.uniform(), rng.uniform()}), r * rng.uniform()};
+        const Vec3 w = sampleUniformSphere({rng.uniform(), rng.uniform()});
+        const Frame disk(w);
+        constexpr int kPoints = 20000;
+        int inside = 0;
+        for (int i = 0; i < kPoints; ++i) {
+            const Vec2 u = sampleUniformDisk({rng.uniform(), rng.uniform()});
+            inside += dot(disk.toWorld({r * u.x, r * u.y, 0}), boundary.n) < boundary.distance;
+        }
+        const double expected = double(inside) / kPoints, sigma = std::sqrt(expected * (1 - expected) / kPoints);
+        INFO("distance " << boundary.distance / r << " r, n.w " << dot(boundary.n, w));
+        CHECK(std::abs(kernelInsideFraction(boundary, r, w) - expected) < 4 * sigma + 1e-4);
+    }
+    CHECK(kernelInsideFraction({Vec3(0, 0, 1), 0}, r, Vec3(1, 0, 0)) == Approx(0.5));  // a plane through the centre
+    CHECK(kernelInsideFraction({Vec3(0, 0, 1), 0}, r, Vec3(0, 0, 1)) == 1);            // the disk parallel to it
+    CHECK(kernelInsideFraction({}, r, Vec3(1, 0, 0)) == 1);                            // no boundary
+}
+
+TEST_CASE("media: a volume photon finds the nearest plane that beams do not cross", "[media][photonmap]") {
+    // Fog in [-1, 1]^3 bounded by null faces to vacuum, and within it a sphere
+    // of other fog: beams end at the cube's faces, not at the sphere.
+    auto scene = Scene::fromText(R"(
+camera: {look_at: {origin: [0, 0, 5], target: [0, 0, 0]}}
+materials: {bounds: {type: null}}
+media: {fog: {type: homogeneous, sigma_t: 1}, denser: {type: homogeneous, sigma_t: 4}}
+shapes:
+  - {type: cube, material: bounds, interior: fog}
+  - {type: sphere, center: [0.5, 0.5, 0], radius: 0.2, material: bounds, interior: denser, exterior: fog}
+)", "/tmp/spbpm-tests/kernel-boundary.yaml");
+    const Medium* fog = scene->mediumAt(Vec3(0, 0, 0));
+    REQUIRE(fog != nullptr);
+    uint64_t rays = 0;
+    const KernelBoundary nearWall = kernelBoundary(*scene, Vec3(0.1f, -0.93f, 0.2f), fog, 0.2f, rays);
+    CHECK(nearWall.distance == Approx(0.07).margin(1e-4));
+    CHECK(nearWall.n.y == Approx(-1).margin(1e-5));
+    CHECK(kernelBoundary(*scene, Vec3(0.5f, 0.5f, 0.25f), fog, 0.2f, rays).distance == INFINITY);  // only the sphere
+    CHECK(kernelBoundary(*scene, Vec3(0, 0, 0), fog, 0.2f, rays).distance == INFINITY);           // nothing within r
+    CHECK(rays == 18);
 }

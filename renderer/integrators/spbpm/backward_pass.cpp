@@ -4,6 +4,7 @@
 #include "integrators/common/direct_light.h"
 #include "integrators/common/media_tracing.h"
 #include "integrators/common/integrator.h"
+#include "integrators/spbpm/beam_kernel.h"
 #include "integrators/spbpm/kernel_area.h"
 
 namespace spbpm {
@@ -44,8 +45,10 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
             // photon; all of it volume light.
             if (segments == trace_.maxDepth || !volume) break;
             L[LightComponent::Volume] += beta * directLight(scene_, ScatteringVertex::inMedium(event.p, medium), wo, rng, counts.backwardRays);
-            end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), radius2(volumeFootprintDistance(event.p, medium, pathLength)),
-                                      0, uint16_t(segments)};
+            const float r2 = radius2(volumeFootprintDistance(event.p, medium, pathLength));
+            end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), r2, {}, 0, uint16_t(segments)};
+            if (spbpm_.edgeProbes > 0)
+                end.volume.boundary = kernelBoundary(scene_, event.p, medium, std::sqrt(r2), counts.backwardRays);
             end.kind = end.volume.radius2 > 0 ? PathEnd::Kind::Volume : PathEnd::Kind::None;
             break;
         }

@@ -12,7 +12,7 @@
 // | forward_rays_per_pixel | 4          | [0.001, 10000]              | forward rays per iteration, per pixel of the film               |
 // | alpha                  | 2/3        | [0.01, 0.99]                | the radius reduction of the progressive radius sequence         |
 // | initial_radius         | 3          | [0.001, 1000]               | the first iteration's photon radius, in pixel footprints        |
-// | edge_probes            | 2          | [0, 64]                     | directions probed for the kernel's area; 0 uses pi r^2          |
+// | edge_probes            | 2          | [0, 64]                     | directions probed for the kernel's area near edges; 0: pi r^2   |
 #pragma once
 #include <cstdint>
 #include <string>

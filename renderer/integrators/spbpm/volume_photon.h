@@ -5,6 +5,7 @@
 #include <cstdint>
 #include "core/rgb.h"
 #include "core/vector.h"
+#include "integrators/spbpm/beam_kernel.h"
 
 namespace spbpm {
 
@@ -14,6 +15,7 @@ struct VolumePhoton {
     Rgb beta;             // backward-path throughput, the albedo at p included
     float g = 0;          // the medium's Henyey-Greenstein parameter at p
     float radius2 = 0;    // this iteration's squared radius (of the 2D kernel around a beam)
+    KernelBoundary boundary;  // the nearest plane within the radius that beams do not cross
     uint32_t slot = 0;      // position of its pixel in the iteration's list of traced pixels
     uint16_t segments = 0;  // path segments from the camera to here
 };

@@ -83,7 +83,9 @@ void VolumePhotonMap::occluded(const RTCOccludedFunctionNArguments* args) {
     float t = dot(v, beam.w);
     if (t < 0 || t > beam.length) return;
     if (lengthSquared(v) - t * t >= ph.radius2) return;
-    Rgb add = beam.flux * PhaseFunction(ph.g).eval(ph.wo, -beam.w);
+    // Divided by the part of the beam's disk on the photon's side of a boundary (beam_kernel.h).
+    Rgb add = beam.flux * (PhaseFunction(ph.g).eval(ph.wo, -beam.w) /
+                           kernelInsideFraction(ph.boundary, std::sqrt(ph.radius2), beam.w));
     if (!add.isFinite()) {
         ++query->rejected;
         return;
