@@ -237,12 +237,20 @@ TEST_CASE("density grid: unreadable files and missing grids are refused with cle
     // Found by flipping bits of smoke.vdb: OpenVDB 10's own reader aborts on a
     // corrupted heap (readCompressedValues) or segfaults. It reads in a child
     // process, so either is an error naming the file, and the test goes on.
-    for (const char* name : {"corrupt-heap.vdb", "corrupt-segfault.vdb"}) {
-        const std::string corrupt = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/" + name;
-        const std::string error = loadErrorOf(corrupt);
-        CHECK_THAT(error, Contains(corrupt + ": grid 'density': cannot read the file: OpenVDB's reader"));
-        CHECK_THAT(error, Contains("on it (corrupt?)"));
-    }
+    const std::string corruptHeap = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/corrupt-heap.vdb";
+    const std::string heapError = loadErrorOf(corruptHeap);
+    CHECK_THAT(heapError, Contains(corruptHeap + ": grid 'density': cannot read the file: OpenVDB's reader"));
+    CHECK_THAT(heapError, Contains("on it (corrupt?)"));
+    // The segfault is OpenVDB reading past what it allocated: whether it faults
+    // or first meets the end of the data depends on the heap the reading
+    // process was forked with (a test case more in this binary moved it), so
+    // the error is either, and names the file.
+    const std::string corruptRead = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/corrupt-segfault.vdb";
+    const std::string readError = loadErrorOf(corruptRead);
+    INFO(readError);
+    CHECK_THAT(readError, Contains(corruptRead + ": grid 'density': cannot read the file: "));
+    CHECK((readError.find("OpenVDB's reader crashed") != std::string::npos ||
+           readError.find("it ends too soon (truncated?)") != std::string::npos));
 
     // Found by the fuzzer: a corrupt tile whose box spans 4e9 voxels a side,
     // whose voxel count overflowed 64 bits and was refused with no file named.
