@@ -249,8 +249,9 @@ TEST_CASE("density grid: unreadable files and missing grids are refused with cle
     const std::string readError = loadErrorOf(corruptRead);
     INFO(readError);
     CHECK_THAT(readError, Contains(corruptRead + ": grid 'density': cannot read the file: "));
-    CHECK((readError.find("OpenVDB's reader crashed") != std::string::npos ||
-           readError.find("it ends too soon (truncated?)") != std::string::npos));
+    const bool readerDied = readError.find("OpenVDB's reader") != std::string::npos &&  // crashed, or (ASan) failed
+                            readError.find("on it (corrupt?)") != std::string::npos;
+    CHECK((readerDied || readError.find("it ends too soon (truncated?)") != std::string::npos));
 
     // Found by the fuzzer: a corrupt tile whose box spans 4e9 voxels a side,
     // whose voxel count overflowed 64 bits and was refused with no file named.
