@@ -464,11 +464,11 @@ TEST_CASE("media: the part of a beam's disk on the photon's side of a boundary",
         }
         const double expected = double(inside) / kPoints, sigma = std::sqrt(expected * (1 - expected) / kPoints);
         INFO("distance " << boundary.distance / r << " r, n.w " << dot(boundary.n, w));
-        CHECK(std::abs(kernelInsideFraction(boundary, r, w) - expected) < 4 * sigma + 1e-4);
+        CHECK(std::abs(kernelInsideFraction(boundary, r * r, w) - expected) < 4 * sigma + 1e-4);
     }
-    CHECK(kernelInsideFraction({Vec3(0, 0, 1), 0}, r, Vec3(1, 0, 0)) == Approx(0.5));  // a plane through the centre
-    CHECK(kernelInsideFraction({Vec3(0, 0, 1), 0}, r, Vec3(0, 0, 1)) == 1);            // the disk parallel to it
-    CHECK(kernelInsideFraction({}, r, Vec3(1, 0, 0)) == 1);                            // no boundary
+    CHECK(kernelInsideFraction({Vec3(0, 0, 1), 0}, r * r, Vec3(1, 0, 0)) == Approx(0.5));  // a plane through the centre
+    CHECK(kernelInsideFraction({Vec3(0, 0, 1), 0}, r * r, Vec3(0, 0, 1)) == 1);            // the disk parallel to it
+    CHECK(kernelInsideFraction({}, r * r, Vec3(1, 0, 0)) == 1);                            // no boundary
 }
 
 TEST_CASE("media: a volume photon finds the nearest plane that beams do not cross", "[media][photonmap]") {

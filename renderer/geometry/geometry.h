@@ -38,6 +38,10 @@ struct BoundaryCrossing {
     bool entering = false;
 };
 
+/// A unit direction off the axes and diagonals, for probe rays that must not run
+/// along the walls of an axis-aligned room (point location, kernel probes).
+inline const Vec3 kOffAxisDirection = normalize(Vec3(0.5733f, 0.5789f, 0.5797f));
+
 class Geometry {
 public:
     /// shapes must outlive the Geometry and stay where they are.

@@ -47,7 +47,7 @@ std::optional<LightSample> DirectionalLight::sampleLi(Vec3 ref, Vec2, float) con
 }
 
 std::optional<EmissionSample> DirectionalLight::sampleEmission(Vec2 uPosition, Vec2, float) const {
-    return EmissionSample{originOnDisk(sphere_, direction_, uPosition), direction_, irradiance_ * diskArea(sphere_)};
+    return EmissionSample{originOnDisk(sphere_, direction_, uPosition), direction_, irradiance_ * diskArea(sphere_), {}};
 }
 
 Rgb DirectionalLight::power() const { return irradiance_ * diskArea(sphere_); }
@@ -69,7 +69,7 @@ std::optional<LightSample> ConstantEnvironment::sampleLi(Vec3 ref, Vec2 u, float
 std::optional<EmissionSample> ConstantEnvironment::sampleEmission(Vec2 uPosition, Vec2 uDirection, float) const {
     Vec3 d = sampleUniformSphere(uDirection);
     // Phi = L / (p(w) p(y)) = L 4 pi pi R^2
-    return EmissionSample{originOnDisk(sphere_, d, uPosition), d, radiance_ * (diskArea(sphere_) / uniformSpherePdf())};
+    return EmissionSample{originOnDisk(sphere_, d, uPosition), d, radiance_ * (diskArea(sphere_) / uniformSpherePdf()), {}};
 }
 
 Rgb ConstantEnvironment::power() const { return radiance_ * (diskArea(sphere_) / uniformSpherePdf()); }

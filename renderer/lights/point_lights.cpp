@@ -38,7 +38,7 @@ std::optional<LightSample> PointLight::sampleLi(Vec3 ref, Vec2, float) const {
 }
 
 std::optional<EmissionSample> PointLight::sampleEmission(Vec2, Vec2 uDirection, float) const {
-    return EmissionSample{position_, sampleUniformSphere(uDirection), intensity_ / uniformSpherePdf()};
+    return EmissionSample{position_, sampleUniformSphere(uDirection), intensity_ / uniformSpherePdf(), {}};
 }
 
 Rgb PointLight::power() const { return intensity_ * (4 * kPi); }
@@ -83,7 +83,7 @@ std::optional<EmissionSample> SpotLight::sampleEmission(Vec2, Vec2 uDirection, f
     Vec3 d = frame_.toWorld(sampleUniformCone(uDirection, cosCutoff_));
     float f = falloff(d);
     if (f == 0) return std::nullopt;
-    return EmissionSample{position_, d, intensity_ * (f / uniformConePdf(cosCutoff_))};
+    return EmissionSample{position_, d, intensity_ * (f / uniformConePdf(cosCutoff_)), {}};
 }
 
 Rgb SpotLight::power() const {

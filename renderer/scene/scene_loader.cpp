@@ -184,7 +184,7 @@ const Medium* Scene::mediumBeyondBoundary(const SurfaceHit& hit, Vec3 direction)
 
 /// A ray that escapes says nothing, so the opposite direction is tried too.
 const Medium* Scene::mediumAt(Vec3 p) const {
-    const Vec3 probe = normalize(Vec3(0.5733f, 0.5789f, 0.5797f));  // off the axes and diagonals
+    const Vec3 probe = kOffAxisDirection;
     for (Vec3 d : {probe, -probe}) {
         Ray ray{p, d};
         for (int i = 0; i < kMaxNullCrossings; ++i) {

@@ -1,6 +1,7 @@
 #include "integrators/spbpm/beam_kernel.h"
 #include <algorithm>
 #include "core/frame.h"
+#include "geometry/geometry.h"
 #include "scene/scene.h"
 
 namespace spbpm {
@@ -9,7 +10,7 @@ KernelBoundary kernelBoundary(const Scene& scene, Vec3 p, const Medium* medium, 
     KernelBoundary nearest;
     // A frame off the scene's axes, so that the probes of a photon in an
     // axis-aligned room do not all run along its walls.
-    const Frame frame(normalize(Vec3(0.5733f, 0.5789f, 0.5797f)));
+    const Frame frame(kOffAxisDirection);
     for (Vec3 axis : {frame.s, frame.t, frame.n})
         for (Vec3 d : {axis, -axis}) {
             ++rays;
@@ -25,8 +26,9 @@ KernelBoundary kernelBoundary(const Scene& scene, Vec3 p, const Medium* medium, 
     return nearest;
 }
 
-float kernelInsideFraction(const KernelBoundary& boundary, float r, Vec3 w) {
-    if (!(boundary.distance < r)) return 1;
+float kernelInsideFraction(const KernelBoundary& boundary, float radius2, Vec3 w) {
+    if (!(boundary.distance * boundary.distance < radius2)) return 1;
+    const float r = std::sqrt(radius2);
     const float cosine = dot(boundary.n, w), sine2 = 1 - cosine * cosine;
     // The chord's distance from the centre, over r: at least 1 (no cut) when
     // the disk lies nearly parallel to the plane.

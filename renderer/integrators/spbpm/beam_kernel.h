@@ -31,8 +31,9 @@ struct KernelBoundary {
 /// The nearest plane at p, in medium, within r; rays counts the probes.
 KernelBoundary kernelBoundary(const Scene& scene, Vec3 p, const Medium* medium, float r, uint64_t& rays);
 
-/// The fraction of the disk of radius r across direction w, centred on the
-/// photon, that lies on its side of the boundary: in (0, 1], 1 for none.
-float kernelInsideFraction(const KernelBoundary& boundary, float r, Vec3 w);
+/// The fraction of the disk of squared radius radius2 across direction w,
+/// centred on the photon, that lies on its side of the boundary: in (0, 1], 1
+/// for none (then at the cost of one comparison: it is called per deposit).
+float kernelInsideFraction(const KernelBoundary& boundary, float radius2, Vec3 w);
 
 }  // namespace spbpm

@@ -85,7 +85,7 @@ void VolumePhotonMap::occluded(const RTCOccludedFunctionNArguments* args) {
     if (lengthSquared(v) - t * t >= ph.radius2) return;
     // Divided by the part of the beam's disk on the photon's side of a boundary (beam_kernel.h).
     Rgb add = beam.flux * (PhaseFunction(ph.g).eval(ph.wo, -beam.w) /
-                           kernelInsideFraction(ph.boundary, std::sqrt(ph.radius2), beam.w));
+                           kernelInsideFraction(ph.boundary, ph.radius2, beam.w));
     if (!add.isFinite()) {
         ++query->rejected;
         return;
