@@ -16,6 +16,7 @@ add_library(spbpm_renderer STATIC
   geometry/shape.cpp
   geometry/shape_factories.cpp
   geometry/geometry.cpp
+  geometry/convex_polygon.cpp
   materials/diffuse.cpp
   materials/dielectric.cpp
   materials/conductor.cpp
@@ -30,7 +31,7 @@ add_library(spbpm_renderer STATIC
   integrators/common/trace_settings.cpp
   integrators/path/path_tracer.cpp
   integrators/spbpm/backward_pass.cpp
-  integrators/spbpm/kernel_area.cpp
+  integrators/spbpm/surface_kernel.cpp
   integrators/spbpm/beam_kernel.cpp
   integrators/spbpm/surface_photon_map.cpp
   integrators/spbpm/map_set.cpp

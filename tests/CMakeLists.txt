@@ -16,7 +16,7 @@ add_executable(spbpm_tests
   test_cornell_agreement.cpp
   test_photon_map.cpp
   test_scale_invariance.cpp
-  test_kernel_area.cpp
+  test_surface_kernel.cpp
   test_light_types.cpp
   test_stats_json.cpp
   test_media.cpp

@@ -126,6 +126,37 @@ void Geometry::hitOn(const Shape& shape, const Ray& ray, const RTCHit& rtcHit, f
     else hitOnTriangles(shape, rtcHit.primID, rtcHit.u, rtcHit.v, hit);
 }
 
+namespace {
+
+struct NearbyQuery {
+    const std::vector<Shape>* shapes;
+    std::vector<NearbyPrimitive>* out;
+};
+
+/// Embree calls it for each primitive whose bounds meet the query's sphere.
+bool collectNearby(RTCPointQueryFunctionArguments* args) {
+    auto* query = static_cast<NearbyQuery*>(args->userPtr);
+    const Shape& shape = (*query->shapes)[args->geomID];
+    if (!shape.isNullSurface) query->out->push_back({&shape, args->primID});
+    return false;  // the query's radius stays
+}
+
+}  // namespace
+
+void Geometry::primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>& out) const {
+    out.clear();
+    RTCPointQuery query;
+    query.x = p.x;
+    query.y = p.y;
+    query.z = p.z;
+    query.radius = radius;
+    query.time = 0;
+    RTCPointQueryContext context;
+    rtcInitPointQueryContext(&context);
+    NearbyQuery collect{&shapes_, &out};
+    rtcPointQuery(scene_, &query, &context, &collectNearby, &collect);
+}
+
 std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
     std::optional<SurfaceHit> result;  // one return object: built in the caller's storage
     if (auto closest = closestHit(ray)) surfaceHit(ray, *closest, result.emplace());

@@ -42,6 +42,12 @@ struct BoundaryCrossing {
 /// along the walls of an axis-aligned room (point location, kernel probes).
 inline const Vec3 kOffAxisDirection = normalize(Vec3(0.5733f, 0.5789f, 0.5797f));
 
+/// A primitive of a scattering surface (not a null one) near a point.
+struct NearbyPrimitive {
+    const Shape* shape;
+    uint32_t primitive;  // the triangle of a mesh; 0 for a sphere
+};
+
 class Geometry {
 public:
     /// shapes must outlive the Geometry and stay where they are.
@@ -75,6 +81,10 @@ public:
     /// `capacity`), for where two boundaries touch and one crossing is two. Returns
     /// the count written to out.
     int boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCrossing* out, int capacity) const;
+
+    /// Every primitive of a scattering surface whose bounds come within radius of
+    /// p (Embree's point query): a superset of those that do, written to out.
+    void primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>& out) const;
 
     Bounds3 bounds() const { return bounds_; }
     /// The Embree device, for other acceleration structures (the volume photon map).

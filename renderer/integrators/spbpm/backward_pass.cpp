@@ -5,7 +5,7 @@
 #include "integrators/common/media_tracing.h"
 #include "integrators/common/integrator.h"
 #include "integrators/spbpm/beam_kernel.h"
-#include "integrators/spbpm/kernel_area.h"
+#include "integrators/spbpm/surface_kernel.h"
 
 namespace spbpm {
 
@@ -47,7 +47,7 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
             L[LightComponent::Volume] += beta * directLight(scene_, ScatteringVertex::inMedium(event.p, medium), wo, rng, counts.backwardRays);
             const float r2 = radius2(volumeFootprintDistance(event.p, medium, pathLength));
             end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), r2, {}, 0, uint16_t(segments)};
-            if (spbpm_.edgeProbes > 0)
+            if (spbpm_.kernelEdges)
                 end.volume.boundary = kernelBoundary(scene_, event.p, medium, std::sqrt(r2), counts.backwardRays);
             end.kind = end.volume.radius2 > 0 ? PathEnd::Kind::Volume : PathEnd::Kind::None;
             break;
@@ -70,7 +70,7 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
             photon.f = material.eval(*hit, wo, wo);  // Kind::Diffuse is Lambertian: any wi of the hemisphere
             photon.radius2 = radius2(pathLength);
             photon.segments = uint16_t(segments);  // max_depth is at most 65535
-            photon.kernelArea = kernelArea(*scene_.geometry, photon, spbpm_.edgeProbes, rng, counts.backwardRays);
+            photon.kernel = surfaceKernel(*scene_.geometry, *hit->shape, photon.p, photon.ng, photon.radius2, spbpm_.kernelEdges, end.nearby);
             end.kind = photon.radius2 > 0 ? PathEnd::Kind::Surface : PathEnd::Kind::None;
             break;
         }

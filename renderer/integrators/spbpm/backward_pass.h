@@ -41,6 +41,7 @@ private:
         enum class Kind { None, Surface, Volume } kind = Kind::None;
         BackwardPhoton surface;
         VolumePhoton volume;
+        std::vector<NearbyPrimitive> nearby;  // scratch for the surface kernel's point query
     };
     /// One backward path: returns Le_seen + Ld (direct; volume at a collision)
     /// and says where it ended.

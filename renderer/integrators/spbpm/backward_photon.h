@@ -5,6 +5,7 @@
 #include <cstdint>
 #include "core/rgb.h"
 #include "geometry/surface_hit.h"
+#include "integrators/spbpm/surface_kernel.h"
 
 namespace spbpm {
 
@@ -15,7 +16,7 @@ struct BackwardPhoton {
     Rgb f;                // the BSDF value: photons sit on Lambertian surfaces only, where
                           // f is the same for every direction in the hemisphere it faces
     float radius2 = 0;    // this iteration's squared radius
-    float kernelArea = 0; // the area of the surface within the radius (pi r^2 away from edges)
+    SurfaceKernel kernel; // where forward rays count for it, and that support's area (pi r^2 away from edges)
     uint32_t slot = 0;      // position of its pixel in the iteration's list of traced pixels
     uint16_t segments = 0;  // path segments from the camera to here
 };

@@ -12,7 +12,8 @@ void SpbpmSettings::read(const SceneNode& node) {
     forwardRaysPerPixel = node.getNumberIn("forward_rays_per_pixel", forwardRaysPerPixel, 1e-3, 1e4);
     alpha = node.getNumberIn("alpha", alpha, 0.01, 0.99);
     initialRadiusPixels = node.getNumberIn("initial_radius", initialRadiusPixels, 1e-3, 1e3);
-    edgeProbes = node.getInt("edge_probes", edgeProbes, 0, 64);
+    if (node.has("edge_probes")) node.failAt("edge_probes", "no longer a setting: kernel_edges (true or false) replaced it");
+    kernelEdges = node.getBool("kernel_edges", kernelEdges);
 }
 
 std::string SpbpmSettings::text() const {
@@ -25,8 +26,8 @@ std::string SpbpmSettings::text() const {
 
 std::string SpbpmSettings::estimatorText() const {
     char buf[192];
-    std::snprintf(buf, sizeof buf, "forward_rays_per_pixel %.17g alpha %.17g initial_radius %.17g edge_probes %d",
-                  forwardRaysPerPixel, alpha, initialRadiusPixels, edgeProbes);
+    std::snprintf(buf, sizeof buf, "forward_rays_per_pixel %.17g alpha %.17g initial_radius %.17g kernel_edges %d",
+                  forwardRaysPerPixel, alpha, initialRadiusPixels, int(kernelEdges));
     return buf;
 }
 

@@ -12,7 +12,8 @@
 // | forward_rays_per_pixel | 4          | [0.001, 10000]              | forward rays per iteration, per pixel of the film               |
 // | alpha                  | 2/3        | [0.01, 0.99]                | the radius reduction of the progressive radius sequence         |
 // | initial_radius         | 3          | [0.001, 1000]               | the first iteration's photon radius, in pixel footprints        |
-// | edge_probes            | 2          | [0, 64]                     | directions probed for the kernel's area near edges; 0: pi r^2   |
+// | kernel_edges           | true       | true, false                 | kernels cut by walls and edges; false: the full disk and ball   |
+// | edge_probes            | (removed)  |                             | an error: kernel_edges replaced it                              |
 #pragma once
 #include <cstdint>
 #include <string>
@@ -30,7 +31,7 @@ struct SpbpmSettings {
     double forwardRaysPerPixel = 4.0;  // forward rays per iteration, per pixel of the image
     double alpha = 2.0 / 3.0;          // radius reduction of probabilistic PPM
     double initialRadiusPixels = 3.0;  // r_1 in pixel footprints at the backward photon
-    int edgeProbes = 2;                // directions probed for the kernel's area at each backward photon
+    bool kernelEdges = true;           // kernels cut by the walls and edges near each backward photon
 
     /// Reads the keys of the table above that node has (leaving the others as
     /// they are); the caller finishes the node.

@@ -11,10 +11,10 @@ namespace {
 
 constexpr double kCellRadii = 3;
 constexpr float kMaxCellsAcross = 16;
-/// The kernel's support is the disk of radius r in the photon's tangent plane,
-/// thickened to +-0.1 r: planar surfaces keep the whole disk, and a surface of
-/// curvature radius R keeps it while r < 0.2 R.
-constexpr float kSlabThickness2 = 0.1f * 0.1f;
+/// The kernel's support (integrators/spbpm/surface_kernel.h) lies in the slab
+/// +-0.1 r about the photon's tangent plane: planar surfaces keep the whole disk,
+/// and a surface of curvature radius R keeps it while r < 0.2 R.
+constexpr float kSlabThickness2 = kSlabHalfThickness * kSlabHalfThickness;
 
 }  // namespace
 
@@ -32,10 +32,16 @@ void SurfacePhotonMap::build(std::vector<BackwardPhoton> photons) {
     photons_ = std::move(photons);
     const size_t n = photons_.size();
     targets_.reset(new Target[n]);
+    edges_.clear();
     for (size_t i = 0; i < n; ++i) {
-        targets_[i].ng = photons_[i].ng;
-        targets_[i].ns = photons_[i].ns;
-        targets_[i].segments = photons_[i].segments;
+        const BackwardPhoton& ph = photons_[i];
+        Target& t = targets_[i];
+        t.ng = ph.ng;
+        t.ns = ph.ns;
+        t.segments = ph.segments;
+        t.edgeCount = uint16_t(ph.kernel.edgeCount);
+        t.firstEdge = uint32_t(edges_.size());
+        edges_.insert(edges_.end(), ph.kernel.edges.begin(), ph.kernel.edges.begin() + ph.kernel.edgeCount);
     }
     if (n == 0) return;
 
@@ -166,15 +172,19 @@ void SurfacePhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDep
         const Entry& e = entries_[k];
         if (lengthSquared(e.p - hit.p) >= e.radius2) continue;
         Target& t = targets_[e.photon];
-        // The same side of the same surface: normals not opposed, the forward ray
-        // arriving in the photon's hemisphere (geometric and shading), and the hit
-        // within a thin slab around the photon's tangent plane, so that a parallel
-        // surface just behind or in front (a light under a ceiling) does not leak in.
-        // (Written as !(x > 0) so that a NaN normal fails too.)
+        // The kernel's support: the same side of the same surface (normals less
+        // than 30 degrees apart, the forward ray arriving in the photon's
+        // hemisphere, geometric and shading), within a thin slab around the
+        // photon's tangent plane, so that a parallel surface just behind or in
+        // front (a light under a ceiling) does not leak in, and on the photon's
+        // side of its walls. (Written as !(x > 0) so that a NaN fails too.)
         float cosGeometric = dot(t.ng, hit.wi), cosShading = dot(t.ns, hit.wi);
-        if (!(dot(t.ng, hit.n) > 0) || !(cosGeometric > 0) || !(cosShading > 0)) continue;
-        float height = dot(hit.p - e.p, t.ng);
+        if (!(dot(t.ng, hit.n) > kSameSurfaceCos) || !(cosGeometric > 0) || !(cosShading > 0)) continue;
+        const Vec3 offset = hit.p - e.p;
+        float height = dot(offset, t.ng);
         if (!(height * height < kSlabThickness2 * e.radius2)) continue;
+        const KernelEdge* edge = edges_.data() + t.firstEdge;
+        if (!std::all_of(edge, edge + t.edgeCount, [&](const KernelEdge& w) { return dot(offset, w.m) < w.h; })) continue;
         if (int(t.segments) + hit.segments > maxDepth) continue;
         // The flux arrived through the geometric surface; the BSDF integrates
         // against the shading cosine: L = f Phi |w . ns| / |w . ng| / (N pi r^2).

@@ -50,7 +50,9 @@ private:
     static constexpr int kFluxComponents = 3;  // indirect, caustics, volume
     struct alignas(64) Target {
         Vec3 ng, ns;
-        uint32_t segments = 0;
+        uint16_t segments = 0;
+        uint16_t edgeCount = 0;   // its kernel's walls: edges_[firstEdge ..)
+        uint32_t firstEdge = 0;
         std::atomic<double> flux[kFluxComponents][3] = {};
     };
     /// A grid entry repeats the photon's position and radius, so the distance test
@@ -69,6 +71,7 @@ private:
 
     std::vector<BackwardPhoton> photons_;
     std::unique_ptr<Target[]> targets_;
+    std::vector<KernelEdge> edges_;  // the kernels' walls, apart: most photons have none
 
     // The grid: cells of side 1 / invCellSize_, hashed into cellStart_.size() - 1
     // slots; slot h holds entries_[cellStart_[h] .. cellStart_[h + 1]), the photons

@@ -221,7 +221,7 @@ void SynchronousGroup::formImage(OpenChunk& chunk, FilmAccumulator& film) {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, surface.photons().size()), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t j = r.begin(); j != r.end(); ++j) {
                 const BackwardPhoton& ph = surface.photons()[j];
-                const Rgb scale = ph.beta * ph.f * float(1.0 / (n * double(ph.kernelArea)));
+                const Rgb scale = ph.beta * ph.f * float(1.0 / (n * double(ph.kernel.area)));
                 for (LightComponent c : {LightComponent::Indirect, LightComponent::Caustics, LightComponent::Volume})
                     L[ph.slot][c] += scale * surface.flux(j, c);
             }
