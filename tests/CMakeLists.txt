@@ -28,6 +28,7 @@ add_executable(spbpm_tests
   test_split.cpp
   test_effects.cpp
   test_hard_cases.cpp
+  test_exact_rooms.cpp
   test_batch.cpp
 )
 target_link_libraries(spbpm_tests PRIVATE spbpm_test_main spbpm_renderer spbpm_jobs Catch2::Catch2

@@ -46,10 +46,13 @@ struct BlockEstimates {
 /// Renders `iterations` iterations of the scene's integrator and returns the
 /// luminance mean of every block (and of the image), each with its standard error:
 /// of the whole image, or of one light component's layer. A pixel is used only
-/// if keep(x, y) (all when keep is empty).
+/// if keep(x, y) (all when keep is empty). Each estimate is one phase of
+/// perEstimate iterations rendered into a film of its own (several, to test how
+/// the methods interleave and merge them); the standard errors come from the
+/// spread of the iterations / perEstimate estimates.
 inline BlockEstimates renderBlocks(const Scene& scene, const RenderSettings& settings, int iterations, int blockSize,
                                    const std::function<bool(int, int)>& keep = {},
-                                   std::optional<LightComponent> component = std::nullopt) {
+                                   std::optional<LightComponent> component = std::nullopt, int perEstimate = 1) {
     const int w = scene.film.width, h = scene.film.height;
     BlockEstimates out;
     out.blocksX = (w + blockSize - 1) / blockSize;
@@ -60,9 +63,10 @@ inline BlockEstimates renderBlocks(const Scene& scene, const RenderSettings& set
     auto integrator = makeIntegrator(scene, settings, settings.resolvedThreads());
     RayCounts counts;
     TimeSplit time;
-    for (int i = 0; i < iterations; ++i) {
+    const int estimates = iterations / perEstimate;
+    for (int i = 0; i < estimates; ++i) {
         FilmAccumulator film(w, h);
-        integrator->render(i, 1, film, counts, time);
+        integrator->render(int64_t(i) * perEstimate, perEstimate, film, counts, time);
         FloatImage img = component ? film.componentImage(*component) : film.image();
         std::vector<double> bsum(nb + 1, 0), bcount(nb + 1, 0);
         for (int y = 0; y < h; ++y)
@@ -82,7 +86,7 @@ inline BlockEstimates renderBlocks(const Scene& scene, const RenderSettings& set
         }
     }
     auto estimate = [&](size_t b) {
-        double n = iterations, m = sum[b] / n;
+        double n = estimates, m = sum[b] / n;
         double var = std::max(0.0, (sum2[b] / n - m * m) * n / (n - 1));
         return Estimate{m, std::sqrt(var / n)};
     };

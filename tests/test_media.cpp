@@ -492,3 +492,65 @@ shapes:
     CHECK(kernelBoundary(*scene, Vec3(0, 0, 0), fog, 0.2f, rays).distance == INFINITY);           // nothing within r
     CHECK(rays == 18);
 }
+
+namespace {
+
+/// An emitting floor (z = -1, [-2, 2]^2, both sides) with a block of fog lying
+/// on it: the fog's null boundary [-1, 1]^2 x [-1, -0.4] has its bottom face on
+/// the floor, 1e-6 above it (less than a ray's offset), as an exported scene
+/// may have it.
+const char* kFogOnFloor = R"(
+camera: {look_at: {origin: [0, -5, 3], target: [0, 0, 0], up: [0, 0, 1]}}
+materials: {floor: {type: diffuse, reflectance: 0.5}, bounds: {type: null}}
+media: {fog: {type: homogeneous, sigma_t: 2}}
+shapes:
+  - {name: floor, type: rectangle, material: floor, emission: 1, two_sided: true, transform: [{translate: [0, 0, -1]}, {scale: 2}]}
+  - {name: fog, type: cube, material: bounds, interior: fog, transform: [{translate: [0, 0, -0.699999]}, {scale: [1, 1, 0.3]}]}
+)";
+
+}  // namespace
+
+TEST_CASE("media: a ray inside fog lying on the floor meets the floor, not the fog's coincident face", "[media][boundaries]") {
+    auto scene = Scene::fromText(kFogOnFloor, "/tmp/spbpm-tests/fog-on-floor.yaml");
+    const Shape& floor = scene->shapes[0];
+    Rng rng(5);
+    uint64_t rays = 0;
+    int floorHits = 0;
+    for (int i = 0; i < 2000; ++i) {
+        // from inside the fog, down at the floor at every angle
+        Vec3 o{1.8f * rng.uniform() - 0.9f, 1.8f * rng.uniform() - 0.9f, 0.5f * rng.uniform() - 0.95f};
+        Vec3 d = normalize(Vec3{rng.uniform() - 0.5f, rng.uniform() - 0.5f, -1});
+        auto hit = scene->geometry->intersect(Ray{o, d});
+        REQUIRE(hit);
+        if (hit->shape == &floor) ++floorHits;
+        else CHECK(std::abs(hit->p.z + 1) > 1e-3f);  // a side face, not the bottom
+        // and the medium walk scatters on the floor rather than leaving the room
+        Rgb T(1);
+        auto surface = traceTransmittance(*scene, Ray{o, d}, scene->mediumAt(o), rng, T, rays);
+        REQUIRE(surface);
+        CHECK(surface->shape == &floor);
+    }
+    CHECK(floorHits > 1500);
+}
+
+TEST_CASE("media: forward rays from an emitter partly under fog start in the medium where they leave it", "[media][boundaries]") {
+    auto scene = Scene::fromText(kFogOnFloor, "/tmp/spbpm-tests/fog-on-floor.yaml");
+    const Light& floor = *scene->lights[0];
+    const Medium* fog = scene->media[0].get();
+    CHECK(floor.mediumVaries);
+    // points inside the fog, just above the floor and beside its walls
+    CHECK(scene->mediumAt({0.3f, 0.2f, -1 + 1e-5f}) == fog);
+    CHECK(scene->mediumAt({0.999f, 0.2f, -0.5f}) == fog);
+    CHECK(scene->mediumAt({1.001f, 0.2f, -0.5f}) == nullptr);
+    Rng rng(6);
+    int inFog = 0, total = 0;
+    for (int i = 0; i < 4000; ++i) {
+        auto e = floor.sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, rng.uniform());
+        if (!e) continue;
+        ++total;
+        const bool under = std::abs(e->o.x) < 1 && std::abs(e->o.y) < 1 && e->o.z > -1;
+        CHECK(scene->emissionMedium(floor, *e) == (under ? fog : nullptr));
+        inFog += under;
+    }
+    CHECK(inFog > total / 10);  // a quarter of the floor, its upper side: 1/8 of the samples
+}

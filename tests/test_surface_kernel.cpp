@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include "core/random.h"
+#include "core/warp.h"
 #include "geometry/convex_polygon.h"
 #include "integrators/render_settings.h"
 #include "integrators/spbpm/surface_kernel.h"
@@ -39,7 +40,7 @@ double gridArea(double r, const std::function<bool(double, double)>& inside) {
 // A floor (z = 0, [-4, 4]^2, front +z); a partition through it at x = 1 (y and z
 // in [-1, 1]); a wall at y = -1 (x in [0, 2], z in [-1, 1]) meeting it in a
 // corner; a cube standing on the floor over [-3, -1] x [-1, 1] x [0, 2]; a sphere
-// of radius 1 around (0, 0, 10).
+// of radius 1 around (0, 0, 10), and one of radius 0.5 around (0, 0, 20).
 const char* kScene = R"(
 camera: {look_at: {origin: [0, 0, 5], target: [0, 0, 0]}}
 shapes:
@@ -48,6 +49,7 @@ shapes:
   - {type: rectangle, transform: [{translate: [1, -1, 0]}, {rotate: {axis: [1, 0, 0], angle: 90}}]}
   - {type: cube, transform: [{translate: [-2, 0, 1]}]}
   - {type: sphere, center: [0, 0, 10], radius: 1}
+  - {type: sphere, center: [0, 0, 20], radius: 0.5}
 )";
 
 const Vec3 kUp{0, 0, 1};
@@ -63,16 +65,24 @@ SurfaceKernel kernelAt(const Scene& scene, Vec3 p, Vec3 n = kUp, bool clip = tru
 /// p in the plane z = p.z, kept where onSurface says there is surface, each of
 /// flux 1 / density. The photon's flux is then an unbiased estimate of the area
 /// of the support.
-double depositedArea(const Scene& scene, Vec3 p, const std::function<bool(float, float)>& onSurface) {
+/// The flux the map deposits into a photon with the kernel at p on `shape`
+/// from `hits`.
+double deposited(const Scene& scene, Vec3 p, int shape, const std::vector<ForwardHit>& hits) {
     BackwardPhoton ph;
     ph.p = p;
     ph.ng = ph.ns = kUp;
     ph.beta = ph.f = Rgb(1);
     ph.radius2 = kR * kR;
     ph.segments = 1;
-    ph.kernel = kernelAt(scene, p);
+    ph.kernel = kernelAt(scene, p, kUp, true, shape);
     SurfacePhotonMap map;
     map.build({ph});
+    RayCounts counts;
+    map.deposit(hits, 64, counts);
+    return map.flux(0, LightComponent::Indirect).r;
+}
+
+double depositedArea(const Scene& scene, Vec3 p, const std::function<bool(float, float)>& onSurface) {
     Rng rng(7, 8);
     const int n = 400000;
     const float density = float(n) / (4 * kR * kR);
@@ -81,9 +91,7 @@ double depositedArea(const Scene& scene, Vec3 p, const std::function<bool(float,
         Vec3 q{p.x + kR * (2 * rng.uniform() - 1), p.y + kR * (2 * rng.uniform() - 1), p.z};
         if (onSurface(q.x, q.y)) hits.push_back(ForwardHit{q, kUp, kUp, Rgb(1 / density), 2});
     }
-    RayCounts counts;
-    map.deposit(hits, 64, counts);
-    return map.flux(0, LightComponent::Indirect).r;
+    return deposited(scene, p, 0, hits);
 }
 
 bool onFloor(float x, float y) { return std::abs(x) <= 4 && std::abs(y) <= 4; }
@@ -176,9 +184,25 @@ TEST_CASE("surface kernel: its area is the area where the map takes deposits", "
     };
     for (const Case& c : cases) {
         INFO(c.what);
-        double area = kernelAt(*scene, c.p).area, deposited = depositedArea(*scene, c.p, c.onSurface);
-        CHECK(deposited == Approx(area).epsilon(0.005));
+        double area = kernelAt(*scene, c.p).area, flux = depositedArea(*scene, c.p, c.onSurface);
+        CHECK(flux == Approx(area).epsilon(0.005));
     }
+    // On top of the sphere of radius 0.5, where r = 0.4 R: the slab, not the
+    // ball, bounds the cap (pi 2 R 0.1 r, 0.8 of pi r^2). Hits uniform over the
+    // whole sphere, 2 million of them, 2 % of them in the cap: the relative
+    // standard error is 0.5 %.
+    const Vec3 top{0, 0, 20.5f};
+    const double cap = M_PI * 2 * 0.5 * 0.1 * kR;
+    CHECK(kernelAt(*scene, top, kUp, true, 5).area == Approx(cap).epsilon(1e-5));
+    Rng rng(9, 10);
+    const int n = 2000000;
+    const float sphereArea = float(4 * M_PI * 0.25);
+    std::vector<ForwardHit> hits;
+    for (int i = 0; i < n; ++i) {
+        Vec3 w = sampleUniformSphere({rng.uniform(), rng.uniform()});
+        if (w.z > 0.8f) hits.push_back(ForwardHit{Vec3{0, 0, 20} + w * 0.5f, w, w, Rgb(sphereArea / n), 2});
+    }
+    CHECK(deposited(*scene, top, 5, hits) == Approx(cap).epsilon(0.025));
 }
 
 TEST_CASE("surface kernel settings: kernel_edges replaces edge_probes", "[kernel][scene]") {

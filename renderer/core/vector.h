@@ -58,6 +58,10 @@ struct Bounds3 {
     bool empty() const { return lower.x > upper.x; }
     Vec3 center() const { return (lower + upper) * 0.5f; }
     Vec3 diagonal() const { return upper - lower; }
+    bool overlaps(const Bounds3& b) const {
+        return lower.x <= b.upper.x && b.lower.x <= upper.x && lower.y <= b.upper.y && b.lower.y <= upper.y &&
+               lower.z <= b.upper.z && b.lower.z <= upper.z;
+    }
 };
 
 }  // namespace spbpm

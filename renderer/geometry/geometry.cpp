@@ -7,6 +7,9 @@
 namespace spbpm {
 namespace {
 
+/// Surfaces closer than this many offsets along a ray are one place.
+constexpr float kCoincidence = 4;
+
 void throwOnEmbreeError(RTCDevice device, const char* what) {
     RTCError e = rtcGetDeviceError(device);
     if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree: ") + what + " failed (error " + std::to_string(int(e)) + ")");
@@ -36,6 +39,23 @@ RTCGeometry makeSphere(RTCDevice device, const Sphere& s) {
     return g;
 }
 
+/// Which null surfaces may lie on a scattering surface: their bounds, a few
+/// offsets wider, meet a scattering shape's bounds.
+std::vector<bool> nullSurfacesOnScatterers(const std::vector<Shape>& shapes) {
+    std::vector<Bounds3> bounds;
+    for (const Shape& s : shapes) bounds.push_back(s.bounds());
+    std::vector<bool> touching(shapes.size(), false);
+    for (size_t i = 0; i < shapes.size(); ++i) {
+        if (!shapes[i].isNullSurface) continue;
+        Bounds3 wide = bounds[i];
+        wide.lower -= Vec3(kCoincidence * shapes[i].offsetScale());
+        wide.upper += Vec3(kCoincidence * shapes[i].offsetScale());
+        for (size_t j = 0; j < shapes.size() && !touching[i]; ++j)
+            touching[i] = !shapes[j].isNullSurface && wide.overlaps(bounds[j]);
+    }
+    return touching;
+}
+
 }  // namespace
 
 Geometry::Geometry(const std::vector<Shape>& shapes) : shapes_(shapes) {
@@ -48,10 +68,14 @@ Geometry::Geometry(const std::vector<Shape>& shapes) : shapes_(shapes) {
         return std::holds_alternative<Sphere>(shape.geometry) ? makeSphere(device_, std::get<Sphere>(shape.geometry))
                                                               : makeTriangles(device_, std::get<TriangleMesh>(shape.geometry));
     };
+    nullOnScatterer_ = nullSurfacesOnScatterers(shapes);
     for (unsigned id = 0; id < shapes.size(); ++id) {
         const Shape& shape = shapes[id];
         RTCGeometry g = makeGeometry(shape);
-        if (shape.isNullSurface) rtcSetGeometryOccludedFilterFunction(g, &passThrough);
+        if (shape.isNullSurface) {
+            rtcSetGeometryOccludedFilterFunction(g, &passThrough);
+            rtcSetGeometryIntersectFilterFunction(g, &skipWhenScatterersOnly);
+        }
         rtcCommitGeometry(g);
         rtcAttachGeometryByID(scene_, g, id);
         rtcReleaseGeometry(g);
@@ -92,18 +116,22 @@ void Geometry::collectCrossing(const RTCFilterFunctionNArguments* args) {
     auto* query = reinterpret_cast<CrossingQuery*>(args->context);
     const auto* geometry = static_cast<const Geometry*>(args->geometryUserPtr);
     args->valid[0] = 0;
-    if (query->count == query->capacity) return;
     RTCHit hit{};
     hit.geomID = RTCHitN_geomID(args->hit, args->N, 0);
     hit.primID = RTCHitN_primID(args->hit, args->N, 0);
     hit.u = RTCHitN_u(args->hit, args->N, 0);
     hit.v = RTCHitN_v(args->hit, args->N, 0);
     const Shape& shape = geometry->shapes_[hit.geomID];
-    for (int i = 0; i < query->count; ++i)
-        if (query->out[i].shape == &shape) return;  // a sphere is reported at both its crossings
+    const float t = RTCRayN_tfar(args->ray, args->N, 0);
     SurfaceHit h;
-    geometry->hitOn(shape, *query->ray, hit, RTCRayN_tfar(args->ray, args->N, 0), h);
-    query->out[query->count++] = {&shape, dot(query->ray->d, h.ng) < 0};
+    geometry->hitOn(shape, *query->ray, hit, t, h);
+    const BoundaryCrossing crossing{&shape, dot(query->ray->d, h.ng) < 0, t};
+    for (int i = 0; i < query->count; ++i)
+        if (query->out[i].shape == &shape) {  // a sphere or a closed mesh is met twice: the nearest
+            if (t < query->out[i].t) query->out[i] = crossing;
+            return;
+        }
+    if (query->count < query->capacity) query->out[query->count++] = crossing;
 }
 
 int Geometry::boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCrossing* out, int capacity) const {
@@ -163,15 +191,40 @@ std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {
     return result;
 }
 
-std::optional<Geometry::ClosestHit> Geometry::closestHit(const Ray& ray) const {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
+/// A closest-hit query's context: Embree hands it to the null surfaces' filter,
+/// which drops them when the query asks for scattering surfaces only.
+struct Geometry::HitQuery {
+    RTCIntersectContext context;  // first, so that Embree's pointer is also ours
+    bool scatterersOnly;
+};
+
+void Geometry::skipWhenScatterersOnly(const RTCFilterFunctionNArguments* args) {
+    if (!reinterpret_cast<const HitQuery*>(args->context)->scatterersOnly) return;
+    for (unsigned i = 0; i < args->N; ++i) args->valid[i] = 0;
+}
+
+std::optional<Geometry::ClosestHit> Geometry::firstHit(const Ray& ray, float tNear, bool scatterersOnly) const {
+    HitQuery query;
+    rtcInitIntersectContext(&query.context);
+    query.scatterersOnly = scatterersOnly;
     RTCRayHit rh;
-    setEmbreeRay(rh.ray, ray);
+    setEmbreeRay(rh.ray, ray, tNear);
     rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene_, &context, &rh);
+    rtcIntersect1(scene_, &query.context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
     return ClosestHit{rh.ray.tfar, &shapes_[rh.hit.geomID], rh.hit.primID, rh.hit.u, rh.hit.v};
+}
+
+std::optional<Geometry::ClosestHit> Geometry::closestHit(const Ray& ray) const {
+    auto hit = firstHit(ray, 0, false);
+    if (!hit || !nullOnScatterer_[hit->shape - shapes_.data()]) return hit;
+    // A scattering surface within a few offsets of the null one is the same
+    // place, and the hit (see intersect).
+    const float window = kCoincidence * hit->shape->offsetScale() / length(ray.d);
+    Ray near = ray;
+    near.tMax = std::min(ray.tMax, hit->t + window);
+    if (auto under = firstHit(near, std::max(0.0f, hit->t - window), true)) return under;
+    return hit;
 }
 
 void Geometry::surfaceHit(const Ray& ray, const ClosestHit& closest, SurfaceHit& hit) const {

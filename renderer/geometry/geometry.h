@@ -36,6 +36,7 @@ inline void setEmbreeRay(RTCRay& r, const Ray& ray, float tNear = 0) {
 struct BoundaryCrossing {
     const Shape* shape = nullptr;
     bool entering = false;
+    float t = 0;  // along the ray
 };
 
 /// A unit direction off the axes and diagonals, for probe rays that must not run
@@ -56,6 +57,11 @@ public:
     Geometry(const Geometry&) = delete;
     Geometry& operator=(const Geometry&) = delete;
 
+    /// The closest hit. Where a null surface lies on a scattering one (a medium's
+    /// boundary laid on a floor or a wall), the scattering surface is the hit:
+    /// a ray reaches such a place only from inside the medium, and what it
+    /// meets there is the floor; crossing the null surface first would step past
+    /// the floor and out of the room.
     std::optional<SurfaceHit> intersect(const Ray& ray) const;
     /// What the closest hit is, without its geometry: enough to bound a free flight,
     /// which in a dense medium usually ends before the surface.
@@ -78,8 +84,9 @@ public:
     bool occluded(const Ray& ray) const;
 
     /// Every medium-boundary surface that ray crosses for t in [t0, t1] (at most
-    /// `capacity`), for where two boundaries touch and one crossing is two. Returns
-    /// the count written to out.
+    /// `capacity`, each shape once at its nearest crossing), for where two
+    /// boundaries touch and one crossing is two, and to locate a point's medium.
+    /// Returns the count written to out.
     int boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCrossing* out, int capacity) const;
 
     /// Every primitive of a scattering surface whose bounds come within radius of
@@ -98,12 +105,16 @@ private:
 
     struct CrossingQuery;
     static void collectCrossing(const RTCFilterFunctionNArguments* args);
+    struct HitQuery;
+    static void skipWhenScatterersOnly(const RTCFilterFunctionNArguments* args);
+    std::optional<ClosestHit> firstHit(const Ray& ray, float tNear, bool scatterersOnly) const;
     void hitOn(const Shape& shape, const Ray& ray, const RTCHit& rtcHit, float t, SurfaceHit& hit) const;
 
     const std::vector<Shape>& shapes_;
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
     RTCScene boundaries_ = nullptr;  // the medium boundaries alone; null when there are none
+    std::vector<bool> nullOnScatterer_;  // per shape: a null surface whose bounds meet a scattering shape's
     Bounds3 bounds_;
 };
 

@@ -54,6 +54,10 @@ public:
 
     /// The medium forward rays start in, found from referencePoint once the scene is built.
     const Medium* medium = nullptr;
+    /// Set when the light's surface meets a medium boundary (fog lying on an
+    /// emitting floor), so that the medium differs from one sample to the next:
+    /// each forward ray then locates its own (Scene::emissionMedium).
+    bool mediumVaries = false;
 };
 
 using LightFactory = std::unique_ptr<Light> (*)(const SceneNode&);

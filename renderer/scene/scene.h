@@ -49,6 +49,13 @@ public:
     /// The medium that contains p, by casting a ray from p to the first medium
     /// boundary and reading which side of it p is on.
     const Medium* mediumAt(Vec3 p) const;
+    /// The medium a forward ray from `light` starts in: the sample's own (an
+    /// emitter that is a boundary), else the light's, located again for this
+    /// ray where the light's medium varies.
+    const Medium* emissionMedium(const Light& light, const EmissionSample& e) const {
+        if (e.medium) return *e.medium;
+        return light.mediumVaries ? mediumAt(e.o) : light.medium;
+    }
     /// The medium a ray is in after leaving `hit` in `direction` from `current`: a
     /// medium boundary switches to the side the ray enters, any other surface keeps
     /// `current`. Where boundaries touch (coincident faces), one crossing is

@@ -1,5 +1,6 @@
 // Scene::load: the scene file's top-level sections, each object built by its
 // registered factory from its own description.
+#include <algorithm>
 #include <map>
 #include "materials/diffuse.h"
 #include "scene/scene.h"
@@ -148,12 +149,21 @@ std::unique_ptr<Scene> Scene::build(const SceneNode& root) {
 }
 
 void Scene::finalize() {
+    std::vector<std::pair<const Shape*, Bounds3>> boundaries;
+    for (const Shape& shape : shapes)
+        if (shape.isMediumBoundary) boundaries.emplace_back(&shape, shape.bounds());
     for (Shape& shape : shapes) {
         shape.prepareSampling();
-        if (shape.isEmitter()) {
-            lights.push_back(std::make_unique<AreaLight>(shape));
-            shape.light = static_cast<const AreaLight*>(lights.back().get());
-        }
+        if (!shape.isEmitter()) continue;
+        auto light = std::make_unique<AreaLight>(shape);
+        // a few ray offsets wider: a boundary laid on the light may sit a rounding off it
+        Bounds3 bounds = shape.bounds();
+        bounds.lower -= Vec3(4 * shape.offsetScale());
+        bounds.upper += Vec3(4 * shape.offsetScale());
+        for (const auto& [boundary, extent] : boundaries)
+            light->mediumVaries |= boundary != &shape && bounds.overlaps(extent);
+        shape.light = light.get();
+        lights.push_back(std::move(light));
     }
     geometry = std::make_unique<Geometry>(shapes);
     Bounds3 b = geometry->bounds();
@@ -182,18 +192,19 @@ const Medium* Scene::mediumBeyondBoundary(const SurfaceHit& hit, Vec3 direction)
     return dot(direction, hit.ng) < 0 ? hit.shape->interior : hit.shape->exterior;
 }
 
-/// A ray that escapes says nothing, so the opposite direction is tried too.
+/// The nearest boundary along a probe ray decides: leaving a shape's interior
+/// there, p is inside it. The boundaries alone are searched, so that one laid
+/// on a wall is not hidden by the wall. A ray that escapes says nothing, so the
+/// opposite direction is tried too.
 const Medium* Scene::mediumAt(Vec3 p) const {
-    const Vec3 probe = kOffAxisDirection;
-    for (Vec3 d : {probe, -probe}) {
-        Ray ray{p, d};
-        for (int i = 0; i < kMaxNullCrossings; ++i) {
-            auto hit = geometry->intersect(ray);
-            if (!hit) break;
-            if (hit->shape->isMediumBoundary)  // leaving through the front: p is inside
-                return dot(ray.d, hit->ng) > 0 ? hit->shape->interior : hit->shape->exterior;
-            ray.o = offsetOrigin(*hit, ray.d);
-        }
+    constexpr int kCapacity = 64;
+    BoundaryCrossing crossings[kCapacity];
+    for (Vec3 d : {kOffAxisDirection, -kOffAxisDirection}) {
+        int n = geometry->boundaryCrossings(Ray{p, d}, 0, INFINITY, crossings, kCapacity);
+        if (n == 0) continue;
+        const BoundaryCrossing& nearest =
+            *std::min_element(crossings, crossings + n, [](auto& a, auto& b) { return a.t < b.t; });
+        return nearest.entering ? nearest.shape->exterior : nearest.shape->interior;
     }
     return nullptr;
 }

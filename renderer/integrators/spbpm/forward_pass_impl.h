@@ -22,7 +22,7 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
     if (!e) return;
     Rgb flux = e->flux / pick;  // Phi_0 = Le |cos| / (P(light) p(y_0) p(w_0))
     Ray ray{e->o, e->d};
-    const Medium* medium = e->medium.value_or(light->medium);
+    const Medium* medium = scene_.emissionMedium(*light, *e);
     const Effects effects = trace_.effects;
     const bool volume = effects.has(LightComponent::Volume);
     int scatterings = 0;

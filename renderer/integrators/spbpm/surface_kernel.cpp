@@ -120,7 +120,14 @@ SurfaceKernel surfaceKernel(const Geometry& geometry, const Shape& shape, Vec3 p
         if (auto e = wallTrace(tri, kWallHeight * r, r)) addEdge(kernel, *e, r);
     }
     // Then the photon's own surface within the walls.
-    double area = std::holds_alternative<Sphere>(shape.geometry) ? cutDiskArea(kernel, r) : 0;
+    double area = 0;
+    if (const auto* sphere = std::get_if<Sphere>(&shape.geometry)) {
+        // The sphere's points at chord distance d lie d^2 / 2R off the tangent
+        // plane, and those within chord distance rho form a cap of area pi rho^2
+        // (Archimedes): the ball and the slab keep rho^2 = min(r^2, 2 R 0.1 r).
+        const float rho2 = std::min(radius2, 2 * sphere->radius * kSlabHalfThickness * r);
+        area += cutDiskArea(kernel, std::sqrt(rho2));
+    }
     for (const NearbyPrimitive& near : nearby) {
         const auto* mesh = std::get_if<TriangleMesh>(&near.shape->geometry);
         if (!mesh) continue;

@@ -16,7 +16,8 @@
 // the surface covers. A is computed exactly from the primitives near the photon
 // (Embree's point query, which sees triangles only): each of the photon's own
 // triangles cut by the slab and the walls, met with the ball; a photon on a
-// sphere has the cap within the ball, pi r^2 (Archimedes), cut by the walls.
+// sphere has the cap within the ball and the slab (pi r^2 while r < 0.2 R, by
+// Archimedes), cut by the walls.
 // Other spheres neither cut nor add (a sphere resting on the surface shades it
 // gradually; it hides no area). A wall is found where it crosses the
 // height 0.05 r above the surface, and its trace there is taken as a straight

@@ -1,0 +1,12 @@
+# A closed room of emitting diffuse walls (Le = 1 on both sides, reflectance 0.5):
+# every pixel is Le / (1 - rho) = 2 exactly (tests/test_exact_rooms.cpp).
+# A slab of albedo-1, strongly forward-scattering fog over the floor, its
+# boundary touching the floor and two walls.
+camera: {fov: 70, look_at: {origin: [0.5, 0.2, 0.8], target: [-0.6, -1, -0.6], up: [0, 1, 0]}}
+film: {width: 32, height: 32}
+materials: {wall: {type: diffuse, reflectance: 0.5}, nothing: {type: null}}
+render: {max_depth: 1000}
+media: {fog: {type: homogeneous, sigma_t: 3, albedo: 1, phase: {type: hg, g: 0.9}}}
+shapes:
+  - {name: room, type: cube, material: wall, emission: 1, two_sided: true}
+  - {name: fog, type: cube, material: nothing, interior: fog, transform: [{translate: [-0.25, -0.7, -0.25]}, {scale: [0.75, 0.3, 0.75]}]}

@@ -1,0 +1,90 @@
+// Closed rooms whose answer is known exactly: every surface emits Le = 1 on both
+// sides and reflects diffusely with albedo 0.5, so the radiance is
+// Le / (1 - rho) = 2 everywhere, on every wall, along every ray, at every edge and
+// corner; and it stays so with a medium of albedo 1 inside, whatever its phase
+// function, since scattering without absorption leaves uniform isotropic radiance
+// as it is. The rooms (tests/scenes/rooms/) put in view what biases a photon
+// estimator: edges and corners, a box standing on the floor, a thin partition, an
+// L-shaped room's re-entrant edge, a sphere resting on the floor, fog that fills
+// the room (its boundary the walls), floats in it, lies on the floor, or comes
+// from an OpenVDB grid, with g from -0.9 to 0.9; the camera inside; the path
+// tracer and SPBPM with each parallel method. Each run bounds the image mean
+// and every 16 x 16 block to 4 standard errors, and the standard errors
+// themselves, so that a bias of 1 % over the image and of 3 % in a block fails (surfaces'
+// blocks have standard errors near 0.15 %: there a 0.6 % bias fails).
+#include <catch2/catch.hpp>
+#include "render_check.h"
+
+using namespace spbpm;
+
+namespace {
+
+constexpr double kAnswer = 2.0;
+
+struct RoomRun {
+    const char* room;              // tests/scenes/rooms/ROOM.yaml
+    IntegratorType integrator;
+    ParallelMethod method;
+    int threads;
+    int iterations, perEstimate;   // iterations in all, and per estimate (film)
+};
+
+constexpr auto PT = IntegratorType::PathTracer, SPBPM = IntegratorType::Spbpm;
+constexpr auto Sync = ParallelMethod::Sync, Async = ParallelMethod::Async, SemiSync = ParallelMethod::SemiSync;
+
+void checkRoom(const RoomRun& run) {
+    auto scene = test::loadProjectScene(std::string("tests/scenes/rooms/") + run.room + ".yaml", 32);
+    RenderSettings s = RenderSettings::ofScene(*scene);
+    s.integrator = run.integrator;
+    s.spbpm.method = run.method;
+    s.threads = run.threads;
+    auto result = test::renderBlocks(*scene, s, run.iterations, 16, {}, std::nullopt, run.perEstimate);
+    INFO(run.room << ", " << kIntegratorNames.name(run.integrator) << ", " << kParallelMethodNames.name(run.method)
+                  << " on " << run.threads << " threads: mean " << result.whole.mean << " +- "
+                  << result.whole.standardError);
+    CHECK(test::sigmas(result.whole, kAnswer) < 4);
+    CHECK(result.whole.standardError < 0.0025 * kAnswer);  // a 1 % bias is 4 standard errors
+    for (size_t b = 0; b < result.blocks.size(); ++b) {
+        const test::Estimate& e = result.blocks[b];
+        INFO("block " << b << ": " << e.mean << " +- " << e.standardError);
+        CHECK(test::sigmas(e, kAnswer) < 4);
+        CHECK(e.standardError < 0.0075 * kAnswer);  // a 3 % bias is 4 standard errors
+    }
+}
+
+}  // namespace
+
+TEST_CASE("exact rooms: surfaces, every integrator and method", "[exact]") {
+    for (const RoomRun& run : {
+             RoomRun{"box", PT, Sync, 2, 256, 1},
+             RoomRun{"box", SPBPM, Sync, 2, 512, 1},
+             RoomRun{"box", SPBPM, SemiSync, 2, 512, 8},
+             RoomRun{"boxes", PT, Sync, 2, 256, 1},
+             RoomRun{"boxes", SPBPM, Sync, 2, 512, 1},
+             RoomRun{"boxes", SPBPM, Async, 2, 512, 8},
+             RoomRun{"partition", PT, Sync, 2, 256, 1},
+             RoomRun{"partition", SPBPM, Sync, 2, 512, 1},
+             RoomRun{"partition", SPBPM, Async, 2, 512, 8},
+             RoomRun{"l-room", PT, Sync, 2, 256, 1},
+             RoomRun{"l-room", SPBPM, Sync, 2, 512, 1},
+             RoomRun{"l-room", SPBPM, SemiSync, 2, 512, 8},
+             RoomRun{"sphere-in-box", PT, Sync, 2, 256, 1},
+             RoomRun{"sphere-in-box", SPBPM, Sync, 2, 512, 1},
+         })
+        checkRoom(run);
+}
+
+TEST_CASE("exact rooms: albedo-1 media, every integrator and method", "[exact][media]") {
+    for (const RoomRun& run : {
+             RoomRun{"fog-filled", PT, Sync, 2, 256, 1},
+             RoomRun{"fog-filled", SPBPM, Sync, 2, 512, 1},
+             RoomRun{"fog-filled", SPBPM, SemiSync, 2, 512, 8},
+             RoomRun{"fog-inside", PT, Sync, 2, 256, 1},
+             RoomRun{"fog-inside", SPBPM, Sync, 2, 3072, 1},
+             RoomRun{"fog-touching", PT, Sync, 2, 256, 1},
+             RoomRun{"fog-touching", SPBPM, Async, 2, 3072, 8},
+             RoomRun{"vdb-fog", PT, Sync, 2, 256, 1},
+             RoomRun{"vdb-fog", SPBPM, SemiSync, 2, 512, 8},
+         })
+        checkRoom(run);
+}
