@@ -98,6 +98,38 @@ TEST_CASE("accuracy: a film of synthetic unbiased iterations estimates their noi
     }
 }
 
+TEST_CASE("accuracy: a film with an injected bias that shrinks as the radius estimates it", "[accuracy]") {
+    // Iteration i of every pixel is 1 + b w_i + sigma N(0, 1), w_i = r_i / r_1,
+    // the bias model of SPBPM's film: the true error of the mean is
+    // sqrt(sigma^2 / n + (b mean(w))^2), and after 400 iterations the bias is
+    // 9 times the noise. The estimate must stay within [0.7, 1.4] of the truth
+    // as the bias comes to dominate (it reads about 0.8 of it then: the fitted
+    // bias counts only beyond its own standard error), far above the noise
+    // alone.
+    const int size = 64, iterations = 400;
+    const double sigma = 0.5, b = 0.5;
+    const auto weight = radiusBiasWeight(2.0 / 3.0);
+    FilmAccumulator film(size, size, weight);
+    const FloatImage one = uniformImage(size, 1.0f);
+    std::mt19937_64 random(8);
+    std::normal_distribution<double> noise(0.0, sigma);
+    for (int i = 0; i < iterations; ++i) {
+        for (size_t p = 0; p < size_t(size) * size; ++p) {
+            ComponentRgb value;
+            value[LightComponent::Direct] = Rgb(float(1 + b * weight(i) + noise(random)));
+            film.add(p, i, value);
+        }
+        film.completeIterations(1);
+        if (film.iterations() % 100 != 0) continue;
+        const double n = double(film.iterations()), truth = relativeRmsError(film.image(), one);
+        const double estimated = estimatedError(film), noiseAlone = sigma / std::sqrt(n);
+        INFO("after " << n << " iterations: estimated " << estimated << ", true " << truth << ", noise alone " << noiseAlone);
+        CHECK(estimated >= 0.7 * truth);
+        CHECK(estimated <= 1.4 * truth);
+        CHECK(truth > 4 * noiseAlone);
+    }
+}
+
 TEST_CASE("accuracy: the estimate follows the true error in the closed emitting sphere", "[accuracy]") {
     // L = Le / (1 - rho) = 2 in every pixel, and SPBPM's estimate has no bias
     // at all there (the part of a sphere within distance r of one of its points
@@ -154,5 +186,24 @@ TEST_CASE("accuracy: a render stops once the estimate meets the target, and has 
         CHECK(stats.stopReason == "accuracy");
         CHECK(stats.estimatedError <= target);
         CHECK(truth <= 1.2 * target);
+    }
+}
+
+TEST_CASE("accuracy: the estimate follows the true error in exact rooms, for SPBPM and the path tracer",
+          "[accuracy][exact]") {
+    // Every pixel is 2 (tests/test_exact_rooms.cpp), at 128 x 128 for SPBPM (a
+    // steady bias fit needs the pixels): the cube, the thin partition, and the
+    // cube filled with albedo-1 fog.
+    for (const char* room : {"box", "partition", "fog-filled"}) {
+        INFO(room);
+        for (auto [integrator, size] : {std::pair{IntegratorType::Spbpm, 128}, std::pair{IntegratorType::PathTracer, 64}}) {
+            auto scene = test::loadProjectScene(std::string("tests/scenes/rooms/") + room + ".yaml", size,
+                                                {{"width: 32", "width: " + std::to_string(size)},
+                                                 {"height: 32", "height: " + std::to_string(size)}});
+            RenderSettings s = RenderSettings::ofScene(*scene);
+            s.integrator = integrator;
+            s.spbpm.method = ParallelMethod::Sync;
+            checkEstimateTracksTruth(*scene, s, uniformImage(size, 2.0f), 192, 16);
+        }
     }
 }

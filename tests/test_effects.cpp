@@ -1,11 +1,14 @@
 // Light components ("effects"): what a scene can produce, each component of SPBPM
 // against the same component of the path tracer, a render restricted to one
-// component against that layer of the full render, layers that sum to the
-// image, and no work for the effects a scene cannot produce.
+// component against that layer of the full render, the EXR's layers summing
+// to its image, and no work for the effects a scene cannot produce.
 #include <catch2/catch.hpp>
 #include "integrators/render_loop.h"
+#include "output/exr.h"
+#include "output/render_outputs.h"
 #include "render_check.h"
 #include "scene/effect_analysis.h"
+#include "temp_dir.h"
 
 using namespace spbpm;
 
@@ -64,27 +67,36 @@ TEST_CASE("effects: a render of one component is that layer of the full render",
     }
 }
 
-TEST_CASE("effects: the layers sum to the image, and what a scene cannot produce costs nothing", "[effects]") {
-    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 24);
+TEST_CASE("effects: the EXR's layers sum to its image, and what a scene cannot produce costs nothing", "[effects]") {
+    auto scene = test::loadProjectScene(kCaustics, 24);
     RenderSettings s = RenderSettings::ofScene(*scene);
     s.iterations = 20;
     FilmAccumulator film = makeFilm(*scene, s);
     const RenderStats stats = renderProgressively(*scene, s, film);
-    CHECK(stats.effects.active.names() == "direct, indirect");
-    CHECK(stats.counts.causticDeposits == 0);
+    CHECK(stats.effects.active.names() == "direct, indirect, caustics");
+    CHECK(stats.counts.causticDeposits > 0);
     CHECK(stats.counts.beamQueries == 0);
     CHECK(stats.counts.volumeDeposits == 0);
     CHECK(stats.counts.deposits > 0);
-    const FloatImage image = film.image();
+    // As a user reads them: the file's beauty against the sum of its layers
+    // (written apart, from the film's components), and no layer for volume light.
+    test::TempDir dir;
+    const std::string path = dir.file("out.exr");
+    writeRenderOutputs(path, film, stats, "scene.yaml", OutputSet{true, false});
+    const FloatImage image = readExr(path);
     FloatImage sum(image.width, image.height);
-    for (int c = 0; c < kLightComponents; ++c) {
-        const FloatImage layer = film.componentImage(LightComponent(c));
-        for (size_t i = 0; i < sum.pixels.size(); ++i) sum.pixels[i] += layer.pixels[i];
+    for (const char* layer : {"direct", "indirect", "caustics"}) {
+        const FloatImage part = readExr(path, layer);
+        for (size_t i = 0; i < sum.pixels.size(); ++i) sum.pixels[i] += part.pixels[i];
     }
+    CHECK_THROWS_WITH(readExr(path, "volume"), Catch::Contains("no channel volume.R"));
+    double beauty = 0;
     for (size_t i = 0; i < sum.pixels.size(); ++i) {
         CHECK(sum.pixels[i].r == Approx(image.pixels[i].r).epsilon(1e-5).margin(1e-7));
         CHECK(sum.pixels[i].b == Approx(image.pixels[i].b).epsilon(1e-5).margin(1e-7));
+        beauty += luminance(image.pixels[i]);
     }
+    CHECK(beauty > 0);
 
     s.effects = Effects::parse("direct");  // no forward ray can add to it
     FilmAccumulator direct = makeFilm(*scene, s);

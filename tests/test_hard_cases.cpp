@@ -120,8 +120,11 @@ TEST_CASE("hard cases: dense, white and strongly peaked media agree between the 
 // With g = 0.99 the volume photons' estimate is heavy-tailed at small radii:
 // at a full-size render's world radius (1/8 of a pixel here) 200 iterations
 // gave 0.138 +- 0.008 against the path tracer's 0.159 +- 0.001, an error bar
-// that the rare large deposits make too small. At the film's own radius (3
-// pixels) the means agree (0.06 % apart at 64 x 64, 300 iterations).
+// that the rare large deposits make too small; 3200 iterations give 0.1597
+// and 0.1657 (seeds 1 and 7) against the path tracer's 0.1582 (2000): no bias,
+// but a heavy tail that needs more iterations than a test can spend (24 s for
+// 3 % there). At the film's own radius (3 pixels) the means agree (0.06 %
+// apart at 64 x 64, 300 iterations).
 TEST_CASE("hard cases: forward-peaked g = 0.99 with albedo 1 agrees between the integrators", "[hard][media]") {
     checkBothAgree(*test::loadProjectScene(kFog, 32, {{"albedo: 0.85", "albedo: 1.0"}, {"g: 0.3", "g: 0.99"}}), 600, 300, 16, 1.0);
 }

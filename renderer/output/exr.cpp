@@ -72,19 +72,21 @@ void writeExr(const std::string& path, const FloatImage& beauty,
     }
 }
 
-FloatImage readExr(const std::string& path) {
+FloatImage readExr(const std::string& path, const std::string& layer) {
     try {
         Imf::InputFile file(path.c_str());
         const Imf::Header& header = file.header();
-        for (const char* name : kRgbNames)
-            if (!header.channels().findChannel(name))
-                throw std::runtime_error(std::string("no channel ") + name);
+        std::string names[3];
+        for (int c = 0; c < 3; ++c) {
+            names[c] = layer.empty() ? kRgbNames[c] : layer + "." + kRgbNames[c];
+            if (!header.channels().findChannel(names[c])) throw std::runtime_error("no channel " + names[c]);
+        }
 
         const Imath::Box2i window = header.dataWindow();
         FloatImage image(window.max.x - window.min.x + 1, window.max.y - window.min.y + 1);
         Imf::FrameBuffer frame;
         for (int c = 0; c < 3; ++c)
-            frame.insert(kRgbNames[c], rgbSlice(image.pixels.data(), c, window));
+            frame.insert(names[c], rgbSlice(image.pixels.data(), c, window));
         file.setFrameBuffer(frame);
         file.readPixels(window.min.y, window.max.y);
         return image;

@@ -13,9 +13,10 @@ namespace spbpm {
 void writeExr(const std::string& path, const FloatImage& beauty,
               const std::vector<NamedChannel>& extra = {});
 
-/// Reads channels R, G and B (converted to float) of a scanline or tiled EXR.
+/// Reads channels R, G and B (converted to float) of a scanline or tiled EXR,
+/// or a layer's LAYER.R, LAYER.G and LAYER.B (a light component's: "indirect").
 /// Throws std::runtime_error naming `path` and the reason, for a missing,
-/// unreadable or corrupt file or one without all of R, G and B.
-FloatImage readExr(const std::string& path);
+/// unreadable or corrupt file or one without all three channels.
+FloatImage readExr(const std::string& path, const std::string& layer = "");
 
 }  // namespace spbpm
