@@ -102,17 +102,35 @@ inline double sigmas(const Estimate& a, const Estimate& b) {
 }
 inline double sigmas(const Estimate& a, double exact) { return sigmas(a, Estimate{exact, 0}); }
 
+/// What a comparison can see: the largest standard error of the difference of
+/// two estimates it accepts, relative to the image's mean over the image, and in
+/// each block relative to the block's mean or the image's, whichever is larger
+/// (a dark block is judged against the image). A bias of 4 times that fails; a
+/// test with less power fails too.
+struct Power {
+    double image = 0.0075, block = 0.02;
+};
+
+/// The standard error of the difference of two independent estimates.
+inline double differenceError(const Estimate& a, const Estimate& b) {
+    return std::hypot(a.standardError, b.standardError);
+}
+
 /// Checks that two renders' means agree within 4 standard errors over the image
-/// and in every block.
+/// and in every block, and that those standard errors are within `power`.
 inline void checkEstimatesAgree(const BlockEstimates& a, const BlockEstimates& b, const std::string& nameA,
-                                const std::string& nameB) {
+                                const std::string& nameB, Power power = {}) {
     INFO(nameA << " " << a.whole.mean << " +- " << a.whole.standardError << ", " << nameB << " " << b.whole.mean
                << " +- " << b.whole.standardError);
+    const double scale = 0.5 * std::abs(a.whole.mean + b.whole.mean);
     CHECK(sigmas(a.whole, b.whole) < 4);
+    CHECK(differenceError(a.whole, b.whole) <= power.image * scale);
     for (size_t i = 0; i < a.blocks.size(); ++i) {
         INFO("block " << i << ": " << nameA << " " << a.blocks[i].mean << " +- " << a.blocks[i].standardError << ", "
                       << nameB << " " << b.blocks[i].mean << " +- " << b.blocks[i].standardError);
         CHECK(sigmas(a.blocks[i], b.blocks[i]) < 4);
+        const double blockScale = std::max(scale, 0.5 * std::abs(a.blocks[i].mean + b.blocks[i].mean));
+        CHECK(differenceError(a.blocks[i], b.blocks[i]) <= power.block * blockScale);
     }
 }
 
@@ -123,15 +141,15 @@ struct Agreement {
 /// Renders the scene with the path tracer and with SPBPM (its radius scaled by
 /// radiusScale, e.g. to keep a small test film's world radius that of a full
 /// render) and checks that their means agree within 4 standard errors over the
-/// image and in every block.
+/// image and in every block, with `power`.
 inline Agreement checkIntegratorsAgree(const Scene& scene, int ptIterations, int photonIterations, int blockSize,
-                                       double radiusScale = 1) {
+                                       double radiusScale = 1, Power power = {}) {
     RenderSettings pt = RenderSettings::ofScene(scene), photon = pt;
     pt.integrator = IntegratorType::PathTracer;
     photon.integrator = IntegratorType::Spbpm;
     photon.spbpm.initialRadiusPixels *= radiusScale;
     Agreement r{renderBlocks(scene, pt, ptIterations, blockSize), renderBlocks(scene, photon, photonIterations, blockSize)};
-    checkEstimatesAgree(r.pt, r.spbpm, "pt", "spbpm");
+    checkEstimatesAgree(r.pt, r.spbpm, "pt", "spbpm", power);
     return r;
 }
 

@@ -1,5 +1,6 @@
 // The render's own error estimate against the true error, measured against the
-// exact image of the closed emitting sphere and against the Mitsuba references
+// exact images of the closed emitting sphere and the exact rooms, and against
+// the Mitsuba references of the Cornell box, the fog box and the smoke
 // (box-filtered down to the test film, which also divides their own noise by
 // the pixels each test pixel averages): it must stay within [0.7, 1.4] of the
 // truth over the whole run, for SPBPM (whose photon estimate is biased while
@@ -8,7 +9,9 @@
 #include <catch2/catch.hpp>
 #include <tbb/global_control.h>
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <nlohmann/json.hpp>
 #include "integrators/render_loop.h"
 #include "integrators/spbpm/radius_schedule.h"
 #include "film/accuracy.h"
@@ -40,16 +43,42 @@ FloatImage uniformImage(int size, float value) {
     return image;
 }
 
-FloatImage reference(const std::string& name, int size) {
-    FloatImage full = readExr(std::string(SPBPM_SOURCE_DIR) + "/tests/references/" + name + ".exr");
-    return downsampled(full, full.width / size);
+/// An image to measure the true error against, with its own error (relative
+/// RMS, as the metric), which the measured error holds in quadrature.
+struct Reference {
+    FloatImage image;
+    double noise = 0;
+};
+
+/// A Mitsuba reference box-filtered to size x size: averaging f x f pixels
+/// divides its own per-pixel noise (its JSON's estimated_error) by f.
+Reference reference(const std::string& name, int size) {
+    const std::string base = std::string(SPBPM_SOURCE_DIR) + "/tests/references/" + name;
+    FloatImage full = readExr(base + ".exr");
+    std::ifstream json(base + ".json");
+    const double ownError = nlohmann::json::parse(json).at("estimated_error").get<double>();
+    const int factor = full.width / size;
+    return {downsampled(full, factor), ownError / factor};
+}
+
+Reference exact(int size, float value) { return {uniformImage(size, value), 0}; }
+
+/// Adds synthetic iteration i to every pixel of the film, each a grey value()
+/// of direct light, and completes it.
+void addIteration(FilmAccumulator& film, int i, const std::function<double()>& value) {
+    for (size_t p = 0; p < size_t(film.sums().width) * film.sums().height; ++p) {
+        ComponentRgb v;
+        v[LightComponent::Direct] = Rgb(float(value()));
+        film.add(p, i, v);
+    }
+    film.completeIterations(1);
 }
 
 /// Renders `iterations` iterations in phases of `phase` and checks, at the end
 /// of every phase after the first tenth of the run (and once the estimate
 /// exists), that the estimated error is within [0.7, 1.4] of the true error
-/// against the reference.
-void checkEstimateTracksTruth(const Scene& scene, const RenderSettings& settings, const FloatImage& ref,
+/// against the reference (its own noise taken out in quadrature).
+void checkEstimateTracksTruth(const Scene& scene, const RenderSettings& settings, const Reference& ref,
                               int iterations, int phase) {
     const int threads = settings.resolvedThreads();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
@@ -59,7 +88,8 @@ void checkEstimateTracksTruth(const Scene& scene, const RenderSettings& settings
     TimeSplit time;
     while (film.iterations() < iterations) {
         integrator->render(film.iterations(), phase, film, counts, time);
-        const double estimated = estimatedError(film), truth = relativeRmsError(film.image(), ref);
+        const double measured = relativeRmsError(film.image(), ref.image);
+        const double estimated = estimatedError(film), truth = std::sqrt(std::max(0.0, measured * measured - ref.noise * ref.noise));
         INFO(kIntegratorNames.name(settings.integrator) << " after " << film.iterations() << " iterations: estimated " << estimated
                                  << ", true " << truth);
         if (film.iterations() >= iterations / 10 && std::isfinite(estimated)) {
@@ -84,12 +114,7 @@ TEST_CASE("accuracy: a film of synthetic unbiased iterations estimates their noi
     std::mt19937_64 random(7);
     std::normal_distribution<double> noise(0.0, sigma);
     for (int i = 0; i < iterations; ++i) {
-        for (size_t p = 0; p < size_t(size) * size; ++p) {
-            ComponentRgb value;
-            value[LightComponent::Direct] = Rgb(float(1 + noise(random)));
-            film.add(p, i, value);
-        }
-        film.completeIterations(1);
+        addIteration(film, i, [&] { return 1 + noise(random); });
         if (film.iterations() % 100 != 0) continue;
         const double n = double(film.iterations()), truth = relativeRmsError(film.image(), one);
         INFO("after " << n << " iterations: estimated " << estimatedError(film) << ", true " << truth);
@@ -114,12 +139,7 @@ TEST_CASE("accuracy: a film with an injected bias that shrinks as the radius est
     std::mt19937_64 random(8);
     std::normal_distribution<double> noise(0.0, sigma);
     for (int i = 0; i < iterations; ++i) {
-        for (size_t p = 0; p < size_t(size) * size; ++p) {
-            ComponentRgb value;
-            value[LightComponent::Direct] = Rgb(float(1 + b * weight(i) + noise(random)));
-            film.add(p, i, value);
-        }
-        film.completeIterations(1);
+        addIteration(film, i, [&] { return 1 + b * weight(i) + noise(random); });
         if (film.iterations() % 100 != 0) continue;
         const double n = double(film.iterations()), truth = relativeRmsError(film.image(), one);
         const double estimated = estimatedError(film), noiseAlone = sigma / std::sqrt(n);
@@ -146,7 +166,7 @@ shapes:
 render: {max_depth: 1000, method: sync}
 )",
                                  "/tmp/spbpm-tests/closed-sphere.yaml");
-    checkEstimateTracksTruth(*scene, RenderSettings::ofScene(*scene), uniformImage(size, 2.0f), 192, 16);
+    checkEstimateTracksTruth(*scene, RenderSettings::ofScene(*scene), exact(size, 2.0f), 192, 16);
 }
 
 TEST_CASE("accuracy: the estimate follows the true error on the Cornell box, for SPBPM and the path tracer",
@@ -154,7 +174,7 @@ TEST_CASE("accuracy: the estimate follows the true error on the Cornell box, for
     // 128 x 128 for SPBPM: a smaller film has too few pixels for a steady
     // estimate of its bias.
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 128);
-    const FloatImage ref = reference("cornell-box", 128);
+    const Reference ref = reference("cornell-box", 128);
     RenderSettings s = RenderSettings::ofScene(*scene);
     checkEstimateTracksTruth(*scene, s, ref, 320, 16);
 
@@ -164,16 +184,19 @@ TEST_CASE("accuracy: the estimate follows the true error on the Cornell box, for
     checkEstimateTracksTruth(*small, pt, reference("cornell-box", 64), 320, 16);
 }
 
-TEST_CASE("accuracy: the estimate follows the true error in the fog box", "[accuracy][media]") {
+TEST_CASE("accuracy: the estimate follows the true error in the fog box and the smoke", "[accuracy][media]") {
     const int size = 64;
-    auto scene = test::loadProjectScene("scenes/fog-box/scene.yaml", size);
-    checkEstimateTracksTruth(*scene, RenderSettings::ofScene(*scene), reference("fog-box", size), 160, 16);
+    for (const char* name : {"fog-box", "smoke"}) {
+        INFO(name);
+        auto scene = test::loadProjectScene(std::string("scenes/") + name + "/scene.yaml", size);
+        checkEstimateTracksTruth(*scene, RenderSettings::ofScene(*scene), reference(name, size), 160, 16);
+    }
 }
 
 TEST_CASE("accuracy: a render stops once the estimate meets the target, and has met it", "[accuracy]") {
     const int size = 128;
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", size);
-    const FloatImage ref = reference("cornell-box", size);
+    const FloatImage ref = reference("cornell-box", size).image;
     for (double target : {0.08, 0.04}) {
         RenderSettings s = RenderSettings::ofScene(*scene);
         s.accuracy = target;
@@ -203,7 +226,7 @@ TEST_CASE("accuracy: the estimate follows the true error in exact rooms, for SPB
             RenderSettings s = RenderSettings::ofScene(*scene);
             s.integrator = integrator;
             s.spbpm.method = ParallelMethod::Sync;
-            checkEstimateTracksTruth(*scene, s, uniformImage(size, 2.0f), 192, 16);
+            checkEstimateTracksTruth(*scene, s, exact(size, 2.0f), 192, 16);
         }
     }
 }

@@ -23,6 +23,14 @@ RenderSettings withEffects(RenderSettings s, const std::string& integrator, cons
     return s;
 }
 
+/// A light path counted in the wrong layer moves much of a layer's light: a 4 %
+/// bias over a layer fails (12 % in a block). The caustic layer, a few bright
+/// pixels that the path tracer finds only by chance, is the noisiest: there
+/// 20 % (40 % in a block).
+test::Power layerPower(LightComponent c) {
+    return c == LightComponent::Caustics ? test::Power{0.05, 0.1} : test::Power{0.01, 0.03};
+}
+
 }  // namespace
 
 TEST_CASE("effects: what each scene can produce, and why", "[effects]") {
@@ -49,7 +57,7 @@ TEST_CASE("effects: each component of SPBPM agrees with the path tracer's", "[ef
     for (LightComponent c : {LightComponent::Direct, LightComponent::Indirect, LightComponent::Caustics}) {
         INFO("component " << toString(c));
         test::checkEstimatesAgree(test::renderBlocks(*scene, pt, 1500, 16, {}, c),
-                                  test::renderBlocks(*scene, photon, 400, 16, {}, c), "pt", "spbpm");
+                                  test::renderBlocks(*scene, photon, 400, 16, {}, c), "pt", "spbpm", layerPower(c));
     }
 }
 
@@ -61,8 +69,14 @@ TEST_CASE("effects: a render of one component is that layer of the full render",
         for (LightComponent c : {LightComponent::Direct, LightComponent::Indirect, LightComponent::Caustics}) {
             INFO("component " << toString(c));
             const RenderSettings alone = withEffects(RenderSettings::ofScene(*scene), integrator, std::string(toString(c)));
+            // The two share their seeds (direct light is the same paths, bit for
+            // bit), so the difference's true standard error is below this bound,
+            // which takes them as independent: a 10 % change of a layer fails;
+            // of the caustic layer, noise to 12 % in the path tracer's 300
+            // iterations, only a gross one.
+            const test::Power power = c == LightComponent::Caustics ? test::Power{0.15, 0.25} : test::Power{0.025, 0.06};
             test::checkEstimatesAgree(test::renderBlocks(*scene, all, 300, 16, {}, c),
-                                      test::renderBlocks(*scene, alone, 300, 16), "layer", "alone");
+                                      test::renderBlocks(*scene, alone, 300, 16), "layer", "alone", power);
         }
     }
 }

@@ -19,9 +19,10 @@ constexpr const char* kFog = "scenes/fog-box/scene.yaml";
 /// Renders with both integrators (SPBPM's radius scaled to a full-size render's
 /// world radius, unless radiusScale says otherwise) and checks that their means
 /// agree and that no sample was rejected.
-void checkBothAgree(const Scene& scene, int ptIterations, int photonIterations, int blockSize, double radiusScale = 0) {
+void checkBothAgree(const Scene& scene, int ptIterations, int photonIterations, int blockSize, double radiusScale = 0,
+                    test::Power power = {}) {
     const auto r = test::checkIntegratorsAgree(scene, ptIterations, photonIterations, blockSize,
-                                               radiusScale > 0 ? radiusScale : scene.film.width / 256.0);
+                                               radiusScale > 0 ? radiusScale : scene.film.width / 256.0, power);
     CHECK(std::isfinite(r.pt.whole.mean));
     CHECK(std::isfinite(r.spbpm.whole.mean));
     for (const char* integrator : {"pt", "spbpm"}) {
@@ -79,11 +80,32 @@ TEST_CASE("hard cases: grazing light and a grazing view", "[hard]") {
     REQUIRE(scene->camera.position().y == Approx(-0.97f));
     for (const Shape& shape : scene->shapes)
         if (shape.isEmitter()) REQUIRE(shape.bounds().upper.y < -0.97f);
-    checkBothAgree(*scene, 1200, 400, 16);
+    // The floor seen edge-on and lit along it: little light reaches the lens,
+    // and a 20 % bias fails (over the image; 32 % in a block).
+    checkBothAgree(*scene, 1200, 400, 16, 0, test::Power{0.05, 0.08});
 }
 
 TEST_CASE("hard cases: a one-pixel film", "[hard]") {
-    checkBothAgree(*test::loadProjectScene(kCaustics, 256, {{"width: 256", "width: 1"}, {"height: 256", "height: 1"}}), 4000, 2000, 1);
+    // In the exact rooms (tests/test_exact_rooms.cpp) the pixel is 2: its one
+    // backward photon has a radius of metres (three footprints of a 70 degree
+    // pixel), so its kernel is the wall cut by the walls around it, and its four
+    // forward rays an iteration deposit often enough to bound the error.
+    for (const char* room : {"box", "partition"}) {
+        auto scene = test::loadProjectScene(std::string("tests/scenes/rooms/") + room + ".yaml", 1,
+                                            {{"width: 32", "width: 1"}, {"height: 32", "height: 1"}});
+        for (auto [integrator, iterations] : {std::pair{IntegratorType::PathTracer, 20000}, std::pair{IntegratorType::Spbpm, 20000}}) {
+            RenderSettings s = RenderSettings::ofScene(*scene);
+            s.integrator = integrator;
+            s.spbpm.method = ParallelMethod::Sync;
+            auto result = test::renderBlocks(*scene, s, iterations, 1);
+            INFO(room << ", " << kIntegratorNames.name(integrator) << ": " << result.whole.mean << " +- " << result.whole.standardError);
+            CHECK(test::sigmas(result.whole, 2.0) < 4);
+            CHECK(result.whole.standardError < 0.005 * 2.0);  // a 2 % bias fails
+        }
+    }
+    // and the caustics box's pixel is finite, with no sample rejected
+    checkBothAgree(*test::loadProjectScene(kCaustics, 256, {{"width: 256", "width: 1"}, {"height: 256", "height: 1"}}), 4000, 2000, 1,
+                   0, test::Power{0.25, 0.25});
 }
 
 TEST_CASE("hard cases: a medium of extinction 1e-6 is no medium", "[hard][media]") {
@@ -103,17 +125,26 @@ TEST_CASE("hard cases: the camera inside the medium, with the light", "[hard][me
 
 TEST_CASE("hard cases: dense, white and strongly peaked media agree between the integrators", "[hard][media]") {
     SECTION("extinction 30 per unit, albedo 0.999") {
+        // A wall of white fog between the light and the camera: the image is
+        // nearly black (1e-4), too dark for a relative bound.
         checkBothAgree(*test::loadProjectScene(kFog, 32, {{"sigma_t: \\[0.8, 0.8, 0.8\\]", "sigma_t: 30"}, {"albedo: 0.85", "albedo: 0.999"}}),
-                       600, 200, 16);
+                       600, 200, 16, 0, test::Power{1, 1});
     }
     SECTION("albedo 1") {
-        checkBothAgree(*test::loadProjectScene(kFog, 32, {{"albedo: 0.85", "albedo: 1.0"}}), 600, 200, 16);
+        checkBothAgree(*test::loadProjectScene(kFog, 32, {{"albedo: 0.85", "albedo: 1.0"}}), 1100, 400, 16);
     }
     SECTION("back-peaked g = -0.99") {
-        checkBothAgree(*test::loadProjectScene(kFog, 32, {{"g: 0.3", "g: -0.99"}}), 600, 200, 16);
+        // Volume photons with a phase function peaked at 1000 times isotropic
+        // are heavy-tailed: one block of one run read 3 times the path tracer's
+        // at 0.05 +- 0.026. Only a gross error fails here (40 % over the image).
+        checkBothAgree(*test::loadProjectScene(kFog, 32, {{"g: 0.3", "g: -0.99"}}), 600, 200, 16, 0, test::Power{0.1, 0.6});
     }
     SECTION("extinction 1e5 per unit: an opaque, black-bodied fog") {
-        checkBothAgree(*test::loadProjectScene(kFog, 32, {{"sigma_t: \\[0.8, 0.8, 0.8\\]", "sigma_t: 1e5"}}), 200, 100, 16);
+        // The fog hides the room: the image is the fog's black face and a few
+        // pixels of wall beside it, too dark for a relative bound; what this
+        // checks is that both stay finite and agree within their noise.
+        checkBothAgree(*test::loadProjectScene(kFog, 32, {{"sigma_t: \\[0.8, 0.8, 0.8\\]", "sigma_t: 1e5"}}), 200, 100, 16,
+                       0, test::Power{1, 1});
     }
 }
 
@@ -126,7 +157,9 @@ TEST_CASE("hard cases: dense, white and strongly peaked media agree between the 
 // 3 % there). At the film's own radius (3 pixels) the means agree (0.06 %
 // apart at 64 x 64, 300 iterations).
 TEST_CASE("hard cases: forward-peaked g = 0.99 with albedo 1 agrees between the integrators", "[hard][media]") {
-    checkBothAgree(*test::loadProjectScene(kFog, 32, {{"albedo: 0.85", "albedo: 1.0"}, {"g: 0.3", "g: 0.99"}}), 600, 300, 16, 1.0);
+    // The heavy tail limits its power to a 10 % bias over the image (16 % in a block).
+    checkBothAgree(*test::loadProjectScene(kFog, 32, {{"albedo: 0.85", "albedo: 1.0"}, {"g: 0.3", "g: 0.99"}}), 600, 300, 16, 1.0,
+                   test::Power{0.025, 0.04});
 }
 
 namespace {

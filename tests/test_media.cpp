@@ -278,7 +278,7 @@ TEST_CASE("media: the volumetric furnace at the default radius: kernels cut by t
 
 TEST_CASE("media: SPBPM and the volumetric path tracer agree on the fog box", "[media][agreement]") {
     auto scene = test::loadProjectScene("scenes/fog-box/scene.yaml", 48);
-    test::checkIntegratorsAgree(*scene, 300, 150, 16, 48.0 / 256.0);  // the world radius of the full-size render
+    test::checkIntegratorsAgree(*scene, 700, 350, 16, 48.0 / 256.0);  // the world radius of the full-size render
 }
 
 TEST_CASE("media: SPBPM and the volumetric path tracer agree on the OpenVDB smoke", "[media][agreement][vdb]") {
@@ -332,7 +332,8 @@ lights:
   - {type: point, position: [0.3, 0.4, 0], intensity: 2}
 render: {max_depth: 64, initial_radius: 1}
 )", "/tmp/spbpm-tests/chromatic-fog.yaml");
-    test::checkIntegratorsAgree(*scene, 600, 300, 8);
+    // 8 x 8 blocks of a 24 x 24 film: a 12 % bias in a block fails.
+    test::checkIntegratorsAgree(*scene, 1500, 750, 8, 1, test::Power{0.0075, 0.03});
 }
 
 TEST_CASE("media: declaring a medium that no shape uses changes nothing", "[media][boundaries]") {

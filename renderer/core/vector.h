@@ -62,6 +62,11 @@ struct Bounds3 {
         return lower.x <= b.upper.x && b.lower.x <= upper.x && lower.y <= b.upper.y && b.lower.y <= upper.y &&
                lower.z <= b.upper.z && b.lower.z <= upper.z;
     }
+    bool contains(const Bounds3& b) const {
+        return lower.x <= b.lower.x && b.upper.x <= upper.x && lower.y <= b.lower.y && b.upper.y <= upper.y &&
+               lower.z <= b.lower.z && b.upper.z <= upper.z;
+    }
+    Bounds3 grown(float by) const { return {lower - Vec3(by), upper + Vec3(by)}; }
 };
 
 }  // namespace spbpm

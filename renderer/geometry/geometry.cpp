@@ -1,4 +1,5 @@
 #include "geometry/geometry.h"
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -39,19 +40,51 @@ RTCGeometry makeSphere(RTCDevice device, const Sphere& s) {
     return g;
 }
 
-/// Which null surfaces may lie on a scattering surface: their bounds, a few
-/// offsets wider, meet a scattering shape's bounds.
+Bounds3 triangleBounds(const TriangleMesh& m, size_t t) {
+    Bounds3 b;
+    for (int k = 0; k < 3; ++k) b.extend(m.positions[m.indices[3 * t + k]]);
+    return b;
+}
+
+/// Whether a triangle of `surface` lies in the plane of a triangle of `null`
+/// (within `window`) where their boxes meet: the two are one place there.
+/// Above kMaxPairs pairs it answers yes rather than spend the time.
+bool sharesAPlane(const TriangleMesh& null, const TriangleMesh& surface, float window) {
+    constexpr double kMaxPairs = 1e8;
+    if (double(null.triangleCount()) * double(surface.triangleCount()) > kMaxPairs) return true;
+    std::vector<Bounds3> boxes(surface.triangleCount());
+    for (size_t t = 0; t < boxes.size(); ++t) boxes[t] = triangleBounds(surface, t);
+    for (size_t a = 0; a < null.triangleCount(); ++a) {
+        const Vec3 p0 = null.positions[null.indices[3 * a]], p1 = null.positions[null.indices[3 * a + 1]],
+                   p2 = null.positions[null.indices[3 * a + 2]];
+        const Vec3 n = normalize(cross(p1 - p0, p2 - p0));
+        const Bounds3 near = triangleBounds(null, a).grown(window);
+        for (size_t b = 0; b < boxes.size(); ++b) {
+            if (!near.overlaps(boxes[b])) continue;
+            bool inPlane = true;
+            for (int k = 0; k < 3; ++k) inPlane &= std::abs(dot(surface.positions[surface.indices[3 * b + k]] - p0, n)) <= window;
+            if (inPlane) return true;
+        }
+    }
+    return false;
+}
+
+/// Which null surfaces may lie on a scattering surface: a triangle of each in
+/// one plane where they meet (mayMeetBoundary first, by their boxes); with a
+/// sphere on either side, their boxes meeting is enough.
 std::vector<bool> nullSurfacesOnScatterers(const std::vector<Shape>& shapes) {
     std::vector<Bounds3> bounds;
     for (const Shape& s : shapes) bounds.push_back(s.bounds());
     std::vector<bool> touching(shapes.size(), false);
     for (size_t i = 0; i < shapes.size(); ++i) {
         if (!shapes[i].isNullSurface) continue;
-        Bounds3 wide = bounds[i];
-        wide.lower -= Vec3(kCoincidence * shapes[i].offsetScale());
-        wide.upper += Vec3(kCoincidence * shapes[i].offsetScale());
-        for (size_t j = 0; j < shapes.size() && !touching[i]; ++j)
-            touching[i] = !shapes[j].isNullSurface && wide.overlaps(bounds[j]);
+        const float window = kCoincidence * shapes[i].offsetScale();
+        const auto* null = std::get_if<TriangleMesh>(&shapes[i].geometry);
+        for (size_t j = 0; j < shapes.size() && !touching[i]; ++j) {
+            if (shapes[j].isNullSurface || !mayMeetBoundary(bounds[i], bounds[j], window)) continue;
+            const auto* surface = std::get_if<TriangleMesh>(&shapes[j].geometry);
+            touching[i] = !null || !surface || sharesAPlane(*null, *surface, window);
+        }
     }
     return touching;
 }

@@ -43,6 +43,14 @@ struct BoundaryCrossing {
 /// along the walls of an axis-aligned room (point location, kernel probes).
 inline const Vec3 kOffAxisDirection = normalize(Vec3(0.5733f, 0.5789f, 0.5797f));
 
+/// Whether a surface of bounds `other` may meet the surface of a medium boundary
+/// of bounds `boundary`, to within `window`: their boxes meet, and `other` is not
+/// well inside the boundary's box (exact for a box-shaped boundary, the usual
+/// one; a sphere or mesh boundary touched from inside its box is missed).
+inline bool mayMeetBoundary(const Bounds3& boundary, const Bounds3& other, float window) {
+    return boundary.grown(window).overlaps(other) && !boundary.grown(-window).contains(other);
+}
+
 /// A primitive of a scattering surface (not a null one) near a point.
 struct NearbyPrimitive {
     const Shape* shape;

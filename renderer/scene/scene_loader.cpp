@@ -156,12 +156,10 @@ void Scene::finalize() {
         shape.prepareSampling();
         if (!shape.isEmitter()) continue;
         auto light = std::make_unique<AreaLight>(shape);
-        // a few ray offsets wider: a boundary laid on the light may sit a rounding off it
-        Bounds3 bounds = shape.bounds();
-        bounds.lower -= Vec3(4 * shape.offsetScale());
-        bounds.upper += Vec3(4 * shape.offsetScale());
+        // within a few ray offsets: a boundary laid on the light may sit a rounding off it
+        const Bounds3 bounds = shape.bounds();
         for (const auto& [boundary, extent] : boundaries)
-            light->mediumVaries |= boundary != &shape && bounds.overlaps(extent);
+            light->mediumVaries |= boundary != &shape && mayMeetBoundary(extent, bounds, 4 * shape.offsetScale());
         shape.light = light.get();
         lights.push_back(std::move(light));
     }
