@@ -24,10 +24,10 @@ bash scripts/fuzz.sh 30
 
 # The tests of the film, checkpoints, queues, photon maps, media, grids and
 # sampling again under ASan+UBSan, in the fuzzing build (its libraries are
-# instrumented already), less the long renders of the hard cases and scale
-# invariance. tests/sanitizers/ubsan.supp: library headers' own UB.
+# instrumented already), less the long renders of the hard cases, scale
+# invariance and the exact rooms. tests/sanitizers/ubsan.supp: library headers' own UB.
 cmake --build build-fuzz -j"$(nproc)" --target spbpm_tests
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$PWD/tests/sanitizers/ubsan.supp" \
-  build-fuzz/tests/spbpm_tests "[checkpoint],[queue],[photonmap],[output],[density_grid],[split],[media]~[hard]~[robustness],[sampling]"
+  build-fuzz/tests/spbpm_tests "[checkpoint],[queue],[photonmap],[output],[density_grid],[split],[media]~[hard]~[robustness]~[exact],[sampling]"
 
 bash tests/slurm/test_slurm.sh build/renderer/spbpm
