@@ -8,9 +8,6 @@
 namespace spbpm {
 namespace {
 
-/// Surfaces closer than this many offsets along a ray are one place.
-constexpr float kCoincidence = 4;
-
 void throwOnEmbreeError(RTCDevice device, const char* what) {
     RTCError e = rtcGetDeviceError(device);
     if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree: ") + what + " failed (error " + std::to_string(int(e)) + ")");

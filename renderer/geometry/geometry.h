@@ -43,6 +43,9 @@ struct BoundaryCrossing {
 /// along the walls of an axis-aligned room (point location, kernel probes).
 inline const Vec3 kOffAxisDirection = normalize(Vec3(0.5733f, 0.5789f, 0.5797f));
 
+/// Surfaces closer than this many ray offsets (Shape::offsetScale) are one place.
+inline constexpr float kCoincidence = 4;
+
 /// Whether a surface of bounds `other` may meet the surface of a medium boundary
 /// of bounds `boundary`, to within `window`: their boxes meet, and `other` is not
 /// well inside the boundary's box (exact for a box-shaped boundary, the usual

@@ -159,7 +159,7 @@ void Scene::finalize() {
         // within a few ray offsets: a boundary laid on the light may sit a rounding off it
         const Bounds3 bounds = shape.bounds();
         for (const auto& [boundary, extent] : boundaries)
-            light->mediumVaries |= boundary != &shape && mayMeetBoundary(extent, bounds, 4 * shape.offsetScale());
+            light->mediumVaries |= boundary != &shape && mayMeetBoundary(extent, bounds, kCoincidence * shape.offsetScale());
         shape.light = light.get();
         lights.push_back(std::move(light));
     }
