@@ -34,6 +34,13 @@ float PhaseFunction::evalCos(float cosTheta) const {
     return (1 - g_ * g_) / (4 * kPi * denominator * std::sqrt(std::max(denominator, 1e-30f)));
 }
 
+std::optional<Vec3> PhaseFunction::sampleAbove(Vec3 wo, float q, Vec2 u, float uKeep) const {
+    Vec3 wi = sample(wo, u);
+    float p = pdf(wo, wi);
+    if (!(uKeep * p < p - q)) return std::nullopt;
+    return wi;
+}
+
 /// cos theta = (1 + g^2 - ((1 - g^2) / (1 - g + 2 g u))^2) / (2 g), the inverse of
 /// the Henyey-Greenstein CDF; uniform in [-1, 1] as g tends to 0.
 Vec3 PhaseFunction::sample(Vec3 wo, Vec2 u) const {

@@ -25,11 +25,18 @@ public:
     static PhaseFunction ofMedium(const SceneNode& medium);
 
     float g() const { return g_; }
+    /// The largest value of p, forward (g > 0) or backward (g < 0):
+    /// (1 - g^2) / (4 pi (1 - |g|)^3).
+    float maxValue() const { return evalCos(g_ < 0 ? -1.0f : 1.0f); }
     float eval(Vec3 wo, Vec3 wi) const { return evalCos(-dot(wo, wi)); }
     /// The density of sampling wi, equal to eval (exact sampling).
     float pdf(Vec3 wo, Vec3 wi) const { return eval(wo, wi); }
     /// A direction wi distributed as p(wo, .), by inverting the CDF of cos theta.
     Vec3 sample(Vec3 wo, Vec2 u) const;
+    /// A direction with density (p - q)+, the part of p above q, or none with
+    /// probability 1 - integral((p - q)+): one sampled from p, kept with probability
+    /// (p - q)+ / p (uKeep uniform in [0, 1)).
+    std::optional<Vec3> sampleAbove(Vec3 wo, float q, Vec2 u, float uKeep) const;
 
 private:
     float evalCos(float cosTheta) const;

@@ -28,6 +28,7 @@ add_library(spbpm_renderer STATIC
   lights/registry.cpp
   integrators/common/direct_light.cpp
   integrators/common/media_tracing.cpp
+  integrators/common/path_radiance.cpp
   integrators/common/trace_settings.cpp
   integrators/path/path_tracer.cpp
   integrators/spbpm/backward_pass.cpp

@@ -27,6 +27,7 @@ struct RoomRun {
     ParallelMethod method;
     int threads;
     int iterations, perEstimate;   // iterations in all, and per estimate (film)
+    double phaseClip = 0;          // render.phase_clip
 };
 
 constexpr auto PT = IntegratorType::PathTracer, SPBPM = IntegratorType::Spbpm;
@@ -38,9 +39,10 @@ void checkRoom(const RoomRun& run) {
     s.integrator = run.integrator;
     s.spbpm.method = run.method;
     s.threads = run.threads;
+    s.spbpm.phaseClip = run.phaseClip;
     auto result = test::renderBlocks(*scene, s, run.iterations, 16, {}, std::nullopt, run.perEstimate);
     INFO(run.room << ", " << kIntegratorNames.name(run.integrator) << ", " << kParallelMethodNames.name(run.method)
-                  << " on " << run.threads << " threads: mean " << result.whole.mean << " +- "
+                  << " on " << run.threads << " threads, phase clip " << run.phaseClip << ": mean " << result.whole.mean << " +- "
                   << result.whole.standardError);
     CHECK(test::sigmas(result.whole, kAnswer) < 4);
     CHECK(result.whole.standardError < 0.0025 * kAnswer);  // a 1 % bias is 4 standard errors
@@ -83,6 +85,8 @@ TEST_CASE("exact rooms: albedo-1 media, every integrator and method", "[exact][m
              RoomRun{"fog-inside", SPBPM, Sync, 2, 3072, 1},
              RoomRun{"fog-touching", PT, Sync, 2, 256, 1},
              RoomRun{"fog-touching", SPBPM, Async, 2, 3072, 8},
+             RoomRun{"fog-inside", SPBPM, SemiSync, 2, 512, 8, 4.0},
+             RoomRun{"fog-touching", SPBPM, Sync, 2, 512, 1, 4.0},
              RoomRun{"vdb-fog", PT, Sync, 2, 256, 1},
              RoomRun{"vdb-fog", SPBPM, SemiSync, 2, 512, 8},
          })

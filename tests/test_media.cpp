@@ -72,6 +72,28 @@ TEST_CASE("media: Henyey-Greenstein sampling matches its pdf", "[media][sampling
     }
 }
 
+TEST_CASE("media: the part of Henyey-Greenstein above a clip is sampled with density (p - q)+", "[media][sampling]") {
+    // The phase clip's path-traced half (spbpm_settings.h): none is returned with
+    // probability 1 - integral((p - q)+), which the chi-square test's outside cell expects.
+    Vec3 wo = normalize(Vec3(0.3f, -0.5f, 0.8f));
+    for (float g : {-0.95f, 0.6f, 0.9f}) {
+        for (double clip : {0.5, 4.0, 20.0}) {
+            INFO("g = " << g << ", clip " << clip);
+            PhaseFunction phase(g);
+            const float q = float(clip / (4 * kPiD));
+            auto r = chi2::testDirections(
+                1000000, Frame(-wo), -1,
+                [&](Rng& rng) {
+                    float a = rng.uniform(), b = rng.uniform();
+                    return phase.sampleAbove(wo, q, {a, b}, rng.uniform());
+                },
+                [&](Vec3 wi) { return std::max(0.0, double(phase.pdf(wo, wi)) - q); }, 7, 50, 4, 128);
+            INFO(r.summary);
+            CHECK(r.pValue > chi2::sidakAlpha(0.01, 9));
+        }
+    }
+}
+
 TEST_CASE("media: the phase functions are normalized and g is the mean cosine", "[media][sampling]") {
     Vec3 wo(0, 0, 1);
     for (float g : kGs) {
@@ -227,7 +249,7 @@ namespace {
 /// An albedo-1 medium sphere (behind a null boundary) under a uniform sky L:
 /// scattering without absorption in a uniform radiance field leaves it uniform,
 /// so every pixel sees L, through the sphere or not.
-std::unique_ptr<Scene> volumetricFurnace(float g, float initialRadius = 0.5f) {
+std::unique_ptr<Scene> volumetricFurnace(float g, float initialRadius = 0.5f, double phaseClip = 0) {
     std::string text = R"(
 camera: {fov: 30, look_at: {origin: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 0]}}
 film: {width: 16, height: 16}
@@ -237,10 +259,11 @@ shapes:
   - {type: sphere, center: [0, 0, 0], radius: 1, material: bounds, interior: cloud}
 lights:
   - {type: constant, radiance: 1}
-render: {max_depth: 1000, initial_radius: R}
+render: {max_depth: 1000, initial_radius: R, phase_clip: C}
 )";
     text.replace(text.find("g: G"), 4, "g: " + std::to_string(g));
     text.replace(text.find("initial_radius: R"), 17, "initial_radius: " + std::to_string(initialRadius));
+    text.replace(text.find("phase_clip: C"), 13, "phase_clip: " + std::to_string(phaseClip));
     return Scene::fromText(text, "/tmp/spbpm-tests/volumetric-furnace.yaml");
 }
 
@@ -259,6 +282,17 @@ TEST_CASE("media: the volumetric furnace renders the sky everywhere, for every i
             CHECK(result.whole.standardError < 0.005);  // the check has power
         }
     }
+}
+
+TEST_CASE("media: the volumetric furnace with a phase clip: merged and path-traced halves sum to the sky", "[media][furnace]") {
+    // g = 0.9 with the clip at 4 isotropic: most of the lobe is path traced.
+    auto scene = volumetricFurnace(0.9f, 0.5f, 4.0);
+    RenderSettings s = RenderSettings::ofScene(*scene);
+    s.spbpm.method = ParallelMethod::Sync;
+    auto result = test::renderBlocks(*scene, s, 512, 16);
+    INFO("mean " << result.whole.mean << " +- " << result.whole.standardError);
+    CHECK(test::sigmas(result.whole, 1.0) < 4);
+    CHECK(result.whole.standardError < 0.005);
 }
 
 TEST_CASE("media: the volumetric furnace at the default radius: kernels cut by the boundary lose no light", "[media][furnace][hard]") {

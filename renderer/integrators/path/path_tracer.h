@@ -1,5 +1,6 @@
-// The plain path tracer: next-event estimation and BSDF sampling under MIS,
-// Russian roulette after a few bounces. It shares the scene code with SPBPM and
+// The plain path tracer: one camera path per pixel and iteration, walked by
+// pathRadiance (next-event estimation and BSDF sampling under MIS, Russian
+// roulette after a few bounces). It shares the scene code with SPBPM and
 // is the independent check of every SPBPM estimator, and the baseline in reports.
 // It classifies each path by its vertices as SPBPM does (light_component.h), so
 // that each component of one can be checked against the other's.

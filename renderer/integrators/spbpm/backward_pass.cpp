@@ -22,6 +22,20 @@ double BackwardPass::volumeFootprintDistance(Vec3 p, const Medium* medium, doubl
     return std::max(pathLength, std::min(meanFreePath, double(scene_.sphere.radius)));
 }
 
+/// The part of the phase function above the photon's clip q, (p - q)+, is path
+/// traced: a direction sampled with density (p - q)+ (weight 1), along which the
+/// rest of the path gathers the indirect light (the emission it meets first is
+/// direct light, counted at the collision). With the merge's min(p, q) this covers
+/// p exactly, in every direction.
+void BackwardPass::addPastTheClip(const VolumePhoton& at, const Medium* medium, Rng& rng, ComponentRgb& L,
+                                  RayCounts& counts) const {
+    float u1 = rng.uniform(), u2 = rng.uniform();
+    auto wi = medium->phase().sampleAbove(at.wo, at.phaseMax, {u1, u2}, rng.uniform());
+    if (!wi) return;
+    PathStart start{Ray{at.p, *wi}, medium, at.beta, at.segments + 1, true, false};
+    L[LightComponent::Volume] += pathRadiance(scene_, trace_, start, rng, counts).total();
+}
+
 ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const {
     const int width = scene_.film.width;
     const Effects effects = trace_.effects;
@@ -46,10 +60,12 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
             if (segments == trace_.maxDepth || !volume) break;
             L[LightComponent::Volume] += beta * directLight(scene_, ScatteringVertex::inMedium(event.p, medium), wo, rng, counts.backwardRays);
             const float r2 = radius2(volumeFootprintDistance(event.p, medium, pathLength));
-            end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), r2, {}, 0, uint16_t(segments)};
+            const float phaseMax = spbpm_.phaseMax();
+            end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), phaseMax, r2, {}, 0, uint16_t(segments)};
             if (spbpm_.kernelEdges)
                 end.volume.boundary = kernelBoundary(scene_, event.p, medium, std::sqrt(r2), counts.backwardRays);
             end.kind = end.volume.radius2 > 0 ? PathEnd::Kind::Volume : PathEnd::Kind::None;
+            if (medium->phase().maxValue() > phaseMax) addPastTheClip(end.volume, medium, rng, L, counts);
             break;
         }
         const SurfaceHit* hit = event.surface();

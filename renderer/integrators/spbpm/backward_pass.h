@@ -13,6 +13,7 @@
 #include "scene/light_component.h"
 #include "integrators/common/render_stats.h"
 #include "integrators/common/trace_settings.h"
+#include "integrators/common/path_radiance.h"
 #include "integrators/spbpm/backward_photon.h"
 #include "integrators/spbpm/spbpm_settings.h"
 #include "integrators/spbpm/volume_photon.h"
@@ -47,6 +48,8 @@ private:
     /// and says where it ended.
     ComponentRgb tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const;
     double volumeFootprintDistance(Vec3 p, const Medium* medium, double pathLength) const;
+    /// Adds to L what the backward path gathers past the phase clip of its volume photon.
+    void addPastTheClip(const VolumePhoton& at, const Medium* medium, Rng& rng, ComponentRgb& L, RayCounts& counts) const;
 
     const Scene& scene_;
     const TraceSettings& trace_;

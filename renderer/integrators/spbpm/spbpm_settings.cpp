@@ -1,6 +1,8 @@
 #include "integrators/spbpm/spbpm_settings.h"
 #include <cstdio>
+#include <cmath>
 #include "core/scene_node.h"
+#include "core/warp.h"
 
 namespace spbpm {
 
@@ -14,6 +16,12 @@ void SpbpmSettings::read(const SceneNode& node) {
     initialRadiusPixels = node.getNumberIn("initial_radius", initialRadiusPixels, 1e-3, 1e3);
     if (node.has("edge_probes")) node.failAt("edge_probes", "no longer a setting: kernel_edges (true or false) replaced it");
     kernelEdges = node.getBool("kernel_edges", kernelEdges);
+    phaseClip = node.getNumberIn("phase_clip", phaseClip, 0, 1e6);
+    if (phaseClip > 0 && phaseClip < 0.1) node.failAt("phase_clip", "must be 0 (no clip) or at least 0.1");
+}
+
+float SpbpmSettings::phaseMax() const {
+    return phaseClip > 0 ? float(phaseClip / (4 * kPi)) : INFINITY;
 }
 
 std::string SpbpmSettings::text() const {
@@ -25,9 +33,10 @@ std::string SpbpmSettings::text() const {
 }
 
 std::string SpbpmSettings::estimatorText() const {
-    char buf[192];
-    std::snprintf(buf, sizeof buf, "forward_rays_per_pixel %.17g alpha %.17g initial_radius %.17g kernel_edges %d",
-                  forwardRaysPerPixel, alpha, initialRadiusPixels, int(kernelEdges));
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "forward_rays_per_pixel %.17g alpha %.17g initial_radius %.17g kernel_edges %d phase_clip %.17g",
+                  forwardRaysPerPixel, alpha, initialRadiusPixels, int(kernelEdges), phaseClip);
     return buf;
 }
 

@@ -1,0 +1,97 @@
+#include "integrators/common/path_radiance.h"
+#include "integrators/common/direct_light.h"
+#include "integrators/common/media_tracing.h"
+
+namespace spbpm {
+
+namespace {
+
+/// What a camera path has met so far, which decides the component of the light
+/// it gathers next (light_component.h).
+struct PathVertices {
+    int nonSpecular = 0;             // non-specular surface vertices
+    bool specularAfterFirst = false; // a specular vertex after the first non-specular one
+    bool medium = false;             // a real collision in a medium
+
+    /// Light reaching the current vertex's next one by an emitter hit.
+    LightComponent ofEmission() const {
+        if (medium) return LightComponent::Volume;
+        if (nonSpecular == 0) return LightComponent::Direct;
+        if (nonSpecular == 1) return specularAfterFirst ? LightComponent::Caustics : LightComponent::Direct;
+        return LightComponent::Indirect;
+    }
+    /// Light sampled from a light at a vertex (non-specular, or in a medium) about
+    /// to be counted.
+    LightComponent ofDirectLight(bool inMedium) const {
+        if (medium || inMedium) return LightComponent::Volume;
+        return nonSpecular == 0 ? LightComponent::Direct : LightComponent::Indirect;
+    }
+    /// Whether any light the path can still gather is wanted.
+    bool canStillGive(Effects e) const {
+        using C = LightComponent;
+        if (medium) return e.has(C::Volume);
+        if (nonSpecular >= 2) return e.has(C::Indirect) || e.has(C::Volume);
+        if (nonSpecular == 1 && specularAfterFirst) return e.needsForwardRays();
+        return e.bits != 0;
+    }
+};
+
+}  // namespace
+
+ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const PathStart& start, Rng& rng,
+                          RayCounts& counts) {
+    const Effects effects = trace.effects;
+    ComponentRgb L;
+    Ray ray = start.ray;
+    Rgb beta = start.beta;
+    PathVertices path;
+    path.medium = start.afterCollision;
+    auto add = [&](LightComponent c, Rgb light) {
+        if (effects.has(c)) L[c] += beta * light;
+    };
+    bool specular = true;  // the camera counts as specular: emission seen directly takes full weight
+    float bsdfPdf = 0;
+    Vec3 from = ray.o;
+    const Medium* medium = start.medium;
+    // max_depth counts path segments, as Mitsuba's does: 1 shows only emitters.
+    for (int segments = start.segments; segments <= trace.maxDepth; ++segments) {
+        // Delta tracking: reaching a surface (or escaping) through a medium happens
+        // with the probability of the transmittance, so no T factor appears here.
+        Scattering event = nextScattering(scene, ray, medium, rng, beta, counts.backwardRays);
+        ScatteringVertex vertex;
+        if (event.kind == Scattering::Kind::Medium) {
+            vertex = ScatteringVertex::inMedium(event.p, medium);
+        } else {
+            const SurfaceHit* hit = event.surface();
+            if (segments > start.segments || start.emissionAtFirstHit)
+                add(path.ofEmission(), emissionSeen(scene, from, ray.d, hit, bsdfPdf, specular));
+            if (!hit) break;
+            vertex = ScatteringVertex::onSurface(*hit, medium);
+        }
+        if (segments == trace.maxDepth || beta.isBlack()) break;
+        Vec3 wo = -ray.d;
+        bool diffuse = !vertex.hit || !vertex.hit->shape->material->isSpecular();
+        if (diffuse && effects.has(path.ofDirectLight(!vertex.hit)))
+            add(path.ofDirectLight(!vertex.hit), sampleDirectLight(scene, vertex, wo, rng, counts.backwardRays));
+        if (!vertex.hit) path.medium = true;
+        else if (diffuse) ++path.nonSpecular;
+        else if (path.nonSpecular > 0) path.specularAfterFirst = true;
+        if (!path.canStillGive(effects)) break;
+        auto s = vertex.sample(wo, rng, Transport::Radiance);
+        if (!s) break;
+        beta *= s->weight;
+        specular = s->specular;
+        bsdfPdf = s->pdf;
+        from = vertex.position();
+        medium = vertex.mediumToward(scene, s->wi);
+        ray = Ray{vertex.origin(s->wi), s->wi};
+        if (segments >= 4) {  // Russian roulette on the throughput
+            float survive = std::min(1.0f, beta.maxValue());
+            if (rng.uniform() >= survive) break;
+            beta *= 1 / survive;
+        }
+    }
+    return L;
+}
+
+}  // namespace spbpm
