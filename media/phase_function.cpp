@@ -34,10 +34,10 @@ float PhaseFunction::evalCos(float cosTheta) const {
     return (1 - g_ * g_) / (4 * kPi * denominator * std::sqrt(std::max(denominator, 1e-30f)));
 }
 
-std::optional<Vec3> PhaseFunction::sampleAbove(Vec3 wo, float q, Vec2 u, float uKeep) const {
+std::optional<Vec3> PhaseFunction::sampleSplit(Vec3 wo, const Split& split, Vec2 u, float uKeep) const {
     Vec3 wi = sample(wo, u);
     float p = pdf(wo, wi);
-    if (!(uKeep * p < p - q)) return std::nullopt;
+    if (!(uKeep * p < split.of(p))) return std::nullopt;
     return wi;
 }
 

@@ -7,6 +7,7 @@
 // g > 0 scattering forward. p is normalized over the sphere and sampled exactly,
 // so a sampled direction's weight p / pdf is 1.
 #pragma once
+#include <algorithm>
 #include <optional>
 #include "core/vector.h"
 
@@ -33,10 +34,16 @@ public:
     float pdf(Vec3 wo, Vec3 wi) const { return eval(wo, wi); }
     /// A direction wi distributed as p(wo, .), by inverting the CDF of cos theta.
     Vec3 sample(Vec3 wo, Vec2 u) const;
-    /// A direction with density (p - q)+, the part of p above q, or none with
-    /// probability 1 - integral((p - q)+): one sampled from p, kept with probability
-    /// (p - q)+ / p (uKeep uniform in [0, 1)).
-    std::optional<Vec3> sampleAbove(Vec3 wo, float q, Vec2 u, float uKeep) const;
+    /// p split at a clip q into the part below and the part above it, each weighted:
+    ///   below min(p, q) + above (p - q)+      (below, above in [0, 1]).
+    struct Split {
+        float q, below, above;
+        float of(float p) const { return below * std::min(p, q) + above * std::max(p - q, 0.0f); }
+    };
+    /// A direction with density split.of(p), or none with probability 1 - its
+    /// integral: one sampled from p, kept with probability split.of(p) / p (uKeep
+    /// uniform in [0, 1)).
+    std::optional<Vec3> sampleSplit(Vec3 wo, const Split& split, Vec2 u, float uKeep) const;
 
 private:
     float evalCos(float cosTheta) const;

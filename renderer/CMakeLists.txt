@@ -40,6 +40,7 @@ add_library(spbpm_renderer STATIC
   integrators/spbpm/volume_photon_map.cpp
   integrators/spbpm/spbpm_integrator.cpp
   integrators/spbpm/spbpm_settings.cpp
+  integrators/spbpm/phase_mix.cpp
   integrators/render_settings.cpp
   integrators/registry.cpp
   integrators/render_loop.cpp

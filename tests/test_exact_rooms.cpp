@@ -27,7 +27,7 @@ struct RoomRun {
     ParallelMethod method;
     int threads;
     int iterations, perEstimate;   // iterations in all, and per estimate (film)
-    double phaseClip = 0;          // render.phase_clip
+    double phaseClip = 4;          // render.phase_clip: 0 is the paper's estimator
 };
 
 constexpr auto PT = IntegratorType::PathTracer, SPBPM = IntegratorType::Spbpm;
@@ -82,11 +82,11 @@ TEST_CASE("exact rooms: albedo-1 media, every integrator and method", "[exact][m
              RoomRun{"fog-filled", SPBPM, Sync, 2, 512, 1},
              RoomRun{"fog-filled", SPBPM, SemiSync, 2, 512, 8},
              RoomRun{"fog-inside", PT, Sync, 2, 256, 1},
-             RoomRun{"fog-inside", SPBPM, Sync, 2, 3072, 1},
+             RoomRun{"fog-inside", SPBPM, Sync, 2, 3072, 1, 0},
+             RoomRun{"fog-inside", SPBPM, SemiSync, 2, 512, 8},
              RoomRun{"fog-touching", PT, Sync, 2, 256, 1},
-             RoomRun{"fog-touching", SPBPM, Async, 2, 3072, 8},
-             RoomRun{"fog-inside", SPBPM, SemiSync, 2, 512, 8, 4.0},
-             RoomRun{"fog-touching", SPBPM, Sync, 2, 512, 1, 4.0},
+             RoomRun{"fog-touching", SPBPM, Async, 2, 3072, 8, 0},
+             RoomRun{"fog-touching", SPBPM, Sync, 2, 512, 1},
              RoomRun{"vdb-fog", PT, Sync, 2, 256, 1},
              RoomRun{"vdb-fog", SPBPM, SemiSync, 2, 512, 8},
          })

@@ -162,18 +162,19 @@ TEST_CASE("hard cases: forward-peaked g = 0.99 with albedo 1 agrees between the 
                    test::Power{0.025, 0.04});
 }
 
-TEST_CASE("hard cases: strongly peaked media under a small light agree with the phase clip", "[hard][media]") {
+TEST_CASE("hard cases: strongly peaked media under a small light agree with the phase clip traced", "[hard][media]") {
     // The clip (docs/method.md, "The phase clip") bounds the weight of a beam at
-    // 4 times isotropic and traces the rest of the lobe: the heavy tail of the two
-    // cases above is gone. Under this small light the path tracer is the noisy
+    // 4 times isotropic; here all the lobe above it is traced (phase_clip_merge 0,
+    // where the pilot would merge most of it): the heavy tail of the two cases
+    // above is gone. Under this small light the path tracer is the noisy
     // side (1.1 % of the image at 1000 iterations for g = -0.99, 0.5 % for 0.99),
     // so the power is 2 % over the image and 3.5 % in a block; the furnace and
     // the exact rooms check the clip with the default power under broad light.
     for (const char* g : {"g: -0.99", "g: 0.99"}) {
         INFO(g);
         auto scene = test::loadProjectScene(kFog, 32, {{"albedo: 0.85", "albedo: 1.0"}, {"g: 0.3", g},
-                                                       {"  max_depth: 64", "  max_depth: 64\n  phase_clip: 4"}});
-        REQUIRE(RenderSettings::ofScene(*scene).spbpm.phaseClip == 4);
+                                                       {"  max_depth: 64", "  max_depth: 64\n  phase_clip_merge: 0"}});
+        REQUIRE(RenderSettings::ofScene(*scene).spbpm.phaseClipMerge == 0.0);
         checkBothAgree(*scene, 1000, 600, 16, 0, test::Power{0.02, 0.035});
     }
 }

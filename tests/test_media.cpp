@@ -72,24 +72,29 @@ TEST_CASE("media: Henyey-Greenstein sampling matches its pdf", "[media][sampling
     }
 }
 
-TEST_CASE("media: the part of Henyey-Greenstein above a clip is sampled with density (p - q)+", "[media][sampling]") {
-    // The phase clip's path-traced half (spbpm_settings.h): none is returned with
-    // probability 1 - integral((p - q)+), which the chi-square test's outside cell expects.
+TEST_CASE("media: Henyey-Greenstein split at a clip is sampled with density below min(p, q) + above (p - q)+",
+          "[media][sampling]") {
+    // The phase clip's traced share (phase_mix.h): none is returned with
+    // probability 1 - the density's integral, which the chi-square test's outside
+    // cell expects.
     Vec3 wo = normalize(Vec3(0.3f, -0.5f, 0.8f));
+    const PhaseFunction::Split weights[] = {{0, 0, 1}, {0, 0.3f, 0.8f}, {0, 1, 0}, {0, 1, 1}};
     for (float g : {-0.95f, 0.6f, 0.9f}) {
         for (double clip : {0.5, 4.0, 20.0}) {
-            INFO("g = " << g << ", clip " << clip);
-            PhaseFunction phase(g);
-            const float q = float(clip / (4 * kPiD));
-            auto r = chi2::testDirections(
-                1000000, Frame(-wo), -1,
-                [&](Rng& rng) {
-                    float a = rng.uniform(), b = rng.uniform();
-                    return phase.sampleAbove(wo, q, {a, b}, rng.uniform());
-                },
-                [&](Vec3 wi) { return std::max(0.0, double(phase.pdf(wo, wi)) - q); }, 7, 50, 4, 128);
-            INFO(r.summary);
-            CHECK(r.pValue > chi2::sidakAlpha(0.01, 9));
+            for (PhaseFunction::Split split : weights) {
+                split.q = float(clip / (4 * kPiD));
+                INFO("g = " << g << ", clip " << clip << ", below " << split.below << ", above " << split.above);
+                PhaseFunction phase(g);
+                auto r = chi2::testDirections(
+                    300000, Frame(-wo), -1,
+                    [&](Rng& rng) {
+                        float a = rng.uniform(), b = rng.uniform();
+                        return phase.sampleSplit(wo, split, {a, b}, rng.uniform());
+                    },
+                    [&](Vec3 wi) { return double(split.of(phase.pdf(wo, wi))); }, 7, 50, 4, 128);
+                INFO(r.summary);
+                CHECK(r.pValue > chi2::sidakAlpha(0.01, 36));
+            }
         }
     }
 }
@@ -249,7 +254,7 @@ namespace {
 /// An albedo-1 medium sphere (behind a null boundary) under a uniform sky L:
 /// scattering without absorption in a uniform radiance field leaves it uniform,
 /// so every pixel sees L, through the sphere or not.
-std::unique_ptr<Scene> volumetricFurnace(float g, float initialRadius = 0.5f, double phaseClip = 0) {
+std::unique_ptr<Scene> volumetricFurnace(float g, float initialRadius = 0.5f, const std::string& render = "") {
     std::string text = R"(
 camera: {fov: 30, look_at: {origin: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 0]}}
 film: {width: 16, height: 16}
@@ -259,11 +264,11 @@ shapes:
   - {type: sphere, center: [0, 0, 0], radius: 1, material: bounds, interior: cloud}
 lights:
   - {type: constant, radiance: 1}
-render: {max_depth: 1000, initial_radius: R, phase_clip: C}
+render: {max_depth: 1000, initial_radius: R}
 )";
     text.replace(text.find("g: G"), 4, "g: " + std::to_string(g));
     text.replace(text.find("initial_radius: R"), 17, "initial_radius: " + std::to_string(initialRadius));
-    text.replace(text.find("phase_clip: C"), 13, "phase_clip: " + std::to_string(phaseClip));
+    if (!render.empty()) text.replace(text.find("initial_radius"), 0, render + ", ");
     return Scene::fromText(text, "/tmp/spbpm-tests/volumetric-furnace.yaml");
 }
 
@@ -285,14 +290,19 @@ TEST_CASE("media: the volumetric furnace renders the sky everywhere, for every i
 }
 
 TEST_CASE("media: the volumetric furnace with a phase clip: merged and path-traced halves sum to the sky", "[media][furnace]") {
-    // g = 0.9 with the clip at 4 isotropic: most of the lobe is path traced.
-    auto scene = volumetricFurnace(0.9f, 0.5f, 4.0);
-    RenderSettings s = RenderSettings::ofScene(*scene);
-    s.spbpm.method = ParallelMethod::Sync;
-    auto result = test::renderBlocks(*scene, s, 512, 16);
-    INFO("mean " << result.whole.mean << " +- " << result.whole.standardError);
-    CHECK(test::sigmas(result.whole, 1.0) < 4);
-    CHECK(result.whole.standardError < 0.005);
+    // g = 0.9 with the clip at 4 isotropic: the lobe above it all traced, a
+    // quarter merged (the merge's heavy tail needs more iterations), and as the
+    // pilot chooses.
+    for (auto [share, iterations] : {std::pair{"phase_clip_merge: 0", 512}, std::pair{"phase_clip_merge: 0.25", 2048},
+                                     std::pair{"phase_clip_merge: auto", 512}}) {
+        auto scene = volumetricFurnace(0.9f, 0.5f, share);
+        RenderSettings s = RenderSettings::ofScene(*scene);
+        s.spbpm.method = ParallelMethod::Sync;
+        auto result = test::renderBlocks(*scene, s, iterations, 16);
+        INFO(share << ": mean " << result.whole.mean << " +- " << result.whole.standardError);
+        CHECK(test::sigmas(result.whole, 1.0) < 4);
+        CHECK(result.whole.standardError < 0.005);
+    }
 }
 
 TEST_CASE("media: the volumetric furnace at the default radius: kernels cut by the boundary lose no light", "[media][furnace][hard]") {
@@ -471,7 +481,7 @@ shapes:
     std::vector<uint32_t> pixels(32 * 32);
     std::iota(pixels.begin(), pixels.end(), 0u);
     RayCounts counts;
-    const auto result = pass.trace(pixels, 0, 1.0, counts);
+    const auto result = pass.trace(pixels, 0, 1.0, {}, counts);
     REQUIRE(result.volumePhotons.size() > 900);
     const double perDistance = scene->camera.pixelAngle() * s.spbpm.initialRadiusPixels;
     int near = 0;

@@ -74,6 +74,7 @@ RenderStats statsFromJson(const std::string& text) {
         c.sharedProcessings = p.at("shared_processings");
         c.closeWaitRays = p.at("close_wait_rays");
         c.helpRays = p.at("help_rays");
+        c.tracedOn = j.value("traced_on", uint64_t(0));  // absent from records written before the phase clip
         s.time = {t.at("backward"), t.at("map_build"), t.at("forward"), t.at("deposits"),
                   t.at("volume_deposits"), t.at("image_forming"), t.at("waiting")};
         for (const nlohmann::json& h : j.at("history")) {
@@ -117,6 +118,7 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"beam_queries", c.beamQueries},
         {"volume_deposits", c.volumeDeposits},
         {"rejected_samples", c.rejectedSamples},
+        {"traced_on", c.tracedOn},
         {"time_split", {{"backward", s.time.backward}, {"map_build", s.time.mapBuild},
                         {"forward", s.time.forward}, {"deposits", s.time.deposits},
                         {"volume_deposits", s.time.volumeDeposits}, {"image_forming", s.time.imageForming},

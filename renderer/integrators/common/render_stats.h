@@ -24,6 +24,7 @@ struct RayCounts {
     uint64_t sharedProcessings = 0;  // (forward ray, other group's maps) pairs: rays processed against shared maps
     uint64_t closeWaitRays = 0;  // forward rays an owner traced beyond its quota while its maps were held
     uint64_t helpRays = 0;       // forward rays a group done with its phase traced for the others' maps
+    uint64_t tracedOn = 0;       // backward paths that went on from their volume photon (phase_mix.h)
 
     RayCounts& operator+=(const RayCounts& o) {
         backwardPaths += o.backwardPaths;
@@ -38,6 +39,7 @@ struct RayCounts {
         sharedProcessings += o.sharedProcessings;
         closeWaitRays += o.closeWaitRays;
         helpRays += o.helpRays;
+        tracedOn += o.tracedOn;
         return *this;
     }
     uint64_t totalRays() const { return backwardRays + forwardSegments; }

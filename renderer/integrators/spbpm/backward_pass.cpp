@@ -22,21 +22,25 @@ double BackwardPass::volumeFootprintDistance(Vec3 p, const Medium* medium, doubl
     return std::max(pathLength, std::min(meanFreePath, double(scene_.sphere.radius)));
 }
 
-/// The part of the phase function above the photon's clip q, (p - q)+, is path
-/// traced: a direction sampled with density (p - q)+ (weight 1), along which the
-/// rest of the path gathers the indirect light (the emission it meets first is
-/// direct light, counted at the collision). With the merge's min(p, q) this covers
-/// p exactly, in every direction.
-void BackwardPass::addPastTheClip(const VolumePhoton& at, const Medium* medium, Rng& rng, ComponentRgb& L,
-                                  RayCounts& counts) const {
+/// The backward path goes on from its volume photon as the path tracer does, in
+/// a direction with density traced.of(p) (weight 1), gathering the indirect light
+/// along it (the emission it meets first is direct light, counted at the
+/// collision). With the photon's merged.of(p) it covers p exactly, in every direction.
+BackwardPass::Traced BackwardPass::traceOn(const VolumePhoton& at, const Medium* medium, const PhaseFunction::Split& traced,
+                                           Rng& rng, RayCounts& counts) const {
+    const PhaseFunction& phase = medium->phase();
     float u1 = rng.uniform(), u2 = rng.uniform();
-    auto wi = medium->phase().sampleAbove(at.wo, at.phaseMax, {u1, u2}, rng.uniform());
-    if (!wi) return;
+    auto wi = phase.sampleSplit(at.wo, traced, {u1, u2}, rng.uniform());
+    if (!wi) return {};
+    ++counts.tracedOn;
     PathStart start{Ray{at.p, *wi}, medium, at.beta, at.segments + 1, true, false};
-    L[LightComponent::Volume] += pathRadiance(scene_, trace_, start, rng, counts).total();
+    const Rgb L = pathRadiance(scene_, trace_, start, rng, counts).total();
+    const float p = phase.pdf(at.wo, *wi), below = std::min(p, traced.q) / p;
+    return {L * below, L * (1 - below)};
 }
 
-ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const {
+ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, ClipShare share, PathEnd& end,
+                                     RayCounts& counts) const {
     const int width = scene_.film.width;
     const Effects effects = trace_.effects;
     const bool direct = effects.has(LightComponent::Direct), volume = effects.has(LightComponent::Volume);
@@ -50,6 +54,7 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
         return footprint * footprint * radius2Factor;
     };
     end.kind = PathEnd::Kind::None;
+    end.traced = {};
     for (int segments = 1; segments <= trace_.maxDepth; ++segments) {
         Scattering event = nextScattering(scene_, ray, medium, rng, beta, counts.backwardRays);
         pathLength += double(event.distance);
@@ -60,12 +65,22 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
             if (segments == trace_.maxDepth || !volume) break;
             L[LightComponent::Volume] += beta * directLight(scene_, ScatteringVertex::inMedium(event.p, medium), wo, rng, counts.backwardRays);
             const float r2 = radius2(volumeFootprintDistance(event.p, medium, pathLength));
-            const float phaseMax = spbpm_.phaseMax();
-            end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), phaseMax, r2, {}, 0, uint16_t(segments)};
+            const float q = spbpm_.phaseMax();
+            const MergeShares merge = share.pilot ? MergeShares{0, 0} : share.merge;
+            end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), {q, merge.below, merge.above}, r2, {}, 0,
+                                      uint16_t(segments)};
             if (spbpm_.kernelEdges)
                 end.volume.boundary = kernelBoundary(scene_, event.p, medium, std::sqrt(r2), counts.backwardRays);
-            end.kind = end.volume.radius2 > 0 ? PathEnd::Kind::Volume : PathEnd::Kind::None;
-            if (medium->phase().maxValue() > phaseMax) addPastTheClip(end.volume, medium, rng, L, counts);
+            // A photon that merges nothing is left out.
+            const bool merges = share.pilot || merge.below > 0 || (merge.above > 0 && medium->phase().maxValue() > q);
+            end.kind = end.volume.radius2 > 0 && merges ? PathEnd::Kind::Volume : PathEnd::Kind::None;
+            // The rest of p, (1 - below) min(p, q) + (1 - above) (p - q)+, is traced on.
+            const PhaseFunction::Split traced{q, 1 - merge.below, 1 - merge.above};
+            if (traced.below > 0 || (traced.above > 0 && medium->phase().maxValue() > q)) {
+                Traced t = traceOn(end.volume, medium, traced, rng, counts);
+                if (share.pilot) end.traced = t;
+                else L[LightComponent::Volume] += t.below + t.above;
+            }
             break;
         }
         const SurfaceHit* hit = event.surface();
@@ -100,10 +115,11 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
 }
 
 BackwardPass::Result BackwardPass::trace(std::span<const uint32_t> pixels, int64_t index, double radius2Factor,
-                                         RayCounts& counts) const {
+                                         ClipShare share, RayCounts& counts) const {
     Result result;
     const size_t n = pixels.size();
     result.direct.resize(n);
+    if (share.pilot) result.traced.resize(n);
     // Each thread keeps the photons it found; no per-pixel array is filled serially.
     struct Found {
         std::vector<BackwardPhoton> surface;
@@ -117,7 +133,8 @@ BackwardPass::Result BackwardPass::trace(std::span<const uint32_t> pixels, int64
         PathEnd end;
         for (size_t i = r.begin(); i != r.end(); ++i) {
             Rng rng = rngFor(trace_.seed, index, pixels[i]);
-            ComponentRgb L = tracePath(pixels[i], rng, float(radius2Factor), end, c);
+            ComponentRgb L = tracePath(pixels[i], rng, float(radius2Factor), share, end, c);
+            if (share.pilot) result.traced[i] = end.traced;
             if (!L.total().isFinite()) {
                 ++c.rejectedSamples;
                 L = {};

@@ -15,6 +15,7 @@
 #include "integrators/common/trace_settings.h"
 #include "integrators/common/path_radiance.h"
 #include "integrators/spbpm/backward_photon.h"
+#include "integrators/spbpm/merge_shares.h"
 #include "integrators/spbpm/spbpm_settings.h"
 #include "integrators/spbpm/volume_photon.h"
 #include "scene/scene.h"
@@ -26,15 +27,31 @@ public:
     BackwardPass(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm)
         : scene_(scene), trace_(trace), spbpm_(spbpm) {}
 
+    /// The light a pilot's path traced on, split as its direction's p is: below
+    /// the clip, min(p, q) / p of it, and above, (p - q)+ / p.
+    struct Traced {
+        Rgb below, above;
+    };
     struct Result {
         std::vector<ComponentRgb> direct;      // per traced pixel: Le_seen + Ld, in `pixels` order
         std::vector<BackwardPhoton> photons;   // surface photons
         std::vector<VolumePhoton> volumePhotons;  // at most one photon of either kind per traced pixel
+        std::vector<Traced> traced;            // the pilot's: per traced pixel, what its path traced on
+    };
+    /// How an iteration shares the phase function at a volume photon between the
+    /// merge and the path traced on (phase_mix.h): the photon merges
+    /// below min(p, q) + above (p - q)+, the path traces the rest. The pilot's
+    /// photons merge nothing and its paths always go on (a direction from p),
+    /// keeping what they gather apart (Result::traced).
+    struct ClipShare {
+        MergeShares merge;
+        bool pilot = false;
     };
 
     /// Traces one backward path for each of `pixels` (indices into the film) in
     /// iteration `index`, with radius-squared factor radius2Factor (r_i^2 / r_1^2).
-    Result trace(std::span<const uint32_t> pixels, int64_t index, double radius2Factor, RayCounts& counts) const;
+    Result trace(std::span<const uint32_t> pixels, int64_t index, double radius2Factor, ClipShare share,
+                 RayCounts& counts) const;
 
 private:
     /// Where a backward path ended: at a surface photon, a volume photon, or neither.
@@ -43,13 +60,17 @@ private:
         BackwardPhoton surface;
         VolumePhoton volume;
         std::vector<NearbyPrimitive> nearby;  // scratch for the surface kernel's point query
+        Traced traced;  // the pilot's: what the path gathered past its volume photon
     };
     /// One backward path: returns Le_seen + Ld (direct; volume at a collision)
     /// and says where it ended.
-    ComponentRgb tracePath(uint32_t pixel, Rng& rng, float radius2Factor, PathEnd& end, RayCounts& counts) const;
+    ComponentRgb tracePath(uint32_t pixel, Rng& rng, float radius2Factor, ClipShare share, PathEnd& end,
+                           RayCounts& counts) const;
     double volumeFootprintDistance(Vec3 p, const Medium* medium, double pathLength) const;
-    /// Adds to L what the backward path gathers past the phase clip of its volume photon.
-    void addPastTheClip(const VolumePhoton& at, const Medium* medium, Rng& rng, ComponentRgb& L, RayCounts& counts) const;
+    /// What the backward path gathers going on from its volume photon, in a
+    /// direction with density traced.of(p) (the pilot's: p); split as Traced.
+    Traced traceOn(const VolumePhoton& at, const Medium* medium, const PhaseFunction::Split& traced, Rng& rng,
+                   RayCounts& counts) const;
 
     const Scene& scene_;
     const TraceSettings& trace_;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 #include "integrators/common/integrator.h"
+#include "integrators/spbpm/phase_mix.h"
 #include "integrators/spbpm/spbpm_settings.h"
 #include "integrators/spbpm/synchronous_group.h"
 #include "parallel/map_sharing.h"
@@ -35,6 +36,7 @@ private:
     const Scene& scene_;
     const TraceSettings& trace_;
     const SpbpmSettings& spbpm_;
+    const PhaseMix phaseMix_;  // before the groups, which read it
     const ParallelMethod method_;
     const int threads_;
     ParallelLayout layout_;

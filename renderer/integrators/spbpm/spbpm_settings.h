@@ -14,16 +14,19 @@
 // | initial_radius         | 3          | [0.001, 1000]               | the first iteration's photon radius, in pixel footprints        |
 // | kernel_edges           | true       | true, false                 | kernels cut by walls and edges; false: the full disk and ball   |
 // | edge_probes            | (removed)  |                             | an error: kernel_edges replaced it                              |
-// | phase_clip             | 0          | 0, or [0.1, 1e6]            | volume photons merge min(p, q), q = phase_clip / (4 pi); 0: p   |
+// | phase_clip             | 4          | 0, or [0.1, 1e6]            | volume photons' phase clip, in units of 1/(4 pi); 0: no clip    |
+// | phase_clip_merge       | auto       | auto, or [0, 1]             | auto: the pilot's shares; else the share merged above the clip |
 //
 // The phase clip splits the phase function p of a collision where a backward
-// path leaves its volume photon: the photon merges the beams with min(p, q), and
-// the backward path goes on as a path tracer for the rest, (p - q)+. A beam
-// estimate's variance grows with p^2: 4 pi integral(p^2) over the sphere is 2.2
-// times the isotropic value at g = 0.5, 5.7 at 0.7, 50 at 0.9; the clip bounds it
-// at q. Which half wins depends on the lighting (docs/method.md, "The phase clip").
+// path leaves its volume photon into min(p, q) and (p - q)+; each part is shared
+// between the photon's merge of the beams and the backward path traced on as a
+// path tracer (phase_mix.h). A beam estimate's variance grows with p^2:
+// 4 pi integral(p^2) over the sphere is 2.2 times the isotropic value at
+// g = 0.5, 5.7 at 0.7, 50 at 0.9. Which estimator wins depends on the lighting:
+// `auto` chooses the shares per iteration from a pilot (docs/method.md, "The phase clip").
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
 #include "parallel/parallel_method.h"
 
@@ -40,7 +43,8 @@ struct SpbpmSettings {
     double alpha = 2.0 / 3.0;          // radius reduction of probabilistic PPM
     double initialRadiusPixels = 3.0;  // r_1 in pixel footprints at the backward photon
     bool kernelEdges = true;           // kernels cut by the walls and edges near each backward photon
-    double phaseClip = 0;              // 4 pi q: a volume photon merges min(p, q), path tracing the rest; 0: no clip
+    double phaseClip = 4;              // 4 pi q, the clip of volume photons' phase functions; 0: no clip
+    std::optional<double> phaseClipMerge;  // the share above the clip that photons merge; none: auto
 
     /// q, the most phase a volume photon merges (infinite without a clip).
     float phaseMax() const;

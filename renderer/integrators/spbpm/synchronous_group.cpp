@@ -15,9 +15,9 @@ constexpr uint64_t kCloseBlock = 256;     // forward rays per thread between two
 
 }  // namespace
 
-SynchronousGroup::SynchronousGroup(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int id,
-                                   int threads, int mapSets)
-    : trace_(trace), spbpm_(spbpm), id_(id), threads_(threads), arena_(threads, 1), backward_(scene, trace, spbpm),
+SynchronousGroup::SynchronousGroup(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm,
+                                   const PhaseMix& phaseMix, int id, int threads, int mapSets)
+    : trace_(trace), spbpm_(spbpm), phaseMix_(phaseMix), id_(id), threads_(threads), arena_(threads, 1), backward_(scene, trace, spbpm),
       forward_(scene, trace) {
     for (int m = 0; m < mapSets; ++m) mapSets_.push_back(std::make_unique<MapSet>(scene));
 }
@@ -52,7 +52,7 @@ void SynchronousGroup::iterateChunk(int64_t index, std::span<const uint32_t> pix
 
     // 1. Backward paths: direct light, and the backward photons.
     BackwardPass::Result backward =
-        backward_.trace(pixels, index, radiusSquaredFactor(index + 1, spbpm_.alpha), counts_);
+        backward_.trace(pixels, index, radiusSquaredFactor(index + 1, spbpm_.alpha), {phaseMix_.shares(index)}, counts_);
     time_.backward += timer.seconds();
     timer.reset();
 

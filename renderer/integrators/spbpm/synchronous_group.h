@@ -33,6 +33,7 @@
 #include "film/film_accumulator.h"
 #include "integrators/spbpm/forward_pass.h"
 #include "integrators/spbpm/map_set.h"
+#include "integrators/spbpm/phase_mix.h"
 #include "parallel/map_sharing.h"
 
 namespace spbpm {
@@ -40,8 +41,8 @@ namespace spbpm {
 class SynchronousGroup {
 public:
     /// mapSets: how many map sets the group has: 1, or 2 for overlapped sharing.
-    SynchronousGroup(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int id, int threads,
-                     int mapSets);
+    SynchronousGroup(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, const PhaseMix& phaseMix,
+                     int id, int threads, int mapSets);
 
     MapSet& mapSet(int set) { return *mapSets_[size_t(set)]; }
     /// Makes the group share maps through `sharing` (overlapped with two map    /// maps): it opens and closes its own, and processes its forward rays against
@@ -97,6 +98,7 @@ private:
 
     const TraceSettings& trace_;
     const SpbpmSettings& spbpm_;
+    const PhaseMix& phaseMix_;
     const int id_, threads_;
     tbb::task_arena arena_;
     BackwardPass backward_;

@@ -6,6 +6,7 @@
 #include "core/rgb.h"
 #include "core/vector.h"
 #include "integrators/spbpm/beam_kernel.h"
+#include "media/phase_function.h"
 
 namespace spbpm {
 
@@ -14,7 +15,7 @@ struct VolumePhoton {
     Vec3 wo;              // back along the backward path, towards the camera
     Rgb beta;             // backward-path throughput, the albedo at p included
     float g = 0;          // the medium's Henyey-Greenstein parameter at p
-    float phaseMax = INFINITY;  // q: the photon merges min(p, q); the backward path traces the rest
+    PhaseFunction::Split merged{INFINITY, 1, 1};  // the photon merges merged.of(p) (phase_mix.h)
     float radius2 = 0;    // this iteration's squared radius (of the 2D kernel around a beam)
     KernelBoundary boundary;  // the nearest plane within the radius that beams do not cross
     uint32_t slot = 0;      // position of its pixel in the iteration's list of traced pixels

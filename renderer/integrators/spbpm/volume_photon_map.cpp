@@ -84,8 +84,8 @@ void VolumePhotonMap::occluded(const RTCOccludedFunctionNArguments* args) {
     if (t < 0 || t > beam.length) return;
     if (lengthSquared(v) - t * t >= ph.radius2) return;
     // Divided by the part of the beam's disk on the photon's side of a boundary (beam_kernel.h).
-    Rgb add = beam.flux * (std::min(PhaseFunction(ph.g).eval(ph.wo, -beam.w), ph.phaseMax) /
-                           kernelInsideFraction(ph.boundary, ph.radius2, beam.w));
+    const float merged = ph.merged.of(PhaseFunction(ph.g).eval(ph.wo, -beam.w));
+    Rgb add = beam.flux * (merged / kernelInsideFraction(ph.boundary, ph.radius2, beam.w));
     if (!add.isFinite()) {
         ++query->rejected;
         return;

@@ -8,4 +8,4 @@ render: {max_depth: 1000}
 media: {smoke: {type: vdb, file: ../../../scenes/smoke/smoke.vdb, grid: density, scale: 8.0, albedo: 1, phase: {type: hg, g: 0.4}}}
 shapes:
   - {name: room, type: cube, material: wall, emission: 1, two_sided: true}
-  - {name: smoke-bounds, type: cube, material: nothing, interior: smoke, transform: [{translate: [0, 0.25, 0]}, {scale: [0.8, 0.45, 0.8]}]}
+  - {name: smoke-bounds, type: cube, material: nothing, interior: smoke, transform: [{translate: [0, 0.25, 0]}, {scale: [0.8, 0.45, 0.75]}]}
