@@ -376,8 +376,11 @@ lights:
   - {type: point, position: [0.3, 0.4, 0], intensity: 2}
 render: {max_depth: 64, initial_radius: 1}
 )", "/tmp/spbpm-tests/chromatic-fog.yaml");
-    // 8 x 8 blocks of a 24 x 24 film: a 12 % bias in a block fails.
-    test::checkIntegratorsAgree(*scene, 1500, 750, 8, 1, test::Power{0.0075, 0.03});
+    // 8 x 8 blocks of a 24 x 24 film: a 12 % bias in a block fails. The
+    // iterations leave the image's bound a 12 % margin (1500 and 750 met it by 2 %
+    // in one run and missed it by 2 % in another: semisync's maps are shared as
+    // the threads' timing falls).
+    test::checkIntegratorsAgree(*scene, 2000, 1200, 8, 1, test::Power{0.0075, 0.03});
 }
 
 TEST_CASE("media: declaring a medium that no shape uses changes nothing", "[media][boundaries]") {
