@@ -58,7 +58,11 @@ PhaseMix PhaseMix::fromMoments(const PhaseMixMoments& moments, double alpha) {
 
 PhaseMix PhaseMix::ofRender(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm) {
     if (spbpm.phaseClipMerge) return fixed({1, float(*spbpm.phaseClipMerge)});
-    if (!scene.hasMedia() || !trace.effects.has(LightComponent::Volume)) return fixed({});
+    const float q = spbpm.phaseMax();
+    const bool clipped = std::any_of(scene.media.begin(), scene.media.end(),
+                                     [&](const std::unique_ptr<Medium>& m) { return m->phase().maxValue() > q; });
+    // Below the clip all is merged: without a medium above it there is nothing to choose.
+    if (!clipped || !trace.effects.has(LightComponent::Volume)) return fixed({});
     return fromMoments(measurePhaseMix(scene, trace, spbpm), spbpm.alpha);
 }
 

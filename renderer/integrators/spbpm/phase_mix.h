@@ -43,7 +43,8 @@ public:
     /// Shares per iteration from a pilot's moments; alpha is the radius schedule's.
     static PhaseMix fromMoments(const PhaseMixMoments& moments, double alpha);
     /// The mix the settings ask for: the pilot's choice (phase_clip_merge: auto)
-    /// in a scene with media, else all merged below the clip and the given share above.
+    /// where a medium's phase function exceeds the clip, else all merged below the
+    /// clip and the given share above it.
     static PhaseMix ofRender(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm);
 
     /// The shares for iteration `index` (from 0), to 0.05.
