@@ -72,11 +72,12 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
             if (spbpm_.kernelEdges)
                 end.volume.boundary = kernelBoundary(scene_, event.p, medium, std::sqrt(r2), counts.backwardRays);
             // A photon that merges nothing is left out.
-            const bool merges = share.pilot || merge.below > 0 || (merge.above > 0 && medium->phase().maxValue() > q);
+            const bool peaked = medium->phase().maxValue() > q;  // p has a part above the clip
+            const bool merges = share.pilot || merge.below > 0 || (merge.above > 0 && peaked);
             end.kind = end.volume.radius2 > 0 && merges ? PathEnd::Kind::Volume : PathEnd::Kind::None;
             // The rest of p, (1 - below) min(p, q) + (1 - above) (p - q)+, is traced on.
             const PhaseFunction::Split traced{q, 1 - merge.below, 1 - merge.above};
-            if (traced.below > 0 || (traced.above > 0 && medium->phase().maxValue() > q)) {
+            if (traced.below > 0 || (traced.above > 0 && peaked)) {
                 Traced t = traceOn(end.volume, medium, traced, rng, counts);
                 if (share.pilot) end.traced = t;
                 else L[LightComponent::Volume] += t.below + t.above;

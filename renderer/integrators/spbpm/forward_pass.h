@@ -10,8 +10,7 @@
 #include <functional>
 #include "integrators/common/render_stats.h"
 #include "integrators/common/trace_settings.h"
-#include "integrators/spbpm/surface_photon_map.h"
-#include "integrators/spbpm/volume_photon_map.h"
+#include "integrators/spbpm/map_set.h"
 #include "scene/scene.h"
 
 namespace spbpm {
@@ -26,6 +25,16 @@ public:
     template <typename Deposit, typename DepositBeam>
     void trace(int64_t index, int group, uint64_t rayIndex, RayCounts& counts, Deposit&& deposit,
                DepositBeam&& depositBeam) const;
+    /// Forward rays [begin, end) of group `group` in iteration `index`, their
+    /// deposits collected in batch (cleared first).
+    void traceBatch(int64_t index, int group, uint64_t begin, uint64_t end, ForwardBatch& batch, RayCounts& counts) const {
+        batch.clear();
+        for (uint64_t k = begin; k != end; ++k)
+            trace(
+                index, group, k, counts, [&](const ForwardHit& hit) { batch.hits.push_back(hit); },
+                [&](const ForwardBeam& beam) { batch.beams.push_back(beam); });
+        batch.rays = end - begin;
+    }
 
 private:
     const Scene& scene_;

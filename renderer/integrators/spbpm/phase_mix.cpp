@@ -32,11 +32,7 @@ void traceForwardRays(const ForwardPass& forward, MapSet& maps, int64_t index, u
         ForwardBatch batch;
         RayCounts counts;
         DepositTime time;
-        for (uint64_t k = r.begin(); k != r.end(); ++k)
-            forward.trace(
-                index, 0, k, counts, [&](const ForwardHit& hit) { batch.hits.push_back(hit); },
-                [&](const ForwardBeam& beam) { batch.beams.push_back(beam); });
-        batch.rays = r.size();
+        forward.traceBatch(index, 0, r.begin(), r.end(), batch, counts);
         maps.process(batch, maxDepth, counts, time);
     });
 }

@@ -179,12 +179,7 @@ void SynchronousGroup::processHeldAndRelease(ForwardWorker& w) {
 
 void SynchronousGroup::traceBlock(int64_t index, uint64_t begin, uint64_t end, ForwardWorker& w) const {
     Timer timer;
-    w.batch.clear();
-    for (uint64_t k = begin; k != end; ++k)
-        forward_.trace(
-            index, id_, k, w.counts, [&](const ForwardHit& hit) { w.batch.hits.push_back(hit); },
-            [&](const ForwardBeam& beam) { w.batch.beams.push_back(beam); });
-    w.batch.rays = end - begin;
+    forward_.traceBatch(index, id_, begin, end, w.batch, w.counts);
     w.tracing += timer.seconds();
 }
 
