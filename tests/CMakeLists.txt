@@ -20,6 +20,7 @@ add_executable(spbpm_tests
   test_light_types.cpp
   test_stats_json.cpp
   test_media.cpp
+  test_path_mis.cpp
   test_phase_mix.cpp
   test_density_grid.cpp
   test_parallel.cpp

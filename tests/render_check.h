@@ -143,13 +143,14 @@ struct Agreement {
 /// render) and checks that their means agree within 4 standard errors over the
 /// image and in every block, with `power`.
 inline Agreement checkIntegratorsAgree(const Scene& scene, int ptIterations, int photonIterations, int blockSize,
-                                       double radiusScale = 1, Power power = {}) {
+                                       double radiusScale = 1, Power power = {},
+                                       IntegratorType photonIntegrator = IntegratorType::Spbpm) {
     RenderSettings pt = RenderSettings::ofScene(scene), photon = pt;
     pt.integrator = IntegratorType::PathTracer;
-    photon.integrator = IntegratorType::Spbpm;
+    photon.integrator = photonIntegrator;
     photon.spbpm.initialRadiusPixels *= radiusScale;
     Agreement r{renderBlocks(scene, pt, ptIterations, blockSize), renderBlocks(scene, photon, photonIterations, blockSize)};
-    checkEstimatesAgree(r.pt, r.spbpm, "pt", "spbpm", power);
+    checkEstimatesAgree(r.pt, r.spbpm, "pt", std::string(kIntegratorNames.name(photonIntegrator)), power);
     return r;
 }
 

@@ -1,4 +1,4 @@
-// SPBPM against the plain path tracer on the project's Cornell box: the same
+// SPBPM and spbpm-mis against the plain path tracer on the project's Cornell box: the same
 // scene code, two independent estimators; their means must agree within noise.
 #include <catch2/catch.hpp>
 #include "render_check.h"
@@ -11,4 +11,9 @@ TEST_CASE("SPBPM and the path tracer agree on the Cornell box", "[agreement]") {
     // bias (which vanishes only as the radius shrinks) then stays below this test's
     // noise, as it does in a real render.
     test::checkIntegratorsAgree(*scene, 400, 200, 16, 64.0 / 256.0);
+}
+
+TEST_CASE("spbpm-mis and the path tracer agree on the Cornell box", "[agreement][mis]") {
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 64);
+    test::checkIntegratorsAgree(*scene, 400, 200, 16, 64.0 / 256.0, {}, IntegratorType::SpbpmMis);
 }

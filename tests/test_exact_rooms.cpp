@@ -30,7 +30,7 @@ struct RoomRun {
     double phaseClip = 4;          // render.phase_clip: 0 is the paper's estimator
 };
 
-constexpr auto PT = IntegratorType::PathTracer, SPBPM = IntegratorType::Spbpm;
+constexpr auto PT = IntegratorType::PathTracer, SPBPM = IntegratorType::Spbpm, MIS = IntegratorType::SpbpmMis;
 constexpr auto Sync = ParallelMethod::Sync, Async = ParallelMethod::Async, SemiSync = ParallelMethod::SemiSync;
 
 void checkRoom(const RoomRun& run) {
@@ -89,6 +89,21 @@ TEST_CASE("exact rooms: albedo-1 media, every integrator and method", "[exact][m
              RoomRun{"fog-touching", SPBPM, Sync, 2, 512, 1},
              RoomRun{"vdb-fog", PT, Sync, 2, 256, 1},
              RoomRun{"vdb-fog", SPBPM, SemiSync, 2, 512, 8},
+         })
+        checkRoom(run);
+}
+
+TEST_CASE("exact rooms: spbpm-mis, surfaces and albedo-1 media, every method", "[exact][media][mis]") {
+    for (const RoomRun& run : {
+             RoomRun{"box", MIS, Sync, 2, 256, 1},
+             RoomRun{"boxes", MIS, Async, 2, 256, 8},
+             RoomRun{"partition", MIS, SemiSync, 2, 256, 8},
+             RoomRun{"l-room", MIS, Sync, 2, 256, 1},
+             RoomRun{"sphere-in-box", MIS, SemiSync, 2, 256, 8},
+             RoomRun{"fog-filled", MIS, Sync, 2, 256, 1},
+             RoomRun{"fog-inside", MIS, SemiSync, 2, 256, 8},
+             RoomRun{"fog-touching", MIS, Sync, 2, 256, 1},
+             RoomRun{"vdb-fog", MIS, Async, 2, 256, 8},
          })
         checkRoom(run);
 }

@@ -1,4 +1,4 @@
-// Scenes with analytic answers, rendered by both integrators: every order of
+// Scenes with analytic answers, rendered by every integrator: every order of
 // indirect light (closed emitting sphere) and direct light from the environment
 // (convex sphere under a constant sky).
 #include <catch2/catch.hpp>
@@ -49,7 +49,7 @@ std::unique_ptr<Scene> load(const char* text) { return Scene::fromText(text, "/t
 
 TEST_CASE("closed emitting sphere: radiance is Le / (1 - rho) for every integrator", "[furnace]") {
     auto scene = load(kClosedSphere);
-    for (const char* integrator : {"pt", "spbpm"}) {
+    for (const char* integrator : {"pt", "spbpm", "spbpm-mis"}) {
         RenderSettings s = RenderSettings::ofScene(*scene);
         s.integrator = *kIntegratorNames.find(integrator);
         auto result = test::renderBlocks(*scene, s, 512, 16);
@@ -64,7 +64,7 @@ TEST_CASE("convex diffuse sphere under a constant sky: radiance is rho L", "[fur
     auto inside = [](int x, int y) { return (x - 7.5) * (x - 7.5) + (y - 7.5) * (y - 7.5) < 4.0 * 4.0; };
     for (const char* text : {kSphereUnderSky, kSphereUnderSkyInNullBox}) {
         auto scene = load(text);
-        for (const char* integrator : {"pt", "spbpm"}) {
+        for (const char* integrator : {"pt", "spbpm", "spbpm-mis"}) {
             RenderSettings s = RenderSettings::ofScene(*scene);
             s.integrator = *kIntegratorNames.find(integrator);
             auto result = test::renderBlocks(*scene, s, 256, 16, inside);

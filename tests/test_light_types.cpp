@@ -14,9 +14,9 @@ using namespace spbpm;
 
 namespace {
 
-void requireAgreement(const Scene& scene) {
+void requireAgreement(const Scene& scene, IntegratorType photon = IntegratorType::Spbpm) {
     // The radius of a 256 x 256 render, as in the Cornell test.
-    auto r = test::checkIntegratorsAgree(scene, 1500, 600, 8, 32.0 / 256.0);
+    auto r = test::checkIntegratorsAgree(scene, 1500, 600, 8, 32.0 / 256.0, {}, photon);
     CHECK(r.spbpm.whole.standardError < 0.01 * r.spbpm.whole.mean);
 }
 
@@ -34,4 +34,14 @@ TEST_CASE("SPBPM and the path tracer agree through glass and mirrors with area l
     auto scene = test::loadProjectScene(kScene, 32, {{"  - \\{type: (spot|point|directional)[^\\n]*\\n", ""}});
     REQUIRE(scene->lights.size() == 3);
     requireAgreement(*scene);
+}
+
+TEST_CASE("SPBPM-MIS and the path tracer agree with every light type", "[agreement][mis]") {
+    auto scene = test::loadProjectScene(kScene, 32, {{"  - \\{name: (mirror|glass)-ball[^\\n]*\\n", ""}});
+    requireAgreement(*scene, IntegratorType::SpbpmMis);
+}
+
+TEST_CASE("SPBPM-MIS and the path tracer agree through glass and mirrors with area lights and the sky", "[agreement][mis]") {
+    auto scene = test::loadProjectScene(kScene, 32, {{"  - \\{type: (spot|point|directional)[^\\n]*\\n", ""}});
+    requireAgreement(*scene, IntegratorType::SpbpmMis);
 }

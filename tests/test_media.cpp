@@ -277,7 +277,7 @@ render: {max_depth: 1000, initial_radius: R}
 TEST_CASE("media: the volumetric furnace renders the sky everywhere, for every integrator", "[media][furnace]") {
     for (float g : {0.0f, 0.6f}) {
         auto scene = volumetricFurnace(g);
-        for (const char* integrator : {"pt", "spbpm"}) {
+        for (const char* integrator : {"pt", "spbpm", "spbpm-mis"}) {
             RenderSettings s = RenderSettings::ofScene(*scene);
             s.integrator = *kIntegratorNames.find(integrator);
             s.spbpm.method = ParallelMethod::Sync;  // the estimator's power, apart from how groups share maps on a tiny image
@@ -327,7 +327,16 @@ TEST_CASE("media: SPBPM and the volumetric path tracer agree on the fog box", "[
 
 TEST_CASE("media: SPBPM and the volumetric path tracer agree on the OpenVDB smoke", "[media][agreement][vdb]") {
     auto scene = test::loadProjectScene("scenes/smoke/scene.yaml", 32);
-    test::checkIntegratorsAgree(*scene, 400, 200, 16, 32.0 / 256.0);  // the world radius of the full-size render
+    // 300 photon iterations: with 200 the image's power bound was met by 2 % in
+    // one run and missed by 0.2 % in another (semisync's sharing varies its noise).
+    test::checkIntegratorsAgree(*scene, 400, 300, 16, 32.0 / 256.0);  // the world radius of the full-size render
+}
+
+TEST_CASE("media: spbpm-mis and the volumetric path tracer agree on the fog box and the smoke", "[media][agreement][mis]") {
+    auto fog = test::loadProjectScene("scenes/fog-box/scene.yaml", 48);
+    test::checkIntegratorsAgree(*fog, 700, 350, 16, 48.0 / 256.0, {}, IntegratorType::SpbpmMis);
+    auto smoke = test::loadProjectScene("scenes/smoke/scene.yaml", 32);
+    test::checkIntegratorsAgree(*smoke, 400, 200, 16, 32.0 / 256.0, {}, IntegratorType::SpbpmMis);
 }
 
 TEST_CASE("media: touching and nested boundaries switch media where they should", "[media][boundaries]") {
@@ -381,6 +390,9 @@ render: {max_depth: 64, initial_radius: 1}
     // in one run and missed it by 2 % in another: semisync's maps are shared as
     // the threads' timing falls).
     test::checkIntegratorsAgree(*scene, 2000, 1200, 8, 1, test::Power{0.0075, 0.03});
+    // spbpm-mis: its merges and the paths that go on share the light of the point
+    // light (N and M only) and of every collision in the fog.
+    test::checkIntegratorsAgree(*scene, 2000, 1200, 8, 1, test::Power{0.0075, 0.03}, IntegratorType::SpbpmMis);
 }
 
 TEST_CASE("media: declaring a medium that no shape uses changes nothing", "[media][boundaries]") {
@@ -484,7 +496,7 @@ shapes:
     std::vector<uint32_t> pixels(32 * 32);
     std::iota(pixels.begin(), pixels.end(), 0u);
     RayCounts counts;
-    const auto result = pass.trace(pixels, 0, 1.0, {}, counts);
+    const auto result = pass.trace(pixels, 0, 1.0, {}, 0, counts);
     REQUIRE(result.volumePhotons.size() > 900);
     const double perDistance = scene->camera.pixelAngle() * s.spbpm.initialRadiusPixels;
     int near = 0;

@@ -40,7 +40,7 @@ constexpr SettingOption kSettingOptions[] = {
     {"--groups", "groups", "K", "semisync: synchronous groups (0 = one per thread)"},
     {"--map-sharing", "map_sharing", "S", "semisync: paper | overlapped (maps stay open through the next backward paths)"},
     {"--photon-budget", "photon_budget", "N", "Most backward photons held at once, all maps together (0 = one per pixel)"},
-    {"--integrator", "integrator", "I", "spbpm (default) | pt (plain path tracer)"},
+    {"--integrator", "integrator", "I", "spbpm (default) | spbpm-mis (SPBPM and paths under MIS) | pt (plain path tracer)"},
     {"--seed", "seed", "N", "Random seed"},
     {"--max-depth", "max_depth", "N", "Longest path, in segments"},
     {"--effects", "effects", "LIST", "Only these light components, comma-separated: direct, indirect, caustics, volume"},

@@ -14,7 +14,12 @@ struct IntegratorEntry {
 const IntegratorEntry& entryOf(IntegratorType type) {
     static const IntegratorEntry spbpm{
         [](const Scene& scene, const RenderSettings& s, int threads) -> std::unique_ptr<Integrator> {
-            return std::make_unique<SpbpmIntegrator>(scene, s, s.spbpm, threads);
+            return std::make_unique<SpbpmIntegrator>(scene, s, s.spbpm, threads, false);
+        },
+        [](const RenderSettings& s) { return SpbpmIntegrator::biasWeight(s.spbpm); }};
+    static const IntegratorEntry spbpmMis{
+        [](const Scene& scene, const RenderSettings& s, int threads) -> std::unique_ptr<Integrator> {
+            return std::make_unique<SpbpmIntegrator>(scene, s, s.spbpm, threads, true);
         },
         [](const RenderSettings& s) { return SpbpmIntegrator::biasWeight(s.spbpm); }};
     static const IntegratorEntry pathTracer{
@@ -24,6 +29,7 @@ const IntegratorEntry& entryOf(IntegratorType type) {
         [](const RenderSettings&) { return FilmAccumulator::BiasWeight{}; }};
     switch (type) {
         case IntegratorType::Spbpm: return spbpm;
+        case IntegratorType::SpbpmMis: return spbpmMis;
         case IntegratorType::PathTracer: return pathTracer;
     }
     return spbpm;

@@ -8,7 +8,7 @@
 // Keys of the `render` block:
 // | key        | default | range       | meaning                           |
 // |------------|---------|-------------|-----------------------------------|
-// | integrator | spbpm   | spbpm, pt   | pt is the plain path tracer       |
+// | integrator | spbpm   | spbpm, spbpm-mis, pt | spbpm-mis: SPBPM and the path tracer weighed by MIS; pt: the plain path tracer |
 #pragma once
 #include <string>
 #include "core/enum_names.h"
@@ -20,9 +20,9 @@ namespace spbpm {
 class Scene;
 class SceneNode;
 
-enum class IntegratorType { Spbpm, PathTracer };
-inline constexpr EnumNames<IntegratorType, 2> kIntegratorNames{
-    {{{IntegratorType::Spbpm, "spbpm"}, {IntegratorType::PathTracer, "pt"}}}};
+enum class IntegratorType { Spbpm, SpbpmMis, PathTracer };
+inline constexpr EnumNames<IntegratorType, 3> kIntegratorNames{
+    {{{IntegratorType::Spbpm, "spbpm"}, {IntegratorType::SpbpmMis, "spbpm-mis"}, {IntegratorType::PathTracer, "pt"}}}};
 
 struct RenderSettings : TraceSettings {
     IntegratorType integrator = IntegratorType::Spbpm;

@@ -26,6 +26,8 @@ std::optional<LightSample> AreaLight::sampleLi(Vec3 ref, Vec2 u, float uPrimitiv
     ls.target = s.p + faceForward(s.n, -wi) * shape_.offsetScale();
     ls.Li = shape_.emission;
     ls.pdf = float(dist2 / (cosLight * shape_.area()));
+    ls.distance2 = dist2;
+    ls.density = emissionDensity(s.n, -wi);
     return ls;
 }
 
@@ -47,7 +49,16 @@ std::optional<EmissionSample> AreaLight::sampleEmission(Vec2 uPosition, Vec2 uDi
     float sides = shape_.twoSided ? 2.0f : 1.0f;
     EmissionSample e{s.p + n * shape_.offsetScale(), d, shape_.emission * float(kPi * shape_.area() * sides), {}};
     if (shape_.isMediumBoundary) e.medium = dot(n, s.n) > 0 ? shape_.exterior : shape_.interior;
+    e.density = emissionDensity(s.n, d);
     return e;
+}
+
+/// Uniform in area (sampleLi too), cosine-distributed about the side's normal,
+/// each side of a two-sided light with probability 1/2.
+EmissionDensity AreaLight::emissionDensity(Vec3 n, Vec3 w) const {
+    const float cosine = std::abs(dot(n, w)), sides = shape_.twoSided ? 2.0f : 1.0f;
+    const float perArea = float(1 / shape_.area());
+    return {perArea, emits(n, w) ? cosine * kInvPi / sides : 0, perArea, cosine, false};
 }
 
 Rgb AreaLight::power() const {

@@ -17,6 +17,7 @@ public:
 
     std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const override;
     std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
+    EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override;
     Vec3 referencePoint() const override;
 

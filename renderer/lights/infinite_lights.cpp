@@ -16,7 +16,7 @@ Vec3 originOnDisk(const SceneSphere& s, Vec3 d, Vec2 u) {
 
 float diskArea(const SceneSphere& s) { return kPi * s.radius * s.radius; }
 
-LightSample towardsInfinity(Vec3 ref, Vec3 wi, Rgb Li, float pdf, bool delta) {
+LightSample towardsInfinity(const Light& light, Vec3 ref, Vec3 wi, Rgb Li, float pdf, bool delta) {
     LightSample ls;
     ls.wi = wi;
     ls.target = ref + wi;
@@ -24,6 +24,7 @@ LightSample towardsInfinity(Vec3 ref, Vec3 wi, Rgb Li, float pdf, bool delta) {
     ls.Li = Li;
     ls.pdf = pdf;
     ls.delta = delta;
+    ls.density = light.emissionDensity({}, -wi);
     return ls;
 }
 
@@ -43,12 +44,16 @@ std::unique_ptr<Light> DirectionalLight::create(const SceneNode& node) {
 }
 
 std::optional<LightSample> DirectionalLight::sampleLi(Vec3 ref, Vec2, float) const {
-    return towardsInfinity(ref, -direction_, irradiance_, 1, true);
+    return towardsInfinity(*this, ref, -direction_, irradiance_, 1, true);
 }
 
 std::optional<EmissionSample> DirectionalLight::sampleEmission(Vec2 uPosition, Vec2, float) const {
-    return EmissionSample{originOnDisk(sphere_, direction_, uPosition), direction_, irradiance_ * diskArea(sphere_), {}};
+    return EmissionSample{originOnDisk(sphere_, direction_, uPosition), direction_, irradiance_ * diskArea(sphere_), {},
+                          emissionDensity({}, direction_)};
 }
+
+/// Origins uniform on the disk; one direction.
+EmissionDensity DirectionalLight::emissionDensity(Vec3, Vec3) const { return {1 / diskArea(sphere_), 1, 1, 0, true}; }
 
 Rgb DirectionalLight::power() const { return irradiance_ * diskArea(sphere_); }
 
@@ -63,13 +68,19 @@ std::unique_ptr<Light> ConstantEnvironment::create(const SceneNode& node) {
 }
 
 std::optional<LightSample> ConstantEnvironment::sampleLi(Vec3 ref, Vec2 u, float) const {
-    return towardsInfinity(ref, sampleUniformSphere(u), radiance_, pdfLi(), false);
+    return towardsInfinity(*this, ref, sampleUniformSphere(u), radiance_, pdfLi(), false);
 }
 
 std::optional<EmissionSample> ConstantEnvironment::sampleEmission(Vec2 uPosition, Vec2 uDirection, float) const {
     Vec3 d = sampleUniformSphere(uDirection);
     // Phi = L / (p(w) p(y)) = L 4 pi pi R^2
-    return EmissionSample{originOnDisk(sphere_, d, uPosition), d, radiance_ * (diskArea(sphere_) / uniformSpherePdf()), {}};
+    return EmissionSample{originOnDisk(sphere_, d, uPosition), d, radiance_ * (diskArea(sphere_) / uniformSpherePdf()), {},
+                          emissionDensity({}, d)};
+}
+
+/// Directions uniform on the sphere (sampleLi's too), origins uniform on the disk.
+EmissionDensity ConstantEnvironment::emissionDensity(Vec3, Vec3) const {
+    return {1 / diskArea(sphere_), uniformSpherePdf(), pdfLi(), 1, true};
 }
 
 Rgb ConstantEnvironment::power() const { return radiance_ * (diskArea(sphere_) / uniformSpherePdf()); }

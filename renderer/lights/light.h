@@ -12,6 +12,17 @@ namespace spbpm {
 class SceneNode;
 class Medium;
 
+/// How densely a light's forward rays and its light sampling reach a point of
+/// it (or a direction, at infinity) that emits along w, for the weights of the
+/// techniques that sample the same path (integrators/common/path_mis.h).
+struct EmissionDensity {
+    float position = 1;       // of a forward ray's origin: per unit area (area lights; lights at infinity: on their disk); 1 for a delta
+    float direction = 1;      // of its direction w, per unit solid angle; 1 for a delta
+    float lightSampling = 1;  // sampleLi's density of the same point per unit area (the environment's: of the direction); 1 for a delta
+    float cosine = 0;         // a camera path hitting it: |cos| at the light (area), 1 (environment), 0 (delta lights: never hit)
+    bool atInfinity = false;  // the directional light and the environment
+};
+
 /// Incident light at a reference point from one sampled point (or direction) of a light.
 struct LightSample {
     Vec3 wi;             // unit direction from the reference point towards the light
@@ -20,6 +31,8 @@ struct LightSample {
     Rgb Li;              // incident radiance (or intensity / d^2 for a point light)
     float pdf = 0;       // solid-angle density of wi; 1 for delta lights
     bool delta = false;
+    float distance2 = 0;     // from the reference point to the sampled point (finite lights)
+    EmissionDensity density;  // of forward rays leaving the sampled point towards ref
 };
 
 /// A forward ray leaving a light, with the flux it carries:
@@ -31,6 +44,7 @@ struct EmissionSample {
     /// is a medium boundary emits into the medium of the side the ray leaves
     /// from. Otherwise (none) the ray starts in the light's `medium`.
     std::optional<const Medium*> medium;
+    EmissionDensity density = {};
 };
 
 /// The sphere that bounds the scene, for lights at infinity.
@@ -44,6 +58,9 @@ public:
     virtual ~Light() = default;
     virtual std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const = 0;
     virtual std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const = 0;
+    /// The densities of forward rays and light sampling for the point (area
+    /// lights: with normal n facing w) or direction that emits along w.
+    virtual EmissionDensity emissionDensity(Vec3 n, Vec3 w) const = 0;
     /// Total emitted flux, for choosing lights in proportion to power.
     virtual Rgb power() const = 0;
     /// Lights at infinity learn the scene's extent once the geometry is known.

@@ -7,7 +7,7 @@ namespace spbpm {
 namespace {
 
 /// Shared by the point and the spot light: light from a point, falling with 1/d^2.
-std::optional<LightSample> fromPoint(Vec3 position, Vec3 ref, Rgb intensityTowardsRef) {
+std::optional<LightSample> fromPoint(const Light& light, Vec3 position, Vec3 ref, Rgb intensityTowardsRef) {
     Vec3 d = position - ref;
     float dist2 = lengthSquared(d);
     if (dist2 == 0 || intensityTowardsRef.isBlack()) return std::nullopt;
@@ -17,6 +17,8 @@ std::optional<LightSample> fromPoint(Vec3 position, Vec3 ref, Rgb intensityTowar
     ls.Li = intensityTowardsRef / dist2;
     ls.pdf = 1;
     ls.delta = true;
+    ls.distance2 = dist2;
+    ls.density = light.emissionDensity({}, -ls.wi);
     return ls;
 }
 
@@ -34,12 +36,15 @@ std::unique_ptr<Light> PointLight::create(const SceneNode& node) {
 }
 
 std::optional<LightSample> PointLight::sampleLi(Vec3 ref, Vec2, float) const {
-    return fromPoint(position_, ref, intensity_);
+    return fromPoint(*this, position_, ref, intensity_);
 }
 
 std::optional<EmissionSample> PointLight::sampleEmission(Vec2, Vec2 uDirection, float) const {
-    return EmissionSample{position_, sampleUniformSphere(uDirection), intensity_ / uniformSpherePdf(), {}};
+    return EmissionSample{position_, sampleUniformSphere(uDirection), intensity_ / uniformSpherePdf(), {},
+                          emissionDensity({}, {})};
 }
+
+EmissionDensity PointLight::emissionDensity(Vec3, Vec3) const { return {1, uniformSpherePdf(), 1, 0, false}; }
 
 Rgb PointLight::power() const { return intensity_ * (4 * kPi); }
 
@@ -76,14 +81,19 @@ float SpotLight::falloff(Vec3 w) const {
 }
 
 std::optional<LightSample> SpotLight::sampleLi(Vec3 ref, Vec2, float) const {
-    return fromPoint(position_, ref, intensity_ * falloff(normalize(ref - position_)));
+    return fromPoint(*this, position_, ref, intensity_ * falloff(normalize(ref - position_)));
 }
 
 std::optional<EmissionSample> SpotLight::sampleEmission(Vec2, Vec2 uDirection, float) const {
     Vec3 d = frame_.toWorld(sampleUniformCone(uDirection, cosCutoff_));
     float f = falloff(d);
     if (f == 0) return std::nullopt;
-    return EmissionSample{position_, d, intensity_ * (f / uniformConePdf(cosCutoff_)), {}};
+    return EmissionSample{position_, d, intensity_ * (f / uniformConePdf(cosCutoff_)), {}, emissionDensity({}, d)};
+}
+
+/// Directions uniform in the cone of the cutoff.
+EmissionDensity SpotLight::emissionDensity(Vec3, Vec3 w) const {
+    return {1, dot(w, frame_.n) > cosCutoff_ ? uniformConePdf(cosCutoff_) : 0, 1, 0, false};
 }
 
 Rgb SpotLight::power() const {

@@ -12,6 +12,7 @@ public:
 
     std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const override;
     std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
+    EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override;
     Vec3 referencePoint() const override { return position_; }
 
@@ -29,6 +30,7 @@ public:
 
     std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const override;
     std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
+    EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override;
     Vec3 referencePoint() const override { return position_; }
     /// The factor in [0, 1] on the intensity towards world direction w.

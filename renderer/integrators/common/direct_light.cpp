@@ -1,10 +1,12 @@
 #include "integrators/common/direct_light.h"
 #include "core/warp.h"
 #include "integrators/common/media_tracing.h"
+#include "integrators/common/path_mis.h"
 
 namespace spbpm {
 
-Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng, uint64_t& rays) {
+Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng, uint64_t& rays,
+                      const BackwardPathMis* mis) {
     if (scene.lightSampler.empty()) return Rgb(0);
     float uLight = rng.uniform();
     auto [light, pick] = scene.lightSampler.sample(uLight);
@@ -17,7 +19,13 @@ Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rn
     Rgb T = shadowTransmittance(scene, shadow, v.mediumToward(scene, ls->wi), rng, rays);
     if (T.isBlack()) return Rgb(0);
     float pdfLight = pick * ls->pdf;
-    float weight = ls->delta ? 1.0f : powerHeuristic(pdfLight, v.pdf(wo, ls->wi));
+    float weight;
+    if (mis && mis->lightSampleMerges()) {  // balance heuristic over the three techniques (path_mis.h)
+        const double bsdf = ls->delta ? 0.0 : double(v.pdf(wo, ls->wi)) / pdfLight;
+        weight = balanceWeight(bsdf + mis->lightSampleRatio(*ls, v.pdf(ls->wi, wo), v.cosine(ls->wi)));
+    } else {
+        weight = ls->delta ? 1.0f : powerHeuristic(pdfLight, v.pdf(wo, ls->wi));
+    }
     return f * T * ls->Li * (weight / pdfLight);
 }
 
@@ -31,24 +39,40 @@ Rgb directLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng
     return L;
 }
 
+namespace {
+
+/// The weight of an emitter hit: pick its choice, pdfLight light sampling's
+/// density of the direction (with pick), density the emitter's towards `from`.
+float emissionWeight(float bsdfPdf, bool predecessorSpecular, float pick, float pdfLight, const EmissionDensity& density,
+                     const BackwardPathMis* mis) {
+    if (mis && mis->emissionMerges()) {  // balance heuristic over the three techniques (path_mis.h)
+        const double nee = predecessorSpecular ? 0.0 : double(pdfLight) / bsdfPdf;
+        return balanceWeight(nee + mis->emissionRatio(density, pick));
+    }
+    return predecessorSpecular ? 1.0f : powerHeuristic(bsdfPdf, pdfLight);
+}
+
+}  // namespace
+
 Rgb emissionSeen(const Scene& scene, Vec3 from, Vec3 direction, const SurfaceHit* hit, float bsdfPdf,
-                 bool predecessorSpecular) {
+                 bool predecessorSpecular, const BackwardPathMis* mis) {
     if (!hit) {
         Rgb L;
         for (const ConstantEnvironment* env : scene.environments) {
-            float w = predecessorSpecular
-                          ? 1.0f
-                          : powerHeuristic(bsdfPdf, scene.lightSampler.probability(env) * ConstantEnvironment::pdfLi());
-            L += env->Le() * w;
+            const float pick = scene.lightSampler.probability(env);
+            L += env->Le() * emissionWeight(bsdfPdf, predecessorSpecular, pick, pick * ConstantEnvironment::pdfLi(),
+                                            env->emissionDensity({}, -direction), mis);
         }
         return L;
     }
     const AreaLight* light = hit->shape->light;
     if (!light) return Rgb(0);
     Rgb Le = light->Le(*hit, -direction);
-    if (Le.isBlack() || predecessorSpecular) return Le;
-    float pdfLight = scene.lightSampler.probability(light) * light->pdfLi(from, *hit);
-    return Le * powerHeuristic(bsdfPdf, pdfLight);
+    if (Le.isBlack()) return Le;
+    if (predecessorSpecular && !(mis && mis->emissionMerges())) return Le;
+    const float pick = scene.lightSampler.probability(light);
+    return Le * emissionWeight(bsdfPdf, predecessorSpecular, pick, pick * light->pdfLi(from, *hit),
+                               light->emissionDensity(hit->ng, -direction), mis);
 }
 
 }  // namespace spbpm

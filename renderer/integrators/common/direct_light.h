@@ -14,8 +14,12 @@
 
 namespace spbpm {
 
+class BackwardPathMis;
+
 /// The light-sampling half, shadow ray included; rays counts the rays traced.
-Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng, uint64_t& rays);
+/// Beyond a photon that merges (mis), the sample's weight counts its merge too.
+Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng, uint64_t& rays,
+                      const BackwardPathMis* mis = nullptr);
 
 /// Both halves: the light-sampling half, and one BSDF- or phase-sampled ray
 /// whose emission found (through the media) takes the other MIS weight.
@@ -25,7 +29,8 @@ Rgb directLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng
 /// there (hit, or the environment when hit is null), weighted against the chance
 /// that light sampling would have picked it. bsdfPdf is the density of the
 /// direction from `from`; a specular (or camera) predecessor takes the full weight.
+/// Beyond a photon that merges (mis), the weight counts the merge too.
 Rgb emissionSeen(const Scene& scene, Vec3 from, Vec3 direction, const SurfaceHit* hit, float bsdfPdf,
-                 bool predecessorSpecular);
+                 bool predecessorSpecular, const BackwardPathMis* mis = nullptr);
 
 }  // namespace spbpm

@@ -1,6 +1,7 @@
 #include "integrators/common/path_radiance.h"
 #include "integrators/common/direct_light.h"
 #include "integrators/common/media_tracing.h"
+#include "integrators/common/path_mis.h"
 
 namespace spbpm {
 
@@ -39,7 +40,7 @@ struct PathVertices {
 }  // namespace
 
 ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const PathStart& start, Rng& rng,
-                          RayCounts& counts) {
+                          RayCounts& counts, PhotonAtFirstVertex* photon) {
     const Effects effects = trace.effects;
     ComponentRgb L;
     Ray ray = start.ray;
@@ -53,32 +54,54 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
     float bsdfPdf = 0;
     Vec3 from = ray.o;
     const Medium* medium = start.medium;
+    BackwardPathMis mis;     // active beyond a photon that merges
+    double pathLength = 0;   // from the start, for the photon's footprint
+    float continuation = 1;  // past the vertex after the photon, the path goes on with this probability
     // max_depth counts path segments, as Mitsuba's does: 1 shows only emitters.
     for (int segments = start.segments; segments <= trace.maxDepth; ++segments) {
         // Delta tracking: reaching a surface (or escaping) through a medium happens
         // with the probability of the transmittance, so no T factor appears here.
         Scattering event = nextScattering(scene, ray, medium, rng, beta, counts.backwardRays);
+        pathLength += double(event.distance);
         ScatteringVertex vertex;
         if (event.kind == Scattering::Kind::Medium) {
             vertex = ScatteringVertex::inMedium(event.p, medium);
+            mis.arrive(event.distance, 1, false);
         } else {
             const SurfaceHit* hit = event.surface();
+            mis.arrive(event.distance, hit ? std::abs(dot(ray.d, hit->ng)) : 1.0f, !hit);
             if (segments > start.segments || start.emissionAtFirstHit)
-                add(path.ofEmission(), emissionSeen(scene, from, ray.d, hit, bsdfPdf, specular));
+                add(path.ofEmission(), emissionSeen(scene, from, ray.d, hit, bsdfPdf, specular, &mis));
             if (!hit) break;
             vertex = ScatteringVertex::onSurface(*hit, medium);
         }
         if (segments == trace.maxDepth || beta.isBlack()) break;
+        // Beyond the direct light of its photon the path goes on with probability
+        // `continuation` (its weights count it: the photon's merge density is divided by it).
+        if (continuation < 1) {
+            if (!(rng.uniform() < continuation)) break;
+            beta *= 1 / continuation;
+            continuation = 1;
+        }
         Vec3 wo = -ray.d;
         bool diffuse = !vertex.hit || !vertex.hit->shape->material->isSpecular();
+        const bool firstNonSpecular = diffuse && path.nonSpecular == 0 && !path.medium;
+        const PhotonAtFirstVertex::Left left =
+            photon && firstNonSpecular ? photon->leave(vertex, wo, beta, segments, pathLength) : PhotonAtFirstVertex::Left{};
         if (diffuse && effects.has(path.ofDirectLight(!vertex.hit)))
-            add(path.ofDirectLight(!vertex.hit), sampleDirectLight(scene, vertex, wo, rng, counts.backwardRays));
+            add(path.ofDirectLight(!vertex.hit), sampleDirectLight(scene, vertex, wo, rng, counts.backwardRays, &mis));
         if (!vertex.hit) path.medium = true;
         else if (diffuse) ++path.nonSpecular;
         else if (path.nonSpecular > 0) path.specularAfterFirst = true;
         if (!path.canStillGive(effects)) break;
         auto s = vertex.sample(wo, rng, Transport::Radiance);
         if (!s) break;
+        if (left.mergeDensity > 0) {
+            mis.leavePhoton(left.mergeDensity, s->pdf, vertex.cosine(s->wi));
+            continuation = left.continuation;
+        } else if (mis.active()) {
+            mis.scatter(s->pdf, s->specular ? s->pdf : vertex.pdf(s->wi, wo), vertex.cosine(s->wi));
+        }
         beta *= s->weight;
         specular = s->specular;
         bsdfPdf = s->pdf;

@@ -6,6 +6,7 @@
 #pragma once
 #include "core/random.h"
 #include "integrators/common/render_stats.h"
+#include "integrators/common/scattering_vertex.h"
 #include "integrators/common/trace_settings.h"
 #include "scene/light_component.h"
 #include "scene/scene.h"
@@ -23,9 +24,27 @@ struct PathStart {
     bool emissionAtFirstHit = true;  // false: what the ray meets first was counted at its vertex
 };
 
+/// spbpm-mis: a backward path that leaves its photon at its first non-specular
+/// vertex and goes on as the path tracer, its weights taking the photon's merges
+/// into account (path_mis.h).
+class PhotonAtFirstVertex {
+public:
+    /// What the path does past its photon.
+    struct Left {
+        double mergeDensity = 0;  // A N / continuation in the weights (path_mis.h); 0: no photon
+        float continuation = 1;   // the probability that the path goes on beyond the photon's next vertex
+    };
+    /// Leaves the photon at v, reached from the camera in `segments` segments over
+    /// `pathLength`, with throughput beta.
+    virtual Left leave(const ScatteringVertex& v, Vec3 wo, Rgb beta, int segments, double pathLength) = 0;
+
+protected:
+    ~PhotonAtFirstVertex() = default;
+};
+
 /// The light the path gathers from its start on, times its throughput, split by
 /// component (only those in trace.effects).
 ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const PathStart& start, Rng& rng,
-                          RayCounts& counts);
+                          RayCounts& counts, PhotonAtFirstVertex* photon = nullptr);
 
 }  // namespace spbpm

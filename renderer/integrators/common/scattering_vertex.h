@@ -23,6 +23,8 @@ struct ScatteringVertex {
         if (!hit) return Rgb(medium->phase().eval(wo, wi));
         return hit->shape->material->eval(*hit, wo, wi) * std::abs(dot(wi, hit->ns));
     }
+    /// |cos| of w at the geometric normal, for densities per unit area; 1 in a medium.
+    float cosine(Vec3 w) const { return hit ? std::abs(dot(w, hit->ng)) : 1.0f; }
     float pdf(Vec3 wo, Vec3 wi) const {
         return hit ? hit->shape->material->pdf(*hit, wo, wi) : medium->phase().pdf(wo, wi);
     }

@@ -6,6 +6,7 @@
 #include "integrators/common/integrator.h"
 #include "integrators/spbpm/beam_kernel.h"
 #include "integrators/spbpm/surface_kernel.h"
+#include "core/warp.h"
 
 namespace spbpm {
 
@@ -39,6 +40,35 @@ BackwardPass::Traced BackwardPass::traceOn(const VolumePhoton& at, const Medium*
     return {L * below, L * (1 - below)};
 }
 
+/// The squared radius of a photon at `distance` from the camera along its path.
+float BackwardPass::radius2(double distance, float radius2Factor) const {
+    float footprint = float(distance) * scene_.camera.pixelAngle() * float(spbpm_.initialRadiusPixels);
+    return footprint * footprint * radius2Factor;
+}
+
+void BackwardPass::leaveSurfacePhoton(const SurfaceHit& hit, Vec3 wo, Rgb beta, int segments, double pathLength,
+                                      float radius2Factor, PathEnd& end) const {
+    BackwardPhoton& photon = end.surface;
+    photon.p = hit.p;
+    photon.ng = faceForward(hit.ng, wo);
+    photon.ns = faceForward(hit.ns, wo);
+    photon.beta = beta;
+    photon.f = hit.shape->material->eval(hit, wo, wo);  // Kind::Diffuse is Lambertian: any wi of the hemisphere
+    photon.radius2 = radius2(pathLength, radius2Factor);
+    photon.segments = uint16_t(segments);  // max_depth is at most 65535
+    photon.kernel = surfaceKernel(*scene_.geometry, *hit.shape, photon.p, photon.ng, photon.radius2, spbpm_.kernelEdges, end.nearby);
+    end.kind = photon.radius2 > 0 ? PathEnd::Kind::Surface : PathEnd::Kind::None;
+}
+
+void BackwardPass::leaveVolumePhoton(Vec3 p, const Medium* medium, Vec3 wo, Rgb beta, int segments, double pathLength,
+                                     float radius2Factor, MergeShares merge, PathEnd& end, RayCounts& counts) const {
+    const float r2 = radius2(volumeFootprintDistance(p, medium, pathLength), radius2Factor);
+    const float q = spbpm_.phaseMax();
+    end.volume = VolumePhoton{p, wo, beta, medium->phase().g(), {q, merge.below, merge.above}, r2, {}, 0, 0, uint16_t(segments)};
+    if (spbpm_.kernelEdges) end.volume.boundary = kernelBoundary(scene_, p, medium, std::sqrt(r2), counts.backwardRays);
+    end.kind = r2 > 0 ? PathEnd::Kind::Volume : PathEnd::Kind::None;
+}
+
 ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, ClipShare share, PathEnd& end,
                                      RayCounts& counts) const {
     const int width = scene_.film.width;
@@ -49,10 +79,6 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
     ComponentRgb L;
     Rgb beta(1);
     double pathLength = 0;  // for the pixel footprint at the backward photon
-    auto radius2 = [&](double distance) {
-        float footprint = float(distance) * scene_.camera.pixelAngle() * float(spbpm_.initialRadiusPixels);
-        return footprint * footprint * radius2Factor;
-    };
     end.kind = PathEnd::Kind::None;
     end.traced = {};
     for (int segments = 1; segments <= trace_.maxDepth; ++segments) {
@@ -64,17 +90,13 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
             // photon; all of it volume light.
             if (segments == trace_.maxDepth || !volume) break;
             L[LightComponent::Volume] += beta * directLight(scene_, ScatteringVertex::inMedium(event.p, medium), wo, rng, counts.backwardRays);
-            const float r2 = radius2(volumeFootprintDistance(event.p, medium, pathLength));
-            const float q = spbpm_.phaseMax();
             const MergeShares merge = share.pilot ? MergeShares{0, 0} : share.merge;
-            end.volume = VolumePhoton{event.p, wo, beta, medium->phase().g(), {q, merge.below, merge.above}, r2, {}, 0,
-                                      uint16_t(segments)};
-            if (spbpm_.kernelEdges)
-                end.volume.boundary = kernelBoundary(scene_, event.p, medium, std::sqrt(r2), counts.backwardRays);
+            leaveVolumePhoton(event.p, medium, wo, beta, segments, pathLength, radius2Factor, merge, end, counts);
             // A photon that merges nothing is left out.
+            const float q = spbpm_.phaseMax();
             const bool peaked = medium->phase().maxValue() > q;  // p has a part above the clip
             const bool merges = share.pilot || merge.below > 0 || (merge.above > 0 && peaked);
-            end.kind = end.volume.radius2 > 0 && merges ? PathEnd::Kind::Volume : PathEnd::Kind::None;
+            if (!merges) end.kind = PathEnd::Kind::None;
             // The rest of p, (1 - below) min(p, q) + (1 - above) (p - q)+, is traced on.
             const PhaseFunction::Split traced{q, 1 - merge.below, 1 - merge.above};
             if (traced.below > 0 || (traced.above > 0 && peaked)) {
@@ -93,17 +115,7 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
         if (!material.isSpecular()) {
             if (direct)
                 L[LightComponent::Direct] += beta * directLight(scene_, ScatteringVertex::onSurface(*hit, medium), wo, rng, counts.backwardRays);
-            if (!effects.needsForwardRays()) break;
-            BackwardPhoton& photon = end.surface;
-            photon.p = hit->p;
-            photon.ng = faceForward(hit->ng, wo);
-            photon.ns = faceForward(hit->ns, wo);
-            photon.beta = beta;
-            photon.f = material.eval(*hit, wo, wo);  // Kind::Diffuse is Lambertian: any wi of the hemisphere
-            photon.radius2 = radius2(pathLength);
-            photon.segments = uint16_t(segments);  // max_depth is at most 65535
-            photon.kernel = surfaceKernel(*scene_.geometry, *hit->shape, photon.p, photon.ng, photon.radius2, spbpm_.kernelEdges, end.nearby);
-            end.kind = photon.radius2 > 0 ? PathEnd::Kind::Surface : PathEnd::Kind::None;
+            if (effects.needsForwardRays()) leaveSurfacePhoton(*hit, wo, beta, segments, pathLength, radius2Factor, end);
             break;
         }
         auto s = material.sample(*hit, wo, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Radiance);
@@ -115,8 +127,52 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
     return L;
 }
 
+/// spbpm-mis: the backward path is the path tracer's, and leaves its photon at
+/// its first non-specular vertex, with the merge density A N that the weights of
+/// both halves take (path_mis.h).
+ComponentRgb BackwardPass::tracePathOn(uint32_t pixel, Rng& rng, float radius2Factor, double plannedForwardRays,
+                                       PathEnd& end, RayCounts& counts) const {
+    struct Photon final : PhotonAtFirstVertex {
+        const BackwardPass& pass;
+        float radius2Factor;
+        double forwardRays;
+        PathEnd& end;
+        RayCounts& counts;
+        // The techniques that go on past the photon have its density times the
+        // continuation: its merges' A N is divided by it (path_mis.h).
+        const double continuation;
+        Photon(const BackwardPass& p, float f, double n, PathEnd& e, RayCounts& c)
+            : pass(p), radius2Factor(f), forwardRays(n), end(e), counts(c), continuation(p.spbpm_.pathContinuation) {}
+        Left leave(const ScatteringVertex& v, Vec3 wo, Rgb beta, int segments, double pathLength) override {
+            const Effects effects = pass.trace_.effects;
+            if (forwardRays == 0) return {};  // no merge planned: no photon, the path tracer's weights
+            if (v.hit && effects.needsForwardRays()) {
+                pass.leaveSurfacePhoton(*v.hit, wo, beta, segments, pathLength, radius2Factor, end);
+                end.surface.mergeDensity = float(double(end.surface.kernel.area) * forwardRays / continuation);
+            } else if (!v.hit && effects.has(LightComponent::Volume)) {
+                // Both parts of p merged: the weights share it between merge and path.
+                pass.leaveVolumePhoton(v.p, v.medium, wo, beta, segments, pathLength, radius2Factor, {1, 1}, end, counts);
+                end.volume.mergeDensity = float(kPi * double(end.volume.radius2) * forwardRays / continuation);
+            }
+            if (end.kind == PathEnd::Kind::None) return {};
+            const double mergeDensity = end.kind == PathEnd::Kind::Surface ? end.surface.mergeDensity : end.volume.mergeDensity;
+            // A photon whose merges would weigh 0 (a kernel of no area) is left out:
+            // its maps read a density of 0 as SPBPM's weight 1.
+            if (!(mergeDensity > 0)) {
+                end.kind = PathEnd::Kind::None;
+                return {};
+            }
+            return {mergeDensity, float(continuation)};
+        }
+    } photon(*this, radius2Factor, plannedForwardRays, end, counts);
+    const int width = scene_.film.width;
+    Ray ray = scene_.camera.generateRay(float(pixel % width) + rng.uniform(), float(pixel / width) + rng.uniform());
+    end.kind = PathEnd::Kind::None;
+    return pathRadiance(scene_, trace_, PathStart{ray, scene_.cameraMedium}, rng, counts, &photon);
+}
+
 BackwardPass::Result BackwardPass::trace(std::span<const uint32_t> pixels, int64_t index, double radius2Factor,
-                                         ClipShare share, RayCounts& counts) const {
+                                         ClipShare share, double plannedForwardRays, RayCounts& counts) const {
     Result result;
     const size_t n = pixels.size();
     result.direct.resize(n);
@@ -134,7 +190,9 @@ BackwardPass::Result BackwardPass::trace(std::span<const uint32_t> pixels, int64
         PathEnd end;
         for (size_t i = r.begin(); i != r.end(); ++i) {
             Rng rng = rngFor(trace_.seed, index, pixels[i]);
-            ComponentRgb L = tracePath(pixels[i], rng, float(radius2Factor), share, end, c);
+            ComponentRgb L = spbpm_.continuePaths
+                                 ? tracePathOn(pixels[i], rng, float(radius2Factor), plannedForwardRays, end, c)
+                                 : tracePath(pixels[i], rng, float(radius2Factor), share, end, c);
             if (share.pilot) result.traced[i] = end.traced;
             if (!L.total().isFinite()) {
                 ++c.rejectedSamples;

@@ -50,8 +50,10 @@ public:
 
     /// Traces one backward path for each of `pixels` (indices into the film) in
     /// iteration `index`, with radius-squared factor radius2Factor (r_i^2 / r_1^2).
+    /// spbpm-mis: the paths go on past their photons, whose merges the iteration
+    /// plans plannedForwardRays forward rays for (path_mis.h).
     Result trace(std::span<const uint32_t> pixels, int64_t index, double radius2Factor, ClipShare share,
-                 RayCounts& counts) const;
+                 double plannedForwardRays, RayCounts& counts) const;
 
 private:
     /// Where a backward path ended: at a surface photon, a volume photon, or neither.
@@ -66,6 +68,15 @@ private:
     /// and says where it ended.
     ComponentRgb tracePath(uint32_t pixel, Rng& rng, float radius2Factor, ClipShare share, PathEnd& end,
                            RayCounts& counts) const;
+    /// spbpm-mis's backward path: the path tracer's, leaving the photon on its way;
+    /// returns all the light it gathered.
+    ComponentRgb tracePathOn(uint32_t pixel, Rng& rng, float radius2Factor, double plannedForwardRays, PathEnd& end,
+                             RayCounts& counts) const;
+    float radius2(double distance, float radius2Factor) const;
+    void leaveSurfacePhoton(const SurfaceHit& hit, Vec3 wo, Rgb beta, int segments, double pathLength, float radius2Factor,
+                            PathEnd& end) const;
+    void leaveVolumePhoton(Vec3 p, const Medium* medium, Vec3 wo, Rgb beta, int segments, double pathLength,
+                           float radius2Factor, MergeShares merge, PathEnd& end, RayCounts& counts) const;
     double volumeFootprintDistance(Vec3 p, const Medium* medium, double pathLength) const;
     /// What the backward path gathers going on from its volume photon, in a
     /// direction with density traced.of(p) (the pilot's: p); split as Traced.

@@ -17,6 +17,7 @@ struct BackwardPhoton {
                           // f is the same for every direction in the hemisphere it faces
     float radius2 = 0;    // this iteration's squared radius
     SurfaceKernel kernel; // where forward rays count for it, and that support's area (pi r^2 away from edges)
+    float mergeDensity = 0; // spbpm-mis: A N in its merges' weights (path_mis.h); 0: they weigh 1
     uint32_t slot = 0;      // position of its pixel in the iteration's list of traced pixels
     uint16_t segments = 0;  // path segments from the camera to here
 };

@@ -17,7 +17,9 @@ namespace spbpm {
 
 class ForwardPass {
 public:
-    ForwardPass(const Scene& scene, const TraceSettings& trace) : scene_(scene), trace_(trace) {}
+    /// weighMerges: spbpm-mis, whose deposits carry what their merges' weights need.
+    ForwardPass(const Scene& scene, const TraceSettings& trace, bool weighMerges)
+        : scene_(scene), trace_(trace), weighMerges_(weighMerges) {}
 
     /// Traces forward ray `rayIndex` of group `group` in iteration `index`, calling
     /// deposit for each of its depositing surface hits and depositBeam for each
@@ -39,6 +41,7 @@ public:
 private:
     const Scene& scene_;
     const TraceSettings& trace_;
+    const bool weighMerges_;
 };
 
 }  // namespace spbpm

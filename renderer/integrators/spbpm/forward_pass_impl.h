@@ -2,6 +2,7 @@
 #pragma once
 #include "integrators/common/media_tracing.h"
 #include "integrators/common/integrator.h"
+#include "integrators/common/path_mis.h"
 
 namespace spbpm {
 
@@ -26,6 +27,13 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
     const Effects effects = trace_.effects;
     const bool volume = effects.has(LightComponent::Volume);
     int scatterings = 0;
+    ForwardRayMis mis;  // spbpm-mis only (weighMerges_)
+    // At the vertex reached at `distance` with |cos| cosIn (nonSpecular: light sampling reaches it).
+    auto arrive = [&](float distance, float cosIn, bool nonSpecular) {
+        if (!weighMerges_) return;
+        if (scatterings == 0) mis.arriveFromLight(e->density, pick, double(distance) * distance, cosIn, nonSpecular);
+        else mis.arrive(cosIn);
+    };
     // What the path has met since the light: they decide the component of its
     // deposits (light_component.h), and end it once no deposit can be wanted.
     bool scatteredInMedium = false, nonSpecularBounce = false;
@@ -36,7 +44,8 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
         Scattering event = nextScattering(scene_, ray, medium, rng, flux, counts.forwardSegments,
                                           [&](const MediumPiece& piece) {
                                               if (volume && scatterings > 0 && piece.length > 0)
-                                                  depositBeam(ForwardBeam{piece.a, piece.w, piece.length, piece.beta, segments});
+                                                  depositBeam(ForwardBeam{piece.a, piece.w, piece.length, piece.beta, segments,
+                                                                          mis.alongSegment()});
                                           });
         if (event.kind == Scattering::Kind::Escaped) return;
         Vec3 wi = -ray.d;
@@ -45,16 +54,20 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
         if (event.kind == Scattering::Kind::Medium) {
             if (!volume) return;  // all it carries from here on is volume light
             scatteredInMedium = true;
+            arrive(event.distance, 1, true);
             // flux already holds the albedo; the phase function is sampled exactly.
-            wo = event.medium->phase().sample(wi, {rng.uniform(), rng.uniform()});
+            const PhaseFunction& phase = event.medium->phase();
+            wo = phase.sample(wi, {rng.uniform(), rng.uniform()});
+            if (weighMerges_) mis.scatter(phase.pdf(wi, wo), phase.pdf(wo, wi), 1);
             next = flux;
             ray = Ray{event.p, wo};
         } else {
             const SurfaceHit& hit = event.hit;
             const Material& material = *hit.shape->material;
             const LightComponent component = forwardComponent(scatteredInMedium, nonSpecularBounce);
+            arrive(event.distance, std::abs(dot(hit.ng, wi)), !material.isSpecular());
             if (!material.isSpecular() && scatterings > 0 && effects.has(component))
-                deposit(ForwardHit{hit.p, faceForward(hit.ng, wi), wi, flux, segments, component});
+                deposit(ForwardHit{hit.p, faceForward(hit.ng, wi), wi, flux, segments, component, mis.atVertex()});
             if (!material.isSpecular()) {
                 nonSpecularBounce = true;
                 // Beyond a non-specular bounce only indirect and volume light remain.
@@ -65,6 +78,7 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
             // Flux transport with shading normals needs the adjoint correction
             // |wi . ns| |wo . ng| / (|wi . ng| |wo . ns|) (Veach 1997, 5.3).
             wo = s->wi;
+            if (weighMerges_) mis.scatter(s->pdf, s->specular ? s->pdf : material.pdf(hit, wo, wi), std::abs(dot(hit.ng, wo)));
             float correction = std::abs(dot(wi, hit.ns) * dot(wo, hit.ng)) / std::abs(dot(wi, hit.ng) * dot(wo, hit.ns));
             next = flux * s->weight * (std::isfinite(correction) ? correction : 0.0f);
             medium = scene_.mediumAcross(hit, wo, medium);

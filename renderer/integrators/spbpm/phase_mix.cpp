@@ -53,6 +53,7 @@ PhaseMix PhaseMix::fromMoments(const PhaseMixMoments& moments, double alpha) {
 }
 
 PhaseMix PhaseMix::ofRender(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm) {
+    if (spbpm.continuePaths) return fixed({});  // spbpm-mis: its weights share p, not the clip
     if (spbpm.phaseClipMerge) return fixed({1, float(*spbpm.phaseClipMerge)});
     const float q = spbpm.phaseMax();
     const bool clipped = std::any_of(scene.media.begin(), scene.media.end(),
@@ -98,7 +99,7 @@ MergeShares PhaseMix::shares(int64_t index) const {
 
 PhaseMixMoments measurePhaseMix(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm) {
     const BackwardPass backward(scene, trace, spbpm);
-    const ForwardPass forward(scene, trace);
+    const ForwardPass forward(scene, trace, false);
     const std::vector<uint32_t> pixels = pilotPixels(scene.film);
     const size_t n = pixels.size();
     const uint64_t rays = uint64_t(std::ceil(spbpm.forwardRaysPerPixel * double(n)));
@@ -108,7 +109,7 @@ PhaseMixMoments measurePhaseMix(const Scene& scene, const TraceSettings& trace, 
     RayCounts counts;
     for (int k = 0; k < kPilotIterations; ++k) {
         const int64_t index = kPilotIndex + k;
-        BackwardPass::Result result = backward.trace(pixels, index, 1.0, {{0, 0}, true}, counts);
+        BackwardPass::Result result = backward.trace(pixels, index, 1.0, {{0, 0}, true}, 0, counts);
         // Each photon twice, merging the part below the clip (slot i) and above it (slot n + i).
         std::vector<VolumePhoton> parts;
         parts.reserve(2 * result.volumePhotons.size());

@@ -23,15 +23,26 @@ std::vector<uint32_t> everyPixel(const Film& film) {
 
 FilmAccumulator::BiasWeight SpbpmIntegrator::biasWeight(const SpbpmSettings& spbpm) { return radiusBiasWeight(spbpm.alpha); }
 
-SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int threads)
-    : scene_(scene), trace_(trace), spbpm_(spbpm), phaseMix_(PhaseMix::ofRender(scene, trace, spbpm)), method_(spbpm.method),
+namespace {
+
+SpbpmSettings withContinuePaths(SpbpmSettings s, bool continuePaths) {
+    s.continuePaths = continuePaths;
+    return s;
+}
+
+}  // namespace
+
+SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int threads,
+                                 bool continuePaths)
+    : scene_(scene), trace_(trace), spbpm_(withContinuePaths(spbpm, continuePaths)),
+      phaseMix_(PhaseMix::ofRender(scene, trace, spbpm_)), method_(spbpm.method),
       threads_(threads),
       layout_(arrangeThreads(method_, threads, spbpm.groups, spbpm.photonBudget, uint64_t(scene.film.pixelCount()))) {
     const int K = layout_.groups;
     const bool sharing = method_ == ParallelMethod::SemiSync && K > 1;  // one group alone has nobody to share with
     const int mapSets = sharing && spbpm.mapSharing == MapSharingOrder::Overlapped ? 2 : 1;
     for (int g = 0; g < K; ++g)
-        groups_.push_back(std::make_unique<SynchronousGroup>(scene, trace, spbpm, phaseMix_, g, threadsOfGroup(g, threads, K), mapSets));
+        groups_.push_back(std::make_unique<SynchronousGroup>(scene, trace, spbpm_, phaseMix_, g, threadsOfGroup(g, threads, K), mapSets));
     switch (method_) {
         case ParallelMethod::Sync: groups_[0]->assign(everyPixel(scene.film), layout_.photonBudget); break;
         case ParallelMethod::Async:

@@ -18,7 +18,9 @@ namespace spbpm {
 
 class SpbpmIntegrator final : public Integrator {
 public:
-    SpbpmIntegrator(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int threads);
+    /// continuePaths: spbpm-mis (SpbpmSettings::continuePaths).
+    SpbpmIntegrator(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int threads,
+                    bool continuePaths);
     /// w_i of the film's bias model for iteration i: r_i / r_1, the radius's
     /// shrinking (radius_schedule.h).
     static FilmAccumulator::BiasWeight biasWeight(const SpbpmSettings& spbpm);
@@ -35,7 +37,7 @@ private:
 
     const Scene& scene_;
     const TraceSettings& trace_;
-    const SpbpmSettings& spbpm_;
+    const SpbpmSettings spbpm_;  // the render's, continuePaths set
     const PhaseMix phaseMix_;  // before the groups, which read it
     const ParallelMethod method_;
     const int threads_;

@@ -20,6 +20,7 @@ void SpbpmSettings::read(const SceneNode& node) {
     if (phaseClip > 0 && phaseClip < 0.1) node.failAt("phase_clip", "must be 0 (no clip) or at least 0.1");
     if (auto share = node.optionalChild("phase_clip_merge"); share && share->asString() == "auto") phaseClipMerge.reset();
     else if (share) phaseClipMerge = node.getNumberIn("phase_clip_merge", 1, 0, 1);
+    pathContinuation = node.getNumberIn("path_continuation", pathContinuation, 0, 1);
 }
 
 float SpbpmSettings::phaseMax() const {
@@ -35,11 +36,12 @@ std::string SpbpmSettings::text() const {
 }
 
 std::string SpbpmSettings::estimatorText() const {
-    char buf[256];
+    char buf[512];
     std::snprintf(buf, sizeof buf,
                   "forward_rays_per_pixel %.17g alpha %.17g initial_radius %.17g kernel_edges %d phase_clip %.17g "
-                  "phase_clip_merge %.17g",
-                  forwardRaysPerPixel, alpha, initialRadiusPixels, int(kernelEdges), phaseClip, phaseClipMerge.value_or(-1));
+                  "phase_clip_merge %.17g path_continuation %.17g",
+                  forwardRaysPerPixel, alpha, initialRadiusPixels, int(kernelEdges), phaseClip, phaseClipMerge.value_or(-1),
+                  pathContinuation);
     return buf;
 }
 

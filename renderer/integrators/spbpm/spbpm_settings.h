@@ -16,6 +16,10 @@
 // | edge_probes            | (removed)  |                             | an error: kernel_edges replaced it                              |
 // | phase_clip             | 4          | 0, or [0.1, 1e6]            | volume photons' phase clip, in units of 1/(4 pi); 0: no clip    |
 // | phase_clip_merge       | auto       | auto, or [0, 1]             | auto: the pilot's shares; else the share merged above the clip |
+// | path_continuation      | 1          | [0, 1]                      | spbpm-mis: how often a backward path goes on past its photon    |
+//
+// Under spbpm-mis the phase clip is not used: the MIS weights share every
+// direction of p between the merge and the path going on.
 //
 // The phase clip splits the phase function p of a collision where a backward
 // path leaves its volume photon into min(p, q) and (p - q)+; each part is shared
@@ -45,6 +49,13 @@ struct SpbpmSettings {
     bool kernelEdges = true;           // kernels cut by the walls and edges near each backward photon
     double phaseClip = 4;              // 4 pi q, the clip of volume photons' phase functions; 0: no clip
     std::optional<double> phaseClipMerge;  // the share above the clip that photons merge; none: auto
+    /// integrator spbpm-mis (not a key: the integrator sets it): backward paths go
+    /// on past their photons as the path tracer, and every contribution takes its
+    /// MIS weight (integrators/common/path_mis.h).
+    bool continuePaths = false;
+    /// spbpm-mis: the probability that a backward path goes on beyond the vertex
+    /// after its photon (0: SPBPM's estimator, merges only past the direct light).
+    double pathContinuation = 1;
 
     /// q, the most phase a volume photon merges (infinite without a clip).
     float phaseMax() const;

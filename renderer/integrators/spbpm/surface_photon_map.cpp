@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include "core/warp.h"
+#include "integrators/common/path_mis.h"
 
 namespace spbpm {
 namespace {
@@ -39,6 +41,7 @@ void SurfacePhotonMap::build(std::vector<BackwardPhoton> photons) {
         t.ng = ph.ng;
         t.ns = ph.ns;
         t.segments = ph.segments;
+        t.mergeDensity = ph.mergeDensity;
         t.edgeCount = uint16_t(ph.kernel.edgeCount);
         t.firstEdge = uint32_t(edges_.size());
         edges_.insert(edges_.end(), ph.kernel.edges.begin(), ph.kernel.edges.begin() + ph.kernel.edgeCount);
@@ -189,6 +192,9 @@ void SurfacePhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDep
         // The flux arrived through the geometric surface; the BSDF integrates
         // against the shading cosine: L = f Phi |w . ns| / |w . ng| / (N pi r^2).
         Rgb flux = hit.flux * (cosShading / cosGeometric);
+        // spbpm-mis: the merge's share of the path; the backward path sampled its
+        // direction with density cos / pi (Lambertian).
+        if (t.mergeDensity > 0) flux *= mergeWeight(cosShading * kInvPi, hit.misLight, t.mergeDensity);
         std::atomic<double>* sum = t.flux[fluxIndex(hit.component)];
         sum[0].fetch_add(flux.r, std::memory_order_relaxed);
         sum[1].fetch_add(flux.g, std::memory_order_relaxed);

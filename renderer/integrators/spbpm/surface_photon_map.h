@@ -25,6 +25,7 @@ struct ForwardHit {
     Rgb flux;        // Phi_j
     int segments;    // path segments from the light to here
     LightComponent component = LightComponent::Indirect;  // or caustics, or volume (after a medium)
+    float misLight = 0;  // spbpm-mis: the forward ray's ForwardRayMis::atVertex() (path_mis.h)
 };
 
 class SurfacePhotonMap {
@@ -53,6 +54,7 @@ private:
         uint16_t segments = 0;
         uint16_t edgeCount = 0;   // its kernel's walls: edges_[firstEdge ..)
         uint32_t firstEdge = 0;
+        float mergeDensity = 0;   // the photon's
         std::atomic<double> flux[kFluxComponents][3] = {};
     };
     /// A grid entry repeats the photon's position and radius, so the distance test

@@ -18,7 +18,7 @@ constexpr uint64_t kCloseBlock = 256;     // forward rays per thread between two
 SynchronousGroup::SynchronousGroup(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm,
                                    const PhaseMix& phaseMix, int id, int threads, int mapSets)
     : trace_(trace), spbpm_(spbpm), phaseMix_(phaseMix), id_(id), threads_(threads), arena_(threads, 1), backward_(scene, trace, spbpm),
-      forward_(scene, trace) {
+      forward_(scene, trace, spbpm.continuePaths), filmPixels_(scene.film.pixelCount()) {
     for (int m = 0; m < mapSets; ++m) mapSets_.push_back(std::make_unique<MapSet>(scene));
 }
 
@@ -31,6 +31,10 @@ void SynchronousGroup::share(MapSharing& sharing, std::span<MapSet* const> allMa
 void SynchronousGroup::assign(std::vector<uint32_t> pixels, uint64_t photonBudget) {
     pixels_ = std::move(pixels);
     chunks_ = std::max<size_t>(1, (pixels_.size() + photonBudget - 1) / std::max<uint64_t>(photonBudget, 1));
+    // Every method plans the rays of a film's worth of pixels for each map set of
+    // a chunk (semisync's groups share theirs): the merges' weights use this
+    // fixed number, never the count that sharing happens to bring.
+    plannedForwardRays_ = spbpm_.forwardRaysPerPixel * double(filmPixels_) / double(chunks_);
 }
 
 void SynchronousGroup::iterate(int64_t index, FilmAccumulator& film) {
@@ -51,8 +55,8 @@ void SynchronousGroup::iterateChunk(int64_t index, std::span<const uint32_t> pix
     Timer timer;
 
     // 1. Backward paths: direct light, and the backward photons.
-    BackwardPass::Result backward =
-        backward_.trace(pixels, index, radiusSquaredFactor(index + 1, spbpm_.alpha), {phaseMix_.shares(index)}, counts_);
+    BackwardPass::Result backward = backward_.trace(pixels, index, radiusSquaredFactor(index + 1, spbpm_.alpha),
+                                                    {phaseMix_.shares(index)}, plannedForwardRays_, counts_);
     time_.backward += timer.seconds();
     timer.reset();
 

@@ -113,6 +113,8 @@ private:
     tbb::enumerable_thread_specific<ForwardWorker> workers_;
     std::vector<uint32_t> pixels_;
     size_t chunks_ = 1;
+    const int64_t filmPixels_;
+    double plannedForwardRays_ = 0;  // N in the weights of spbpm-mis's merges
     RayCounts counts_;
     TimeSplit time_;
 };

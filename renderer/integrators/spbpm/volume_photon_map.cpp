@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include "geometry/geometry.h"
 #include "media/phase_function.h"
+#include "integrators/common/path_mis.h"
 
 namespace spbpm {
 namespace {
@@ -84,7 +85,10 @@ void VolumePhotonMap::occluded(const RTCOccludedFunctionNArguments* args) {
     if (t < 0 || t > beam.length) return;
     if (lengthSquared(v) - t * t >= ph.radius2) return;
     // Divided by the part of the beam's disk on the photon's side of a boundary (beam_kernel.h).
-    const float merged = ph.merged.of(PhaseFunction(ph.g).eval(ph.wo, -beam.w));
+    const PhaseFunction phase(ph.g);
+    float merged = ph.merged.of(phase.eval(ph.wo, -beam.w));
+    // spbpm-mis: the merge's share of the path.
+    if (ph.mergeDensity > 0) merged *= mergeWeight(phase.pdf(ph.wo, -beam.w), beam.misLight, ph.mergeDensity);
     Rgb add = beam.flux * (merged / kernelInsideFraction(ph.boundary, ph.radius2, beam.w));
     if (!add.isFinite()) {
         ++query->rejected;

@@ -25,6 +25,7 @@ struct ForwardBeam {
     float length;
     Rgb flux;
     int segments;  // path segments from the light to the end of this piece
+    float misLight = 0;  // spbpm-mis: the forward ray's ForwardRayMis::alongSegment() (path_mis.h)
 };
 
 class VolumePhotonMap {
