@@ -58,3 +58,31 @@ TEST_CASE("OUT.json: semisync reports its groups, and every forward ray it trace
           20 * 4 * 32 * 32 + p["close_wait_rays"].get<uint64_t>() + p["help_rays"].get<uint64_t>());
     CHECK(j["backward_paths"] == 20 * 32 * 32);
 }
+
+TEST_CASE("OUT.json: the techniques' light adds up to the light beyond the photons' direct light", "[output][mis]") {
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32);
+    for (IntegratorType integrator : {IntegratorType::SpbpmMis, IntegratorType::Spbpm, IntegratorType::PathTracer}) {
+        RenderSettings settings = RenderSettings::ofScene(*scene);
+        settings.integrator = integrator;
+        settings.iterations = 16;
+        FilmAccumulator film = makeFilm(*scene, settings);
+        auto j = nlohmann::json::parse(statsToJson(renderProgressively(*scene, settings, film), "scene.yaml"));
+        // The Cornell box has no caustics and no medium: what merges and the
+        // paths going on add is its indirect light, all of it.
+        double indirect = 0;
+        for (const Rgb& p : film.componentImage(LightComponent::Indirect).pixels) indirect += double(luminance(p));
+        indirect *= 16;
+        const auto& t = j["techniques"];
+        const double merged = t["merged_light"], paths = t["path_light"];
+        INFO(kIntegratorNames.name(integrator) << ": merged " << merged << ", paths " << paths << ", indirect " << indirect);
+        if (integrator == IntegratorType::PathTracer) {
+            CHECK(merged == 0);
+            CHECK(paths == 0);
+            CHECK(t["merged_share"].is_null());
+            continue;
+        }
+        CHECK(merged + paths == Approx(indirect).epsilon(1e-4));
+        if (integrator == IntegratorType::Spbpm) CHECK(t["merged_share"] == 1.0);
+        else CHECK((t["merged_share"] > 0.01 && t["merged_share"] < 0.99));  // both kinds of technique count
+    }
+}

@@ -75,6 +75,10 @@ RenderStats statsFromJson(const std::string& text) {
         c.closeWaitRays = p.at("close_wait_rays");
         c.helpRays = p.at("help_rays");
         c.tracedOn = j.value("traced_on", uint64_t(0));  // absent from records written before the phase clip
+        if (j.contains("techniques")) {  // absent from records written before spbpm-mis
+            c.mergedLight = j["techniques"].at("merged_light");
+            c.pathLight = j["techniques"].at("path_light");
+        }
         s.time = {t.at("backward"), t.at("map_build"), t.at("forward"), t.at("deposits"),
                   t.at("volume_deposits"), t.at("image_forming"), t.at("waiting")};
         for (const nlohmann::json& h : j.at("history")) {
@@ -119,6 +123,8 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"volume_deposits", c.volumeDeposits},
         {"rejected_samples", c.rejectedSamples},
         {"traced_on", c.tracedOn},
+        {"techniques", {{"merged_light", c.mergedLight}, {"path_light", c.pathLight},
+                        {"merged_share", numberOrNull(c.mergedLight / (c.mergedLight + c.pathLight))}}},
         {"time_split", {{"backward", s.time.backward}, {"map_build", s.time.mapBuild},
                         {"forward", s.time.forward}, {"deposits", s.time.deposits},
                         {"volume_deposits", s.time.volumeDeposits}, {"image_forming", s.time.imageForming},

@@ -47,8 +47,11 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
     Rgb beta = start.beta;
     PathVertices path;
     path.medium = start.afterCollision;
-    auto add = [&](LightComponent c, Rgb light) {
-        if (effects.has(c)) L[c] += beta * light;
+    Rgb pastPhoton;  // what the path gathers where merges could find it too
+    auto add = [&](LightComponent c, Rgb light, bool merges) {
+        if (!effects.has(c)) return;
+        L[c] += beta * light;
+        if (merges) pastPhoton += beta * light;
     };
     bool specular = true;  // the camera counts as specular: emission seen directly takes full weight
     float bsdfPdf = 0;
@@ -71,7 +74,7 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
             const SurfaceHit* hit = event.surface();
             mis.arrive(event.distance, hit ? std::abs(dot(ray.d, hit->ng)) : 1.0f, !hit);
             if (segments > start.segments || start.emissionAtFirstHit)
-                add(path.ofEmission(), emissionSeen(scene, from, ray.d, hit, bsdfPdf, specular, &mis));
+                add(path.ofEmission(), emissionSeen(scene, from, ray.d, hit, bsdfPdf, specular, &mis), mis.emissionMerges());
             if (!hit) break;
             vertex = ScatteringVertex::onSurface(*hit, medium);
         }
@@ -89,7 +92,8 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
         const PhotonAtFirstVertex::Left left =
             photon && firstNonSpecular ? photon->leave(vertex, wo, beta, segments, pathLength) : PhotonAtFirstVertex::Left{};
         if (diffuse && effects.has(path.ofDirectLight(!vertex.hit)))
-            add(path.ofDirectLight(!vertex.hit), sampleDirectLight(scene, vertex, wo, rng, counts.backwardRays, &mis));
+            add(path.ofDirectLight(!vertex.hit), sampleDirectLight(scene, vertex, wo, rng, counts.backwardRays, &mis),
+                mis.lightSampleMerges());
         if (!vertex.hit) path.medium = true;
         else if (diffuse) ++path.nonSpecular;
         else if (path.nonSpecular > 0) path.specularAfterFirst = true;
@@ -114,6 +118,7 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
             beta *= 1 / survive;
         }
     }
+    if (photon) photon->wentOn(pastPhoton);
     return L;
 }
 

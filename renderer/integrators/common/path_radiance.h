@@ -37,6 +37,9 @@ public:
     /// Leaves the photon at v, reached from the camera in `segments` segments over
     /// `pathLength`, with throughput beta.
     virtual Left leave(const ScatteringVertex& v, Vec3 wo, Rgb beta, int segments, double pathLength) = 0;
+    /// At the path's end: the light it gathered past its photon's direct light,
+    /// weighted (the paths' share of what merges could also have found).
+    virtual void wentOn(Rgb light) = 0;
 
 protected:
     ~PhotonAtFirstVertex() = default;

@@ -10,7 +10,7 @@
 
 namespace spbpm {
 
-/// Counts kept per thread and summed; plain integers, no atomics on the hot path.
+/// Counts kept per thread and summed; plain numbers, no atomics on the hot path.
 struct RayCounts {
     uint64_t backwardPaths = 0;
     uint64_t backwardRays = 0;   // camera, specular-chain, shadow and MIS rays of backward paths
@@ -25,6 +25,10 @@ struct RayCounts {
     uint64_t closeWaitRays = 0;  // forward rays an owner traced beyond its quota while its maps were held
     uint64_t helpRays = 0;       // forward rays a group done with its phase traced for the others' maps
     uint64_t tracedOn = 0;       // backward paths that went on from their volume photon (phase_mix.h)
+    // spbpm-mis: the luminance (summed over pixels and iterations) that the two
+    // kinds of technique added beyond the photons' direct light: merges, and the
+    // backward paths going on (emitter hits and light samples, path_mis.h).
+    double mergedLight = 0, pathLight = 0;
 
     RayCounts& operator+=(const RayCounts& o) {
         backwardPaths += o.backwardPaths;
@@ -40,6 +44,8 @@ struct RayCounts {
         closeWaitRays += o.closeWaitRays;
         helpRays += o.helpRays;
         tracedOn += o.tracedOn;
+        mergedLight += o.mergedLight;
+        pathLight += o.pathLight;
         return *this;
     }
     uint64_t totalRays() const { return backwardRays + forwardSegments; }

@@ -164,6 +164,9 @@ ComponentRgb BackwardPass::tracePathOn(uint32_t pixel, Rng& rng, float radius2Fa
             }
             return {mergeDensity, float(continuation)};
         }
+        void wentOn(Rgb light) override {
+            if (light.isFinite()) counts.pathLight += double(luminance(light));
+        }
     } photon(*this, radius2Factor, plannedForwardRays, end, counts);
     const int width = scene_.film.width;
     Ray ray = scene_.camera.generateRay(float(pixel % width) + rng.uniform(), float(pixel / width) + rng.uniform());

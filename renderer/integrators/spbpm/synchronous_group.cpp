@@ -1,5 +1,7 @@
 #include "integrators/spbpm/synchronous_group.h"
+#include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
+#include <functional>
 #include <algorithm>
 #include <cmath>
 #include <thread>
@@ -216,20 +218,29 @@ void SynchronousGroup::formImage(OpenChunk& chunk, FilmAccumulator& film) {
     const double n = double(maps.forwardRays());
     std::vector<ComponentRgb>& L = chunk.direct;
     const SurfacePhotonMap& surface = maps.surface();
+    tbb::combinable<double> merged;  // the luminance the merges add (RayCounts::mergedLight)
+    auto addMerged = [&](Rgb light) {
+        if (light.isFinite()) merged.local() += double(luminance(light));
+    };
     if (n > 0)
         tbb::parallel_for(tbb::blocked_range<size_t>(0, surface.photons().size()), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t j = r.begin(); j != r.end(); ++j) {
                 const BackwardPhoton& ph = surface.photons()[j];
                 const Rgb scale = ph.beta * ph.f * float(1.0 / (n * double(ph.kernel.area)));
-                for (LightComponent c : {LightComponent::Indirect, LightComponent::Caustics, LightComponent::Volume})
-                    L[ph.slot][c] += scale * surface.flux(j, c);
+                for (LightComponent c : {LightComponent::Indirect, LightComponent::Caustics, LightComponent::Volume}) {
+                    const Rgb light = scale * surface.flux(j, c);
+                    L[ph.slot][c] += light;
+                    addMerged(light);
+                }
             }
         });
     if (const VolumePhotonMap* volume = maps.volume(); volume && n > 0) {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, volume->photons().size()), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t j = r.begin(); j != r.end(); ++j) {
                 const VolumePhoton& ph = volume->photons()[j];
-                L[ph.slot][LightComponent::Volume] += ph.beta * volume->flux(j) * float(1.0 / (n * double(kPi) * double(ph.radius2)));
+                const Rgb light = ph.beta * volume->flux(j) * float(1.0 / (n * double(kPi) * double(ph.radius2)));
+                L[ph.slot][LightComponent::Volume] += light;
+                addMerged(light);
             }
         });
     }
@@ -244,6 +255,7 @@ void SynchronousGroup::formImage(OpenChunk& chunk, FilmAccumulator& film) {
         }
     });
     for (uint64_t r : rejected) counts_.rejectedSamples += r;
+    counts_.mergedLight += merged.combine(std::plus<double>());
     time_.imageForming += timer.seconds();
 }
 
