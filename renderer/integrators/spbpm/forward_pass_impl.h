@@ -28,10 +28,11 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
     const bool volume = effects.has(LightComponent::Volume);
     int scatterings = 0;
     ForwardRayMis mis;  // spbpm-mis only (weighMerges_)
+    const float lightPick = pick;  // a structured binding, which clang's lambdas cannot capture
     // At the vertex reached at `distance` with |cos| cosIn (nonSpecular: light sampling reaches it).
     auto arrive = [&](float distance, float cosIn, bool nonSpecular) {
         if (!weighMerges_) return;
-        if (scatterings == 0) mis.arriveFromLight(e->density, pick, double(distance) * distance, cosIn, nonSpecular);
+        if (scatterings == 0) mis.arriveFromLight(e->density, lightPick, double(distance) * distance, cosIn, nonSpecular);
         else mis.arrive(cosIn);
     };
     // What the path has met since the light: they decide the component of its
