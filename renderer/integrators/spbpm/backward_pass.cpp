@@ -40,6 +40,12 @@ BackwardPass::Traced BackwardPass::traceOn(const VolumePhoton& at, const Medium*
     return {L * below, L * (1 - below)};
 }
 
+/// The camera ray through a uniform point of pixel `pixel` (box filter).
+Ray BackwardPass::cameraRay(uint32_t pixel, Rng& rng) const {
+    const int width = scene_.film.width;
+    return scene_.camera.generateRay(float(pixel % width) + rng.uniform(), float(pixel / width) + rng.uniform());
+}
+
 /// The squared radius of a photon at `distance` from the camera along its path.
 float BackwardPass::radius2(double distance, float radius2Factor) const {
     float footprint = float(distance) * scene_.camera.pixelAngle() * float(spbpm_.initialRadiusPixels);
@@ -71,10 +77,9 @@ void BackwardPass::leaveVolumePhoton(Vec3 p, const Medium* medium, Vec3 wo, Rgb 
 
 ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Factor, ClipShare share, PathEnd& end,
                                      RayCounts& counts) const {
-    const int width = scene_.film.width;
     const Effects effects = trace_.effects;
     const bool direct = effects.has(LightComponent::Direct), volume = effects.has(LightComponent::Volume);
-    Ray ray = scene_.camera.generateRay(float(pixel % width) + rng.uniform(), float(pixel / width) + rng.uniform());
+    Ray ray = cameraRay(pixel, rng);
     const Medium* medium = scene_.cameraMedium;
     ComponentRgb L;
     Rgb beta(1);
@@ -168,8 +173,7 @@ ComponentRgb BackwardPass::tracePathOn(uint32_t pixel, Rng& rng, float radius2Fa
             if (light.isFinite()) counts.pathLight += double(luminance(light));
         }
     } photon(*this, radius2Factor, plannedForwardRays, end, counts);
-    const int width = scene_.film.width;
-    Ray ray = scene_.camera.generateRay(float(pixel % width) + rng.uniform(), float(pixel / width) + rng.uniform());
+    Ray ray = cameraRay(pixel, rng);
     end.kind = PathEnd::Kind::None;
     return pathRadiance(scene_, trace_, PathStart{ray, scene_.cameraMedium}, rng, counts, &photon);
 }
