@@ -41,6 +41,8 @@ add_library(spbpm_renderer STATIC
   integrators/spbpm/spbpm_integrator.cpp
   integrators/spbpm/spbpm_settings.cpp
   integrators/spbpm/phase_mix.cpp
+  integrators/spbpm/pilot.cpp
+  integrators/spbpm/technique_budget.cpp
   integrators/render_settings.cpp
   integrators/registry.cpp
   integrators/render_loop.cpp

@@ -22,6 +22,7 @@ add_executable(spbpm_tests
   test_media.cpp
   test_path_mis.cpp
   test_phase_mix.cpp
+  test_technique_budget.cpp
   test_density_grid.cpp
   test_parallel.cpp
   test_accuracy.cpp

@@ -144,10 +144,14 @@ struct Agreement {
 /// image and in every block, with `power`.
 inline Agreement checkIntegratorsAgree(const Scene& scene, int ptIterations, int photonIterations, int blockSize,
                                        double radiusScale = 1, Power power = {},
-                                       IntegratorType photonIntegrator = IntegratorType::Spbpm) {
+                                       IntegratorType photonIntegrator = IntegratorType::Spbpm,
+                                       TechniqueBudgetKind budget = TechniqueBudgetKind::Fixed) {
     RenderSettings pt = RenderSettings::ofScene(scene), photon = pt;
     pt.integrator = IntegratorType::PathTracer;
     photon.integrator = photonIntegrator;
+    // spbpm-mis's budget chooses for equal time; the counts of iterations above
+    // give the power for the default fixed mix (4 forward rays, every path going on).
+    photon.spbpm.techniqueBudget = budget;
     photon.spbpm.initialRadiusPixels *= radiusScale;
     Agreement r{renderBlocks(scene, pt, ptIterations, blockSize), renderBlocks(scene, photon, photonIterations, blockSize)};
     checkEstimatesAgree(r.pt, r.spbpm, "pt", std::string(kIntegratorNames.name(photonIntegrator)), power);

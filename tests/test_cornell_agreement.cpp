@@ -15,5 +15,6 @@ TEST_CASE("SPBPM and the path tracer agree on the Cornell box", "[agreement]") {
 
 TEST_CASE("spbpm-mis and the path tracer agree on the Cornell box", "[agreement][mis]") {
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 64);
-    test::checkIntegratorsAgree(*scene, 400, 200, 16, 64.0 / 256.0, {}, IntegratorType::SpbpmMis);
+    // With its budget: each iteration runs the forward rays and the continuation it chooses.
+    test::checkIntegratorsAgree(*scene, 400, 200, 16, 64.0 / 256.0, {}, IntegratorType::SpbpmMis, TechniqueBudgetKind::Auto);
 }

@@ -496,7 +496,7 @@ shapes:
     std::vector<uint32_t> pixels(32 * 32);
     std::iota(pixels.begin(), pixels.end(), 0u);
     RayCounts counts;
-    const auto result = pass.trace(pixels, 0, 1.0, {}, 0, counts);
+    const auto result = pass.trace(pixels, 0, 1.0, {}, {}, counts);
     REQUIRE(result.volumePhotons.size() > 900);
     const double perDistance = scene->camera.pixelAngle() * s.spbpm.initialRadiusPixels;
     int near = 0;

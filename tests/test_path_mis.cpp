@@ -239,6 +239,7 @@ TEST_CASE("path mis: each technique alone renders the same image as the estimato
         s.integrator = type;
         s.seed = type == IntegratorType::SpbpmMis ? 7 : 1;  // independent of the estimator it is compared with
         s.spbpm.initialRadiusPixels *= 64.0 / 256.0;  // the world radius of the full-size render
+        s.spbpm.techniqueBudget = TechniqueBudgetKind::Fixed;  // each technique as set below
         return s;
     };
     SECTION("no path goes on past its photon's direct light: SPBPM, every merge weighing 1") {

@@ -65,6 +65,7 @@ TEST_CASE("OUT.json: the techniques' light adds up to the light beyond the photo
         RenderSettings settings = RenderSettings::ofScene(*scene);
         settings.integrator = integrator;
         settings.iterations = 16;
+        settings.spbpm.techniqueBudget = TechniqueBudgetKind::Fixed;  // every path going on: both kinds of technique run
         FilmAccumulator film = makeFilm(*scene, settings);
         auto j = nlohmann::json::parse(statsToJson(renderProgressively(*scene, settings, film), "scene.yaml"));
         // The Cornell box has no caustics and no medium: what merges and the

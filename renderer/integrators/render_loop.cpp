@@ -53,7 +53,10 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
     const EffectAnalysis analysis = analyzeEffects(scene);
     RenderSettings effective = settings;
     effective.effects = analysis.active(settings.effects);
+    // Making the integrator runs its pilots: their time is the render's.
+    Timer setup;
     auto integrator = makeIntegrator(scene, effective, threads);
+    const double setupSeconds = setup.seconds();
     const ProgressCallback& progress = hooks.progress;
     const FloatImage* reference = hooks.reference;
 
@@ -65,7 +68,7 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
     stats.effects = {settings.effects, effective.effects, analysis.reason};
     stats.stopReason.clear();
     stats.iterations = film.iterations();
-    const double secondsBefore = stats.seconds;
+    const double secondsBefore = stats.seconds + setupSeconds;
     Timer clock;
     double secondsPerIteration = 0, lastReport = secondsBefore, lastErrorCheck = secondsBefore,
            lastHistory = secondsBefore;
@@ -120,6 +123,10 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
         if (!stats.stopReason.empty()) break;
     }
     stats.history.push_back(historyPoint(stats, currentError(), film, reference));
+    stats.budget.clear();
+    for (int64_t i : {int64_t(0), film.iterations() - 1})
+        if (auto choice = integrator->techniqueChoice(film.slice().global(i)); choice && film.iterations() > 0)
+            stats.budget.push_back(*choice);
     return stats;
 }
 

@@ -131,6 +131,13 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
                         {"waiting", s.time.waiting}}},
         {"history", history},
     };
+    if (s.budget.size() == 2) {  // spbpm-mis: what the technique budget ran first and last
+        auto mix = [](const TechniqueChoice& t) {
+            return nlohmann::json{{"forward_rays_per_pixel", t.forwardRaysPerPixel}, {"path_continuation", t.continuation}};
+        };
+        j["techniques"]["first_iteration"] = mix(s.budget[0]);
+        j["techniques"]["last_iteration"] = mix(s.budget[1]);
+    }
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 

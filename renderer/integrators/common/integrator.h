@@ -4,6 +4,7 @@
 // SPBPM are the two kinds (integrators/registry.h makes them).
 #pragma once
 #include <memory>
+#include <optional>
 #include "core/random.h"
 #include "film/film_accumulator.h"
 #include "integrators/common/render_stats.h"
@@ -20,6 +21,8 @@ public:
     /// The iterations that keep every thread busy: phases are made of whole rounds.
     virtual int iterationsPerRound() const { return 1; }
     virtual ParallelLayout layout() const = 0;
+    /// spbpm-mis: the forward rays and the continuation of iteration `index`.
+    virtual std::optional<TechniqueChoice> techniqueChoice(int64_t /*index*/) const { return std::nullopt; }
 };
 
 /// A seed per (render seed, iteration, stream): iterations and pixels draw from

@@ -91,6 +91,11 @@ struct EffectsRecord {
     std::array<std::string, kLightComponents> reasons;
 };
 
+/// spbpm-mis: what an iteration ran (integrators/spbpm/technique_budget.h).
+struct TechniqueChoice {
+    double forwardRaysPerPixel = 0, continuation = 0;
+};
+
 struct RenderStats {
     std::string integrator, method, stopReason;
     EffectsRecord effects;
@@ -102,6 +107,7 @@ struct RenderStats {
     RayCounts counts;
     TimeSplit time;
     std::vector<HistoryPoint> history;
+    std::vector<TechniqueChoice> budget;  // spbpm-mis: its first and last iterations'
 };
 
 }  // namespace spbpm

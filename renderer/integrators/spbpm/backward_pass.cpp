@@ -135,8 +135,8 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
 /// spbpm-mis: the backward path is the path tracer's, and leaves its photon at
 /// its first non-specular vertex, with the merge density A N that the weights of
 /// both halves take (path_mis.h).
-ComponentRgb BackwardPass::tracePathOn(uint32_t pixel, Rng& rng, float radius2Factor, double plannedForwardRays,
-                                       PathEnd& end, RayCounts& counts) const {
+ComponentRgb BackwardPass::tracePathOn(uint32_t pixel, Rng& rng, float radius2Factor, MergePlan plan, PathEnd& end,
+                                       RayCounts& counts) const {
     struct Photon final : PhotonAtFirstVertex {
         const BackwardPass& pass;
         float radius2Factor;
@@ -146,8 +146,8 @@ ComponentRgb BackwardPass::tracePathOn(uint32_t pixel, Rng& rng, float radius2Fa
         // The techniques that go on past the photon have its density times the
         // continuation: its merges' A N is divided by it (path_mis.h).
         const double continuation;
-        Photon(const BackwardPass& p, float f, double n, PathEnd& e, RayCounts& c)
-            : pass(p), radius2Factor(f), forwardRays(n), end(e), counts(c), continuation(p.spbpm_.pathContinuation) {}
+        Photon(const BackwardPass& p, float f, MergePlan plan, PathEnd& e, RayCounts& c)
+            : pass(p), radius2Factor(f), forwardRays(plan.forwardRays), end(e), counts(c), continuation(plan.continuation) {}
         Left leave(const ScatteringVertex& v, Vec3 wo, Rgb beta, int segments, double pathLength) override {
             const Effects effects = pass.trace_.effects;
             if (forwardRays == 0) return {};  // no merge planned: no photon, the path tracer's weights
@@ -172,14 +172,14 @@ ComponentRgb BackwardPass::tracePathOn(uint32_t pixel, Rng& rng, float radius2Fa
         void wentOn(Rgb light) override {
             if (light.isFinite()) counts.pathLight += double(luminance(light));
         }
-    } photon(*this, radius2Factor, plannedForwardRays, end, counts);
+    } photon(*this, radius2Factor, plan, end, counts);
     Ray ray = cameraRay(pixel, rng);
     end.kind = PathEnd::Kind::None;
     return pathRadiance(scene_, trace_, PathStart{ray, scene_.cameraMedium}, rng, counts, &photon);
 }
 
 BackwardPass::Result BackwardPass::trace(std::span<const uint32_t> pixels, int64_t index, double radius2Factor,
-                                         ClipShare share, double plannedForwardRays, RayCounts& counts) const {
+                                         ClipShare share, MergePlan plan, RayCounts& counts) const {
     Result result;
     const size_t n = pixels.size();
     result.direct.resize(n);
@@ -198,7 +198,7 @@ BackwardPass::Result BackwardPass::trace(std::span<const uint32_t> pixels, int64
         for (size_t i = r.begin(); i != r.end(); ++i) {
             Rng rng = rngFor(trace_.seed, index, pixels[i]);
             ComponentRgb L = spbpm_.continuePaths
-                                 ? tracePathOn(pixels[i], rng, float(radius2Factor), plannedForwardRays, end, c)
+                                 ? tracePathOn(pixels[i], rng, float(radius2Factor), plan, end, c)
                                  : tracePath(pixels[i], rng, float(radius2Factor), share, end, c);
             if (share.pilot) result.traced[i] = end.traced;
             if (!L.total().isFinite()) {

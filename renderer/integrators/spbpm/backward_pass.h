@@ -48,12 +48,19 @@ public:
         bool pilot = false;
     };
 
+    /// spbpm-mis: what an iteration plans for its merges (path_mis.h): the forward
+    /// rays N in their weights (0: no photon, the path tracer's walk and weights)
+    /// and the probability that a path goes on beyond the vertex after its photon.
+    struct MergePlan {
+        double forwardRays = 0;
+        double continuation = 1;
+    };
+
     /// Traces one backward path for each of `pixels` (indices into the film) in
     /// iteration `index`, with radius-squared factor radius2Factor (r_i^2 / r_1^2).
-    /// spbpm-mis: the paths go on past their photons, whose merges the iteration
-    /// plans plannedForwardRays forward rays for (path_mis.h).
-    Result trace(std::span<const uint32_t> pixels, int64_t index, double radius2Factor, ClipShare share,
-                 double plannedForwardRays, RayCounts& counts) const;
+    /// spbpm-mis: the paths go on past their photons as `plan` says.
+    Result trace(std::span<const uint32_t> pixels, int64_t index, double radius2Factor, ClipShare share, MergePlan plan,
+                 RayCounts& counts) const;
 
 private:
     /// Where a backward path ended: at a surface photon, a volume photon, or neither.
@@ -70,7 +77,7 @@ private:
                            RayCounts& counts) const;
     /// spbpm-mis's backward path: the path tracer's, leaving the photon on its way;
     /// returns all the light it gathered.
-    ComponentRgb tracePathOn(uint32_t pixel, Rng& rng, float radius2Factor, double plannedForwardRays, PathEnd& end,
+    ComponentRgb tracePathOn(uint32_t pixel, Rng& rng, float radius2Factor, MergePlan plan, PathEnd& end,
                              RayCounts& counts) const;
     Ray cameraRay(uint32_t pixel, Rng& rng) const;
     float radius2(double distance, float radius2Factor) const;

@@ -45,6 +45,12 @@ public:
     void process(const ForwardBatch& batch, int maxDepth, RayCounts& counts, DepositTime& time);
 
     uint64_t forwardRays() const { return forwardRays_.load(std::memory_order_relaxed); }
+    /// Step 4's merges, once the maps are closed: adds to L[slot] each photon's
+    ///   surface: beta f / (N A) * sum Phi  (A the kernel's area, pi r^2 away from edges),
+    ///   volume:  beta / (N pi r^2) * sum Phi f_p,
+    /// to the component of the light it holds; returns the luminance added (its
+    /// finite part: RayCounts::mergedLight).
+    double addMergedLight(std::span<ComponentRgb> L) const;
     const SurfacePhotonMap& surface() const { return surface_; }
     const VolumePhotonMap* volume() const { return volume_.get(); }
 

@@ -1,6 +1,4 @@
 #include "integrators/spbpm/phase_mix.h"
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,6 +6,7 @@
 #include "integrators/spbpm/backward_pass.h"
 #include "integrators/spbpm/forward_pass.h"
 #include "integrators/spbpm/map_set.h"
+#include "integrators/spbpm/pilot.h"
 #include "integrators/spbpm/radius_schedule.h"
 
 namespace spbpm {
@@ -15,27 +14,6 @@ namespace {
 
 constexpr int kPilotIterations = 4;
 constexpr size_t kPilotPixels = 16384;
-constexpr int64_t kPilotIndex = int64_t(1) << 50;  // iterations of its own, beyond any render's
-constexpr uint64_t kPilotRayBlock = 1024;
-
-/// Every pixel of a small film, else kPilotPixels spread evenly over it.
-std::vector<uint32_t> pilotPixels(const Film& film) {
-    const size_t count = size_t(film.pixelCount()), taken = std::min(count, kPilotPixels);
-    std::vector<uint32_t> pixels(taken);
-    for (size_t i = 0; i < taken; ++i) pixels[i] = uint32_t(i * count / taken);
-    return pixels;
-}
-
-/// Forward rays [0, rays) of pilot iteration `index` processed against maps.
-void traceForwardRays(const ForwardPass& forward, MapSet& maps, int64_t index, uint64_t rays, int maxDepth) {
-    tbb::parallel_for(tbb::blocked_range<uint64_t>(0, rays, kPilotRayBlock), [&](const tbb::blocked_range<uint64_t>& r) {
-        ForwardBatch batch;
-        RayCounts counts;
-        DepositTime time;
-        forward.traceBatch(index, 0, r.begin(), r.end(), batch, counts);
-        maps.process(batch, maxDepth, counts, time);
-    });
-}
 
 }  // namespace
 
@@ -100,7 +78,7 @@ MergeShares PhaseMix::shares(int64_t index) const {
 PhaseMixMoments measurePhaseMix(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm) {
     const BackwardPass backward(scene, trace, spbpm);
     const ForwardPass forward(scene, trace, false);
-    const std::vector<uint32_t> pixels = pilotPixels(scene.film);
+    const std::vector<uint32_t> pixels = pilotPixels(scene.film, kPilotPixels);
     const size_t n = pixels.size();
     const uint64_t rays = uint64_t(std::ceil(spbpm.forwardRaysPerPixel * double(n)));
     // A merge's variance goes as 1 / N: the render's N is that of the whole film.
@@ -109,7 +87,7 @@ PhaseMixMoments measurePhaseMix(const Scene& scene, const TraceSettings& trace, 
     RayCounts counts;
     for (int k = 0; k < kPilotIterations; ++k) {
         const int64_t index = kPilotIndex + k;
-        BackwardPass::Result result = backward.trace(pixels, index, 1.0, {{0, 0}, true}, 0, counts);
+        BackwardPass::Result result = backward.trace(pixels, index, 1.0, {{0, 0}, true}, {}, counts);
         // Each photon twice, merging the part below the clip (slot i) and above it (slot n + i).
         std::vector<VolumePhoton> parts;
         parts.reserve(2 * result.volumePhotons.size());
@@ -124,7 +102,7 @@ PhaseMixMoments measurePhaseMix(const Scene& scene, const TraceSettings& trace, 
         const std::vector<BackwardPass::Traced> traced = std::move(result.traced);
         MapSet maps(scene);
         maps.build(result);
-        traceForwardRays(forward, maps, index, rays, trace.maxDepth);
+        traceForwardRays(forward, maps, index, rays, trace.maxDepth, counts);
         const VolumePhotonMap* volume = maps.volume();
         if (!volume || maps.forwardRays() == 0) continue;
         const double N = double(maps.forwardRays());

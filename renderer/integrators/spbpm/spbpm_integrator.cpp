@@ -35,14 +35,16 @@ SpbpmSettings withContinuePaths(SpbpmSettings s, bool continuePaths) {
 SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, int threads,
                                  bool continuePaths)
     : scene_(scene), trace_(trace), spbpm_(withContinuePaths(spbpm, continuePaths)),
-      phaseMix_(PhaseMix::ofRender(scene, trace, spbpm_)), method_(spbpm.method),
+      phaseMix_(PhaseMix::ofRender(scene, trace, spbpm_)), budget_(TechniqueBudget::ofRender(scene, trace, spbpm_)),
+      method_(spbpm.method),
       threads_(threads),
       layout_(arrangeThreads(method_, threads, spbpm.groups, spbpm.photonBudget, uint64_t(scene.film.pixelCount()))) {
     const int K = layout_.groups;
     const bool sharing = method_ == ParallelMethod::SemiSync && K > 1;  // one group alone has nobody to share with
     const int mapSets = sharing && spbpm.mapSharing == MapSharingOrder::Overlapped ? 2 : 1;
     for (int g = 0; g < K; ++g)
-        groups_.push_back(std::make_unique<SynchronousGroup>(scene, trace, spbpm_, phaseMix_, g, threadsOfGroup(g, threads, K), mapSets));
+        groups_.push_back(std::make_unique<SynchronousGroup>(scene, trace, spbpm_, phaseMix_, budget_, g, threadsOfGroup(g, threads, K),
+                                                           mapSets));
     switch (method_) {
         case ParallelMethod::Sync: groups_[0]->assign(everyPixel(scene.film), layout_.photonBudget); break;
         case ParallelMethod::Async:
@@ -60,6 +62,12 @@ SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const TraceSettings& trace,
             for (auto& group : groups_) group->share(*sharing_, mapSets_);
             break;
     }
+}
+
+std::optional<TechniqueChoice> SpbpmIntegrator::techniqueChoice(int64_t index) const {
+    if (!spbpm_.continuePaths) return std::nullopt;
+    const TechniqueMix mix = budget_.mix(index);
+    return TechniqueChoice{mix.forwardRaysPerPixel, mix.continuation};
 }
 
 /// New masks for every group at every synchronization, each with the share of

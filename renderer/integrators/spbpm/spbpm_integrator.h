@@ -11,6 +11,7 @@
 #include "integrators/spbpm/phase_mix.h"
 #include "integrators/spbpm/spbpm_settings.h"
 #include "integrators/spbpm/synchronous_group.h"
+#include "integrators/spbpm/technique_budget.h"
 #include "parallel/map_sharing.h"
 #include "parallel/parallel_method.h"
 
@@ -27,6 +28,7 @@ public:
     void render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
     int iterationsPerRound() const override { return method_ == ParallelMethod::Async ? layout_.groups : 1; }
     ParallelLayout layout() const override { return layout_; }
+    std::optional<TechniqueChoice> techniqueChoice(int64_t index) const override;
 
 private:
     void assignMasks(int64_t phase);
@@ -39,6 +41,7 @@ private:
     const TraceSettings& trace_;
     const SpbpmSettings spbpm_;  // the render's, continuePaths set
     const PhaseMix phaseMix_;  // before the groups, which read it
+    const TechniqueBudget budget_;  // likewise
     const ParallelMethod method_;
     const int threads_;
     ParallelLayout layout_;

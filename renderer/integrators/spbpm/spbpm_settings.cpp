@@ -21,6 +21,9 @@ void SpbpmSettings::read(const SceneNode& node) {
     if (auto share = node.optionalChild("phase_clip_merge"); share && share->asString() == "auto") phaseClipMerge.reset();
     else if (share) phaseClipMerge = node.getNumberIn("phase_clip_merge", 1, 0, 1);
     pathContinuation = node.getNumberIn("path_continuation", pathContinuation, 0, 1);
+    // Whoever writes n or q gets them, unless they ask for auto too.
+    if (node.has("forward_rays_per_pixel") || node.has("path_continuation")) techniqueBudget = TechniqueBudgetKind::Fixed;
+    techniqueBudget = node.getEnum("technique_budget", techniqueBudget, kTechniqueBudgetNames);
 }
 
 float SpbpmSettings::phaseMax() const {
@@ -39,9 +42,9 @@ std::string SpbpmSettings::estimatorText() const {
     char buf[512];
     std::snprintf(buf, sizeof buf,
                   "forward_rays_per_pixel %.17g alpha %.17g initial_radius %.17g kernel_edges %d phase_clip %.17g "
-                  "phase_clip_merge %.17g path_continuation %.17g",
+                  "phase_clip_merge %.17g path_continuation %.17g technique_budget %s",
                   forwardRaysPerPixel, alpha, initialRadiusPixels, int(kernelEdges), phaseClip, phaseClipMerge.value_or(-1),
-                  pathContinuation);
+                  pathContinuation, std::string(kTechniqueBudgetNames.name(techniqueBudget)).c_str());
     return buf;
 }
 

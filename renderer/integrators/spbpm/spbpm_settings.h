@@ -17,6 +17,12 @@
 // | phase_clip             | 4          | 0, or [0.1, 1e6]            | volume photons' phase clip, in units of 1/(4 pi); 0: no clip    |
 // | phase_clip_merge       | auto       | auto, or [0, 1]             | auto: the pilot's shares; else the share merged above the clip |
 // | path_continuation      | 1          | [0, 1]                      | spbpm-mis: how often a backward path goes on past its photon    |
+// | technique_budget       | auto (*)   | auto, fixed                 | spbpm-mis: auto chooses both of the above per iteration         |
+//
+// (*) fixed where the scene gives forward_rays_per_pixel or path_continuation:
+// whoever writes a number gets it. auto (technique_budget.h) measures the scene
+// in a pilot and gives each iteration the forward rays and the continuation of
+// least variance times cost; spbpm itself always traces the numbers above.
 //
 // Under spbpm-mis the phase clip is not used: the MIS weights share every
 // direction of p between the merge and the path going on.
@@ -38,6 +44,10 @@ namespace spbpm {
 
 class SceneNode;
 
+enum class TechniqueBudgetKind { Auto, Fixed };
+inline constexpr EnumNames<TechniqueBudgetKind, 2> kTechniqueBudgetNames{
+    {{{TechniqueBudgetKind::Auto, "auto"}, {TechniqueBudgetKind::Fixed, "fixed"}}}};
+
 struct SpbpmSettings {
     ParallelMethod method = ParallelMethod::SemiSync;
     int groups = 0;                    // semisync's synchronous groups; 0 = one per thread
@@ -56,6 +66,8 @@ struct SpbpmSettings {
     /// spbpm-mis: the probability that a backward path goes on beyond the vertex
     /// after its photon (0: SPBPM's estimator, merges only past the direct light).
     double pathContinuation = 1;
+    /// spbpm-mis: whether each iteration's n and q are chosen (technique_budget.h).
+    TechniqueBudgetKind techniqueBudget = TechniqueBudgetKind::Auto;
 
     /// q, the most phase a volume photon merges (infinite without a clip).
     float phaseMax() const;

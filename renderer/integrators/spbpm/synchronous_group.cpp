@@ -18,8 +18,9 @@ constexpr uint64_t kCloseBlock = 256;     // forward rays per thread between two
 }  // namespace
 
 SynchronousGroup::SynchronousGroup(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm,
-                                   const PhaseMix& phaseMix, int id, int threads, int mapSets)
-    : trace_(trace), spbpm_(spbpm), phaseMix_(phaseMix), id_(id), threads_(threads), arena_(threads, 1), backward_(scene, trace, spbpm),
+                                   const PhaseMix& phaseMix, const TechniqueBudget& budget, int id, int threads,
+                                   int mapSets)
+    : trace_(trace), spbpm_(spbpm), phaseMix_(phaseMix), budget_(budget), id_(id), threads_(threads), arena_(threads, 1), backward_(scene, trace, spbpm),
       forward_(scene, trace, spbpm.continuePaths), filmPixels_(scene.film.pixelCount()) {
     for (int m = 0; m < mapSets; ++m) mapSets_.push_back(std::make_unique<MapSet>(scene));
 }
@@ -33,10 +34,6 @@ void SynchronousGroup::share(MapSharing& sharing, std::span<MapSet* const> allMa
 void SynchronousGroup::assign(std::vector<uint32_t> pixels, uint64_t photonBudget) {
     pixels_ = std::move(pixels);
     chunks_ = std::max<size_t>(1, (pixels_.size() + photonBudget - 1) / std::max<uint64_t>(photonBudget, 1));
-    // Every method plans the rays of a film's worth of pixels for each map set of
-    // a chunk (semisync's groups share theirs): the merges' weights use this
-    // fixed number, never the count that sharing happens to bring.
-    plannedForwardRays_ = spbpm_.forwardRaysPerPixel * double(filmPixels_) / double(chunks_);
 }
 
 void SynchronousGroup::iterate(int64_t index, FilmAccumulator& film) {
@@ -56,9 +53,14 @@ void SynchronousGroup::iterateChunk(int64_t index, std::span<const uint32_t> pix
                                     FilmAccumulator& film) {
     Timer timer;
 
-    // 1. Backward paths: direct light, and the backward photons.
+    // 1. Backward paths: direct light, and the backward photons. Every method
+    // plans the rays of a film's worth of pixels for each map set of a chunk
+    // (semisync's groups share theirs): spbpm-mis's weights use this number,
+    // fixed by the iteration, never the count that sharing happens to bring.
+    const TechniqueMix mix = budget_.mix(index);
+    const double plannedForwardRays = mix.forwardRaysPerPixel * double(filmPixels_) / double(chunks_);
     BackwardPass::Result backward = backward_.trace(pixels, index, radiusSquaredFactor(index + 1, spbpm_.alpha),
-                                                    {phaseMix_.shares(index)}, plannedForwardRays_, counts_);
+                                                    {phaseMix_.shares(index)}, {plannedForwardRays, mix.continuation}, counts_);
     time_.backward += timer.seconds();
     timer.reset();
 
@@ -75,7 +77,7 @@ void SynchronousGroup::iterateChunk(int64_t index, std::span<const uint32_t> pix
     if (sharing_) sharing_->open(slot(set));
     // (None when no effect asked for is carried by forward rays.)
     const auto quota = trace_.effects.needsForwardRays()
-                           ? uint64_t(std::ceil(spbpm_.forwardRaysPerPixel * double(pixels.size())))
+                           ? uint64_t(std::ceil(mix.forwardRaysPerPixel * double(pixels.size())))
                            : 0;
     traceQuota(index, nextForwardRay, quota, set);
     nextForwardRay += quota;
@@ -208,42 +210,11 @@ void SynchronousGroup::forwardStep(Step&& step) {
     time_.volumeDeposits += wall * volume;
 }
 
-/// L = Le_seen + Ld + Lphot for each traced pixel, L holding Le_seen + Ld:
-/// a surface photon adds beta f / (N A) * sum Phi, with A the kernel's area on the
-/// surface (pi r^2 away from edges), a volume photon beta / (N pi r^2) * sum Phi f_p;
-/// each to the component of the light it holds.
+/// L = Le_seen + Ld + Lphot for each traced pixel, L holding Le_seen + Ld.
 void SynchronousGroup::formImage(OpenChunk& chunk, FilmAccumulator& film) {
     Timer timer;
-    const MapSet& maps = *mapSets_[size_t(chunk.set)];
-    const double n = double(maps.forwardRays());
     std::vector<ComponentRgb>& L = chunk.direct;
-    const SurfacePhotonMap& surface = maps.surface();
-    tbb::combinable<double> merged;  // the luminance the merges add (RayCounts::mergedLight)
-    auto addMerged = [&](Rgb light) {
-        if (light.isFinite()) merged.local() += double(luminance(light));
-    };
-    if (n > 0)
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, surface.photons().size()), [&](const tbb::blocked_range<size_t>& r) {
-            for (size_t j = r.begin(); j != r.end(); ++j) {
-                const BackwardPhoton& ph = surface.photons()[j];
-                const Rgb scale = ph.beta * ph.f * float(1.0 / (n * double(ph.kernel.area)));
-                for (LightComponent c : {LightComponent::Indirect, LightComponent::Caustics, LightComponent::Volume}) {
-                    const Rgb light = scale * surface.flux(j, c);
-                    L[ph.slot][c] += light;
-                    addMerged(light);
-                }
-            }
-        });
-    if (const VolumePhotonMap* volume = maps.volume(); volume && n > 0) {
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, volume->photons().size()), [&](const tbb::blocked_range<size_t>& r) {
-            for (size_t j = r.begin(); j != r.end(); ++j) {
-                const VolumePhoton& ph = volume->photons()[j];
-                const Rgb light = ph.beta * volume->flux(j) * float(1.0 / (n * double(kPi) * double(ph.radius2)));
-                L[ph.slot][LightComponent::Volume] += light;
-                addMerged(light);
-            }
-        });
-    }
+    counts_.mergedLight += mapSets_[size_t(chunk.set)]->addMergedLight(L);
     tbb::enumerable_thread_specific<uint64_t> rejected(0);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunk.pixels.size()), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {
@@ -255,7 +226,6 @@ void SynchronousGroup::formImage(OpenChunk& chunk, FilmAccumulator& film) {
         }
     });
     for (uint64_t r : rejected) counts_.rejectedSamples += r;
-    counts_.mergedLight += merged.combine(std::plus<double>());
     time_.imageForming += timer.seconds();
 }
 

@@ -34,6 +34,7 @@
 #include "integrators/spbpm/forward_pass.h"
 #include "integrators/spbpm/map_set.h"
 #include "integrators/spbpm/phase_mix.h"
+#include "integrators/spbpm/technique_budget.h"
 #include "parallel/map_sharing.h"
 
 namespace spbpm {
@@ -42,7 +43,7 @@ class SynchronousGroup {
 public:
     /// mapSets: how many map sets the group has: 1, or 2 for overlapped sharing.
     SynchronousGroup(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm, const PhaseMix& phaseMix,
-                     int id, int threads, int mapSets);
+                     const TechniqueBudget& budget, int id, int threads, int mapSets);
 
     MapSet& mapSet(int set) { return *mapSets_[size_t(set)]; }
     /// Makes the group share maps through `sharing` (overlapped with two map    /// maps): it opens and closes its own, and processes its forward rays against
@@ -99,6 +100,7 @@ private:
     const TraceSettings& trace_;
     const SpbpmSettings& spbpm_;
     const PhaseMix& phaseMix_;
+    const TechniqueBudget& budget_;
     const int id_, threads_;
     tbb::task_arena arena_;
     BackwardPass backward_;
@@ -114,7 +116,6 @@ private:
     std::vector<uint32_t> pixels_;
     size_t chunks_ = 1;
     const int64_t filmPixels_;
-    double plannedForwardRays_ = 0;  // N in the weights of spbpm-mis's merges
     RayCounts counts_;
     TimeSplit time_;
 };
