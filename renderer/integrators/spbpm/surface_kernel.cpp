@@ -111,14 +111,16 @@ SurfaceKernel surfaceKernel(const Geometry& geometry, const Shape& shape, Vec3 p
     if (!clipToEdges || !(r > 0)) return kernel;
     const Frame frame(n);
     geometry.primitivesNear(p, r, nearby);
+    // The nearby triangles in the photon's frame, each once (scratch kept per thread).
+    thread_local std::vector<LocalTriangle> triangles;
+    triangles.clear();
+    for (const NearbyPrimitive& near : nearby)
+        if (const auto* mesh = std::get_if<TriangleMesh>(&near.shape->geometry))
+            triangles.push_back(localTriangle(frame, p, *mesh, near.primitive));
     // First the walls: steep triangles crossing the wall height within r.
-    for (const NearbyPrimitive& near : nearby) {
-        const auto* mesh = std::get_if<TriangleMesh>(&near.shape->geometry);
-        if (!mesh) continue;
-        LocalTriangle tri = localTriangle(frame, p, *mesh, near.primitive);
-        if (std::abs(tri.u.z) >= kSameSurfaceCos) continue;
-        if (auto e = wallTrace(tri, kWallHeight * r, r)) addEdge(kernel, *e, r);
-    }
+    for (const LocalTriangle& tri : triangles)
+        if (std::abs(tri.u.z) < kSameSurfaceCos)
+            if (auto e = wallTrace(tri, kWallHeight * r, r)) addEdge(kernel, *e, r);
     // Then the photon's own surface within the walls.
     double area = 0;
     if (const auto* sphere = std::get_if<Sphere>(&shape.geometry)) {
@@ -128,12 +130,8 @@ SurfaceKernel surfaceKernel(const Geometry& geometry, const Shape& shape, Vec3 p
         const float rho2 = std::min(radius2, 2 * sphere->radius * kSlabHalfThickness * r);
         area += cutDiskArea(kernel, std::sqrt(rho2));
     }
-    for (const NearbyPrimitive& near : nearby) {
-        const auto* mesh = std::get_if<TriangleMesh>(&near.shape->geometry);
-        if (!mesh) continue;
-        LocalTriangle tri = localTriangle(frame, p, *mesh, near.primitive);
+    for (const LocalTriangle& tri : triangles)
         if (std::abs(tri.u.z) >= kSameSurfaceCos) area += ownTriangleArea(tri, kernel, r);
-    }
     // Edges back to world space, for the deposits' test.
     for (uint32_t k = 0; k < kernel.edgeCount; ++k) kernel.edges[k].m = frame.toWorld(kernel.edges[k].m);
     // The photon's own triangle always holds some of the disk; the floor only
