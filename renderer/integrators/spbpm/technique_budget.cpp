@@ -13,7 +13,7 @@ namespace {
 /// (the time split of spbpm-mis on the Cornell box and the smoke): a surface
 /// kernel's walls and area (surface_kernel.h), a photon's map entry, a deposit,
 /// a beam query. A forward segment costs about what a backward ray does.
-constexpr double kCostKernel = 3.5, kCostMapEntry = 0.7, kCostDeposit = 0.5, kCostBeamQuery = 0.5;
+constexpr double kCostKernel = 2.5, kCostMapEntry = 1.0, kCostDeposit = 0.5, kCostBeamQuery = 0.35;
 
 constexpr size_t kPilotPixels = 16384;
 constexpr int kPilotIterations = 2;  // per configuration: x and x'
