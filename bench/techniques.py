@@ -19,8 +19,12 @@ bench/references/make_reference.py. For each it prints
             that merges brought (OUT.json techniques.merged_share), and the forward
             rays and continuation its budget chose for its first and last iterations
 
-and writes OUT/techniques.csv. Compare figures within one run only: machines
-differ (Mitsuba runs 3x slower on some). Examples:
+and writes OUT/techniques.csv. A render already in OUT for the same scene,
+estimator and time is read back, not rendered again (--fresh renders all), so
+that a stopped bench goes on where it was. A scene that Mitsuba cannot load
+(a VDB grid needs python3-openvdb for /usr/bin/python3) gets no Mitsuba row, and
+the bench goes on. Compare figures within one run only: machines differ
+(Mitsuba runs 3x slower on some). Examples:
 
     python3 bench/techniques.py                          # 60 s surfaces, 120 s media
     python3 bench/techniques.py --scenes cornell-box --surface-seconds 600
@@ -70,7 +74,8 @@ def render_spbpm(args, scene, estimator, seconds, noise):
     image = os.path.join(args.out, f"{scene}_{estimator}_{seconds:g}s.exr")
     cmd = [args.spbpm, "render", scene_file, "-o", image, "-q", "--integrator", estimator, "--time-limit", str(seconds),
            "--threads", str(args.threads), "--reference", reference]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    if args.fresh or not os.path.exists(os.path.splitext(image)[0] + ".json"):
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     with open(os.path.splitext(image)[0] + ".json") as f:
         record = json.load(f)
     error = without_reference_noise(compare(args.spbpm, image, reference), noise)
@@ -104,6 +109,22 @@ def mitsuba_available():
 
 
 def render_mitsuba(args, scene, seconds, noise):
+    """Mitsuba's row, rendered once and kept in OUT (None if it cannot render the scene)."""
+    kept = os.path.join(args.out, f"{scene}_mitsuba_{seconds:g}s.json")
+    if not args.fresh and os.path.exists(kept):
+        with open(kept) as f:
+            return json.load(f)
+    try:
+        row = render_mitsuba_now(args, scene, seconds, noise)
+    except Exception as e:  # noqa: BLE001 (the scene's conversion or loading: reported, the bench goes on)
+        print(f"techniques.py: Mitsuba cannot render {scene}: {e}", file=sys.stderr)
+        return None
+    with open(kept, "w") as f:
+        json.dump(row, f)
+    return row
+
+
+def render_mitsuba_now(args, scene, seconds, noise):
     """Mitsuba's path tracer for `seconds` of render calls, in about 16 passes
     whose running mean is measured after each; returns its row."""
     import drjit as dr
@@ -130,7 +151,8 @@ def render_mitsuba(args, scene, seconds, noise):
     rate = 4 / max(time.time() - t0, 1e-6)
     spp_pass = max(1, int(rate * seconds / 16))
     total, spent, spp, history, seed = None, 0.0, 0, [], 0
-    while spent < seconds:
+    # Passes until the next would end past `seconds`, nearer to it than to the last.
+    while spent + 0.5 * spent / max(len(history), 1) < seconds:
         t0 = time.time()
         img = np.array(mi.render(mscene, seed=seed, spp=spp_pass), dtype=np.float64)[..., :3]
         spent += time.time() - t0
@@ -168,6 +190,7 @@ def main():
     p.add_argument("--scenes", default=",".join(SCENES), help="comma-separated, of " + ", ".join(SCENES))
     p.add_argument("--estimators", default=",".join(ESTIMATORS + ["mitsuba"]))
     p.add_argument("--no-mitsuba", action="store_true")
+    p.add_argument("--fresh", action="store_true", help="render everything again, even what OUT holds")
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
     estimators = args.estimators.split(",")
@@ -181,8 +204,10 @@ def main():
             noise = json.load(f)["estimated_error"]
         for estimator in estimators:
             if estimator == "mitsuba":
-                if mitsuba:
-                    rows.append(render_mitsuba(args, scene, seconds, noise))
+                row = render_mitsuba(args, scene, seconds, noise) if mitsuba else None
+                if not row:
+                    continue
+                rows.append(row)
             elif estimator in ESTIMATORS:
                 rows.append(render_spbpm(args, scene, estimator, seconds, noise))
             else:

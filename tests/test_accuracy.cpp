@@ -169,13 +169,15 @@ render: {max_depth: 1000, method: sync}
     checkEstimateTracksTruth(*scene, RenderSettings::ofScene(*scene), exact(size, 2.0f), 192, 16);
 }
 
-TEST_CASE("accuracy: the estimate follows the true error on the Cornell box, for SPBPM and the path tracer",
+TEST_CASE("accuracy: the estimate follows the true error on the Cornell box, for SPBPM, spbpm-mis and the path tracer",
           "[accuracy]") {
     // 128 x 128 for SPBPM: a smaller film has too few pixels for a steady
     // estimate of its bias.
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 128);
     const Reference ref = reference("cornell-box", 128);
     RenderSettings s = RenderSettings::ofScene(*scene);
+    checkEstimateTracksTruth(*scene, s, ref, 320, 16);
+    s.integrator = IntegratorType::SpbpmMis;  // with its budget
     checkEstimateTracksTruth(*scene, s, ref, 320, 16);
 
     auto small = test::loadProjectScene("scenes/cornell-box/scene.yaml", 64);
@@ -189,7 +191,11 @@ TEST_CASE("accuracy: the estimate follows the true error in the fog box and the 
     for (const char* name : {"fog-box", "smoke"}) {
         INFO(name);
         auto scene = test::loadProjectScene(std::string("scenes/") + name + "/scene.yaml", size);
-        checkEstimateTracksTruth(*scene, RenderSettings::ofScene(*scene), reference(name, size), 160, 16);
+        for (IntegratorType integrator : {IntegratorType::Spbpm, IntegratorType::SpbpmMis}) {
+            RenderSettings s = RenderSettings::ofScene(*scene);
+            s.integrator = integrator;
+            checkEstimateTracksTruth(*scene, s, reference(name, size), 160, 16);
+        }
     }
 }
 
@@ -212,14 +218,15 @@ TEST_CASE("accuracy: a render stops once the estimate meets the target, and has 
     }
 }
 
-TEST_CASE("accuracy: the estimate follows the true error in exact rooms, for SPBPM and the path tracer",
+TEST_CASE("accuracy: the estimate follows the true error in exact rooms, for SPBPM, spbpm-mis and the path tracer",
           "[accuracy][exact]") {
     // Every pixel is 2 (tests/test_exact_rooms.cpp), at 128 x 128 for SPBPM (a
     // steady bias fit needs the pixels): the cube, the thin partition, and the
     // cube filled with albedo-1 fog.
     for (const char* room : {"box", "partition", "fog-filled"}) {
         INFO(room);
-        for (auto [integrator, size] : {std::pair{IntegratorType::Spbpm, 128}, std::pair{IntegratorType::PathTracer, 64}}) {
+        for (auto [integrator, size] : {std::pair{IntegratorType::Spbpm, 128}, std::pair{IntegratorType::SpbpmMis, 128},
+                                        std::pair{IntegratorType::PathTracer, 64}}) {
             auto scene = test::loadProjectScene(std::string("tests/scenes/rooms/") + room + ".yaml", size,
                                                 {{"width: 32", "width: " + std::to_string(size)},
                                                  {"height: 32", "height: " + std::to_string(size)}});

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <span>
 #include "integrators/spbpm/backward_pass.h"
 #include "integrators/spbpm/pilot.h"
 #include "integrators/spbpm/radius_schedule.h"
@@ -112,6 +113,55 @@ TechniqueMix TechniqueBudget::mix(int64_t index) const {
     return best;
 }
 
+namespace {
+
+/// The pilot's iterations of one configuration, from iteration `index` on, over
+/// `pixels` with kernels radius2 times the first radius^2 in area.
+PilotRun runConfiguration(const Scene& scene, const TraceSettings& trace, const BackwardPass& backward,
+                          const ForwardPass& forward, std::span<const uint32_t> pixels, TechniqueMix mix,
+                          double radius2, int64_t index) {
+    PilotRun run;
+    run.forwardRays = uint64_t(std::ceil(mix.forwardRaysPerPixel * double(scene.film.pixelCount()) / radius2));
+    for (auto& Y : run.Y) {
+        BackwardPass::Result result = backward.trace(pixels, index, radius2, {}, {double(run.forwardRays), mix.continuation}, run.counts);
+        run.surfacePhotons += result.photons.size();
+        run.volumePhotons += result.volumePhotons.size();
+        std::vector<ComponentRgb> L = std::move(result.direct);
+        MapSet maps(scene);
+        maps.build(result);
+        traceForwardRays(forward, maps, index, run.forwardRays, trace.maxDepth, run.counts);
+        maps.addMergedLight(L);
+        Y.resize(pixels.size());
+        for (size_t i = 0; i < pixels.size(); ++i) {
+            const double y = double(luminance(L[i].total()));
+            Y[i] = std::isfinite(y) ? y : 0;  // as the image forming rejects it
+        }
+        ++index;
+    }
+    return run;
+}
+
+/// What a configuration's run measured, against the pilot's image Y (eps2 the metric's eps^2).
+PilotConfig configurationOf(const PilotRun& run, TechniqueMix mix, const std::vector<double>& Y, double eps2,
+                            bool kernelEdges) {
+    PilotConfig config{mix};
+    const size_t P = Y.size();
+    for (size_t i = 0; i < P; ++i) {
+        const double d = run.Y[0][i] - run.Y[1][i];
+        config.variance += d * d / 2 / (Y[i] * Y[i] + eps2) / double(P);
+    }
+    const RayCounts& n = run.counts;
+    const double iterations = kPilotIterations, rays = std::max(1.0, double(run.forwardRays) * iterations);
+    const double kernels = kernelEdges ? double(run.surfacePhotons) : 0;
+    const double entries = double(run.surfacePhotons + run.volumePhotons);
+    config.backwardCost = (double(n.backwardRays) + kCostKernel * kernels + kCostMapEntry * entries) / (double(P) * iterations);
+    config.rayCost = (double(n.forwardSegments) + kCostBeamQuery * double(n.beamQueries)) / rays;
+    config.depositCost = kCostDeposit * double(n.deposits + n.volumeDeposits) / rays;
+    return config;
+}
+
+}  // namespace
+
 std::vector<PilotConfig> measureTechniques(const Scene& scene, const TraceSettings& trace, const SpbpmSettings& spbpm) {
     const BackwardPass backward(scene, trace, spbpm);
     const ForwardPass forward(scene, trace, true);
@@ -119,30 +169,14 @@ std::vector<PilotConfig> measureTechniques(const Scene& scene, const TraceSettin
     const size_t P = pixels.size();
     // The pilot's film is a coarser one: its kernels grow (up to a point) to hold
     // what the render's would, with as many fewer forward rays (A N the same).
-    const double film = double(scene.film.pixelCount());
-    const double radius2 = std::clamp(film / double(P), 1.0, kMostPilotRadius2);
-
-    std::vector<TechniqueMix> mixes{{0, 1}};
+    const double radius2 = std::clamp(double(scene.film.pixelCount()) / double(P), 1.0, kMostPilotRadius2);
+    std::vector<TechniqueMix> mixes{{0, 1}};  // the path tracer first
     for (double q : kContinuations)
         for (double n : kPilotRays) mixes.push_back({n, q});
-    std::vector<PilotRun> runs(mixes.size());
-    for (size_t c = 0; c < mixes.size(); ++c) {
-        PilotRun& run = runs[c];
-        run.forwardRays = uint64_t(std::ceil(mixes[c].forwardRaysPerPixel * film / radius2));
-        for (int k = 0; k < kPilotIterations; ++k) {
-            const int64_t index = kPilotIndex + int64_t(c * kPilotIterations + size_t(k));
-            BackwardPass::Result result = backward.trace(pixels, index, radius2, {}, {double(run.forwardRays), mixes[c].continuation}, run.counts);
-            run.surfacePhotons += result.photons.size();
-            run.volumePhotons += result.volumePhotons.size();
-            std::vector<ComponentRgb> L = std::move(result.direct);
-            MapSet maps(scene);
-            maps.build(result);
-            traceForwardRays(forward, maps, index, run.forwardRays, trace.maxDepth, run.counts);
-            maps.addMergedLight(L);
-            run.Y[size_t(k)].resize(P);
-            for (size_t i = 0; i < P; ++i) run.Y[size_t(k)][i] = double(luminance(L[i].total()));
-        }
-    }
+    std::vector<PilotRun> runs;
+    for (const TechniqueMix& mix : mixes)
+        runs.push_back(runConfiguration(scene, trace, backward, forward, pixels, mix, radius2,
+                                        kPilotIndex + int64_t(runs.size()) * kPilotIterations));
 
     // Y: the mean of the configurations that merge (the path tracer's is the noisiest).
     std::vector<double> Y(P, 0.0);
@@ -151,25 +185,9 @@ std::vector<PilotConfig> measureTechniques(const Scene& scene, const TraceSettin
             for (size_t i = 0; i < P; ++i) Y[i] += y[i] / double((runs.size() - 1) * kPilotIterations);
     double mean = 0;
     for (double y : Y) mean += y / double(P);
-    const double eps2 = 1e-4 * mean * mean;
-
     std::vector<PilotConfig> configs;
-    for (size_t c = 0; c < runs.size(); ++c) {
-        const PilotRun& run = runs[c];
-        PilotConfig config{mixes[c]};
-        for (size_t i = 0; i < P; ++i) {
-            const double d = run.Y[0][i] - run.Y[1][i];
-            if (std::isfinite(d)) config.variance += d * d / 2 / (Y[i] * Y[i] + eps2) / double(P);
-        }
-        const RayCounts& n = run.counts;
-        const double iterations = kPilotIterations, rays = std::max(1.0, double(run.forwardRays) * iterations);
-        const double kernels = spbpm.kernelEdges ? double(run.surfacePhotons) : 0;
-        const double entries = double(run.surfacePhotons + run.volumePhotons);
-        config.backwardCost = (double(n.backwardRays) + kCostKernel * kernels + kCostMapEntry * entries) / (double(P) * iterations);
-        config.rayCost = (double(n.forwardSegments) + kCostBeamQuery * double(n.beamQueries)) / rays;
-        config.depositCost = kCostDeposit * double(n.deposits + n.volumeDeposits) / rays;
-        configs.push_back(config);
-    }
+    for (size_t c = 0; c < runs.size(); ++c)
+        configs.push_back(configurationOf(runs[c], mixes[c], Y, 1e-4 * mean * mean, spbpm.kernelEdges));
     return configs;
 }
 
