@@ -9,7 +9,9 @@ path tracer (`path`, `volpath` in media) on the same scene, converted by
 bench/references/make_reference.py. For each it prints
 
   error     the spec's accuracy metric against tests/references/SCENE.exr, the
-            reference's own noise (its JSON's estimated_error) removed in quadrature
+            reference's own noise (its JSON's estimated_error) removed in quadrature,
+            brought to the scene's time T along the render's own fit (Mitsuba's
+            passes end near T, not at it): error (seconds / T)^exponent
   ratios    of spbpm-mis's error to each of the others'
   exponent  k of a fit error ~ t^-k over the render's history from T/8 to T
             (spbpm's renders record their true error with --reference; Mitsuba's
@@ -164,11 +166,19 @@ def render_mitsuba_now(args, scene, seconds, noise):
             "exponent": fit_exponent(history, spent), "est_over_true": float("nan")}
 
 
+def at_time(row, seconds):
+    """The row's error brought to `seconds` along its fitted exponent."""
+    k = row["exponent"] if math.isfinite(row["exponent"]) else 0.5
+    return row["error"] * (row["seconds"] / seconds) ** k
+
+
 def print_table(rows):
     print(f"\n{'scene':18} {'estimator':10} {'seconds':>8} {'its/spp':>8} {'error %':>8} {'mis/this':>8} "
           f"{'exponent':>8} {'est/true':>8}  shares")
     for scene in dict.fromkeys(r["scene"] for r in rows):
         group = [r for r in rows if r["scene"] == scene]
+        for r in group:
+            r["error"] = at_time(r, r["target_seconds"])
         mis = next((r["error"] for r in group if r["estimator"] == "spbpm-mis"), float("nan"))
         for r in group:
             ratio = mis / r["error"] if r["error"] > 0 else float("nan")
@@ -212,6 +222,7 @@ def main():
                 rows.append(render_spbpm(args, scene, estimator, seconds, noise))
             else:
                 sys.exit(f"techniques.py: --estimators: unknown '{estimator}'")
+            rows[-1]["target_seconds"] = seconds
             print(f"{scene} {estimator}: {100 * rows[-1]['error']:.3f} %", flush=True)
     print_table(rows)
     keys = ["scene", "estimator", "seconds", "iterations", "error", "exponent", "est_over_true", "merged_share",
