@@ -124,9 +124,9 @@ RenderStats renderProgressively(const Scene& scene, const RenderSettings& settin
     }
     stats.history.push_back(historyPoint(stats, currentError(), film, reference));
     stats.budget.clear();
-    for (int64_t i : {int64_t(0), film.iterations() - 1})
-        if (auto choice = integrator->techniqueChoice(film.slice().global(i)); choice && film.iterations() > 0)
-            stats.budget.push_back(*choice);
+    if (film.iterations() > 0)
+        for (int64_t i : {int64_t(0), film.iterations() - 1})
+            if (auto mix = integrator->techniqueMix(film.slice().global(i))) stats.budget.push_back(*mix);
     return stats;
 }
 

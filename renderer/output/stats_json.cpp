@@ -132,7 +132,7 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         {"history", history},
     };
     if (s.budget.size() == 2) {  // spbpm-mis: what the technique budget ran first and last
-        auto mix = [](const TechniqueChoice& t) {
+        auto mix = [](const TechniqueMix& t) {
             return nlohmann::json{{"forward_rays_per_pixel", t.forwardRaysPerPixel}, {"path_continuation", t.continuation}};
         };
         j["techniques"]["first_iteration"] = mix(s.budget[0]);

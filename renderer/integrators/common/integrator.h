@@ -22,7 +22,7 @@ public:
     virtual int iterationsPerRound() const { return 1; }
     virtual ParallelLayout layout() const = 0;
     /// spbpm-mis: the forward rays and the continuation of iteration `index`.
-    virtual std::optional<TechniqueChoice> techniqueChoice(int64_t /*index*/) const { return std::nullopt; }
+    virtual std::optional<TechniqueMix> techniqueMix(int64_t /*index*/) const { return std::nullopt; }
 };
 
 /// A seed per (render seed, iteration, stream): iterations and pixels draw from

@@ -91,9 +91,10 @@ struct EffectsRecord {
     std::array<std::string, kLightComponents> reasons;
 };
 
-/// spbpm-mis: what an iteration ran (integrators/spbpm/technique_budget.h).
-struct TechniqueChoice {
-    double forwardRaysPerPixel = 0, continuation = 0;
+/// spbpm-mis: what one iteration runs (integrators/spbpm/technique_budget.h):
+/// forward rays per pixel (0: the path tracer) and the paths' continuation.
+struct TechniqueMix {
+    double forwardRaysPerPixel = 0, continuation = 1;
 };
 
 struct RenderStats {
@@ -107,7 +108,7 @@ struct RenderStats {
     RayCounts counts;
     TimeSplit time;
     std::vector<HistoryPoint> history;
-    std::vector<TechniqueChoice> budget;  // spbpm-mis: its first and last iterations'
+    std::vector<TechniqueMix> budget;  // spbpm-mis: its first and last iterations'
 };
 
 }  // namespace spbpm

@@ -64,10 +64,9 @@ SpbpmIntegrator::SpbpmIntegrator(const Scene& scene, const TraceSettings& trace,
     }
 }
 
-std::optional<TechniqueChoice> SpbpmIntegrator::techniqueChoice(int64_t index) const {
+std::optional<TechniqueMix> SpbpmIntegrator::techniqueMix(int64_t index) const {
     if (!spbpm_.continuePaths) return std::nullopt;
-    const TechniqueMix mix = budget_.mix(index);
-    return TechniqueChoice{mix.forwardRaysPerPixel, mix.continuation};
+    return budget_.mix(index);
 }
 
 /// New masks for every group at every synchronization, each with the share of

@@ -28,7 +28,7 @@ public:
     void render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
     int iterationsPerRound() const override { return method_ == ParallelMethod::Async ? layout_.groups : 1; }
     ParallelLayout layout() const override { return layout_; }
-    std::optional<TechniqueChoice> techniqueChoice(int64_t index) const override;
+    std::optional<TechniqueMix> techniqueMix(int64_t index) const override;
 
 private:
     void assignMasks(int64_t phase);

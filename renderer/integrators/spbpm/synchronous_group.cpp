@@ -1,7 +1,5 @@
 #include "integrators/spbpm/synchronous_group.h"
-#include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
-#include <functional>
 #include <algorithm>
 #include <cmath>
 #include <thread>

@@ -22,17 +22,12 @@
 #include <cstdint>
 #include <optional>
 #include <vector>
+#include "integrators/common/render_stats.h"
 #include "integrators/common/trace_settings.h"
 #include "integrators/spbpm/spbpm_settings.h"
 #include "scene/scene.h"
 
 namespace spbpm {
-
-/// What one iteration runs.
-struct TechniqueMix {
-    double forwardRaysPerPixel = 4;
-    double continuation = 1;
-};
 
 /// What the pilot measured of one configuration (per pixel of the film, at the
 /// first radius).
