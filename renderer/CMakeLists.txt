@@ -4,6 +4,7 @@
 add_library(spbpm_core STATIC
   core/transform.cpp
   core/scene_node.cpp
+  core/scene_value.cpp
 )
 target_include_directories(spbpm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spbpm_core PUBLIC yaml-cpp)

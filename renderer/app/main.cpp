@@ -56,19 +56,19 @@ struct RenderOptions {
 /// The settings given on the command line as one settings layer; its errors
 /// read "command line: KEY: ...".
 SceneNode commandLineLayer(const RenderOptions& o) {
-    YAML::Node layer(YAML::NodeType::Map);
+    const SourcePosition here{std::make_shared<const std::string>("command line")};
+    SceneValue layer = SceneValue::map(here);
     for (const auto& [key, value] : o.settings) {
         if (!value) continue;
         if (key != "effects") {
-            layer[key] = *value;
+            layer.add(key, SceneValue::scalar(*value, here));
             continue;
         }
-        YAML::Node list(YAML::NodeType::Sequence);
+        SceneValue& list = layer.add(key, SceneValue::list(here));
         std::stringstream names(*value);
-        for (std::string name; std::getline(names, name, ',');) list.push_back(name);
-        layer[key] = list;
+        for (std::string name; std::getline(names, name, ',');) list.items.push_back(SceneValue::scalar(name, here));
     }
-    return SceneNode(layer, std::make_shared<const std::string>("command line"), "");
+    return SceneNode(std::move(layer));
 }
 
 /// The progress line, redrawn in place on a terminal.

@@ -1,4 +1,5 @@
 #include "core/scene_node.h"
+#include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -8,19 +9,43 @@
 namespace spbpm {
 namespace {
 
-SourceLocation locationOf(const YAML::Mark& mark, const std::string& file) {
+SourcePosition positionOf(const YAML::Mark& mark, const std::shared_ptr<const std::string>& file) {
     if (mark.is_null()) return {file, 0, 0};
     return {file, mark.line + 1, mark.column + 1};
 }
 
-std::string describe(const YAML::Node& n) {
+/// The YAML document as a scene description, every value and key with its position.
+SceneValue fromYaml(const YAML::Node& n, const std::shared_ptr<const std::string>& file) {
+    const SourcePosition where = positionOf(n.Mark(), file);
     switch (n.Type()) {
-        case YAML::NodeType::Map: return "a mapping";
-        case YAML::NodeType::Sequence: return "a list";
-        case YAML::NodeType::Null: return "nothing";
-        case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-        default: return "an undefined value";
+        case YAML::NodeType::Scalar: return SceneValue::scalar(n.Scalar(), where);
+        case YAML::NodeType::Sequence: {
+            SceneValue list = SceneValue::list(where);
+            for (const YAML::Node& e : n) list.items.push_back(fromYaml(e, file));
+            return list;
+        }
+        case YAML::NodeType::Map: {
+            SceneValue map = SceneValue::map(where);
+            for (auto it = n.begin(); it != n.end(); ++it)
+                map.entries.push_back({it->first.Scalar(), positionOf(it->first.Mark(), file), fromYaml(it->second, file)});
+            return map;
+        }
+        default: {
+            SceneValue null;
+            null.where = where;
+            return null;
+        }
     }
+}
+
+std::string describe(const SceneValue& v) {
+    switch (v.kind) {
+        case SceneValue::Kind::Map: return "a mapping";
+        case SceneValue::Kind::List: return "a list";
+        case SceneValue::Kind::Null: return "nothing";
+        case SceneValue::Kind::Scalar: return "'" + v.text + "'";
+    }
+    return "an undefined value";
 }
 
 /// Fails at node unless lo <= v <= hi; `what` names the value ("" or "each component ").
@@ -43,22 +68,36 @@ SceneNode SceneNode::loadFile(const std::string& path) {
 
 SceneNode SceneNode::parse(const std::string& text, const std::string& fileName) {
     auto file = std::make_shared<const std::string>(fileName);
+    YAML::Node root;
     try {
-        YAML::Node root = YAML::Load(text);
-        SceneNode node(root, file, "");
-        if (!root.IsMap()) node.fail("the file must be a YAML mapping at the top level");
-        return node;
+        root = YAML::Load(text);
     } catch (const YAML::Exception& e) {
-        throw SceneError(locationOf(e.mark, fileName), "", "YAML syntax: " + e.msg);
+        throw SceneError(positionOf(e.mark, file).location(), "", "YAML syntax: " + e.msg);
     }
+    SceneNode node(fromYaml(root, file));
+    if (!node.isMap()) node.fail("the file must be a YAML mapping at the top level");
+    return node;
 }
 
-SceneNode::SceneNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+SceneNode::SceneNode(SceneValue root)
+    : root_(std::make_shared<const SceneValue>(std::move(root))), value_(root_.get()), path_(root_->label) {}
 
-SourceLocation SceneNode::location() const { return locationOf(node_.Mark(), *file_); }
+SceneNode::SceneNode(std::shared_ptr<const SceneValue> root, const SceneValue* value, std::string path)
+    : root_(std::move(root)), value_(value), path_(std::move(path)) {}
 
-std::string SceneNode::directory() const { return std::filesystem::path(*file_).parent_path().string(); }
+/// A node for a value of this tree; a labelled value is named by its label.
+SceneNode SceneNode::at(const SceneValue& value, std::string path) const {
+    return SceneNode(root_, &value, value.label.empty() ? std::move(path) : value.label);
+}
+
+const std::string& SceneNode::file() const {
+    static const std::string none;
+    return value_->where.file ? *value_->where.file : none;
+}
+
+SourceLocation SceneNode::location() const { return value_->where.location(); }
+
+std::string SceneNode::directory() const { return std::filesystem::path(file()).parent_path().string(); }
 
 std::string SceneNode::resolvePath(const std::string& relative) const {
     std::filesystem::path p(relative);
@@ -66,77 +105,76 @@ std::string SceneNode::resolvePath(const std::string& relative) const {
     return (std::filesystem::path(directory()) / p).lexically_normal().string();
 }
 
-bool SceneNode::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+bool SceneNode::has(const std::string& key) const { return isMap() && value_->find(key); }
 
 std::string SceneNode::childPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 void SceneNode::requireMap() const {
-    if (!node_.IsMap()) fail("expected a mapping, got " + describe(node_));
+    if (!isMap()) fail("expected a mapping, got " + describe(*value_));
 }
 
 SceneNode SceneNode::child(const std::string& key) const {
     requireMap();
-    YAML::Node value = node_[key];
+    const SceneValue* value = value_->find(key);
     if (!value) fail("the key '" + key + "' is required");
     used_->insert(key);
-    return SceneNode(value, file_, childPath(key));
+    return at(*value, childPath(key));
 }
 
 std::optional<SceneNode> SceneNode::optionalChild(const std::string& key) const {
     requireMap();
-    if (!node_[key]) return std::nullopt;
+    if (!value_->find(key)) return std::nullopt;
     return child(key);
 }
 
 std::vector<SceneNode> SceneNode::elements() const {
-    if (!node_.IsSequence()) fail("expected a list, got " + describe(node_));
+    if (!isSequence()) fail("expected a list, got " + describe(*value_));
     std::vector<SceneNode> out;
-    for (size_t i = 0; i < node_.size(); ++i)
-        out.emplace_back(node_[i], file_, path_ + "[" + std::to_string(i) + "]");
+    for (size_t i = 0; i < value_->items.size(); ++i) out.push_back(at(value_->items[i], path_ + "[" + std::to_string(i) + "]"));
     return out;
 }
 
 std::vector<std::pair<std::string, SceneNode>> SceneNode::entries() const {
     requireMap();
     std::vector<std::pair<std::string, SceneNode>> out;
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
-        std::string key = it->first.Scalar();
-        used_->insert(key);
-        out.emplace_back(key, SceneNode(it->second, file_, childPath(key)));
+    for (const SceneEntry& e : value_->entries) {
+        used_->insert(e.key);
+        out.emplace_back(e.key, at(e.value, childPath(e.key)));
     }
     return out;
 }
 
 std::string SceneNode::asString() const {
-    if (!node_.IsScalar()) fail("expected a string, got " + describe(node_));
-    return node_.Scalar();
+    if (!isScalar()) fail("expected a string, got " + describe(*value_));
+    return value_->text;
 }
 
 double SceneNode::asNumber() const {
     double v;
-    if (!node_.IsScalar() || !YAML::convert<double>::decode(node_, v))
-        fail("expected a number, got " + describe(node_));
-    if (!std::isfinite(v)) fail("expected a finite number, got " + describe(node_));
+    // YAML's own reading of numbers, whatever file the text came from
+    if (!isScalar() || !YAML::convert<double>::decode(YAML::Node(value_->text), v))
+        fail("expected a number, got " + describe(*value_));
+    if (!std::isfinite(v)) fail("expected a finite number, got " + describe(*value_));
     return v;
 }
 
 bool SceneNode::asBool() const {
     bool v;
-    if (!node_.IsScalar() || !YAML::convert<bool>::decode(node_, v))
-        fail("expected true or false, got " + describe(node_));
+    if (!isScalar() || !YAML::convert<bool>::decode(YAML::Node(value_->text), v))
+        fail("expected true or false, got " + describe(*value_));
     return v;
 }
 
 Vec3 SceneNode::asVec3() const {
-    if (!node_.IsSequence() || node_.size() != 3) fail("expected three numbers [x, y, z], got " + describe(node_));
+    if (!isSequence() || value_->items.size() != 3) fail("expected three numbers [x, y, z], got " + describe(*value_));
     auto e = elements();
     return {float(e[0].asNumber()), float(e[1].asNumber()), float(e[2].asNumber())};
 }
 
 Rgb SceneNode::asRgb() const {
-    if (node_.IsScalar()) return Rgb(float(asNumber()));
-    if (!node_.IsSequence() || node_.size() != 3)
-        fail("expected a colour [r, g, b] or a single number, got " + describe(node_));
+    if (isScalar()) return Rgb(float(asNumber()));
+    if (!isSequence() || value_->items.size() != 3)
+        fail("expected a colour [r, g, b] or a single number, got " + describe(*value_));
     auto e = elements();
     return {float(e[0].asNumber()), float(e[1].asNumber()), float(e[2].asNumber())};
 }
@@ -151,7 +189,7 @@ Transform SceneNode::asTransform() const {
             if (name == "translate") {
                 m = m * Transform::translate(value.asVec3());
             } else if (name == "scale") {
-                Vec3 s = value.node_.IsScalar() ? Vec3(float(value.asNumber())) : value.asVec3();
+                Vec3 s = value.isScalar() ? Vec3(float(value.asNumber())) : value.asVec3();
                 if (s.x == 0 || s.y == 0 || s.z == 0) value.fail("a scale of zero is singular");
                 m = m * Transform::scale(s);
             } else if (name == "rotate") {
@@ -234,22 +272,20 @@ Transform SceneNode::getTransform(const std::string& key) const {
     return c ? c->asTransform() : Transform();
 }
 
+void SceneNode::failUnknownKey(const SceneEntry& entry) const {
+    throw SceneError(entry.where.location(), childPath(entry.key), "unknown key");
+}
+
 void SceneNode::finish() const {
     requireMap();
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
-        std::string key = it->first.Scalar();
-        if (!used_->count(key))
-            throw SceneError(locationOf(it->first.Mark(), *file_), childPath(key), "unknown key");
-    }
+    for (const SceneEntry& e : value_->entries)
+        if (!used_->count(e.key)) failUnknownKey(e);
 }
 
 void SceneNode::allowOnly(std::initializer_list<std::string> known) const {
     requireMap();
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
-        std::string key = it->first.Scalar();
-        if (std::find(known.begin(), known.end(), key) == known.end())
-            throw SceneError(locationOf(it->first.Mark(), *file_), childPath(key), "unknown key");
-    }
+    for (const SceneEntry& e : value_->entries)
+        if (std::find(known.begin(), known.end(), e.key) == known.end()) failUnknownKey(e);
 }
 
 void SceneNode::fail(const std::string& reason) const { throw SceneError(location(), path_, reason); }

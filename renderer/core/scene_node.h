@@ -1,9 +1,8 @@
-// A YAML mapping from a scene file, read the way a scene object validates itself:
-// each typed getter checks type and range, remembers the key as used, and every
-// error names file, line, column and the key's full path. Once an object has read
-// what it knows, finish() rejects any key it did not read.
+// A mapping of a scene description (core/scene_value.h), read the way a scene
+// object validates itself: each typed getter checks type and range, remembers the
+// key as used, and every error names file, line, column and the key's full path.
+// Once an object has read what it knows, finish() rejects any key it did not read.
 #pragma once
-#include <yaml-cpp/yaml.h>
 #include <memory>
 #include <optional>
 #include <set>
@@ -14,27 +13,30 @@
 #include "core/transform.h"
 #include "core/vector.h"
 #include "core/scene_error.h"
+#include "core/scene_value.h"
 
 namespace spbpm {
 
 class SceneNode {
 public:
-    /// Parses a whole file; YAML syntax errors become SceneErrors with their position.
+    /// Parses a whole YAML file; syntax errors become SceneErrors with their position.
     static SceneNode loadFile(const std::string& path);
     static SceneNode parse(const std::string& text, const std::string& fileName);
 
-    SceneNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);
+    /// The root of a tree read from any file.
+    explicit SceneNode(SceneValue root);
 
-    const std::string& file() const { return *file_; }
+    const std::string& file() const;
     const std::string& path() const { return path_; }
     SourceLocation location() const;
     /// The folder of the scene file, for resolving relative paths ("" for the cwd).
     std::string directory() const;
     std::string resolvePath(const std::string& relative) const;
 
-    bool isMap() const { return node_.IsMap(); }
-    bool isNull() const { return node_.IsNull(); }
-    bool isSequence() const { return node_.IsSequence(); }
+    bool isMap() const { return value_->kind == SceneValue::Kind::Map; }
+    bool isNull() const { return value_->kind == SceneValue::Kind::Null; }
+    bool isSequence() const { return value_->kind == SceneValue::Kind::List; }
+    bool isScalar() const { return value_->kind == SceneValue::Kind::Scalar; }
     bool has(const std::string& key) const;
 
     /// The value under key, which must exist; marks it used.
@@ -90,11 +92,14 @@ public:
     [[noreturn]] void failAt(const std::string& key, const std::string& reason) const;
 
 private:
+    SceneNode(std::shared_ptr<const SceneValue> root, const SceneValue* value, std::string path);
+    SceneNode at(const SceneValue& value, std::string path) const;
     std::string childPath(const std::string& key) const;
     void requireMap() const;
+    [[noreturn]] void failUnknownKey(const SceneEntry& entry) const;
 
-    YAML::Node node_;
-    std::shared_ptr<const std::string> file_;
+    std::shared_ptr<const SceneValue> root_;  // keeps the tree alive
+    const SceneValue* value_;
     std::string path_;
     std::shared_ptr<std::set<std::string>> used_ = std::make_shared<std::set<std::string>>();
 };
