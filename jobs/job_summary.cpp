@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include "output/atomic_file.h"
+#include "scene/scene_file.h"
 #include "output/cost_curve.h"
 #include "output/stats_json.h"
 #include "jobs/split_job.h"
@@ -26,7 +27,7 @@ std::optional<RenderStats> readStats(const std::string& path) {
 RenderSettings settingsOf(const Job& job) {
     RenderSettings base;
     try {
-        const SceneNode scene = SceneNode::loadFile(job.scene);
+        const SceneNode scene = readSceneFile(job.scene);
         if (auto render = scene.optionalChild("render")) base.read(*render);
     } catch (const std::exception&) {
         // The job will fail on this (a broken or unreadable scene); until then,

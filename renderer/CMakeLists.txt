@@ -14,6 +14,10 @@ add_library(spbpm_renderer STATIC
   scene/camera.cpp
   scene/scene_loader.cpp
   scene/effect_analysis.cpp
+  scene/scene_file.cpp
+  scene/mitsuba/xml_document.cpp
+  scene/mitsuba/plugin.cpp
+  scene/mitsuba/translate.cpp
   geometry/shape.cpp
   geometry/shape_factories.cpp
   geometry/geometry.cpp
@@ -66,7 +70,7 @@ target_include_directories(spbpm_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(spbpm_renderer PUBLIC SPBPM_CONFIG_DIR="${SPBPM_CONFIG_DIR}")
 target_link_libraries(spbpm_renderer
   PUBLIC spbpm_core spbpm_media embree TBB::tbb Threads::Threads
-  PRIVATE tinyobjloader::tinyobjloader OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json)
+  PRIVATE tinyobjloader::tinyobjloader pugixml::pugixml OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json)
 
 # The command also runs batches: spbpm_jobs (in jobs/) builds on this library.
 add_executable(spbpm app/main.cpp)

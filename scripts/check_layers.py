@@ -24,6 +24,7 @@ LAYERS = [
     ["media"],                               # phase functions, media, majorants, tracking (OpenVDB inside)
     ["renderer/geometry"],                   # shapes, the Embree scene, surface hits
     ["renderer/materials", "renderer/lights"],
+    ["renderer/scene/mitsuba"],              # Mitsuba 3's XML scenes, read into scene descriptions
     ["renderer/scene"],                      # the scene, its loader, the camera, the effects it can produce
     ["renderer/film", "renderer/parallel"],  # the running image and its error; thread arrangements, masks, map sharing
     ["renderer/integrators/common"],         # what every integrator shares: the interface, tracing, settings, stats

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Builds libFuzzer targets with clang and runs each for SECONDS (default 30):
 #   scene-loader  (ASan + UBSan, build-fuzz/), from the project's scenes and queues;
+#   mitsuba-scene (ASan + UBSan, build-fuzz/), from the project's XML scenes;
 #   vdb-reader    (UBSan, build-fuzz-vdb/), from scenes/smoke/smoke.vdb.
 # Exits non-zero on the first crash, hang, leak or sanitizer report, leaving the
 # input that caused it in the build folder.
-#   bash scripts/fuzz.sh [SECONDS [TARGET...]]    (default target: scene-loader)
+#   bash scripts/fuzz.sh [SECONDS [TARGET...]]    (default targets: scene-loader, mitsuba-scene)
 #
 # OpenVDB reads a grid in a child process (DensityGrid::load): on some damaged
 # files OpenVDB 10's own readCompressedValues corrupts the heap; that ends the
@@ -17,7 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-30}"
 shift || true
-targets=("${@:-scene-loader}")
+if [ "$#" -gt 0 ]; then targets=("$@"); else targets=(scene-loader mitsuba-scene); fi
 build() {  # FOLDER SANITIZERS TARGET
   CC=clang CXX=clang++ cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPBPM_FUZZ=ON \
     -DSPBPM_FUZZ_SANITIZERS="$2" >/dev/null
@@ -39,11 +40,14 @@ for target in "${targets[@]}"; do
     scene-loader)
       build build-fuzz address,undefined spbpm-fuzz-scene-loader
       run build-fuzz scene-loader 4096 65536 "" scenes/*/scene.yaml tests/scenes/*.yaml configs/*.yaml ;;
+    mitsuba-scene)
+      build build-fuzz address,undefined spbpm-fuzz-mitsuba-scene
+      run build-fuzz mitsuba-scene 4096 65536 "" scenes/*/*.xml ;;
     vdb-reader)  # UBSan only: each input forks a reader, and ASan's shadow memory makes a fork slow.
       # OpenVDB's coverage, in the child, is not the fuzzer's to see: keep the
       # whole smoke.vdb and mutate it, rather than shrink it to what covers as much.
       build build-fuzz-vdb undefined spbpm-fuzz-vdb-reader
       run build-fuzz-vdb vdb-reader 0 262144 "-reduce_inputs=0 -len_control=0" scenes/smoke/smoke.vdb ;;
-    *) echo "fuzz.sh: unknown target '$target' (scene-loader, vdb-reader)" >&2; exit 2 ;;
+    *) echo "fuzz.sh: unknown target '$target' (scene-loader, mitsuba-scene, vdb-reader)" >&2; exit 2 ;;
   esac
 done

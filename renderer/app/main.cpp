@@ -50,8 +50,20 @@ struct RenderOptions {
     std::string scene, output;
     std::map<std::string, std::optional<std::string>> settings;  // by key: the values given
     std::string reference;
+    std::vector<std::string> defines;  // NAME=VALUE, for an XML scene's $NAMEs
     bool quiet = false;
 };
+
+/// -D NAME=VALUE, as `mitsuba -D`.
+SceneDefines definesOf(const RenderOptions& o) {
+    SceneDefines defines;
+    for (const std::string& d : o.defines) {
+        const auto eq = d.find('=');
+        if (eq == std::string::npos || eq == 0) throw std::runtime_error("-D '" + d + "': expected NAME=VALUE");
+        defines[d.substr(0, eq)] = d.substr(eq + 1);
+    }
+    return defines;
+}
 
 /// The settings given on the command line as one settings layer; its errors
 /// read "command line: KEY: ...".
@@ -85,7 +97,7 @@ struct RenderResult {
 /// Renders as `spbpm render` does and writes OUT.exr, OUT.png and OUT.json.
 RenderResult renderScene(const RenderOptions& o) {
     prepareOutputFolder(o.output);
-    auto scene = Scene::load(o.scene);
+    auto scene = Scene::load(o.scene, definesOf(o));
     RenderSettings settings = RenderSettings::ofScene(*scene);
     settings.read(commandLineLayer(o));
 
@@ -156,7 +168,8 @@ int main(int argc, char** argv) {
     CLI::App* render = app.add_subcommand("render", "Render a scene to OUT.exr, OUT.png and OUT.json");
     CLI::App* cost = app.add_subcommand("cost", "Render, then tabulate and plot what each accuracy costs in time");
     for (CLI::App* cmd : {render, cost}) {
-        cmd->add_option("scene", r.scene, "Scene file (YAML)")->required();
+        cmd->add_option("scene", r.scene, "Scene file: YAML, or Mitsuba 3 XML (.xml)")->required();
+        cmd->add_option("-D,--define", r.defines, "NAME=VALUE: an XML scene's $NAME, over its <default>");
         cmd->add_option("-o,--output", r.output, "Output EXR path")->required();
         for (const SettingOption& option : kSettingOptions)
             cmd->add_option(option.flag, r.settings[option.key], option.help)->type_name(option.value);

@@ -19,6 +19,11 @@ Overloaded(F...) -> Overloaded<F...>;  // (clang 14 does not deduce aggregates y
 
 }  // namespace
 
+void TriangleMesh::flip() {
+    for (size_t i = 0; i < indices.size(); i += 3) std::swap(indices[i + 1], indices[i + 2]);
+    for (Vec3& n : normals) n = -n;
+}
+
 Bounds3 Shape::bounds() const {
     Bounds3 b;
     std::visit(Overloaded{

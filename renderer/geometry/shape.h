@@ -22,6 +22,8 @@ struct TriangleMesh {
     std::vector<Vec3> normals;       // per vertex, optional: they shade, the winding decides the front
     std::vector<uint32_t> indices;   // three per triangle, counter-clockwise seen from the front
     size_t triangleCount() const { return indices.size() / 3; }
+    /// The front becomes the back: the winding reverses and the normals turn.
+    void flip();
 };
 
 struct Sphere {

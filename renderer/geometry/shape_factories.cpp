@@ -100,10 +100,11 @@ void sphere(const SceneNode& node, Shape& shape) {
 
 /// Triangles and polygons (fan-split); vertex normals where the file has them.
 // Keys of the `obj` shape:
-// | key       | default  | range | meaning                |
-// |-----------|----------|-------|------------------------|
-// | file      | required |       | the Wavefront OBJ file |
-// | transform | identity |       | places the mesh        |
+// | key          | default  | range       | meaning                                          |
+// |--------------|----------|-------------|--------------------------------------------------|
+// | file         | required |             | the Wavefront OBJ file                           |
+// | transform    | identity |             | places the mesh                                  |
+// | face_normals | false    | true, false | extension: shade flat, whatever normals it holds |
 void obj(const SceneNode& node, Shape& shape) {
     std::string path = node.resolvePath(node.getString("file"));
     tinyobj::ObjReaderConfig config;
@@ -129,7 +130,7 @@ void obj(const SceneNode& node, Shape& shape) {
             mesh.indices.push_back(uint32_t(mesh.indices.size()));
         }
     }
-    if (!hasNormals) mesh.normals.clear();
+    if (!hasNormals || node.getBool("face_normals", false)) mesh.normals.clear();
     if (mesh.indices.empty()) node.failAt("file", "'" + path + "' has no faces");
     for (Vec3 p : mesh.positions)
         if (!isFinite(p)) node.failAt("file", "'" + path + "' has a vertex that is not a finite number");

@@ -4,9 +4,10 @@
 
 namespace spbpm {
 
-Camera::Camera(const Transform& cameraToWorld, float fovDegrees, char fovAxis, int width, int height)
+Camera::Camera(const Transform& cameraToWorld, float fovDegrees, char fovAxis, int width, int height,
+               float nearClip, float farClip)
     : toWorld_(cameraToWorld), origin_(cameraToWorld.point({0, 0, 0})),
-      invWidth_(1.0f / width), invHeight_(1.0f / height) {
+      invWidth_(1.0f / width), invHeight_(1.0f / height), nearClip_(nearClip), farClip_(farClip) {
     float tanHalf = std::tan(fovDegrees * float(M_PI) / 360);
     float aspect = float(width) / float(height);
     bool alongX = fovAxis == 'x' || (fovAxis == 's' && width <= height) || (fovAxis == 'l' && width >= height);
@@ -26,6 +27,8 @@ Camera::Camera(const Transform& cameraToWorld, float fovDegrees, char fovAxis, i
 // | look_at.target | required    | not origin            | the point it looks at                          |
 // | look_at.up     | [0, 1, 0]   | not along the view    | the image's up                                 |
 // | transform      | identity    |                       | extension: camera to world, instead of look_at |
+// | near_clip      | 0           | [0, far_clip)         | extension: nothing nearer (camera-space depth) |
+// | far_clip       | inf         | (near_clip, inf]      | extension: nothing farther                     |
 // | medium         | vacuum      | a medium's name       | the medium it sits in                          |
 // `medium` is read by Scene::build (scene_loader.cpp), which holds the media
 // (scripts/check_scene_keys.py's EXTRA_READERS says so).
@@ -53,14 +56,20 @@ Camera Camera::create(const SceneNode& node, int width, int height) {
     } else {
         toWorld = node.getTransform("transform");
     }
+    const auto nearClip = float(node.getNumberIn("near_clip", 0, 0, INFINITY));
+    const auto farClip = float(node.getNumberIn("far_clip", INFINITY, 0, INFINITY));
+    if (farClip <= nearClip) node.failAt("far_clip", "must lie beyond near_clip");
     node.finish();
-    return Camera(toWorld, fov, axisCode, width, height);
+    return Camera(toWorld, fov, axisCode, width, height, nearClip, farClip);
 }
 
 Ray Camera::generateRay(float x, float y) const {
     // Mitsuba's camera frame: +x left, +y up, +z forward
     Vec3 local{(1 - 2 * x * invWidth_) * tanHalfX_, (1 - 2 * y * invHeight_) * tanHalfY_, 1};
-    return Ray{origin_, normalize(toWorld_.vector(local))};
+    // local has depth 1: depth z lies at distance z |local| along the ray
+    const Vec3 d = normalize(toWorld_.vector(local));
+    const float perDepth = length(local);
+    return Ray{origin_ + d * (nearClip_ * perDepth), d, (farClip_ - nearClip_) * perDepth};
 }
 
 }  // namespace spbpm

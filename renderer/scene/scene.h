@@ -14,6 +14,7 @@
 #include "materials/material.h"
 #include "media/medium.h"
 #include "scene/camera.h"
+#include "scene/scene_file.h"
 
 namespace spbpm {
 
@@ -26,10 +27,13 @@ struct Film {
 
 class Scene {
 public:
-    /// Loads and validates a scene file; throws SceneError naming file, line and key.
-    static std::unique_ptr<Scene> load(const std::string& path);
-    /// The same from text (tests); fileName is used in messages and for relative paths.
-    static std::unique_ptr<Scene> fromText(const std::string& text, const std::string& fileName);
+    /// Loads and validates a scene file (YAML, or Mitsuba XML with its defines);
+    /// throws SceneError naming file, line and key.
+    static std::unique_ptr<Scene> load(const std::string& path, const SceneDefines& defines = {});
+    /// The same from text (tests); fileName decides the format and is used in
+    /// messages and for relative paths.
+    static std::unique_ptr<Scene> fromText(const std::string& text, const std::string& fileName,
+                                           const SceneDefines& defines = {});
 
     Film film;
     Camera camera;

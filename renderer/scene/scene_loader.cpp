@@ -80,6 +80,7 @@ void readMediumSides(const SceneNode& node, const MediumTable& media, Shape& sha
 // | name      | TYPE at line N           |                   | used only in messages                              |
 // | interior  | vacuum                   | a medium's name   | the medium on the back side                        |
 // | exterior  | vacuum                   | a medium's name   | the medium on the front side                       |
+// | flip_normals | false                 | true, false       | extension: the front is the other side (meshes)    |
 Shape readShape(const SceneNode& node, const MaterialTable& materials, const MediumTable& media,
                 const Material* fallback) {
     Shape shape;
@@ -101,16 +102,24 @@ Shape readShape(const SceneNode& node, const MaterialTable& materials, const Med
     shape.twoSided = node.getBool("two_sided", false);
     readMediumSides(node, media, shape);
     factory(node, shape);
+    if (node.getBool("flip_normals", false)) {
+        auto* mesh = std::get_if<TriangleMesh>(&shape.geometry);
+        if (!mesh) node.failAt("flip_normals", "a sphere's front is its outside");
+        mesh->flip();
+    }
     node.finish();
     return shape;
 }
 
 }  // namespace
 
-std::unique_ptr<Scene> Scene::load(const std::string& path) { return build(SceneNode::loadFile(path)); }
+std::unique_ptr<Scene> Scene::load(const std::string& path, const SceneDefines& defines) {
+    return build(readSceneFile(path, defines));
+}
 
-std::unique_ptr<Scene> Scene::fromText(const std::string& text, const std::string& fileName) {
-    return build(SceneNode::parse(text, fileName));
+std::unique_ptr<Scene> Scene::fromText(const std::string& text, const std::string& fileName,
+                                       const SceneDefines& defines) {
+    return build(parseSceneText(text, fileName, defines));
 }
 
 std::unique_ptr<Scene> Scene::build(const SceneNode& root) {

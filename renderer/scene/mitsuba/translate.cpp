@@ -1,0 +1,328 @@
+#include "scene/mitsuba/translate.h"
+#include <algorithm>
+#include <map>
+#include <set>
+#include "scene/mitsuba/plugin.h"
+
+namespace spbpm::mitsuba {
+namespace {
+
+/// spbpm's deepest path; Mitsuba's max_depth -1 (its default) means no limit.
+constexpr int kUnlimitedDepth = 65535;
+
+/// Mitsuba's named indices of refraction (its ior.h).
+const std::map<std::string, double> kNamedIors = {
+    {"vacuum", 1.0},         {"helium", 1.00004},          {"hydrogen", 1.00013},  {"air", 1.00028},
+    {"carbon dioxide", 1.00045}, {"water", 1.3330},        {"acetone", 1.36},      {"ethanol", 1.361},
+    {"carbon tetrachloride", 1.461}, {"glycerol", 1.4729}, {"benzene", 1.501},     {"silicone oil", 1.52045},
+    {"bromine", 1.661},      {"water ice", 1.31},          {"fused quartz", 1.458}, {"pyrex", 1.470},
+    {"acrylic glass", 1.49}, {"polypropylene", 1.49},      {"bk7", 1.5046},        {"sodium chloride", 1.544},
+    {"amber", 1.55},         {"pet", 1.5750},              {"diamond", 2.419},
+};
+
+const std::vector<std::string> kPathIntegrators = {"path", "volpath", "volpathmis", "ptracer", "direct", "moment"};
+
+SceneValue text(const std::string& s, const SourcePosition& where) { return SceneValue::scalar(s, where); }
+SceneValue number(double v, const SourcePosition& where) { return SceneValue::scalar(numberText(v), where); }
+
+/// A transform as spbpm writes one: a list holding one row-major matrix.
+SceneValue transformValue(const Transform& m, const SourcePosition& where) {
+    SceneValue entries = SceneValue::list(where);
+    for (const auto& row : m.matrix())
+        for (double v : row) entries.items.push_back(number(v, where));
+    SceneValue op = SceneValue::map(where);
+    op.add("matrix", std::move(entries));
+    SceneValue list = SceneValue::list(where);
+    list.items.push_back(std::move(op));
+    return list;
+}
+
+/// A typed object map at the object's position, labelled with its XML element.
+SceneValue objectMap(const Plugin& plugin, const std::string& type) {
+    SceneValue map = SceneValue::map(plugin.where());
+    map.label = plugin.object().describe();
+    map.add("type", text(type, plugin.where()));
+    return map;
+}
+
+void addIf(SceneValue& map, const std::string& key, std::optional<SceneValue> value) {
+    if (value) map.add(key, std::move(*value));
+}
+
+[[noreturn]] void unsupported(const Plugin& plugin, const std::string& kind, const std::string& supported) {
+    plugin.fail("spbpm does not render the " + kind + " '" + plugin.type() + "' (it reads " + supported + ")");
+}
+
+class Translator {
+public:
+    SceneValue run(const Object& scene) {
+        root_ = SceneValue::map(scene.where);
+        materials_ = SceneValue::map(scene.where);
+        media_ = SceneValue::map(scene.where);
+        shapes_ = SceneValue::list(scene.where);
+        lights_ = SceneValue::list(scene.where);
+        render_ = SceneValue::map(scene.where);
+        maxDepth_ = number(kUnlimitedDepth, scene.where);  // Mitsuba's default path tracer
+        Plugin plugin(scene);
+        for (const Child* c : plugin.children("integrator")) integrator(*c->object);
+        if (auto sensors = plugin.children("sensor"); !sensors.empty()) sensor(*sensors.front()->object);
+        for (const Child* c : plugin.children("shape")) shape(*c->object);
+        for (const Child* c : plugin.children("emitter")) lights_.items.push_back(light(*c->object));
+        // objects declared for reference: they join the scene where they are used
+        for (const char* tag : {"bsdf", "medium", "texture"}) plugin.children(tag);
+        plugin.finish();
+        if (!camera_) plugin.fail("the scene has no <sensor>");
+        root_.add("camera", std::move(*camera_));
+        root_.add("film", std::move(film_));
+        root_.add("materials", std::move(materials_));
+        root_.add("media", std::move(media_));
+        root_.add("shapes", std::move(shapes_));
+        root_.add("lights", std::move(lights_));
+        render_.add("max_depth", std::move(maxDepth_));
+        root_.add("render", std::move(render_));
+        return std::move(root_);
+    }
+
+private:
+    /// Only the path depth is the render's: which estimator renders is spbpm's choice.
+    void integrator(const Object& o) {
+        Plugin p(o);
+        if (std::find(kPathIntegrators.begin(), kPathIntegrators.end(), p.type()) == kPathIntegrators.end())
+            unsupported(p, "integrator", "path, volpath, volpathmis, ptracer, direct, moment");
+        if (p.type() == "moment") {
+            for (const Child* c : p.children("integrator")) integrator(*c->object);
+            p.finish();
+            return;
+        }
+        if (p.type() == "direct") {
+            maxDepth_ = number(2, p.where());  // the emitters seen, and one bounce
+            for (const char* hint : {"emitter_samples", "bsdf_samples", "shading_samples"}) p.integer(hint);
+        } else if (auto depth = p.numberValue("max_depth")) {
+            maxDepth_ = p.computed("max_depth", number(*depth < 0 ? kUnlimitedDepth : *depth, {}));
+        }
+        p.integer("rr_depth");  // spbpm's own roulette: it changes the noise, not the expected image
+        p.integer("samples_per_pass");
+        if (p.boolean("hide_emitters").value_or(false)) p.fail("hide_emitters is not supported");
+        p.finish();
+    }
+
+    void sensor(const Object& o) {
+        Plugin p(o);
+        if (p.type() != "perspective") unsupported(p, "sensor", "perspective");
+        SceneValue camera = objectMap(p, "perspective");
+        auto fov = p.number("fov");
+        if (!fov) p.fail("give the field of view as <float name=\"fov\">");
+        camera.add("fov", std::move(*fov));
+        if (auto axis = p.string("fov_axis")) camera.add("fov_axis", p.computed("fov_axis", text(*axis, {})));
+        if (auto m = p.transform("to_world")) camera.add("transform", p.computed("to_world", transformValue(*m, {})));
+        camera.add("near_clip", p.number("near_clip").value_or(number(0.01, p.where())));
+        camera.add("far_clip", p.number("far_clip").value_or(number(10000, p.where())));
+        for (const char* offset : {"principal_point_offset_x", "principal_point_offset_y"})
+            if (p.numberValue(offset).value_or(0) != 0) p.fail(std::string(offset) + " is not supported");
+        for (const Child* c : p.children("medium")) camera.add("medium", text(medium(*c->object), c->where));
+        auto films = p.children("film");
+        if (films.empty()) failOnGaussian(p);
+        film_ = film(*films.front()->object);
+        for (const Child* c : p.children("sampler")) sampler(*c->object);
+        p.finish();
+        camera_ = std::move(camera);
+    }
+
+    [[noreturn]] static void failOnGaussian(const Plugin& p) {
+        p.fail("Mitsuba's default reconstruction filter is a gaussian, which spbpm does not render yet; "
+               "give <film type=\"hdrfilm\"> an <rfilter type=\"box\"/>");
+    }
+
+    SceneValue film(const Object& o) {
+        Plugin p(o);
+        if (p.type() != "hdrfilm") unsupported(p, "film", "hdrfilm");
+        SceneValue film = SceneValue::map(p.where());
+        film.label = o.describe();
+        film.add("width", p.integer("width").value_or(number(768, p.where())));
+        film.add("height", p.integer("height").value_or(number(576, p.where())));
+        for (const char* format : {"pixel_format", "component_format", "file_format"}) p.string(format);
+        if (p.boolean("sample_border").value_or(false)) p.fail("sample_border is not supported");
+        auto filters = p.children("rfilter");
+        if (filters.empty()) failOnGaussian(p);
+        Plugin filter(*filters.front()->object);
+        if (filter.type() != "box") unsupported(filter, "reconstruction filter", "box");
+        filter.finish();
+        p.finish();
+        return film;
+    }
+
+    /// A sampler is read for its sample count (the render's iterations) and seed only.
+    void sampler(const Object& o) {
+        Plugin p(o);
+        if (auto count = p.integer("sample_count")) render_.add("iterations", std::move(*count));
+        if (auto seed = p.integer("seed")) render_.add("seed", std::move(*seed));
+        p.acceptAll();
+        p.finish();
+    }
+
+    /// The material's name in `materials:`, translated once however often it is referenced.
+    std::string material(const Object& o) {
+        if (auto it = names_.find(&o); it != names_.end()) return it->second;
+        SceneValue m = bsdf(o);
+        const std::string name = nameFor(o);
+        materials_.add(name, std::move(m));
+        return name;
+    }
+
+    SceneValue bsdf(const Object& o) {
+        Plugin p(o);
+        SceneValue m;
+        if (p.type() == "twosided") {
+            // spbpm's materials are two-sided already
+            auto inner = p.children("bsdf");
+            if (inner.size() != 1) p.fail("spbpm supports a twosided with one BSDF (both sides alike)");
+            m = bsdf(*inner.front()->object);
+        } else if (p.type() == "diffuse") {
+            m = objectMap(p, "diffuse");
+            m.add("reflectance", p.colour("reflectance").value_or(number(0.5, p.where())));
+        } else if (p.type() == "dielectric") {
+            m = objectMap(p, "dielectric");
+            m.add("ior", ior(p, "int_ior", "bk7"));
+            m.add("ext_ior", ior(p, "ext_ior", "air"));
+            for (const char* factor : {"specular_reflectance", "specular_transmittance"})
+                if (p.has(factor)) p.fail(std::string(factor) + " is not supported yet");
+        } else if (p.type() == "conductor") {
+            m = objectMap(p, "conductor");
+            if (p.string("material").value_or("none") != "none" || p.has("eta") || p.has("k"))
+                p.fail("spbpm renders the perfect mirror (material \"none\") only, so far");
+            addIf(m, "reflectance", p.colour("specular_reflectance"));
+        } else if (p.type() == "null") {
+            m = objectMap(p, "null");
+        } else {
+            unsupported(p, "BSDF", "diffuse, dielectric, conductor, twosided, null");
+        }
+        p.finish();
+        return m;
+    }
+
+    /// An index of refraction: a number or one of Mitsuba's names.
+    static SceneValue ior(Plugin& p, const std::string& name, const std::string& fallback) {
+        if (p.has(name) && p.typeOf(name) != Parameter::Type::String) return *p.number(name);
+        const std::string given = p.string(name).value_or(fallback);
+        auto it = kNamedIors.find(given);
+        if (it == kNamedIors.end()) p.fail("'" + given + "' is not one of Mitsuba's named indices of refraction");
+        return p.computed(name, number(it->second, {}));
+    }
+
+    std::string medium(const Object& o) {
+        if (auto it = names_.find(&o); it != names_.end()) return it->second;
+        Plugin p(o);
+        if (p.type() != "homogeneous") unsupported(p, "medium", "homogeneous");
+        SceneValue m = objectMap(p, "homogeneous");
+        m.add("sigma_t", p.colour("sigma_t").value_or(number(1, p.where())));
+        m.add("albedo", p.colour("albedo").value_or(number(0.75, p.where())));
+        addIf(m, "scale", p.number("scale"));
+        p.boolean("sample_emitters");  // a sampling choice
+        for (const Child* c : p.children("phase")) m.add("phase", phase(*c->object));
+        p.finish();
+        const std::string name = nameFor(o);
+        media_.add(name, std::move(m));
+        return name;
+    }
+
+    static SceneValue phase(const Object& o) {
+        Plugin p(o);
+        SceneValue m;
+        if (p.type() == "isotropic") {
+            m = objectMap(p, "isotropic");
+        } else if (p.type() == "hg") {
+            m = objectMap(p, "hg");
+            m.add("g", p.number("g").value_or(number(0.8, p.where())));
+        } else {
+            unsupported(p, "phase function", "isotropic, hg");
+        }
+        p.finish();
+        return m;
+    }
+
+    void shape(const Object& o) {
+        Plugin p(o);
+        SceneValue s = objectMap(p, p.type());
+        if (!o.id.empty()) s.add("name", text(o.id, p.where()));
+        if (p.type() == "sphere") {
+            if (auto c = p.vector("center")) s.add("center", p.computed("center", tripleValue(*c, {}, "")));
+            addIf(s, "radius", p.number("radius"));
+        } else if (p.type() == "obj") {
+            s.add("file", p.computed("filename", text(p.string("filename").value_or(""), {})));
+            if (p.boolean("face_normals").value_or(false)) s.add("face_normals", text("true", p.where()));
+            p.boolean("flip_tex_coords");  // no textures yet: texture coordinates are not read
+        } else if (p.type() != "rectangle" && p.type() != "cube" && p.type() != "disk") {
+            unsupported(p, "shape", "rectangle, cube, disk, sphere, obj");
+        }
+        if (auto m = p.transform("to_world")) s.add("transform", p.computed("to_world", transformValue(*m, {})));
+        if (p.boolean("flip_normals").value_or(false)) s.add("flip_normals", text("true", p.where()));
+        for (const Child* c : p.children("bsdf")) s.add("material", text(material(*c->object), c->where));
+        for (const Child* c : p.children("emitter")) s.add("emission", areaRadiance(*c->object));
+        for (const Child* c : p.children("medium")) {
+            if (c->name != "interior" && c->name != "exterior")
+                throw SceneError(c->where.location(), o.describe(), "a shape's medium is named 'interior' or 'exterior'");
+            s.add(c->name, text(medium(*c->object), c->where));
+        }
+        p.finish();
+        shapes_.items.push_back(std::move(s));
+    }
+
+    static SceneValue areaRadiance(const Object& o) {
+        Plugin p(o);
+        if (p.type() != "area") p.fail("a shape emits through an 'area' emitter");
+        auto radiance = p.colour("radiance");
+        if (!radiance) p.fail("give the radiance as <rgb name=\"radiance\">");
+        p.finish();
+        return std::move(*radiance);
+    }
+
+    static SceneValue light(const Object& o) {
+        Plugin p(o);
+        const Transform toWorld = p.transform("to_world").value_or(Transform());
+        SceneValue l = objectMap(p, p.type());
+        if (p.type() == "point") {
+            Vec3 position = p.vector("position").value_or(toWorld.point({0, 0, 0}));
+            l.add("position", p.computed("position", tripleValue(position, {}, "")));
+            addIf(l, "intensity", p.colour("intensity"));
+        } else if (p.type() == "spot") {
+            l.add("position", p.computed("to_world", tripleValue(toWorld.point({0, 0, 0}), {}, "")));
+            l.add("target", p.computed("to_world", tripleValue(toWorld.point({0, 0, 1}), {}, "")));
+            addIf(l, "intensity", p.colour("intensity"));
+            addIf(l, "cutoff_angle", p.number("cutoff_angle"));
+            addIf(l, "beam_width", p.number("beam_width"));
+        } else if (p.type() == "directional") {
+            Vec3 direction = p.vector("direction").value_or(toWorld.vector({0, 0, 1}));
+            l.add("direction", p.computed("direction", tripleValue(direction, {}, "")));
+            addIf(l, "irradiance", p.colour("irradiance"));
+        } else if (p.type() == "constant") {
+            addIf(l, "radiance", p.colour("radiance"));
+        } else if (p.type() == "area") {
+            p.fail("an area emitter goes inside the <shape> that emits");
+        } else {
+            unsupported(p, "emitter", "area, point, spot, directional, constant");
+        }
+        p.finish();
+        return l;
+    }
+
+    /// The object's id, or where it is written; unique among the names given.
+    std::string nameFor(const Object& o) {
+        const std::string base = o.id.empty() ? o.tag + " at line " + std::to_string(o.where.line) : o.id;
+        std::string name = base;
+        for (int k = 2; taken_.count(name); ++k) name = base + " (" + std::to_string(k) + ")";
+        taken_.insert(name);
+        names_[&o] = name;
+        return name;
+    }
+
+    SceneValue root_, materials_, media_, shapes_, lights_, render_, film_, maxDepth_;
+    std::optional<SceneValue> camera_;
+    std::map<const Object*, std::string> names_;
+    std::set<std::string> taken_;
+};
+
+}  // namespace
+
+SceneValue translate(const Object& scene) { return Translator().run(scene); }
+
+}  // namespace spbpm::mitsuba
