@@ -15,6 +15,7 @@ add_library(spbpm_renderer STATIC
   scene/scene_loader.cpp
   scene/effect_analysis.cpp
   scene/scene_file.cpp
+  scene/pixel_filter.cpp
   scene/mitsuba/xml_document.cpp
   scene/mitsuba/plugin.cpp
   scene/mitsuba/translate.cpp

@@ -13,6 +13,7 @@ add_executable(spbpm_tests
   test_sampling.cpp
   test_scene_loading.cpp
   test_mitsuba_scenes.cpp
+  test_pixel_filter.cpp
   test_furnaces.cpp
   test_cornell_agreement.cpp
   test_photon_map.cpp

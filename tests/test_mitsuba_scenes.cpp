@@ -168,13 +168,21 @@ TEST_CASE("Mitsuba XML: each plugin takes Mitsuba's defaults, not spbpm's", "[mi
         "<scene version=\"3.0.0\"><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>"
         "<sampler type=\"stratified\"><integer name=\"sample_count\" value=\"16\"/><integer name=\"seed\" value=\"7\"/>"
         "<boolean name=\"jitter\" value=\"true\"/></sampler>"
-        "<film type=\"hdrfilm\"><rfilter type=\"box\"/></film></sensor><shape type=\"cube\"/></scene>",
+        "<film type=\"hdrfilm\"/></sensor><shape type=\"cube\"/></scene>",
         kXmlPath);
     RenderSettings settings = RenderSettings::ofScene(*sampled);
     CHECK(settings.iterations.value_or(0) == 16);
     CHECK(settings.seed == 7);
-    CHECK(sampled->film.width == 768);  // hdrfilm's own size
+    CHECK(sampled->film.width == 768);  // hdrfilm's own size and filter
     CHECK(sampled->film.height == 576);
+    CHECK(sampled->film.filter.type() == PixelFilter::Type::Gaussian);
+    CHECK(sampled->film.filter.radius() == 2);
+    auto unfiltered = Scene::fromText("<scene version=\"3.0.0\"><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>"
+                                      "<film type=\"hdrfilm\"><rfilter type=\"tent\"><float name=\"radius\" value=\"1.5\"/>"
+                                      "</rfilter></film></sensor><shape type=\"cube\"/></scene>",
+                                      kXmlPath);
+    CHECK(unfiltered->film.filter.type() == PixelFilter::Type::Tent);
+    CHECK(unfiltered->film.filter.radius() == 1.5);
 }
 
 TEST_CASE("Mitsuba XML: a light's to_world places it as Mitsuba places it", "[mitsuba]") {
@@ -216,9 +224,9 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
     CHECK_THAT(errorOf("<shape type=\"cube\"/><emitter type=\"envmap\"/>"), Contains("does not render the emitter 'envmap'"));
     CHECK_THAT(errorOfText("<scene version=\"0.6.0\"><shape type=\"cube\"/></scene>"), Contains("Mitsuba 0.x scene"));
     CHECK_THAT(errorOfText("<scene><shape type=\"cube\"/></scene>"), Contains("version"));
-    CHECK_THAT(errorOfText("<scene version=\"3.0.0\"><shape type=\"cube\"/><sensor type=\"perspective\">"
-                           "<float name=\"fov\" value=\"40\"/></sensor></scene>"),
-               Contains("gaussian"));
+    CHECK_THAT(errorOfText("<scene version=\"3.0.0\"><shape type=\"cube\"/><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>"
+                           "<film type=\"hdrfilm\"><rfilter type=\"lanczos\"/></film></sensor></scene>"),
+               Contains("does not render the reconstruction filter 'lanczos'"));
     CHECK_THAT(errorOfText("<scene version=\"3.0.0\"><shape type=\"cube\"/></scene>"), Contains("no <sensor>"));
 }
 

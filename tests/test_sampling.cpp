@@ -22,6 +22,7 @@
 #include "materials/dielectric.h"
 #include "materials/diffuse.h"
 #include "materials/fresnel.h"
+#include "scene/pixel_filter.h"
 
 using namespace spbpm;
 using chi2::Point2;
@@ -33,7 +34,7 @@ constexpr double kPiD = 3.14159265358979323846;
 // The number of chi-square tests in this file that must accept (keep it current):
 // each runs at the Sidak-corrected level, so that all together reject a correct
 // sampler with probability 0.01.
-constexpr int kChi2Tests = 33;
+constexpr int kChi2Tests = 39;
 const double kAlpha = chi2::sidakAlpha(0.01, kChi2Tests);
 
 #define REQUIRE_CHI2(result)                 \
@@ -1040,4 +1041,25 @@ TEST_CASE("sampling: light sampler: picks lights in proportion to the luminance 
     CHECK(badU == 0);
     CHECK(observed[1] == 0);
     REQUIRE_CHI2(chi2::pearson(observed, expected));
+}
+
+TEST_CASE("sampling: pixel filter: film positions follow pdf(), inside the film and cut at its edges", "[sampling][filter]") {
+    const int width = 7, height = 5;
+    for (const PixelFilter& filter : {PixelFilter(PixelFilter::Type::Gaussian, 2, 0.5), PixelFilter(PixelFilter::Type::Tent, 1),
+                                      PixelFilter(PixelFilter::Type::Box, 1.5)}) {
+        PixelFilter f = filter;
+        f.prepare(width, height);
+        for (auto [px, py] : {std::pair{3, 2}, {0, 4}}) {  // a pixel of the middle; the bottom-left corner
+            INFO("filter " << int(f.type()) << " radius " << f.radius() << ", pixel " << px << ", " << py);
+            const double r = f.radius();
+            REQUIRE_CHI2(chi2::test2D(
+                chi2::Grid{px + 0.5 - r, px + 0.5 + r, py + 0.5 - r, py + 0.5 + r, 24, 24}, kSamples,
+                [&](Rng& rng) -> std::optional<Point2> {
+                    PixelFilter::Sample s = f.sample(px, py, u2(rng));
+                    if (s.x < 0 || s.x > width || s.y < 0 || s.y > height) return std::nullopt;  // off the film: fails
+                    return Point2{s.x, s.y};
+                },
+                [&](double x, double y) { return f.pdf(px, py, x, y); }));
+        }
+    }
 }

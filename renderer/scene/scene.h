@@ -14,6 +14,7 @@
 #include "materials/material.h"
 #include "media/medium.h"
 #include "scene/camera.h"
+#include "scene/pixel_filter.h"
 #include "scene/scene_file.h"
 
 namespace spbpm {
@@ -22,7 +23,14 @@ class SceneNode;
 
 struct Film {
     int width = 256, height = 256;
+    PixelFilter filter;  // prepared for this size
     int pixelCount() const { return width * height; }
+};
+
+/// A camera ray and the weight its pixel filter gives it.
+struct CameraSample {
+    Ray ray;
+    float weight = 1;
 };
 
 class Scene {
@@ -50,6 +58,11 @@ public:
     const Medium* cameraMedium = nullptr;  // the camera's `medium`; nullptr is vacuum
 
     bool hasMedia() const { return !media.empty(); }
+    /// A camera sample of `pixel` (row-major), its film position drawn from the pixel filter by u.
+    CameraSample cameraSample(uint32_t pixel, Vec2 u) const {
+        const PixelFilter::Sample s = film.filter.sample(int(pixel % uint32_t(film.width)), int(pixel / uint32_t(film.width)), u);
+        return {camera.generateRay(s.x, s.y), s.weight};
+    }
     /// The medium that contains p, by casting a ray from p to the first medium
     /// boundary and reading which side of it p is on.
     const Medium* mediumAt(Vec3 p) const;

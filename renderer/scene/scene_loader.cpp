@@ -17,15 +17,18 @@ void checkTopLevelKeys(const SceneNode& root) {
 }
 
 // Keys of the `film` block:
-// | key    | default | range      | meaning                |
-// |--------|---------|------------|------------------------|
-// | width  | 256     | [1, 65536] | pixels, a whole number |
-// | height | 256     | [1, 65536] | pixels, a whole number |
+// | key     | default | range      | meaning                                         |
+// |---------|---------|------------|-------------------------------------------------|
+// | width   | 256     | [1, 65536] | pixels, a whole number                          |
+// | height  | 256     | [1, 65536] | pixels, a whole number                          |
+// | rfilter | box     |            | extension: the reconstruction filter, a mapping |
 Film readFilm(const SceneNode& node) {
     Film film;
     film.width = node.getInt("width", film.width, 1, 65536);
     film.height = node.getInt("height", film.height, 1, 65536);
+    if (auto filter = node.optionalChild("rfilter")) film.filter = PixelFilter::create(*filter);
     node.finish();
+    film.filter.prepare(film.width, film.height);
     return film;
 }
 

@@ -7,8 +7,8 @@
 
 namespace spbpm {
 
-ComponentRgb PathTracer::radiance(Ray ray, Rng& rng, RayCounts& counts) const {
-    return pathRadiance(scene_, trace_, PathStart{ray, scene_.cameraMedium}, rng, counts);
+ComponentRgb PathTracer::radiance(const CameraSample& camera, Rng& rng, RayCounts& counts) const {
+    return pathRadiance(scene_, trace_, PathStart{camera.ray, scene_.cameraMedium, Rgb(camera.weight)}, rng, counts);
 }
 
 void PathTracer::render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) {
@@ -19,14 +19,13 @@ void PathTracer::render(int64_t first, int64_t count, FilmAccumulator& film, Ray
 }
 
 void PathTracer::iterate(int64_t index, FilmAccumulator& film, RayCounts& counts) const {
-    const int width = scene_.film.width;
     tbb::combinable<RayCounts> local;
     tbb::parallel_for(tbb::blocked_range<int>(0, scene_.film.pixelCount(), 256), [&](const tbb::blocked_range<int>& r) {
         RayCounts& c = local.local();
         for (int p = r.begin(); p != r.end(); ++p) {
             Rng rng = rngFor(trace_.seed, index, uint64_t(p));
-            float x = float(p % width) + rng.uniform(), y = float(p / width) + rng.uniform();
-            ComponentRgb L = radiance(scene_.camera.generateRay(x, y), rng, c);
+            const Vec2 u{rng.uniform(), rng.uniform()};  // (in this order: x, then y)
+            ComponentRgb L = radiance(scene_.cameraSample(uint32_t(p), u), rng, c);
             ++c.backwardPaths;
             if (!L.total().isFinite()) {
                 ++c.rejectedSamples;

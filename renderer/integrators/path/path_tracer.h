@@ -16,9 +16,9 @@ public:
     /// One sample per pixel and iteration, every thread on the pixels of one iteration.
     void render(int64_t first, int64_t count, FilmAccumulator& film, RayCounts& counts, TimeSplit& time) override;
     ParallelLayout layout() const override { return {1, threads_, 0, std::nullopt}; }
-    /// The radiance arriving along one camera ray, split by light component
-    /// (only those in trace.effects).
-    ComponentRgb radiance(Ray ray, Rng& rng, RayCounts& counts) const;
+    /// The radiance arriving along one camera sample's ray, times its filter
+    /// weight, split by light component (only those in trace.effects).
+    ComponentRgb radiance(const CameraSample& camera, Rng& rng, RayCounts& counts) const;
 
 private:
     void iterate(int64_t index, FilmAccumulator& film, RayCounts& counts) const;

@@ -40,10 +40,10 @@ BackwardPass::Traced BackwardPass::traceOn(const VolumePhoton& at, const Medium*
     return {L * below, L * (1 - below)};
 }
 
-/// The camera ray through a uniform point of pixel `pixel` (box filter).
-Ray BackwardPass::cameraRay(uint32_t pixel, Rng& rng) const {
-    const int width = scene_.film.width;
-    return scene_.camera.generateRay(float(pixel % width) + rng.uniform(), float(pixel / width) + rng.uniform());
+/// A camera sample of `pixel`, placed by the film's pixel filter.
+CameraSample BackwardPass::cameraSample(uint32_t pixel, Rng& rng) const {
+    const Vec2 u{rng.uniform(), rng.uniform()};  // (in this order: x, then y)
+    return scene_.cameraSample(pixel, u);
 }
 
 /// The squared radius of a photon at `distance` from the camera along its path.
@@ -79,10 +79,11 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
                                      RayCounts& counts) const {
     const Effects effects = trace_.effects;
     const bool direct = effects.has(LightComponent::Direct), volume = effects.has(LightComponent::Volume);
-    Ray ray = cameraRay(pixel, rng);
+    const CameraSample camera = cameraSample(pixel, rng);
+    Ray ray = camera.ray;
     const Medium* medium = scene_.cameraMedium;
     ComponentRgb L;
-    Rgb beta(1);
+    Rgb beta(camera.weight);
     double pathLength = 0;  // for the pixel footprint at the backward photon
     end.kind = PathEnd::Kind::None;
     end.traced = {};
@@ -173,9 +174,9 @@ ComponentRgb BackwardPass::tracePathOn(uint32_t pixel, Rng& rng, float radius2Fa
             if (light.isFinite()) counts.pathLight += double(luminance(light));
         }
     } photon(*this, radius2Factor, plan, end, counts);
-    Ray ray = cameraRay(pixel, rng);
+    const CameraSample camera = cameraSample(pixel, rng);
     end.kind = PathEnd::Kind::None;
-    return pathRadiance(scene_, trace_, PathStart{ray, scene_.cameraMedium}, rng, counts, &photon);
+    return pathRadiance(scene_, trace_, PathStart{camera.ray, scene_.cameraMedium, Rgb(camera.weight)}, rng, counts, &photon);
 }
 
 BackwardPass::Result BackwardPass::trace(std::span<const uint32_t> pixels, int64_t index, double radius2Factor,

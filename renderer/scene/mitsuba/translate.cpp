@@ -121,34 +121,42 @@ private:
             if (p.numberValue(offset).value_or(0) != 0) p.fail(std::string(offset) + " is not supported");
         for (const Child* c : p.children("medium")) camera.add("medium", text(medium(*c->object), c->where));
         auto films = p.children("film");
-        if (films.empty()) failOnGaussian(p);
-        film_ = film(*films.front()->object);
+        film_ = films.empty() ? film(nullptr, p.where()) : film(films.front()->object.get(), p.where());
         for (const Child* c : p.children("sampler")) sampler(*c->object);
         p.finish();
         camera_ = std::move(camera);
     }
 
-    [[noreturn]] static void failOnGaussian(const Plugin& p) {
-        p.fail("Mitsuba's default reconstruction filter is a gaussian, which spbpm does not render yet; "
-               "give <film type=\"hdrfilm\"> an <rfilter type=\"box\"/>");
+    /// An hdrfilm (or, for none, the one Mitsuba's sensor makes: 768 x 576, gaussian).
+    static SceneValue film(const Object* o, const SourcePosition& sensor) {
+        SceneValue film = SceneValue::map(o ? o->where : sensor);
+        film.add("width", number(768, film.where));
+        film.add("height", number(576, film.where));
+        SceneValue filter = SceneValue::map(film.where);
+        filter.add("type", text("gaussian", film.where));
+        if (o) {
+            Plugin p(*o);
+            if (p.type() != "hdrfilm") unsupported(p, "film", "hdrfilm");
+            film.label = o->describe();
+            if (auto w = p.integer("width")) film.entries[0].value = std::move(*w);
+            if (auto h = p.integer("height")) film.entries[1].value = std::move(*h);
+            for (const char* format : {"pixel_format", "component_format", "file_format"}) p.string(format);
+            if (p.boolean("sample_border").value_or(false)) p.fail("sample_border is not supported");
+            if (auto filters = p.children("rfilter"); !filters.empty()) filter = pixelFilter(*filters.front()->object);
+            p.finish();
+        }
+        film.add("rfilter", std::move(filter));
+        return film;
     }
 
-    SceneValue film(const Object& o) {
+    static SceneValue pixelFilter(const Object& o) {
         Plugin p(o);
-        if (p.type() != "hdrfilm") unsupported(p, "film", "hdrfilm");
-        SceneValue film = SceneValue::map(p.where());
-        film.label = o.describe();
-        film.add("width", p.integer("width").value_or(number(768, p.where())));
-        film.add("height", p.integer("height").value_or(number(576, p.where())));
-        for (const char* format : {"pixel_format", "component_format", "file_format"}) p.string(format);
-        if (p.boolean("sample_border").value_or(false)) p.fail("sample_border is not supported");
-        auto filters = p.children("rfilter");
-        if (filters.empty()) failOnGaussian(p);
-        Plugin filter(*filters.front()->object);
-        if (filter.type() != "box") unsupported(filter, "reconstruction filter", "box");
-        filter.finish();
+        if (p.type() != "box" && p.type() != "tent" && p.type() != "gaussian")
+            unsupported(p, "reconstruction filter", "box, tent, gaussian");
+        SceneValue filter = objectMap(p, p.type());
+        addIf(filter, p.type() == "gaussian" ? "stddev" : "radius", p.number(p.type() == "gaussian" ? "stddev" : "radius"));
         p.finish();
-        return film;
+        return filter;
     }
 
     /// A sampler is read for its sample count (the render's iterations) and seed only.
