@@ -21,6 +21,8 @@ add_library(spbpm_renderer STATIC
   scene/mitsuba/translate.cpp
   geometry/shape.cpp
   geometry/shape_factories.cpp
+  geometry/mesh_file.cpp
+  geometry/ply_file.cpp
   geometry/geometry.cpp
   geometry/convex_polygon.cpp
   materials/diffuse.cpp

@@ -4,8 +4,12 @@
 // file, line and element, and the project's XML scenes against their YAML twins.
 #include <catch2/catch.hpp>
 
+#include <cstdint>
 #include <filesystem>
+#include <regex>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "film/accuracy.h"
 #include "integrators/registry.h"
@@ -141,18 +145,24 @@ TEST_CASE("Mitsuba XML: ids, forward and named references, includes and <path> f
 
 TEST_CASE("Mitsuba XML: each plugin takes Mitsuba's defaults, not spbpm's", "[mitsuba]") {
     SceneNode root = translated("<bsdf type=\"dielectric\" id=\"glass\"/>\n"
-                                "<bsdf type=\"dielectric\" id=\"water\"><string name=\"int_ior\" value=\"water\"/></bsdf>\n"
+                                "<bsdf type=\"dielectric\" id=\"water\"><string name=\"int_ior\" value=\"Water\"/></bsdf>\n"
                                 "<medium type=\"homogeneous\" id=\"fog\"><phase type=\"hg\"/></medium>\n"
                                 "<shape type=\"cube\"><ref id=\"glass\"/><ref name=\"interior\" id=\"fog\"/></shape>\n"
                                 "<shape type=\"cube\"><ref id=\"water\"/></shape>");
     SceneNode glass = root.child("materials").child("glass");
     CHECK(glass.getNumber("ior") == Approx(1.5046));   // bk7
-    CHECK(glass.getNumber("ext_ior") == Approx(1.00028));  // air
+    CHECK(glass.getNumber("ext_ior") == 1.000277);  // air
     CHECK(root.child("materials").child("water").getNumber("ior") == Approx(1.333));
     SceneNode fog = root.child("media").child("fog");
     CHECK(fog.getRgb("albedo").g == Approx(0.75f));
     CHECK(fog.child("phase").getNumber("g") == Approx(0.8));
     CHECK(root.child("render").getNumber("max_depth") == 65535);  // Mitsuba's -1: no limit
+    SceneNode bare = translated("<shape type=\"cube\"/>");  // Mitsuba's default BSDF: one-sided diffuse 0.5
+    SceneNode fallback = bare.child("materials").child(bare.child("shapes").elements()[0].getString("material"));
+    CHECK(fallback.getNumber("reflectance") == 0.5);
+    CHECK(fallback.getBool("one_sided", false));
+    SceneNode light = translated("<shape type=\"cube\"><emitter type=\"area\"><rgb name=\"radiance\" value=\"1\"/></emitter></shape>");
+    CHECK(light.child("materials").child(light.child("shapes").elements()[0].getString("material")).getNumber("reflectance") == 0);
 
     auto depthOf = [](const std::string& integrator) {
         return translated(integrator + "<shape type=\"cube\"/>").child("render").getNumber("max_depth");
@@ -183,6 +193,20 @@ TEST_CASE("Mitsuba XML: each plugin takes Mitsuba's defaults, not spbpm's", "[mi
                                       kXmlPath);
     CHECK(unfiltered->film.filter.type() == PixelFilter::Type::Tent);
     CHECK(unfiltered->film.filter.radius() == 1.5);
+}
+
+TEST_CASE("Mitsuba XML: a Mitsuba 0.x scene's names are upgraded as Mitsuba 3 upgrades them", "[mitsuba]") {
+    SceneNode root = parseSceneText(
+        "<scene version=\"0.6.0\"><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>"
+        "<transform name=\"toWorld\"><lookAt origin=\"0, 0, 5\" target=\"0, 0, 0\" up=\"0, 1, 0\"/></transform>"
+        "<sampler type=\"independent\"><integer name=\"sampleCount\" value=\"8\"/></sampler>"
+        "<film type=\"hdrfilm\"><rfilter type=\"box\"/></film></sensor>"
+        "<shape type=\"sphere\"><bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.33\"/></bsdf></shape></scene>",
+        kXmlPath);
+    CHECK(root.child("render").getNumber("iterations") == 8);
+    CHECK(root.child("camera").has("transform"));
+    const std::string glass = root.child("shapes").elements()[0].getString("material");
+    CHECK(root.child("materials").child(glass).getNumber("ior") == Approx(1.33));
 }
 
 TEST_CASE("Mitsuba XML: a light's to_world places it as Mitsuba places it", "[mitsuba]") {
@@ -222,12 +246,42 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
     CHECK_THAT(errorOf("<shape type=\"cube\"><transform name=\"to_world\"><scale value=\"0\"/></transform></shape>"),
                Contains("<scale"));
     CHECK_THAT(errorOf("<shape type=\"cube\"/><emitter type=\"envmap\"/>"), Contains("does not render the emitter 'envmap'"));
-    CHECK_THAT(errorOfText("<scene version=\"0.6.0\"><shape type=\"cube\"/></scene>"), Contains("Mitsuba 0.x scene"));
     CHECK_THAT(errorOfText("<scene><shape type=\"cube\"/></scene>"), Contains("version"));
     CHECK_THAT(errorOfText("<scene version=\"3.0.0\"><shape type=\"cube\"/><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>"
                            "<film type=\"hdrfilm\"><rfilter type=\"lanczos\"/></film></sensor></scene>"),
                Contains("does not render the reconstruction filter 'lanczos'"));
     CHECK_THAT(errorOfText("<scene version=\"3.0.0\"><shape type=\"cube\"/></scene>"), Contains("no <sensor>"));
+}
+
+TEST_CASE("Mitsuba XML: a bare diffuse or conductor is black from the back, twosided reflects on both sides", "[mitsuba]") {
+    // The camera sees the back of a wall (front +z, away from it), lit by a point
+    // light on the camera's side: Mitsuba renders it black unless it is twosided.
+    auto meanOf = [](const std::string& bsdf, IntegratorType integrator) {
+        auto scene = Scene::fromText(
+            "<scene version=\"3.0.0\"><sensor type=\"perspective\"><float name=\"fov\" value=\"60\"/>"
+            "<film type=\"hdrfilm\"><integer name=\"width\" value=\"8\"/><integer name=\"height\" value=\"8\"/></film>"
+            "</sensor><shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"4\"/><translate z=\"2\"/>"
+            "</transform>" + bsdf + "</shape>"
+            "<emitter type=\"point\"><point name=\"position\" x=\"0\" y=\"0\" z=\"1\"/></emitter></scene>",
+            kXmlPath);
+        RenderSettings settings = RenderSettings::ofScene(*scene);
+        settings.integrator = integrator;
+        settings.threads = 2;
+        FilmAccumulator film(8, 8);
+        RayCounts counts;
+        TimeSplit time;
+        makeIntegrator(*scene, settings, 2)->render(0, 4, film, counts, time);
+        double sum = 0;
+        const FloatImage image = film.image();
+        for (int y = 0; y < 8; ++y)
+            for (int x = 0; x < 8; ++x) sum += luminance(image.at(x, y));
+        return sum / 64;
+    };
+    for (IntegratorType integrator : {IntegratorType::PathTracer, IntegratorType::Spbpm}) {
+        INFO(int(integrator));
+        CHECK(meanOf("<bsdf type=\"diffuse\"/>", integrator) == 0);
+        CHECK(meanOf("<bsdf type=\"twosided\"><bsdf type=\"diffuse\"/></bsdf>", integrator) > 0.01);
+    }
 }
 
 TEST_CASE("the project's XML scenes render the images of their YAML twins", "[mitsuba]") {
@@ -251,5 +305,119 @@ TEST_CASE("the project's XML scenes render the images of their YAML twins", "[mi
         // Mitsuba's near clip moves each camera ray's start a little along it: rounding, no more
         CHECK(relativeRmsError(images[0], images[1]) < 1e-4);
         CHECK(RenderSettings::ofScene(*xml).maxDepth == RenderSettings::ofScene(*yaml).maxDepth);
+    }
+}
+
+namespace {
+
+// A unit cube [-1, 1]^3 with outward windings, its 8 corners shared: as OBJ, and as PLY.
+const char* kCubeObj =
+    "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n";
+const char* kCubePlyHeader =
+    "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+    "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
+const char* kCubePlyBody =
+    "-1 -1 -1\n1 -1 -1\n1 1 -1\n-1 1 -1\n-1 -1 1\n1 -1 1\n1 1 1\n-1 1 1\n"
+    "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 3 7 6 2\n4 0 4 7 3\n4 1 2 6 5\n";
+
+const TriangleMesh& meshOf(const Scene& scene, size_t i) { return std::get<TriangleMesh>(scene.shapes.at(i).geometry); }
+
+/// Every triangle's winding faces away from the origin (the cube's outside).
+bool windsOutwards(const TriangleMesh& m) {
+    for (size_t t = 0; t < m.triangleCount(); ++t) {
+        Vec3 a = m.positions[m.indices[3 * t]], b = m.positions[m.indices[3 * t + 1]], c = m.positions[m.indices[3 * t + 2]];
+        if (dot(cross(b - a, c - a), a + b + c) <= 0) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+TEST_CASE("meshes: OBJ and PLY (ASCII and binary) read as Mitsuba reads them, normals computed by angle", "[mitsuba]") {
+    test::TempDir dir;
+    test::writeText((dir.path / "cube.obj").string(), kCubeObj);
+    test::writeText((dir.path / "cube.ply").string(), std::string(kCubePlyHeader) + kCubePlyBody);
+    // the same cube in binary little-endian PLY
+    std::string binary = std::regex_replace(kCubePlyHeader, std::regex("ascii"), "binary_little_endian");
+    const float corners[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}};
+    binary.append(reinterpret_cast<const char*>(corners), sizeof corners);
+    const int32_t faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 4, 7, 3}, {1, 2, 6, 5}};
+    for (const auto& f : faces) {
+        binary.push_back(char(4));
+        binary.append(reinterpret_cast<const char*>(f), sizeof f);
+    }
+    test::writeText((dir.path / "binary.ply").string(), binary);
+    test::writeText((dir.path / "broken.ply").string(), "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n");
+
+    const std::string yamlPath = (dir.path / "scene.yaml").string();
+    auto scene = Scene::fromText("camera: {fov: 40}\nshapes:\n"
+                                 "  - {type: obj, file: cube.obj}\n"
+                                 "  - {type: obj, file: cube.obj, compute_normals: true}\n"
+                                 "  - {type: ply, file: cube.ply, compute_normals: true}\n"
+                                 "  - {type: ply, file: binary.ply, compute_normals: true}\n"
+                                 "  - {type: ply, file: binary.ply, compute_normals: true, face_normals: true}\n",
+                                 yamlPath);
+    CHECK(meshOf(*scene, 0).positions.size() == 8);  // the file's distinct vertices
+    CHECK(meshOf(*scene, 0).triangleCount() == 12);  // quads split in two
+    CHECK(meshOf(*scene, 0).normals.empty());        // none in the file: flat
+    for (size_t i = 1; i <= 3; ++i) {
+        INFO("shape " << i);
+        const TriangleMesh& m = meshOf(*scene, i);
+        REQUIRE(m.positions.size() == 8);
+        CHECK(m.triangleCount() == 12);
+        CHECK(windsOutwards(m));
+        REQUIRE(m.normals.size() == 8);
+        // each corner meets three faces at right angles: the diagonal
+        for (size_t v = 0; v < 8; ++v) CHECK(dot(m.normals[v], normalize(m.positions[v])) == Approx(1).epsilon(1e-5));
+    }
+    CHECK(meshOf(*scene, 4).normals.empty());
+
+    auto errorOfShape = [&](const std::string& shape) -> std::string {
+        try {
+            Scene::fromText("camera: {fov: 40}\nshapes: [" + shape + "]\n", yamlPath);
+        } catch (const SceneError& e) {
+            return e.what();
+        }
+        return "no error";
+    };
+    CHECK_THAT(errorOfShape("{type: ply, file: broken.ply}"), Contains("shapes[0].file") && Contains("broken.ply"));
+    CHECK_THAT(errorOfShape("{type: ply, file: missing.ply}"), Contains("missing.ply") && Contains("not a file"));
+    CHECK_THAT(errorOfShape("{type: ply, file: .}"), Contains("not a file"));
+    // a damaged file on which assimp 5.2.5's reader loops forever: refused at once
+    CHECK_THAT(errorOfShape("{type: ply, file: " + std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/corrupt-ply-hang.ply}"),
+               Contains("corrupt-ply-hang.ply"));
+
+    // Mitsuba computes the normals a mesh file lacks, unless face_normals
+    test::writeText((dir.path / "scene.xml").string(),
+                    sceneXml("<shape type=\"ply\"><string name=\"filename\" value=\"cube.ply\"/></shape>\n"
+                             "<shape type=\"obj\"><string name=\"filename\" value=\"cube.obj\"/>"
+                             "<boolean name=\"face_normals\" value=\"true\"/></shape>"));
+    auto xml = Scene::load((dir.path / "scene.xml").string());
+    CHECK(meshOf(*xml, 0).normals.size() == 8);
+    CHECK(meshOf(*xml, 1).normals.empty());
+}
+
+TEST_CASE("Mitsuba 3's own renders of the plugin scenes: spbpm's path tracer agrees block by block", "[mitsuba][agreement]") {
+    // tests/scenes/mitsuba/*.xml use every plugin and parameter spbpm reads; Mitsuba
+    // rendered them (bench/references/render_xml_reference.py). The path tracer
+    // renders what Mitsuba's does (neither sees caustics of point lights).
+    for (const char* name : {"surfaces", "media"}) {
+        INFO(name);
+        const std::string source = std::string(SPBPM_SOURCE_DIR);
+        auto scene = Scene::load(source + "/tests/scenes/mitsuba/" + name + ".xml");
+        const nlohmann::json record = nlohmann::json::parse(test::readText(source + "/tests/references/mitsuba/" + name + ".json"));
+        test::BlockEstimates mitsuba;
+        mitsuba.blocksX = record.at("blocks_x");
+        mitsuba.blocksY = record.at("blocks_y");
+        for (size_t b = 0; b < record.at("block_luminance").size(); ++b)
+            mitsuba.blocks.push_back({record["block_luminance"][b], record["block_standard_error"][b]});
+        mitsuba.whole = {record.at("luminance"), record.at("luminance_standard_error")};
+        RenderSettings settings = RenderSettings::ofScene(*scene);
+        settings.integrator = IntegratorType::PathTracer;
+        settings.threads = 2;
+        const test::BlockEstimates ours = test::renderBlocks(*scene, settings, 1024, record.at("block"), {}, std::nullopt, 32);
+        REQUIRE(ours.blocks.size() == mitsuba.blocks.size());
+        test::checkEstimatesAgree(ours, mitsuba, "spbpm", "Mitsuba");  // the power to see 2 % in a block
     }
 }

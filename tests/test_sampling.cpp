@@ -449,6 +449,29 @@ TEST_CASE("sampling: diffuse: eval is rho/pi on the side of wo, zero across the 
     CHECK(mat.kind() == Material::Kind::Diffuse);
 }
 
+TEST_CASE("sampling: one-sided diffuse and conductor: the front as two-sided, black from the back", "[sampling][diffuse]") {
+    const Rgb rho(0.8f, 0.5f, 0.2f);
+    Diffuse oneSided(rho, true), twoSided(rho);
+    Conductor mirror(rho, true);
+    Vec3 ng = normalize(Vec3(0.2f, -0.3f, 0.9f));
+    SurfaceHit hit = makeHit(Vec3(0, 0, 0), ng, ng);
+    Rng rng(9);
+    size_t differs = 0, fromBack = 0;
+    for (int k = 0; k < 20000; ++k) {
+        Vec3 wo = sampleUniformSphere(u2(rng)), wi = sampleUniformSphere(u2(rng));
+        if (dot(wo, ng) > 0) {
+            differs += !near(oneSided.eval(hit, wo, wi), twoSided.eval(hit, wo, wi), 0) ||
+                       oneSided.pdf(hit, wo, wi) != twoSided.pdf(hit, wo, wi) || !mirror.sample(hit, wo, 0.5f, u2(rng), Transport::Radiance);
+        } else {
+            fromBack += !oneSided.eval(hit, wo, wi).isBlack() || oneSided.pdf(hit, wo, wi) != 0 ||
+                        oneSided.sample(hit, wo, 0.5f, u2(rng), Transport::Radiance) ||
+                        mirror.sample(hit, wo, 0.5f, u2(rng), Transport::Importance);
+        }
+    }
+    CHECK(differs == 0);
+    CHECK(fromBack == 0);
+}
+
 // =================================================================================
 // Dielectric and conductor
 // =================================================================================

@@ -1,8 +1,8 @@
 // The shape registry: each `type:` builds its world-space geometry from its keys.
-#include <tiny_obj_loader.h>
 #include <cmath>
 #include "core/registry.h"
 #include "core/transform.h"
+#include "geometry/mesh_file.h"
 #include "geometry/shape.h"
 #include "core/scene_node.h"
 
@@ -98,50 +98,50 @@ void sphere(const SceneNode& node, Shape& shape) {
     shape.geometry = s;
 }
 
-/// Triangles and polygons (fan-split); vertex normals where the file has them.
-// Keys of the `obj` shape:
-// | key          | default  | range       | meaning                                          |
-// |--------------|----------|-------------|--------------------------------------------------|
-// | file         | required |             | the Wavefront OBJ file                           |
-// | transform    | identity |             | places the mesh                                  |
-// | face_normals | false    | true, false | extension: shade flat, whatever normals it holds |
-void obj(const SceneNode& node, Shape& shape) {
-    std::string path = node.resolvePath(node.getString("file"));
-    tinyobj::ObjReaderConfig config;
-    config.triangulate = true;
-    tinyobj::ObjReader reader;
-    if (!reader.ParseFromFile(path, config)) node.failAt("file", "cannot read '" + path + "': " + reader.Error());
-    const auto& attrib = reader.GetAttrib();
+/// How a mesh file's vertex normals are taken: Mitsuba's `face_normals`, and
+/// spbpm's `compute_normals` (Mitsuba computes them where a file has none).
+VertexNormals vertexNormals(const SceneNode& node) {
+    const bool face = node.getBool("face_normals", false), computed = node.getBool("compute_normals", false);
+    if (face) return VertexNormals::Face;
+    return computed ? VertexNormals::Computed : VertexNormals::File;
+}
+
+/// A mesh file's triangles (polygons fan-split from their first vertex), placed.
+void meshFile(const SceneNode& node, Shape& shape, TriangleMesh (*read)(const std::string&, VertexNormals)) {
+    const std::string path = node.resolvePath(node.getString("file"));
+    const VertexNormals normals = vertexNormals(node);
     TriangleMesh mesh;
-    bool hasNormals = !attrib.normals.empty();
-    for (const auto& s : reader.GetShapes()) {
-        for (const auto& idx : s.mesh.indices) {
-            if (idx.vertex_index < 0) node.failAt("file", "'" + path + "' has a face without a vertex");
-            const float* v = &attrib.vertices[3 * size_t(idx.vertex_index)];
-            mesh.positions.push_back({v[0], v[1], v[2]});
-            if (hasNormals) {
-                if (idx.normal_index < 0) {
-                    hasNormals = false;  // normals on some faces only: shade flat everywhere
-                } else {
-                    const float* n = &attrib.normals[3 * size_t(idx.normal_index)];
-                    mesh.normals.push_back({n[0], n[1], n[2]});
-                }
-            }
-            mesh.indices.push_back(uint32_t(mesh.indices.size()));
-        }
+    try {
+        mesh = read(path, normals);
+    } catch (const std::runtime_error& e) {
+        node.failAt("file", e.what());
     }
-    if (!hasNormals || node.getBool("face_normals", false)) mesh.normals.clear();
-    if (mesh.indices.empty()) node.failAt("file", "'" + path + "' has no faces");
-    for (Vec3 p : mesh.positions)
-        if (!isFinite(p)) node.failAt("file", "'" + path + "' has a vertex that is not a finite number");
     shape.geometry = transformed(std::move(mesh), node.getTransform("transform"));
 }
+
+// Keys of the `obj` shape:
+// | key             | default  | range       | meaning                                                   |
+// |-----------------|----------|-------------|-----------------------------------------------------------|
+// | file            | required |             | the Wavefront OBJ file                                    |
+// | transform       | identity |             | places the mesh                                           |
+// | face_normals    | false    | true, false | extension: shade flat, whatever normals it holds          |
+// | compute_normals | false    | true, false | extension: where it has no normals, Mitsuba's (by angle)  |
+void obj(const SceneNode& node, Shape& shape) { meshFile(node, shape, &readObjMesh); }
+
+// Keys of the `ply` shape:
+// | key             | default  | range       | meaning                                                   |
+// |-----------------|----------|-------------|-----------------------------------------------------------|
+// | file            | required |             | the PLY file, ASCII or binary                             |
+// | transform       | identity |             | places the mesh                                           |
+// | face_normals    | false    | true, false | shade flat, whatever normals it holds                     |
+// | compute_normals | false    | true, false | where it has no normals, Mitsuba's (by angle)             |
+void ply(const SceneNode& node, Shape& shape) { meshFile(node, shape, &readPlyMesh); }
 
 }  // namespace
 
 ShapeFactory findShapeFactory(const std::string& type) {
     static const Registry<ShapeFactory> registry = {
-        {"rectangle", &rectangle}, {"cube", &cube}, {"disk", &disk}, {"sphere", &sphere}, {"obj", &obj},
+        {"rectangle", &rectangle}, {"cube", &cube}, {"disk", &disk}, {"sphere", &sphere}, {"obj", &obj}, {"ply", &ply},
     };
     return findFactory(registry, type);
 }

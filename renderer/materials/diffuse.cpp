@@ -14,28 +14,34 @@ bool sameSide(const SurfaceHit& hit, Vec3 wo, Vec3 wi) {
 }  // namespace
 
 // Keys of the `diffuse` material:
-// | key         | default | range  | meaning                        |
-// |-------------|---------|--------|--------------------------------|
-// | reflectance | 0.5     | [0, 1] | a colour: f = reflectance / pi |
+// | key         | default | range       | meaning                                      |
+// |-------------|---------|-------------|----------------------------------------------|
+// | reflectance | 0.5     | [0, 1]      | a colour: f = reflectance / pi               |
+// | one_sided   | false   | true, false | extension: black from the back (as Mitsuba's) |
 std::unique_ptr<Material> Diffuse::create(const SceneNode& node) {
     Rgb rho = node.getRgbIn("reflectance", Rgb(0.5f), 0.0f, 1.0f);
+    const bool oneSided = node.getBool("one_sided", false);
     node.finish();
-    return std::make_unique<Diffuse>(rho);
+    return std::make_unique<Diffuse>(rho, oneSided);
+}
+
+bool Diffuse::reflects(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
+    return sameSide(hit, wo, wi) && !(oneSided_ && seenFromBack(hit, wo));
 }
 
 Rgb Diffuse::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    return sameSide(hit, wo, wi) ? reflectance_ * kInvPi : Rgb(0);
+    return reflects(hit, wo, wi) ? reflectance_ * kInvPi : Rgb(0);
 }
 
 float Diffuse::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    return sameSide(hit, wo, wi) ? cosineHemispherePdf(std::abs(dot(wi, hit.ns))) : 0;
+    return reflects(hit, wo, wi) ? cosineHemispherePdf(std::abs(dot(wi, hit.ns))) : 0;
 }
 
 std::optional<BsdfSample> Diffuse::sample(const SurfaceHit& hit, Vec3 wo, float, Vec2 u, Transport) const {
     Vec3 n = faceForward(hit.ns, wo);
     Vec3 local = sampleCosineHemisphere(u);
     Vec3 wi = Frame(n).toWorld(local);
-    if (!sameSide(hit, wo, wi) || local.z <= 0) return std::nullopt;
+    if (!reflects(hit, wo, wi) || local.z <= 0) return std::nullopt;
     // f |cos| / pdf = (rho / pi) cos / (cos / pi) = rho
     return BsdfSample{wi, reflectance_, cosineHemispherePdf(local.z), false};
 }

@@ -1,4 +1,5 @@
-// Lambertian reflection, two-sided: f = rho / pi on whichever side wo lies.
+// Lambertian reflection: f = rho / pi on whichever side wo lies, or on the
+// front only when one-sided.
 #pragma once
 #include "materials/material.h"
 
@@ -6,7 +7,7 @@ namespace spbpm {
 
 class Diffuse final : public Material {
 public:
-    explicit Diffuse(Rgb reflectance) : reflectance_(reflectance) {}
+    explicit Diffuse(Rgb reflectance, bool oneSided = false) : reflectance_(reflectance), oneSided_(oneSided) {}
     static std::unique_ptr<Material> create(const SceneNode& node);
 
     Kind kind() const override { return Kind::Diffuse; }
@@ -17,7 +18,10 @@ public:
     Rgb reflectance() const { return reflectance_; }
 
 private:
+    bool reflects(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const;
+
     Rgb reflectance_;
+    bool oneSided_;
 };
 
 }  // namespace spbpm

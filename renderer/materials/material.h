@@ -44,6 +44,10 @@ public:
                                              Transport mode) const = 0;
 };
 
+/// A one-sided surface (Mitsuba's diffuse and conductor, outside a `twosided`)
+/// scatters only on the front its winding gives it: seen from the back, it is black.
+inline bool seenFromBack(const SurfaceHit& hit, Vec3 wo) { return dot(wo, hit.ng) <= 0; }
+
 using MaterialFactory = std::unique_ptr<Material> (*)(const SceneNode&);
 /// The registry of `type:` names: nullptr for an unknown type.
 MaterialFactory findMaterialFactory(const std::string& type);

@@ -130,6 +130,14 @@ std::optional<SceneValue> Plugin::colour(const std::string& name) {
     return tripleValue(p->components, p->where, label(name));
 }
 
+std::optional<SceneValue> Plugin::emittedColour(const std::string& name) {
+    static const float kEqualEnergyInSrgb[3] = {1.20479f, 0.948291f, 0.908916f};
+    if (typeOf(name) != Parameter::Type::Spectrum) return colour(name);
+    const Parameter* p = find(name, {Parameter::Type::Spectrum}, "a <spectrum>");
+    const Vec3 v = p->components;  // a uniform spectrum: its value thrice
+    return tripleValue({v.x * kEqualEnergyInSrgb[0], v.y * kEqualEnergyInSrgb[1], v.z * kEqualEnergyInSrgb[2]}, p->where, label(name));
+}
+
 std::optional<Vec3> Plugin::vector(const std::string& name) {
     const Parameter* p = find(name, {Parameter::Type::Point, Parameter::Type::Vector}, "a <point> or a <vector>");
     if (!p) return std::nullopt;

@@ -31,6 +31,10 @@ public:
     std::optional<std::string> string(const std::string& name);
     /// A colour: an <rgb>, a uniform <spectrum> or a <float>.
     std::optional<SceneValue> colour(const std::string& name);
+    /// An emitter's colour. Mitsuba's RGB variants read a uniform <spectrum>
+    /// there as light of equal energy at every wavelength, whose sRGB (white
+    /// being D65) is v (1.20479, 0.948291, 0.908916); anywhere else as v (1, 1, 1).
+    std::optional<SceneValue> emittedColour(const std::string& name);
     /// A <point> or <vector>.
     std::optional<Vec3> vector(const std::string& name);
     std::optional<Transform> transform(const std::string& name);

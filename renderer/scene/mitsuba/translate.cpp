@@ -10,14 +10,16 @@ namespace {
 /// spbpm's deepest path; Mitsuba's max_depth -1 (its default) means no limit.
 constexpr int kUnlimitedDepth = 65535;
 
-/// Mitsuba's named indices of refraction (its ior.h).
+/// Mitsuba's named indices of refraction (its ior.h: Hecht, Optics).
 const std::map<std::string, double> kNamedIors = {
-    {"vacuum", 1.0},         {"helium", 1.00004},          {"hydrogen", 1.00013},  {"air", 1.00028},
-    {"carbon dioxide", 1.00045}, {"water", 1.3330},        {"acetone", 1.36},      {"ethanol", 1.361},
-    {"carbon tetrachloride", 1.461}, {"glycerol", 1.4729}, {"benzene", 1.501},     {"silicone oil", 1.52045},
-    {"bromine", 1.661},      {"water ice", 1.31},          {"fused quartz", 1.458}, {"pyrex", 1.470},
-    {"acrylic glass", 1.49}, {"polypropylene", 1.49},      {"bk7", 1.5046},        {"sodium chloride", 1.544},
-    {"amber", 1.55},         {"pet", 1.5750},              {"diamond", 2.419},
+    {"vacuum", 1.0},           {"helium", 1.000036},      {"hydrogen", 1.000132},
+    {"air", 1.000277},         {"carbon dioxide", 1.00045}, {"water", 1.3330},
+    {"acetone", 1.36},         {"ethanol", 1.361},        {"carbon tetrachloride", 1.461},
+    {"glycerol", 1.4729},      {"benzene", 1.501},        {"silicone oil", 1.52045},
+    {"bromine", 1.661},        {"water ice", 1.31},       {"fused quartz", 1.458},
+    {"pyrex", 1.470},          {"acrylic glass", 1.49},   {"polypropylene", 1.49},
+    {"bk7", 1.5046},           {"sodium chloride", 1.544}, {"amber", 1.55},
+    {"pet", 1.5750},           {"diamond", 2.419},
 };
 
 const std::vector<std::string> kPathIntegrators = {"path", "volpath", "volpathmis", "ptracer", "direct", "moment"};
@@ -177,14 +179,14 @@ private:
         return name;
     }
 
-    SceneValue bsdf(const Object& o) {
+    /// A BSDF; Mitsuba's reflect on their front only unless `twosided` wraps them.
+    SceneValue bsdf(const Object& o, bool twoSided = false) {
         Plugin p(o);
         SceneValue m;
         if (p.type() == "twosided") {
-            // spbpm's materials are two-sided already
             auto inner = p.children("bsdf");
             if (inner.size() != 1) p.fail("spbpm supports a twosided with one BSDF (both sides alike)");
-            m = bsdf(*inner.front()->object);
+            m = bsdf(*inner.front()->object, true);
         } else if (p.type() == "diffuse") {
             m = objectMap(p, "diffuse");
             m.add("reflectance", p.colour("reflectance").value_or(number(0.5, p.where())));
@@ -204,6 +206,7 @@ private:
         } else {
             unsupported(p, "BSDF", "diffuse, dielectric, conductor, twosided, null");
         }
+        if (!twoSided && (p.type() == "diffuse" || p.type() == "conductor")) m.add("one_sided", text("true", p.where()));
         p.finish();
         return m;
     }
@@ -211,7 +214,8 @@ private:
     /// An index of refraction: a number or one of Mitsuba's names.
     static SceneValue ior(Plugin& p, const std::string& name, const std::string& fallback) {
         if (p.has(name) && p.typeOf(name) != Parameter::Type::String) return *p.number(name);
-        const std::string given = p.string(name).value_or(fallback);
+        std::string given = p.string(name).value_or(fallback);
+        std::transform(given.begin(), given.end(), given.begin(), [](unsigned char c) { return char(std::tolower(c)); });
         auto it = kNamedIors.find(given);
         if (it == kNamedIors.end()) p.fail("'" + given + "' is not one of Mitsuba's named indices of refraction");
         return p.computed(name, number(it->second, {}));
@@ -255,17 +259,21 @@ private:
         if (p.type() == "sphere") {
             if (auto c = p.vector("center")) s.add("center", p.computed("center", tripleValue(*c, {}, "")));
             addIf(s, "radius", p.number("radius"));
-        } else if (p.type() == "obj") {
-            s.add("file", p.computed("filename", text(p.string("filename").value_or(""), {})));
-            if (p.boolean("face_normals").value_or(false)) s.add("face_normals", text("true", p.where()));
+        } else if (p.type() == "obj" || p.type() == "ply") {
+            auto file = p.string("filename");
+            if (!file) p.fail("give the mesh as <string name=\"filename\">");
+            s.add("file", p.computed("filename", text(*file, {})));
+            s.add(p.boolean("face_normals").value_or(false) ? "face_normals" : "compute_normals", text("true", p.where()));
             p.boolean("flip_tex_coords");  // no textures yet: texture coordinates are not read
         } else if (p.type() != "rectangle" && p.type() != "cube" && p.type() != "disk") {
-            unsupported(p, "shape", "rectangle, cube, disk, sphere, obj");
+            unsupported(p, "shape", "rectangle, cube, disk, sphere, obj, ply");
         }
         if (auto m = p.transform("to_world")) s.add("transform", p.computed("to_world", transformValue(*m, {})));
         if (p.boolean("flip_normals").value_or(false)) s.add("flip_normals", text("true", p.where()));
-        for (const Child* c : p.children("bsdf")) s.add("material", text(material(*c->object), c->where));
-        for (const Child* c : p.children("emitter")) s.add("emission", areaRadiance(*c->object));
+        auto bsdfs = p.children("bsdf"), emitters = p.children("emitter");
+        for (const Child* c : bsdfs) s.add("material", text(material(*c->object), c->where));
+        if (bsdfs.empty()) s.add("material", text(defaultMaterial(!emitters.empty()), p.where()));
+        for (const Child* c : emitters) s.add("emission", areaRadiance(*c->object));
         for (const Child* c : p.children("medium")) {
             if (c->name != "interior" && c->name != "exterior")
                 throw SceneError(c->where.location(), o.describe(), "a shape's medium is named 'interior' or 'exterior'");
@@ -278,7 +286,7 @@ private:
     static SceneValue areaRadiance(const Object& o) {
         Plugin p(o);
         if (p.type() != "area") p.fail("a shape emits through an 'area' emitter");
-        auto radiance = p.colour("radiance");
+        auto radiance = p.emittedColour("radiance");
         if (!radiance) p.fail("give the radiance as <rgb name=\"radiance\">");
         p.finish();
         return std::move(*radiance);
@@ -291,19 +299,19 @@ private:
         if (p.type() == "point") {
             Vec3 position = p.vector("position").value_or(toWorld.point({0, 0, 0}));
             l.add("position", p.computed("position", tripleValue(position, {}, "")));
-            addIf(l, "intensity", p.colour("intensity"));
+            addIf(l, "intensity", p.emittedColour("intensity"));
         } else if (p.type() == "spot") {
             l.add("position", p.computed("to_world", tripleValue(toWorld.point({0, 0, 0}), {}, "")));
             l.add("target", p.computed("to_world", tripleValue(toWorld.point({0, 0, 1}), {}, "")));
-            addIf(l, "intensity", p.colour("intensity"));
+            addIf(l, "intensity", p.emittedColour("intensity"));
             addIf(l, "cutoff_angle", p.number("cutoff_angle"));
             addIf(l, "beam_width", p.number("beam_width"));
         } else if (p.type() == "directional") {
             Vec3 direction = p.vector("direction").value_or(toWorld.vector({0, 0, 1}));
             l.add("direction", p.computed("direction", tripleValue(direction, {}, "")));
-            addIf(l, "irradiance", p.colour("irradiance"));
+            addIf(l, "irradiance", p.emittedColour("irradiance"));
         } else if (p.type() == "constant") {
-            addIf(l, "radiance", p.colour("radiance"));
+            addIf(l, "radiance", p.emittedColour("radiance"));
         } else if (p.type() == "area") {
             p.fail("an area emitter goes inside the <shape> that emits");
         } else {
@@ -311,6 +319,20 @@ private:
         }
         p.finish();
         return l;
+    }
+
+    /// A shape without a BSDF takes Mitsuba's default: a one-sided diffuse of
+    /// reflectance 0.5, or 0 for a shape that emits (lights do not reflect).
+    std::string defaultMaterial(bool emits) {
+        const std::string name = emits ? "Mitsuba's default BSDF of emitters" : "Mitsuba's default BSDF";
+        if (!materials_.find(name)) {
+            SceneValue m = SceneValue::map(materials_.where);
+            m.add("type", text("diffuse", m.where));
+            m.add("reflectance", number(emits ? 0 : 0.5, m.where));
+            m.add("one_sided", text("true", m.where));
+            materials_.add(name, std::move(m));
+        }
+        return name;
     }
 
     /// The object's id, or where it is written; unique among the names given.

@@ -34,6 +34,7 @@ struct SourceFile {
     std::shared_ptr<const std::string> name;
     std::string text;
     std::vector<size_t> lineStarts{0};
+    bool legacy = false;  // written for Mitsuba 0.x (version below 2): its names are upgraded as Mitsuba 3 does
 
     SourceFile(const std::string& fileName, std::string contents)
         : name(std::make_shared<const std::string>(fileName)), text(std::move(contents)) {
@@ -73,6 +74,18 @@ std::optional<std::vector<double>> parseNumbers(const std::string& text) {
         double v = std::strtod(word.c_str(), &end);
         if (end != word.c_str() + word.size() || !std::isfinite(v)) return std::nullopt;
         out.push_back(v);
+    }
+    return out;
+}
+
+/// Mitsuba 3's upgrade of a 0.x name: an underscore where a lower-case letter meets
+/// an upper-case one, and that upper-case run in lower case (toWorld: to_world, intIOR: int_ior).
+std::string snakeCase(const std::string& name) {
+    std::string out;
+    for (size_t i = 0; i < name.size(); ++i) {
+        const auto c = static_cast<unsigned char>(name[i]);
+        if (std::isupper(c) && i > 0 && std::islower(static_cast<unsigned char>(name[i - 1]))) out += '_';
+        out += char(std::tolower(c));
     }
     return out;
 }
@@ -119,7 +132,7 @@ private:
     }
 
     /// A document's <scene>, whose children join `scene` (an include's join its includer's).
-    void readSceneFile(const SourceFile& file, Object& scene, int depth) {
+    void readSceneFile(SourceFile& file, Object& scene, int depth) {
         pugi::xml_document doc;
         constexpr unsigned kOptions = pugi::parse_cdata | pugi::parse_escapes | pugi::parse_wconv_attribute;
         pugi::xml_parse_result parsed = doc.load_buffer(file.text.data(), file.text.size(), kOptions);
@@ -128,7 +141,7 @@ private:
         pugi::xml_node root = doc.document_element();
         if (std::string(root.name()) != "scene") fail(root, file, "the top-level element must be <scene>");
         if (!root.attribute("version")) fail(root, file, "a <scene> says which Mitsuba version it is written for (version=\"3.0.0\")");
-        checkVersion(root, file);
+        checkVersion(root, file, *this);
         for (pugi::xml_attribute a : root.attributes())
             if (std::string(a.name()) != "version") fail(root, file, std::string("unknown attribute '") + a.name() + "'");
         for (pugi::xml_node child : root.children()) {
@@ -139,12 +152,11 @@ private:
         }
     }
 
-    void checkVersion(const pugi::xml_node& root, const SourceFile& file) const {
+    /// Version 2 and 3 scenes are read as written; older ones have their names upgraded.
+    static void checkVersion(const pugi::xml_node& root, SourceFile& file, const Reader& reader) {
         auto v = parseNumbers(std::string(root.attribute("version").value()).substr(0, 1));
-        if (!v || v->size() != 1) fail(root, file, "version must be a version number such as 3.0.0");
-        if (v->front() < 2)
-            fail(root, file, "this is a Mitsuba 0.x scene (version " + std::string(root.attribute("version").value()) +
-                                 "): its parameter names differ; spbpm reads scenes of version 2 and 3");
+        if (!v || v->size() != 1) reader.fail(root, file, "version must be a version number such as 3.0.0");
+        file.legacy = v->front() < 2;
     }
 
     void include(const pugi::xml_node& node, const SourceFile& file, Object& scene, int depth) {
@@ -171,7 +183,7 @@ private:
             aliases_.push_back({attribute(node, file, "id"), attribute(node, file, "as"), file.at(node.offset_debug()),
                                 describeElement(node)});
         } else if (tag == "ref") {
-            parent.children.push_back({optionalAttribute(node, file, "name"), nullptr, file.at(node.offset_debug())});
+            parent.children.push_back({nameOf(node, file), nullptr, file.at(node.offset_debug())});
             pending_.push_back({&parent, parent.children.size() - 1, attribute(node, file, "id"),
                                 file.at(node.offset_debug()), describeElement(node)});
         } else if (tag == "transform") {
@@ -182,7 +194,7 @@ private:
             parent.parameters.push_back(readParameter(node, file, kParameterTags.at(tag)));
         } else if (kObjectTags.count(tag)) {
             auto object = readObject(node, file, depth);
-            parent.children.push_back({optionalAttribute(node, file, "name"), object, object->where});
+            parent.children.push_back({nameOf(node, file), object, object->where});
         } else {
             fail(node, file, "unknown element <" + tag + ">");
         }
@@ -209,7 +221,8 @@ private:
 
     Parameter readParameter(const pugi::xml_node& node, const SourceFile& file, Parameter::Type type) {
         Parameter p;
-        p.name = attribute(node, file, "name");
+        p.name = nameOf(node, file);
+        if (p.name.empty()) fail(node, file, "the attribute 'name' is required");
         p.type = type;
         p.where = file.at(node.offset_debug());
         using T = Parameter::Type;
@@ -284,7 +297,8 @@ private:
     /// Each operation acts after those above it: M = op_n ... op_2 op_1.
     Parameter readTransform(const pugi::xml_node& node, const SourceFile& file) const {
         Parameter p;
-        p.name = attribute(node, file, "name");
+        p.name = nameOf(node, file);
+        if (p.name.empty()) fail(node, file, "the attribute 'name' is required");
         p.type = Parameter::Type::Transform;
         p.where = file.at(node.offset_debug());
         for (pugi::xml_node op : node.children()) {
@@ -299,7 +313,7 @@ private:
     }
 
     Transform operation(const pugi::xml_node& op, const SourceFile& file) const {
-        const std::string tag = op.name();
+        const std::string tag = file.legacy && std::string(op.name()) == "lookAt" ? "lookat" : op.name();
         if (tag == "translate") return Transform::translate(triple(op, file, 0));
         if (tag == "scale") {
             if (auto v = parseNumbers(optionalAttribute(op, file, "value")); v && v->size() == 1) return Transform::scale(Vec3(float(v->front())));
@@ -330,6 +344,12 @@ private:
         pugi::xml_attribute a = node.attribute(key);
         if (!a) fail(node, file, std::string("the attribute '") + key + "' is required");
         return substitute ? substituted(node, file, a.value()) : std::string(a.value());
+    }
+
+    /// The name it fills in its parent ("" for none), upgraded in a Mitsuba 0.x file.
+    std::string nameOf(const pugi::xml_node& node, const SourceFile& file) const {
+        const std::string name = optionalAttribute(node, file, "name");
+        return file.legacy ? snakeCase(name) : name;
     }
 
     std::string optionalAttribute(const pugi::xml_node& node, const SourceFile& file, const char* key) const {
