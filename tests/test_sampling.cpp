@@ -23,6 +23,7 @@
 #include "materials/diffuse.h"
 #include "materials/fresnel.h"
 #include "scene/pixel_filter.h"
+#include "scene/scene.h"
 
 using namespace spbpm;
 using chi2::Point2;
@@ -636,6 +637,58 @@ TEST_CASE("sampling: dielectric: eta 1 passes straight through with weight 1", "
         }
     }
     CHECK(bad == 0);
+}
+
+TEST_CASE("sampling: fresnel: a conductor's reflectance at normal and grazing incidence, a mirror's and a dielectric's",
+          "[sampling][conductor]") {
+    for (auto [eta, k] : {std::pair{0.143f, 3.98f}, {1.66f, 9.22f}, {2.5f, 0.3f}}) {
+        INFO("eta " << eta << " k " << k);
+        // normal incidence: ((eta - 1)^2 + k^2) / ((eta + 1)^2 + k^2)
+        CHECK(fresnelConductor(1, eta, k) == Approx(((eta - 1) * (eta - 1) + k * k) / ((eta + 1) * (eta + 1) + k * k)).epsilon(1e-5));
+        CHECK(fresnelConductor(1e-4f, eta, k) == Approx(1).epsilon(2e-3));  // grazing: everything
+        CHECK(fresnelConductor(-0.5f, eta, k) == fresnelConductor(0.5f, eta, k));
+    }
+    for (float c : {1.0f, 0.7f, 0.3f, 0.05f}) {
+        CHECK(fresnelConductor(c, 0, 1) == Approx(1).epsilon(1e-6));  // Mitsuba's "none": the perfect mirror
+        CHECK(fresnelConductor(c, 1.5f, 0) == Approx(fresnelDielectric(c, 1.5f)).epsilon(1e-4));  // no absorption
+    }
+}
+
+TEST_CASE("sampling: dielectric: specular_reflectance and _transmittance colour their lobes only", "[sampling][dielectric]") {
+    const Rgb r(0.7f, 0.6f, 0.5f), t(0.8f, 0.9f, 1);
+    Dielectric plain(1.5f, 1), tinted(1.5f, 1, r, t);
+    Vec3 n(0, 0, 1);
+    SurfaceHit hit = makeHit(Vec3(0, 0, 0), n, n);
+    Vec3 wo = normalize(Vec3(0.3f, 0.1f, 0.8f));
+    for (float uLobe : {0.01f, 0.9f})  // reflection, then refraction: the lobe chosen by the plain Fresnel
+        for (Transport mode : {Transport::Radiance, Transport::Importance}) {
+            auto a = plain.sample(hit, wo, uLobe, {0.5f, 0.5f}, mode), b = tinted.sample(hit, wo, uLobe, {0.5f, 0.5f}, mode);
+            REQUIRE((a && b));
+            CHECK(near(a->wi, b->wi, 0));
+            CHECK(a->pdf == b->pdf);
+            CHECK(near(b->weight, a->weight * (uLobe < 0.5f ? r : t), 1e-6));
+        }
+}
+
+TEST_CASE("sampling: conductor: a named or given complex index reflects its Fresnel reflectance", "[sampling][conductor]") {
+    const Rgb eta(0.143036f, 0.375307f, 1.44205f), k(3.983f, 2.38556f, 1.60336f);  // Mitsuba's Au
+    Conductor gold(Rgb(0.9f), eta, k, false);
+    Vec3 n(0, 0, 1);
+    SurfaceHit hit = makeHit(Vec3(0, 0, 0), n, n);
+    for (float c : {1.0f, 0.5f, 0.1f}) {
+        Vec3 wo(std::sqrt(1 - c * c), 0, c);
+        auto s = gold.sample(hit, wo, 0.5f, {0.5f, 0.5f}, Transport::Radiance);
+        REQUIRE(s);
+        CHECK(near(s->weight, Rgb(0.9f) * Rgb(fresnelConductor(c, eta.r, k.r), fresnelConductor(c, eta.g, k.g),
+                                              fresnelConductor(c, eta.b, k.b)), 1e-6));
+    }
+    // the scene file's names are Mitsuba's
+    auto scene = Scene::fromText("camera: {fov: 40}\nmaterials: {au: {type: conductor, material: Au}}\n"
+                                 "shapes: [{type: sphere, material: au}]\n", "/tmp/c.yaml");
+    REQUIRE(scene);
+    for (const char* bad : {"{type: conductor, material: Unobtainium}", "{type: conductor, material: Au, eta: 1}"})
+        CHECK_THROWS_AS(Scene::fromText("camera: {fov: 40}\nmaterials: {m: " + std::string(bad) + "}\nshapes: [{type: sphere, material: m}]\n",
+                                        "/tmp/c.yaml"), SceneError);
 }
 
 TEST_CASE("sampling: conductor: mirror direction, weight = reflectance", "[sampling][conductor]") {

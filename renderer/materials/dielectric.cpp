@@ -5,15 +5,19 @@
 namespace spbpm {
 
 // Keys of the `dielectric` material:
-// | key     | default | range         | meaning                               |
-// |---------|---------|---------------|---------------------------------------|
-// | ior     | 1.5046  | [0.001, 1000] | index of refraction on the back side  |
-// | ext_ior | 1       | [0.001, 1000] | index of refraction on the front side |
+// | key                    | default | range         | meaning                                            |
+// |------------------------|---------|---------------|----------------------------------------------------|
+// | ior                    | 1.5046  | [0.001, 1000] | index of refraction on the back side               |
+// | ext_ior                | 1       | [0.001, 1000] | index of refraction on the front side              |
+// | specular_reflectance   | 1       | [0, 1]        | extension: a colour multiplying the reflected light |
+// | specular_transmittance | 1       | [0, 1]        | extension: a colour multiplying the refracted light |
 std::unique_ptr<Material> Dielectric::create(const SceneNode& node) {
     double ior = node.getNumberIn("ior", 1.5046, 1e-3, 1e3);
     double extIor = node.getNumberIn("ext_ior", 1.0, 1e-3, 1e3);
+    const Rgb reflectance = node.getRgbIn("specular_reflectance", Rgb(1), 0, 1);
+    const Rgb transmittance = node.getRgbIn("specular_transmittance", Rgb(1), 0, 1);
     node.finish();
-    return std::make_unique<Dielectric>(float(ior), float(extIor));
+    return std::make_unique<Dielectric>(float(ior), float(extIor), reflectance, transmittance);
 }
 
 std::optional<BsdfSample> Dielectric::sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2,
@@ -21,11 +25,11 @@ std::optional<BsdfSample> Dielectric::sample(const SurfaceHit& hit, Vec3 wo, flo
     float cosO = dot(wo, hit.ns);
     float reflectance = fresnelDielectric(cosO, eta_);
     if (uLobe < reflectance)
-        return BsdfSample{reflect(wo, hit.ns), Rgb(1), reflectance, true};
+        return BsdfSample{reflect(wo, hit.ns), reflectance_, reflectance, true};
     auto t = refract(wo, hit.ns, eta_);
     if (!t) return std::nullopt;  // only reached by rounding: reflectance was 1
     float scale = mode == Transport::Radiance ? 1 / (t->etaRelative * t->etaRelative) : 1;
-    return BsdfSample{t->wt, Rgb(scale), 1 - reflectance, true};
+    return BsdfSample{t->wt, transmittance_ * scale, 1 - reflectance, true};
 }
 
 }  // namespace spbpm

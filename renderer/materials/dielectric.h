@@ -7,19 +7,22 @@ namespace spbpm {
 
 class Dielectric final : public Material {
 public:
-    Dielectric(float interiorIor, float exteriorIor) : eta_(interiorIor / exteriorIor) {}
+    Dielectric(float interiorIor, float exteriorIor, Rgb reflectance = Rgb(1), Rgb transmittance = Rgb(1))
+        : eta_(interiorIor / exteriorIor), reflectance_(reflectance), transmittance_(transmittance) {}
     static std::unique_ptr<Material> create(const SceneNode& node);
 
     Kind kind() const override { return Kind::Specular; }
     Rgb eval(const SurfaceHit&, Vec3, Vec3) const override { return Rgb(0); }
     float pdf(const SurfaceHit&, Vec3, Vec3) const override { return 0; }
     /// Reflection with probability F, refraction with 1 - F, so the weight is 1 for
-    /// reflection and, for refraction, 1 / eta_rel^2 for radiance and 1 for flux.
+    /// reflection and, for refraction, 1 / eta_rel^2 for radiance and 1 for flux;
+    /// each times its lobe's colour (Mitsuba's specular_reflectance and _transmittance).
     std::optional<BsdfSample> sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u,
                                      Transport mode) const override;
 
 private:
     float eta_;  // n_inside / n_outside, the inside being behind the front normal
+    Rgb reflectance_, transmittance_;
 };
 
 }  // namespace spbpm

@@ -1,4 +1,5 @@
-// Fresnel reflectance and refraction for smooth dielectric interfaces.
+// Fresnel reflectance and refraction for smooth dielectric interfaces, and the
+// reflectance of a conductor.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -23,6 +24,21 @@ inline float fresnelDielectric(float cosThetaI, float eta) {
     float rParallel = (eta * cosThetaI - cosThetaT) / (eta * cosThetaI + cosThetaT);
     float rPerpendicular = (cosThetaI - eta * cosThetaT) / (cosThetaI + eta * cosThetaT);
     return (rParallel * rParallel + rPerpendicular * rPerpendicular) / 2;
+}
+
+/// Unpolarized Fresnel reflectance of a conductor of complex index eta + i k
+/// (relative to the outside) for light arriving at |cosThetaI|, as Mitsuba's
+/// fresnel_conductor (after Moeller, Optics): eta 0, k 1 reflects everything.
+inline float fresnelConductor(float cosThetaI, float eta, float k) {
+    const float c = std::min(std::abs(cosThetaI), 1.0f), c2 = c * c, s2 = 1 - c2, s4 = s2 * s2;
+    const float t1 = eta * eta - k * k - s2;
+    const float a2b2 = std::sqrt(std::max(t1 * t1 + 4 * eta * eta * k * k, 0.0f));
+    const float a = std::sqrt(std::max(0.5f * (a2b2 + t1), 0.0f));
+    const float t2 = 2 * c * a;
+    const float rs = (a2b2 + c2 - t2) / (a2b2 + c2 + t2);
+    const float t3 = a2b2 * c2 + s4, t4 = t2 * s2;
+    const float rp = rs * (t3 - t4) / (t3 + t4);
+    return 0.5f * (rs + rp);
 }
 
 struct Refraction {

@@ -194,12 +194,12 @@ private:
             m = objectMap(p, "dielectric");
             m.add("ior", ior(p, "int_ior", "bk7"));
             m.add("ext_ior", ior(p, "ext_ior", "air"));
-            for (const char* factor : {"specular_reflectance", "specular_transmittance"})
-                if (p.has(factor)) p.fail(std::string(factor) + " is not supported yet");
+            for (const char* factor : {"specular_reflectance", "specular_transmittance"}) addIf(m, factor, p.colour(factor));
         } else if (p.type() == "conductor") {
             m = objectMap(p, "conductor");
-            if (p.string("material").value_or("none") != "none" || p.has("eta") || p.has("k"))
-                p.fail("spbpm renders the perfect mirror (material \"none\") only, so far");
+            if (auto name = p.string("material")) m.add("material", p.computed("material", text(*name, {})));
+            addIf(m, "eta", p.colour("eta"));
+            addIf(m, "k", p.colour("k"));
             addIf(m, "reflectance", p.colour("specular_reflectance"));
         } else if (p.type() == "null") {
             m = objectMap(p, "null");

@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- A scene of every surface plugin spbpm reads from Mitsuba 3's XML, rendered by
      Mitsuba as tests/references/mitsuba/surfaces.exr (bench/references/render_xml_reference.py):
-     the film's default gaussian filter, one-sided and twosided diffuse, a one-sided
-     conductor, a dielectric of a named index, every shape (rectangle, cube, disk,
+     the film's default gaussian filter, one-sided and twosided diffuse, conductors
+     named (gold) and of a given eta and k, a tinted dielectric of a named index, every shape (rectangle, cube, disk,
      sphere, OBJ with its normals, PLY with computed ones) and every light. -->
 <scene version="3.0.0">
     <default name="res" value="64"/>
@@ -38,7 +38,11 @@
     <shape type="sphere">
         <point name="center" x="-0.6" y="0.4" z="0.4"/>
         <float name="radius" value="0.4"/>
-        <bsdf type="dielectric"><string name="int_ior" value="water"/></bsdf>
+        <bsdf type="dielectric">
+            <string name="int_ior" value="water"/>
+            <rgb name="specular_transmittance" value="0.8, 0.9, 1"/>
+            <float name="specular_reflectance" value="0.7"/>
+        </bsdf>
     </shape>
     <shape type="cube">
         <transform name="to_world"><scale value="0.3"/><rotate y="1" angle="30"/><translate x="0.8" y="0.3" z="-0.4"/></transform>
@@ -52,7 +56,15 @@
     <shape type="ply">
         <string name="filename" value="../octahedron.ply"/>
         <transform name="to_world"><scale value="0.35"/><rotate y="1" angle="20"/><translate x="0.5" y="0.35" z="0.8"/></transform>
-        <bsdf type="conductor"><rgb name="specular_reflectance" value="0.9, 0.8, 0.5"/></bsdf>
+        <bsdf type="conductor"><string name="material" value="Au"/><spectrum name="specular_reflectance" value="0.9"/></bsdf>
+    </shape>
+    <shape type="sphere">
+        <point name="center" x="1.3" y="0.25" z="0.6"/>
+        <float name="radius" value="0.25"/>
+        <bsdf type="conductor">
+            <rgb name="eta" value="0.2, 0.9, 1.1"/>
+            <rgb name="k" value="3.9, 2.45, 2.1"/>
+        </bsdf>
     </shape>
     <shape type="disk">
         <transform name="to_world"><scale value="0.3"/><rotate x="1" angle="-90"/><translate x="-0.2" y="0.01" z="1.2"/></transform>
