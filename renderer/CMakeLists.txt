@@ -27,6 +27,7 @@ add_library(spbpm_renderer STATIC
   geometry/convex_polygon.cpp
   materials/diffuse.cpp
   materials/dielectric.cpp
+  materials/thin_dielectric.cpp
   materials/conductor.cpp
   materials/registry.cpp
   lights/area_light.cpp

@@ -6,7 +6,7 @@
 #   vdb-reader    (UBSan, build-fuzz-vdb/), from scenes/smoke/smoke.vdb.
 # Exits non-zero on the first crash, hang, leak or sanitizer report, leaving the
 # input that caused it in the build folder.
-#   bash scripts/fuzz.sh [SECONDS [TARGET...]]    (default targets: scene-loader, mitsuba-scene)
+#   bash scripts/fuzz.sh [SECONDS [TARGET...]]    (default targets: scene-loader, mitsuba-scene, mesh-reader)
 #
 # OpenVDB reads a grid in a child process (DensityGrid::load): on some damaged
 # files OpenVDB 10's own readCompressedValues corrupts the heap; that ends the
@@ -19,7 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-30}"
 shift || true
-if [ "$#" -gt 0 ]; then targets=("$@"); else targets=(scene-loader mitsuba-scene); fi
+if [ "$#" -gt 0 ]; then targets=("$@"); else targets=(scene-loader mitsuba-scene mesh-reader); fi
 build() {  # FOLDER SANITIZERS TARGET
   CC=clang CXX=clang++ cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPBPM_FUZZ=ON \
     -DSPBPM_FUZZ_SANITIZERS="$2" >/dev/null

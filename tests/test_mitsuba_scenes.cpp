@@ -209,6 +209,27 @@ TEST_CASE("Mitsuba XML: a Mitsuba 0.x scene's names are upgraded as Mitsuba 3 up
     CHECK(root.child("materials").child(glass).getNumber("ior") == Approx(1.33));
 }
 
+TEST_CASE("Mitsuba XML: instances place each shape of their shapegroup after its own to_world", "[mitsuba]") {
+    auto scene = Scene::fromText(sceneXml("<shape type=\"shapegroup\" id=\"g\">"
+                                          "<shape type=\"rectangle\"><transform name=\"to_world\"><translate x=\"1\"/></transform></shape>"
+                                          "<shape type=\"sphere\"><float name=\"radius\" value=\"0.5\"/></shape></shape>\n"
+                                          "<shape type=\"instance\"><ref id=\"g\"/><transform name=\"to_world\"><scale value=\"2\"/>"
+                                          "<translate y=\"3\"/></transform></shape>\n"
+                                          "<shape type=\"instance\"><ref id=\"g\"/></shape>"),
+                                 kXmlPath);
+    REQUIRE(scene->shapes.size() == 4);  // the group itself renders nothing
+    CHECK(vertex(*scene, 0, 2).x == Approx(4));  // (1, 1, 0) moved by 1, scaled by 2, raised by 3
+    CHECK(vertex(*scene, 0, 2).y == Approx(5));
+    CHECK(std::get<Sphere>(scene->shapes[1].geometry).radius == Approx(1));
+    CHECK(std::get<Sphere>(scene->shapes[1].geometry).center.y == Approx(3));
+    CHECK(vertex(*scene, 2, 2).x == Approx(2));
+    CHECK_THAT(errorOf("<shape type=\"shapegroup\" id=\"g\"><shape type=\"cube\"><emitter type=\"area\">"
+                       "<rgb name=\"radiance\" value=\"1\"/></emitter></shape></shape><shape type=\"instance\"><ref id=\"g\"/></shape>"),
+               Contains("cannot emit"));
+    CHECK_THAT(errorOf("<shape type=\"cube\" id=\"c\"/><shape type=\"instance\"><ref id=\"c\"/></shape>"),
+               Contains("references one shapegroup"));
+}
+
 TEST_CASE("Mitsuba XML: a light's to_world places it as Mitsuba places it", "[mitsuba]") {
     SceneNode lights = translated("<shape type=\"cube\"/>\n"
                                   "<emitter type=\"spot\"><transform name=\"to_world\">"

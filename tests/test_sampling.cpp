@@ -22,6 +22,7 @@
 #include "materials/dielectric.h"
 #include "materials/diffuse.h"
 #include "materials/fresnel.h"
+#include "materials/thin_dielectric.h"
 #include "scene/pixel_filter.h"
 #include "scene/scene.h"
 
@@ -668,6 +669,30 @@ TEST_CASE("sampling: dielectric: specular_reflectance and _transmittance colour 
             CHECK(a->pdf == b->pdf);
             CHECK(near(b->weight, a->weight * (uLobe < 0.5f ? r : t), 1e-6));
         }
+}
+
+TEST_CASE("sampling: thin dielectric: reflects with the sheet's total reflectance, else passes straight through",
+          "[sampling][dielectric]") {
+    ThinDielectric pane(1.5f, 1);
+    const float r = 0.04f;  // ((1.5 - 1) / (1.5 + 1))^2 at normal incidence
+    CHECK(pane.sheetReflectance(1) == Approx(r + (1 - r) * (1 - r) * r / (1 - r * r)).epsilon(1e-4));
+    CHECK(pane.sheetReflectance(-1) == pane.sheetReflectance(1));
+    Vec3 n = normalize(Vec3(0.1f, -0.2f, 1));
+    SurfaceHit hit = makeHit(Vec3(0, 0, 0), n, n);
+    Rng rng(31);
+    int reflected = 0, bad = 0;
+    const int draws = 200000;
+    const Vec3 wo = normalize(Vec3(0.5f, 0.2f, 0.6f));
+    const float expected = pane.sheetReflectance(dot(wo, hit.ns));
+    for (int k = 0; k < draws; ++k) {
+        auto s = pane.sample(hit, wo, rng.uniform(), u2(rng), Transport::Radiance);
+        if (!s || s->weight.r != 1) ++bad;
+        else if (near(s->wi, -wo, 1e-6f)) bad += std::abs(s->pdf - (1 - expected)) > 1e-6f;
+        else reflected += near(s->wi, reflect(wo, hit.ns), 1e-5f);
+    }
+    CHECK(bad == 0);
+    const double se = std::sqrt(expected * (1 - expected) / draws);
+    CHECK(std::abs(double(reflected) / draws - expected) < 4 * se);
 }
 
 TEST_CASE("sampling: conductor: a named or given complex index reflects its Fresnel reflectance", "[sampling][conductor]") {

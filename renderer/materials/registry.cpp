@@ -4,6 +4,7 @@
 #include "materials/dielectric.h"
 #include "materials/diffuse.h"
 #include "materials/null_material.h"
+#include "materials/thin_dielectric.h"
 #include "core/scene_node.h"
 
 namespace spbpm {
@@ -18,6 +19,7 @@ MaterialFactory findMaterialFactory(const std::string& type) {
     static const Registry<MaterialFactory> registry = {
         {"diffuse", &Diffuse::create},
         {"dielectric", &Dielectric::create},
+        {"thindielectric", &ThinDielectric::create},
         {"conductor", &Conductor::create},
         {"null", &NullMaterial::create},
     };

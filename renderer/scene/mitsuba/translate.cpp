@@ -190,8 +190,8 @@ private:
         } else if (p.type() == "diffuse") {
             m = objectMap(p, "diffuse");
             m.add("reflectance", p.colour("reflectance").value_or(number(0.5, p.where())));
-        } else if (p.type() == "dielectric") {
-            m = objectMap(p, "dielectric");
+        } else if (p.type() == "dielectric" || p.type() == "thindielectric") {
+            m = objectMap(p, p.type());
             m.add("ior", ior(p, "int_ior", "bk7"));
             m.add("ext_ior", ior(p, "ext_ior", "air"));
             for (const char* factor : {"specular_reflectance", "specular_transmittance"}) addIf(m, factor, p.colour(factor));
@@ -204,7 +204,7 @@ private:
         } else if (p.type() == "null") {
             m = objectMap(p, "null");
         } else {
-            unsupported(p, "BSDF", "diffuse, dielectric, conductor, twosided, null");
+            unsupported(p, "BSDF", "diffuse, dielectric, thindielectric, conductor, twosided, null");
         }
         if (!twoSided && (p.type() == "diffuse" || p.type() == "conductor")) m.add("one_sided", text("true", p.where()));
         p.finish();
@@ -252,8 +252,20 @@ private:
         return m;
     }
 
-    void shape(const Object& o) {
+    /// A shape, placed by `outer` after its own to_world when an instance places it.
+    void shape(const Object& o, const std::optional<Transform>& outer = std::nullopt) {
         Plugin p(o);
+        if (p.type() == "shapegroup") {  // its shapes render where instances place them
+            if (!outer) p.acceptAll();
+            else p.fail("a shapegroup in a shapegroup is not supported");
+            p.children("shape");
+            p.finish();
+            return;
+        }
+        if (p.type() == "instance") {
+            instance(p, outer);
+            return;
+        }
         SceneValue s = objectMap(p, p.type());
         if (!o.id.empty()) s.add("name", text(o.id, p.where()));
         if (p.type() == "sphere") {
@@ -268,9 +280,12 @@ private:
         } else if (p.type() != "rectangle" && p.type() != "cube" && p.type() != "disk") {
             unsupported(p, "shape", "rectangle, cube, disk, sphere, obj, ply");
         }
-        if (auto m = p.transform("to_world")) s.add("transform", p.computed("to_world", transformValue(*m, {})));
+        auto toWorld = p.transform("to_world");
+        if (outer) toWorld = *outer * toWorld.value_or(Transform());
+        if (toWorld) s.add("transform", p.computed("to_world", transformValue(*toWorld, {})));
         if (p.boolean("flip_normals").value_or(false)) s.add("flip_normals", text("true", p.where()));
         auto bsdfs = p.children("bsdf"), emitters = p.children("emitter");
+        if (outer && !emitters.empty()) p.fail("an instanced shape cannot emit (as in Mitsuba)");
         for (const Child* c : bsdfs) s.add("material", text(material(*c->object), c->where));
         if (bsdfs.empty()) s.add("material", text(defaultMaterial(!emitters.empty()), p.where()));
         for (const Child* c : emitters) s.add("emission", areaRadiance(*c->object));
@@ -281,6 +296,19 @@ private:
         }
         p.finish();
         shapes_.items.push_back(std::move(s));
+    }
+
+    /// Each shape of the referenced shapegroup, placed by the instance's to_world
+    /// (spbpm copies the geometry: memory grows with the instances).
+    void instance(Plugin& p, const std::optional<Transform>& outer) {
+        if (outer) p.fail("an instance in a shapegroup is not supported");
+        const Transform toWorld = p.transform("to_world").value_or(Transform());
+        auto groups = p.children("shape");
+        if (groups.size() != 1 || groups.front()->object->type != "shapegroup")
+            p.fail("an instance references one shapegroup");
+        for (const Child& c : groups.front()->object->children)
+            if (c.object->tag == "shape") shape(*c.object, toWorld);
+        p.finish();
     }
 
     static SceneValue areaRadiance(const Object& o) {

@@ -2,7 +2,8 @@
 <!-- A scene of every surface plugin spbpm reads from Mitsuba 3's XML, rendered by
      Mitsuba as tests/references/mitsuba/surfaces.exr (bench/references/render_xml_reference.py):
      the film's default gaussian filter, one-sided and twosided diffuse, conductors
-     named (gold) and of a given eta and k, a tinted dielectric of a named index, every shape (rectangle, cube, disk,
+     named (gold) and of a given eta and k, a tinted dielectric of a named index, a
+     thin dielectric pane, instances of a shapegroup, every shape (rectangle, cube, disk,
      sphere, OBJ with its normals, PLY with computed ones) and every light. -->
 <scene version="3.0.0">
     <default name="res" value="64"/>
@@ -69,6 +70,30 @@
     <shape type="disk">
         <transform name="to_world"><scale value="0.3"/><rotate x="1" angle="-90"/><translate x="-0.2" y="0.01" z="1.2"/></transform>
         <bsdf type="diffuse"><float name="reflectance" value="0.9"/></bsdf>
+    </shape>
+
+    <!-- a pair of small cubes, instanced twice -->
+    <shape type="shapegroup" id="pair">
+        <shape type="cube">
+            <transform name="to_world"><scale value="0.1"/><translate x="-0.15" y="0.1"/></transform>
+            <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.8, 0.7, 0.1"/></bsdf></bsdf>
+        </shape>
+        <shape type="cube">
+            <transform name="to_world"><scale value="0.1"/><translate x="0.15" y="0.1"/></transform>
+        </shape>
+    </shape>
+    <shape type="instance">
+        <ref id="pair"/>
+        <transform name="to_world"><translate x="1.0" z="1.5"/></transform>
+    </shape>
+    <shape type="instance">
+        <ref id="pair"/>
+        <transform name="to_world"><rotate y="1" angle="30"/><translate x="-1.1" z="-0.6"/></transform>
+    </shape>
+    <!-- a thin glass pane in front of the disk -->
+    <shape type="rectangle">
+        <transform name="to_world"><scale x="0.45" y="0.3"/><translate x="-0.1" y="0.32" z="1.75"/></transform>
+        <bsdf type="thindielectric"><float name="int_ior" value="1.7"/></bsdf>
     </shape>
 
     <!-- the lights: an area light above, and one of each other kind -->

@@ -1,0 +1,34 @@
+#include "materials/thin_dielectric.h"
+#include <cmath>
+#include "core/scene_node.h"
+#include "materials/fresnel.h"
+
+namespace spbpm {
+
+// Keys of the `thindielectric` material:
+// | key                    | default | range         | meaning                                 |
+// |------------------------|---------|---------------|-----------------------------------------|
+// | ior                    | 1.5046  | [0.001, 1000] | index of refraction of the sheet        |
+// | ext_ior                | 1       | [0.001, 1000] | index of refraction on both its sides   |
+// | specular_reflectance   | 1       | [0, 1]        | a colour multiplying the reflected light |
+// | specular_transmittance | 1       | [0, 1]        | a colour multiplying the light through   |
+std::unique_ptr<Material> ThinDielectric::create(const SceneNode& node) {
+    const double ior = node.getNumberIn("ior", 1.5046, 1e-3, 1e3), extIor = node.getNumberIn("ext_ior", 1.0, 1e-3, 1e3);
+    const Rgb reflectance = node.getRgbIn("specular_reflectance", Rgb(1), 0, 1);
+    const Rgb transmittance = node.getRgbIn("specular_transmittance", Rgb(1), 0, 1);
+    node.finish();
+    return std::make_unique<ThinDielectric>(float(ior), float(extIor), reflectance, transmittance);
+}
+
+float ThinDielectric::sheetReflectance(float cosTheta) const {
+    const float r = fresnelDielectric(std::abs(cosTheta), eta_);
+    return r < 1 ? r + (1 - r) * (1 - r) * r / (1 - r * r) : 1;
+}
+
+std::optional<BsdfSample> ThinDielectric::sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2, Transport) const {
+    const float r = sheetReflectance(dot(wo, hit.ns));
+    if (uLobe < r) return BsdfSample{reflect(wo, hit.ns), reflectance_, r, true};
+    return BsdfSample{-wo, transmittance_, 1 - r, true};
+}
+
+}  // namespace spbpm
