@@ -1150,7 +1150,8 @@ TEST_CASE("sampling: pixel filter: film positions follow pdf(), inside the film 
                                       PixelFilter(PixelFilter::Type::Box, 1.5)}) {
         PixelFilter f = filter;
         f.prepare(width, height);
-        for (auto [px, py] : {std::pair{3, 2}, {0, 4}}) {  // a pixel of the middle; the bottom-left corner
+        for (auto pixel : {std::pair{3, 2}, {0, 4}}) {  // a pixel of the middle; the bottom-left corner
+            const int px = pixel.first, py = pixel.second;  // (lambdas capture no structured bindings in clang 14)
             INFO("filter " << int(f.type()) << " radius " << f.radius() << ", pixel " << px << ", " << py);
             const double r = f.radius();
             REQUIRE_CHI2(chi2::test2D(

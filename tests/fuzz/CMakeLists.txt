@@ -2,8 +2,9 @@
 # Mitsuba XML), the mesh readers and the VDB reader. scripts/fuzz.sh configures build-fuzz, builds and runs them.
 add_executable(spbpm-fuzz-scene-loader fuzz_scene_loader.cpp)
 target_link_libraries(spbpm-fuzz-scene-loader PRIVATE spbpm_renderer)
-add_executable(spbpm-fuzz-mitsuba-scene fuzz_mitsuba_scene.cpp)
+add_executable(spbpm-fuzz-mitsuba-scene fuzz_scene_loader.cpp)
 target_link_libraries(spbpm-fuzz-mitsuba-scene PRIVATE spbpm_renderer)
+target_compile_definitions(spbpm-fuzz-mitsuba-scene PRIVATE SPBPM_FUZZ_SCENE_FILE="fuzz/scene.xml")
 add_executable(spbpm-fuzz-mesh-reader fuzz_mesh_reader.cpp)
 target_link_libraries(spbpm-fuzz-mesh-reader PRIVATE spbpm_renderer)
 add_executable(spbpm-fuzz-vdb-reader fuzz_vdb_reader.cpp)
