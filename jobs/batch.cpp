@@ -257,7 +257,7 @@ int printPlan(const Queue& queue) {
     for (const JobSummary& s : summarize(queue, journal)) {
         std::string note;
         try {
-            Scene::load(s.job->scene);
+            Scene::load(s.job->scene, s.job->defines);
         } catch (const std::exception& e) {
             note = "\n    will fail: " + std::string(e.what());
             ++broken;

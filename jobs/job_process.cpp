@@ -162,7 +162,7 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
     std::unique_ptr<Scene> scene;
     RenderSettings whole, settings;
     try {
-        scene = Scene::load(job.scene);
+        scene = Scene::load(job.scene, job.defines);
         whole = settings = job.settingsOver(RenderSettings::ofScene(*scene));
     } catch (const std::exception& e) {
         parent.send("error", e.what());

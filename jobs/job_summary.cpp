@@ -27,7 +27,7 @@ std::optional<RenderStats> readStats(const std::string& path) {
 RenderSettings settingsOf(const Job& job) {
     RenderSettings base;
     try {
-        const SceneNode scene = readSceneFile(job.scene);
+        const SceneNode scene = readSceneFile(job.scene, job.defines);
         if (auto render = scene.optionalChild("render")) base.read(*render);
     } catch (const std::exception&) {
         // The job will fail on this (a broken or unreadable scene); until then,

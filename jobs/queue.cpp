@@ -41,12 +41,21 @@ OutputSet readOutputs(const SceneNode& node, OutputSet outputs) {
     return outputs;
 }
 
+/// `defines:`, NAME: VALUE for a Mitsuba XML scene's $NAMEs (as -D), over those it has.
+void readDefines(const SceneNode& node, SceneDefines& defines) {
+    auto d = node.optionalChild("defines");
+    if (!d) return;
+    if (!d->isMap()) d->fail("must be a mapping of NAME: VALUE, for a Mitsuba XML scene's $NAMEs");
+    for (const auto& [name, value] : d->entries()) defines[name] = value.asString();
+}
+
 /// The keys a job and the defaults share besides the render settings.
 void readJobOptions(const SceneNode& node, Job& job) {
     job.priority = node.getInt("priority", job.priority, -1000000, 1000000);
     job.retries = node.getInt("retries", job.retries, 0, 100);
     job.split = node.getInt("split", job.split, 1, 4096);
     job.outputs = readOutputs(node, job.outputs);
+    readDefines(node, job.defines);
 }
 
 /// The `slurm:` block. A wall time is checked against sbatch's formats now:
@@ -89,8 +98,14 @@ std::string Job::specText() const {
     char hash[32];
     std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)(scene ? fnv1a(*scene) : 0));
     return "scene " + this->scene + " " + hash + "; outputs" + (outputs.exr ? " exr" : "") + (outputs.png ? " png" : "") +
-           "; reference " + reference + (split > 1 ? "; split " + std::to_string(split) : "") + "; " +
+           "; reference " + reference + (split > 1 ? "; split " + std::to_string(split) : "") + definesText() + "; " +
            settingsOver(RenderSettings{}).text();
+}
+
+std::string Job::definesText() const {
+    std::string text;
+    for (const auto& [name, value] : defines) text += (text.empty() ? "; defines " : " ") + name + "=" + value;
+    return text;
 }
 
 Queue Queue::load(const std::string& path) {
@@ -124,6 +139,8 @@ Queue Queue::load(const std::string& path) {
         job.scene = absolute(entry.resolvePath(entry.getString("scene")));
         if (entry.has("reference")) job.reference = absolute(entry.resolvePath(entry.getString("reference")));
         readJobOptions(entry, job);
+        if (!job.defines.empty() && !isMitsubaScene(job.scene))
+            (entry.has("defines") ? entry : *defaultsNode).failAt("defines", "defines fill a Mitsuba XML scene's $NAMEs; '" + job.scene + "' is YAML");
         if (!job.outputs.exr && !job.reference.empty())
             entry.failAt("outputs", "a job with a reference must write its EXR (the check reads it)");
         validateSettings(entry);

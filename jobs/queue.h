@@ -8,6 +8,7 @@
 #include "output/render_outputs.h"
 #include "integrators/render_settings.h"
 #include "core/scene_node.h"
+#include "scene/scene_file.h"
 
 namespace spbpm {
 
@@ -20,6 +21,7 @@ struct Job {
     int retries = 1;        // re-attempts after a crash or a failed write
     int split = 1;          // on Slurm, the tasks that render it together (IterationSlice)
     OutputSet outputs;      // which images; NAME.json and NAME.log are always written
+    SceneDefines defines;   // a Mitsuba XML scene's $NAMEs (as -D): the defaults', then the job's
     SourceLocation where;   // the job's entry in the queue file
 
     /// The scene's own `render:` settings, then the queue's defaults, then the job's.
@@ -28,6 +30,8 @@ struct Job {
     /// the hash of its bytes), the outputs and the settings the queue gives it
     /// (not priority or retries). A finished job whose text changed is rendered again.
     std::string specText() const;
+    /// "; defines A=1 B=2" ("" for none), in specText.
+    std::string definesText() const;
 
     std::vector<SceneNode> settingLayers;  // the defaults, then the job's entry
 };

@@ -60,7 +60,7 @@ CombinedTasks combineTasks(const Queue& queue, const Job& job, const Scene& scen
 }
 
 RenderStats mergeSplitJob(const Queue& queue, const Job& job) {
-    const auto scene = Scene::load(job.scene);
+    const auto scene = Scene::load(job.scene, job.defines);
     const RenderSettings settings = job.settingsOver(RenderSettings::ofScene(*scene));
     CombinedTasks all = combineTasks(queue, job, *scene, settings);
     if (!all.problems.empty()) {

@@ -166,6 +166,20 @@ TEST_CASE("A queue's Slurm settings: the backend, sbatch's options and split job
     CHECK(q.jobs[0].specText() != q.jobs[1].specText());
 }
 
+TEST_CASE("A queue's Mitsuba XML jobs take defines, the job's over the defaults'", "[batch][queue]") {
+    TempDir dir;
+    writeText(dir.file("queue.yaml"), "output_dir: out\ndefaults: {defines: {res: 32, spp: 8}}\n"
+                                      "jobs:\n  - {name: a, scene: a.xml, defines: {res: 16}}\n  - {name: b, scene: a.xml}\n");
+    const Queue q = Queue::load(dir.file("queue.yaml"));
+    CHECK(q.jobs[0].defines == SceneDefines{{"res", "16"}, {"spp", "8"}});
+    CHECK(q.jobs[1].defines == SceneDefines{{"res", "32"}, {"spp", "8"}});
+    CHECK(q.jobs[0].specText() != q.jobs[1].specText());  // other defines: another render
+    CHECK(queueError("output_dir: out\njobs: [{name: a, scene: s.yaml, defines: {res: 16}}]\n")
+              .find("jobs[0].defines: defines fill a Mitsuba XML scene's $NAMEs") != std::string::npos);
+    CHECK(queueError("output_dir: out\njobs: [{name: a, scene: s.xml, defines: [res]}]\n").find("jobs[0].defines: must be a mapping") !=
+          std::string::npos);
+}
+
 TEST_CASE("Queue jobs run by priority, then in file order, with defaults under their own settings", "[batch][queue]") {
     TempDir dir;
     writeText(dir.file("queue.yaml"), "output_dir: renders/tonight\n"

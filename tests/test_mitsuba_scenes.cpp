@@ -230,6 +230,26 @@ TEST_CASE("Mitsuba XML: instances place each shape of their shapegroup after its
                Contains("references one shapegroup"));
 }
 
+TEST_CASE("Mitsuba XML: a cylinder is Mitsuba's open tube, its fronts outward", "[mitsuba]") {
+    auto scene = Scene::fromText(sceneXml("<shape type=\"cylinder\"><point name=\"p0\" x=\"1\" y=\"0\" z=\"0\"/>"
+                                          "<point name=\"p1\" x=\"1\" y=\"2\" z=\"0\"/><float name=\"radius\" value=\"0.5\"/></shape>"),
+                                 kXmlPath);
+    Shape& tube = scene->shapes.at(0);
+    CHECK(tube.area() == Approx(2 * M_PI * 0.5 * 2).epsilon(1e-5));
+    const TriangleMesh& m = std::get<TriangleMesh>(tube.geometry);
+    const Vec3 axisPoint(1, 0, 0);
+    for (size_t t = 0; t < m.triangleCount(); ++t) {
+        Vec3 a = m.positions[m.indices[3 * t]], b = m.positions[m.indices[3 * t + 1]], c = m.positions[m.indices[3 * t + 2]];
+        Vec3 outward = (a + b + c) * (1.0f / 3) - axisPoint;
+        outward.y = 0;
+        REQUIRE(dot(cross(b - a, c - a), outward) > 0);
+    }
+    for (size_t v = 0; v < m.positions.size(); ++v) {
+        Vec3 radial = m.positions[v] - Vec3(1, m.positions[v].y, 0);
+        CHECK(dot(m.normals[v], radial) == Approx(0.5).epsilon(1e-5));  // unit and radial
+    }
+}
+
 TEST_CASE("Mitsuba XML: a light's to_world places it as Mitsuba places it", "[mitsuba]") {
     SceneNode lights = translated("<shape type=\"cube\"/>\n"
                                   "<emitter type=\"spot\"><transform name=\"to_world\">"

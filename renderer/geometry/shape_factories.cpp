@@ -1,5 +1,6 @@
 // The shape registry: each `type:` builds its world-space geometry from its keys.
 #include <cmath>
+#include "core/frame.h"
 #include "core/registry.h"
 #include "core/transform.h"
 #include "geometry/mesh_file.h"
@@ -74,6 +75,36 @@ void disk(const SceneNode& node, Shape& shape) {
     shape.geometry = transformed(std::move(mesh), node.getTransform("transform"));
 }
 
+/// Mitsuba's open tube from p0 to p1, outward fronts, as 512 quads round its axis
+/// with radial vertex normals: its area is 2 pi r h to within 1e-5 (relative),
+/// and it shades as the smooth tube.
+// Keys of the `cylinder` shape:
+// | key       | default   | range    | meaning                              |
+// |-----------|-----------|----------|--------------------------------------|
+// | p0        | [0, 0, 0] |          | the centre of one end                |
+// | p1        | [0, 0, 1] | not p0   | the centre of the other end          |
+// | radius    | 1         | (0, inf) | the radius                           |
+// | transform | identity  |          | places the tube                      |
+void cylinder(const SceneNode& node, Shape& shape) {
+    constexpr int kSegments = 512;
+    const Vec3 p0 = node.getVec3("p0", {0, 0, 0}), p1 = node.getVec3("p1", {0, 0, 1});
+    const auto radius = float(node.getNumberIn("radius", 1.0, 0, INFINITY));
+    if (!(radius > 0)) node.failAt("radius", "must be positive");
+    if (!(lengthSquared(p1 - p0) > 0)) node.failAt("p1", "must differ from p0");
+    const Frame frame(normalize(p1 - p0));
+    TriangleMesh mesh;
+    for (int i = 0; i < kSegments; ++i) {
+        const double phi = 2 * M_PI * i / kSegments;
+        const Vec3 radial = frame.toWorld({float(std::cos(phi)), float(std::sin(phi)), 0});
+        mesh.positions.insert(mesh.positions.end(), {p0 + radial * radius, p1 + radial * radius});
+        mesh.normals.insert(mesh.normals.end(), {radial, radial});
+        const auto a = uint32_t(2 * i), b = uint32_t(2 * ((i + 1) % kSegments));
+        // counter-clockwise seen from outside: round the axis, then along it
+        mesh.indices.insert(mesh.indices.end(), {a, b, b + 1, a, b + 1, a + 1});
+    }
+    shape.geometry = transformed(std::move(mesh), node.getTransform("transform"));
+}
+
 // Keys of the `sphere` shape:
 // | key       | default   | range             | meaning                                        |
 // |-----------|-----------|-------------------|------------------------------------------------|
@@ -141,7 +172,7 @@ void ply(const SceneNode& node, Shape& shape) { meshFile(node, shape, &readPlyMe
 
 ShapeFactory findShapeFactory(const std::string& type) {
     static const Registry<ShapeFactory> registry = {
-        {"rectangle", &rectangle}, {"cube", &cube}, {"disk", &disk}, {"sphere", &sphere}, {"obj", &obj}, {"ply", &ply},
+        {"rectangle", &rectangle}, {"cube", &cube}, {"disk", &disk}, {"sphere", &sphere}, {"obj", &obj}, {"ply", &ply}, {"cylinder", &cylinder},
     };
     return findFactory(registry, type);
 }

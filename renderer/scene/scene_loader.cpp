@@ -89,7 +89,7 @@ Shape readShape(const SceneNode& node, const MaterialTable& materials, const Med
     Shape shape;
     std::string type = typeOf(node);
     ShapeFactory factory = findShapeFactory(type);
-    if (!factory) node.failAt("type", "unknown shape type '" + type + "' (rectangle, cube, sphere, disk, obj, ply)");
+    if (!factory) node.failAt("type", "unknown shape type '" + type + "' (rectangle, cube, sphere, disk, cylinder, obj, ply)");
     shape.name = node.getString("name", type + " at line " + std::to_string(node.location().line));
     shape.material = fallback;
     if (node.has("material")) {

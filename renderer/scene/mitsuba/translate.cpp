@@ -271,6 +271,10 @@ private:
         if (p.type() == "sphere") {
             if (auto c = p.vector("center")) s.add("center", p.computed("center", tripleValue(*c, {}, "")));
             addIf(s, "radius", p.number("radius"));
+        } else if (p.type() == "cylinder") {
+            for (const char* end : {"p0", "p1"})
+                if (auto v = p.vector(end)) s.add(end, p.computed(end, tripleValue(*v, {}, "")));
+            addIf(s, "radius", p.number("radius"));
         } else if (p.type() == "obj" || p.type() == "ply") {
             auto file = p.string("filename");
             if (!file) p.fail("give the mesh as <string name=\"filename\">");
@@ -278,7 +282,7 @@ private:
             s.add(p.boolean("face_normals").value_or(false) ? "face_normals" : "compute_normals", text("true", p.where()));
             p.boolean("flip_tex_coords");  // no textures yet: texture coordinates are not read
         } else if (p.type() != "rectangle" && p.type() != "cube" && p.type() != "disk") {
-            unsupported(p, "shape", "rectangle, cube, disk, sphere, obj, ply");
+            unsupported(p, "shape", "rectangle, cube, disk, sphere, cylinder, obj, ply, shapegroup, instance");
         }
         auto toWorld = p.transform("to_world");
         if (outer) toWorld = *outer * toWorld.value_or(Transform());

@@ -3,7 +3,7 @@
      Mitsuba as tests/references/mitsuba/surfaces.exr (bench/references/render_xml_reference.py):
      the film's default gaussian filter, one-sided and twosided diffuse, conductors
      named (gold) and of a given eta and k, a tinted dielectric of a named index, a
-     thin dielectric pane, instances of a shapegroup, every shape (rectangle, cube, disk,
+     thin dielectric pane, instances of a shapegroup, a cylinder, every shape (rectangle, cube, disk,
      sphere, OBJ with its normals, PLY with computed ones) and every light. -->
 <scene version="3.0.0">
     <default name="res" value="64"/>
@@ -72,6 +72,13 @@
         <bsdf type="diffuse"><float name="reflectance" value="0.9"/></bsdf>
     </shape>
 
+    <!-- a tube lying on the floor -->
+    <shape type="cylinder">
+        <point name="p0" x="-1.3" y="0.15" z="1.0"/>
+        <point name="p1" x="-0.7" y="0.15" z="1.5"/>
+        <float name="radius" value="0.15"/>
+        <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.5, 0.3, 0.7"/></bsdf></bsdf>
+    </shape>
     <!-- a pair of small cubes, instanced twice -->
     <shape type="shapegroup" id="pair">
         <shape type="cube">
