@@ -19,6 +19,7 @@ add_library(spbpm_renderer STATIC
   scene/mitsuba/xml_document.cpp
   scene/mitsuba/plugin.cpp
   scene/mitsuba/translate.cpp
+  scene/mitsuba/spectrum.cpp
   geometry/shape.cpp
   geometry/shape_factories.cpp
   geometry/mesh_file.cpp

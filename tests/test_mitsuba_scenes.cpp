@@ -250,6 +250,31 @@ TEST_CASE("Mitsuba XML: a cylinder is Mitsuba's open tube, its fronts outward", 
     }
 }
 
+TEST_CASE("Mitsuba XML: spectra at wavelengths become the colours Mitsuba 3's RGB variants make of them", "[mitsuba]") {
+    test::TempDir dir;
+    test::writeText((dir.path / "k.spd").string(), "# the k of a metal\n400 3\n700 4  # nm, value\n");
+    test::writeText((dir.path / "scene.xml").string(),
+                    sceneXml("<shape type=\"cube\"><bsdf type=\"diffuse\">"
+                             "<spectrum name=\"reflectance\" value=\"400:0.1, 500:0.5, 600:0.8, 700:0.9\"/></bsdf></shape>\n"
+                             "<shape type=\"sphere\"><bsdf type=\"conductor\"><spectrum name=\"eta\" value=\"400:1.5, 700:0.5\"/>"
+                             "<spectrum name=\"k\" filename=\"k.spd\"/></bsdf></shape>\n"
+                             "<emitter type=\"point\"><spectrum name=\"intensity\" value=\"400:1, 500:2, 600:3, 700:1\"/></emitter>"));
+    SceneNode root = readSceneFile((dir.path / "scene.xml").string());
+    auto shapes = root.child("shapes").elements();
+    auto colourOf = [&](const SceneNode& node, const char* key) { return node.getRgb(key); };
+    // Mitsuba 3.9.1's own values (mi.traverse of the same objects in scalar_rgb)
+    auto near = [](Rgb a, Rgb b) { return std::abs(a.r - b.r) < 2e-4f * (1 + b.r) && std::abs(a.g - b.g) < 2e-4f * (1 + b.g) && std::abs(a.b - b.b) < 2e-4f * (1 + b.b); };
+    CHECK(near(colourOf(root.child("materials").child(shapes[0].getString("material")), "reflectance"), Rgb(0.878015f, 0.635779f, 0.270342f)));
+    SceneNode metal = root.child("materials").child(shapes[1].getString("material"));
+    CHECK(near(colourOf(metal, "eta"), Rgb(0.688865f, 1.02318f, 1.35632f)));
+    CHECK(near(colourOf(metal, "k"), Rgb(3.79017f, 3.47572f, 3.12077f)));
+    CHECK(near(colourOf(root.child("lights").elements()[0], "intensity"), Rgb(3.2733f, 2.37093f, 1.25253f)));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"diffuse\"><spectrum name=\"reflectance\" value=\"500:0.1, 400:0.5\"/></bsdf></shape>"),
+               Contains("the wavelengths must increase"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"diffuse\"><spectrum name=\"reflectance\" value=\"400:0.1, 500\"/></bsdf></shape>"),
+               Contains("wavelength:value pairs"));
+}
+
 TEST_CASE("Mitsuba XML: a light's to_world places it as Mitsuba places it", "[mitsuba]") {
     SceneNode lights = translated("<shape type=\"cube\"/>\n"
                                   "<emitter type=\"spot\"><transform name=\"to_world\">"

@@ -29,7 +29,8 @@ public:
     std::optional<SceneValue> integer(const std::string& name);
     std::optional<bool> boolean(const std::string& name);
     std::optional<std::string> string(const std::string& name);
-    /// A colour: an <rgb>, a uniform <spectrum> or a <float>.
+    /// A colour: an <rgb>, a <spectrum> (uniform, or at wavelengths as Mitsuba's
+    /// RGB variants read it: spectrum.h) or a <float>.
     std::optional<SceneValue> colour(const std::string& name);
     /// An emitter's colour. Mitsuba's RGB variants read a uniform <spectrum>
     /// there as light of equal energy at every wavelength, whose sRGB (white

@@ -230,6 +230,10 @@ private:
             p.components = triple(node, file, 0);
             return p;
         }
+        if (type == T::Spectrum && node.attribute("filename")) {
+            p.sampled = spectrumFile(node, file, resolveFile(file, attribute(node, file, "filename")));
+            return p;
+        }
         p.text = trim(attribute(node, file, "value"));
         switch (type) {
             case T::Float: number(node, file, p.text); break;
@@ -247,7 +251,10 @@ private:
                 if (p.name == "filename") p.text = resolveFile(file, p.text);
                 break;
             case T::Rgb: p.components = colour(node, file, p.text); break;
-            case T::Spectrum: p.components = uniformSpectrum(node, file, p.text); break;
+            case T::Spectrum:
+                if (p.text.find(':') != std::string::npos) p.sampled = sampledSpectrum(node, file, p.text);
+                else p.components = uniformSpectrum(node, file, p.text);
+                break;
             default: break;
         }
         return p;
@@ -266,9 +273,47 @@ private:
         return {float((*v)[0]), float((*v)[1]), float((*v)[2])};
     }
 
+    /// "400:0.1, 500:0.5, ...": wavelengths in nm, strictly increasing, at least two.
+    SampledSpectrum sampledSpectrum(const pugi::xml_node& node, const SourceFile& file, const std::string& text) const {
+        SampledSpectrum s;
+        std::string list = text;
+        std::replace(list.begin(), list.end(), ',', ' ');
+        std::istringstream in(list);
+        for (std::string pair; in >> pair;) {
+            const auto colon = pair.find(':');
+            auto w = parseNumbers(pair.substr(0, colon)), v = parseNumbers(colon == std::string::npos ? "" : pair.substr(colon + 1));
+            if (!w || !v || w->size() != 1 || v->size() != 1) fail(node, file, "expected wavelength:value pairs, got '" + pair + "'");
+            s.wavelengths.push_back(w->front());
+            s.values.push_back(v->front());
+        }
+        checkSpectrum(node, file, s);
+        return s;
+    }
+
+    /// A .spd file: a wavelength and a value on each line; '#' starts a comment.
+    SampledSpectrum spectrumFile(const pugi::xml_node& node, const SourceFile& file, const std::string& path) const {
+        std::ifstream in(path);
+        if (!in || !fs::is_regular_file(path)) fail(node, file, "cannot open '" + path + "' as a file");
+        SampledSpectrum s;
+        for (std::string line; std::getline(in, line);) {
+            line = trim(line.substr(0, line.find('#')));
+            if (line.empty()) continue;
+            auto v = parseNumbers(line);
+            if (!v || v->size() != 2) fail(node, file, "'" + path + "': expected a wavelength and a value, got '" + line + "'");
+            s.wavelengths.push_back((*v)[0]);
+            s.values.push_back((*v)[1]);
+        }
+        checkSpectrum(node, file, s);
+        return s;
+    }
+
+    void checkSpectrum(const pugi::xml_node& node, const SourceFile& file, const SampledSpectrum& s) const {
+        if (s.wavelengths.size() < 2) fail(node, file, "a sampled spectrum needs at least two wavelengths");
+        for (size_t i = 1; i < s.wavelengths.size(); ++i)
+            if (!(s.wavelengths[i] > s.wavelengths[i - 1])) fail(node, file, "the wavelengths must increase");
+    }
+
     Vec3 uniformSpectrum(const pugi::xml_node& node, const SourceFile& file, const std::string& text) const {
-        if (text.find(':') != std::string::npos)
-            fail(node, file, "a spectrum sampled at wavelengths is not supported; give its <rgb>");
         auto v = parseNumbers(text);
         if (!v || v->size() != 1) fail(node, file, "expected one number (a uniform spectrum), got '" + text + "'");
         return Vec3(float(v->front()));

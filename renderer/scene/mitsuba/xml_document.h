@@ -13,6 +13,7 @@
 #include "core/scene_value.h"
 #include "core/transform.h"
 #include "core/vector.h"
+#include "scene/mitsuba/spectrum.h"
 
 namespace spbpm::mitsuba {
 
@@ -27,6 +28,7 @@ struct Parameter {
     Type type = Type::Float;
     std::string text;     // float, integer, boolean, string: the value as written (after $ substitution)
     Vec3 components;      // rgb, a uniform spectrum (its value three times), point, vector
+    SampledSpectrum sampled;  // a spectrum given at wavelengths (or from a file); empty for a uniform one
     Transform transform;  // transform
     SourcePosition where;
 };
