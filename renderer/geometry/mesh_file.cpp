@@ -8,17 +8,13 @@
 #include <stdexcept>
 
 namespace spbpm {
-namespace {
-
-[[noreturn]] void fail(const std::string& path, const std::string& reason) {
+void failMeshFile(const std::string& path, const std::string& reason) {
     throw std::runtime_error("cannot read '" + path + "': " + reason);
 }
 
-}  // namespace
-
 void requireMeshFile(const std::string& path) {
     std::error_code error;
-    if (!std::filesystem::is_regular_file(path, error)) fail(path, "it is not a file");
+    if (!std::filesystem::is_regular_file(path, error)) failMeshFile(path, "it is not a file");
 }
 
 void addFan(TriangleMesh& mesh, const std::vector<uint32_t>& polygon) {
@@ -26,11 +22,11 @@ void addFan(TriangleMesh& mesh, const std::vector<uint32_t>& polygon) {
 }
 
 TriangleMesh finishedMesh(TriangleMesh mesh, VertexNormals normals, const std::string& path) {
-    if (mesh.indices.empty()) fail(path, "it has no faces");
+    if (mesh.indices.empty()) failMeshFile(path, "it has no faces");
     for (Vec3 p : mesh.positions)
-        if (!isFinite(p)) fail(path, "a vertex is not a finite number");
+        if (!isFinite(p)) failMeshFile(path, "a vertex is not a finite number");
     for (Vec3 n : mesh.normals)
-        if (!isFinite(n)) fail(path, "a vertex normal is not a finite number");
+        if (!isFinite(n)) failMeshFile(path, "a vertex normal is not a finite number");
     if (normals == VertexNormals::Face) mesh.normals.clear();
     if (normals == VertexNormals::Computed && mesh.normals.empty()) computeVertexNormals(mesh);
     return mesh;
@@ -41,7 +37,7 @@ TriangleMesh readObjMesh(const std::string& path, VertexNormals normals) {
     tinyobj::ObjReaderConfig config;
     config.triangulate = false;  // the fans are Mitsuba's
     tinyobj::ObjReader reader;
-    if (!reader.ParseFromFile(path, config)) fail(path, reader.Error());
+    if (!reader.ParseFromFile(path, config)) failMeshFile(path, reader.Error());
     const auto& attrib = reader.GetAttrib();
     TriangleMesh mesh;
     std::map<std::array<int, 3>, uint32_t> vertexOf;  // (v, vt, vn): one vertex of the mesh
@@ -53,7 +49,7 @@ TriangleMesh readObjMesh(const std::string& path, VertexNormals normals) {
             for (unsigned k = 0; k < unsigned(count); ++k, ++corner) {
                 const tinyobj::index_t& idx = shape.mesh.indices.at(corner);
                 if (idx.vertex_index < 0 || size_t(idx.vertex_index) * 3 >= attrib.vertices.size())
-                    fail(path, "a face names a vertex it does not list");
+                    failMeshFile(path, "a face names a vertex it does not list");
                 if (idx.normal_index < 0 || size_t(idx.normal_index) * 3 >= attrib.normals.size()) everyCornerHasANormal = false;
                 auto [it, added] = vertexOf.try_emplace({idx.vertex_index, idx.texcoord_index, idx.normal_index},
                                                         uint32_t(mesh.positions.size()));

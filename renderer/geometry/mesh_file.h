@@ -22,6 +22,8 @@ TriangleMesh readObjMesh(const std::string& path, VertexNormals normals);
 TriangleMesh readPlyMesh(const std::string& path, VertexNormals normals);
 
 // What the readers share:
+/// Throws the readers' error: "cannot read 'PATH': REASON".
+[[noreturn]] void failMeshFile(const std::string& path, const std::string& reason);
 /// Throws unless path is a regular file (a folder or a device is no mesh).
 void requireMeshFile(const std::string& path);
 /// Polygon (i0, ..., in) as the fan (i0, i(k-1), ik), Mitsuba's split.

@@ -83,9 +83,7 @@ public:
         return 0;
     }
 
-    [[noreturn]] void fail(const std::string& reason) const {
-        throw std::runtime_error("cannot read '" + path_ + "': " + reason);
-    }
+    [[noreturn]] void fail(const std::string& reason) const { failMeshFile(path_, reason); }
 
     /// The fewest bytes one value can take: a bound on what the rest of the file holds.
     size_t left() const { return bytes_.size() - at_; }
@@ -124,7 +122,7 @@ struct Header {
 };
 
 Header readHeader(const std::string& bytes, const std::string& path) {
-    auto fail = [&](const std::string& reason) -> void { throw std::runtime_error("cannot read '" + path + "': " + reason); };
+    auto fail = [&](const std::string& reason) { failMeshFile(path, reason); };
     Header h;
     size_t at = 0;
     bool formatSeen = false;

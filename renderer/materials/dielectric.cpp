@@ -12,24 +12,27 @@ namespace spbpm {
 // | specular_reflectance   | 1       | [0, 1]        | extension: a colour multiplying the reflected light |
 // | specular_transmittance | 1       | [0, 1]        | extension: a colour multiplying the refracted light |
 std::unique_ptr<Material> Dielectric::create(const SceneNode& node) {
-    double ior = node.getNumberIn("ior", 1.5046, 1e-3, 1e3);
-    double extIor = node.getNumberIn("ext_ior", 1.0, 1e-3, 1e3);
-    const Rgb reflectance = node.getRgbIn("specular_reflectance", Rgb(1), 0, 1);
-    const Rgb transmittance = node.getRgbIn("specular_transmittance", Rgb(1), 0, 1);
+    const DielectricInterface interface = DielectricInterface::read(node);
     node.finish();
-    return std::make_unique<Dielectric>(float(ior), float(extIor), reflectance, transmittance);
+    return std::make_unique<Dielectric>(interface);
+}
+
+DielectricInterface DielectricInterface::read(const SceneNode& node) {
+    const double ior = node.getNumberIn("ior", 1.5046, 1e-3, 1e3), extIor = node.getNumberIn("ext_ior", 1.0, 1e-3, 1e3);
+    return {float(ior) / float(extIor), node.getRgbIn("specular_reflectance", Rgb(1), 0, 1),
+            node.getRgbIn("specular_transmittance", Rgb(1), 0, 1)};
 }
 
 std::optional<BsdfSample> Dielectric::sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2,
                                              Transport mode) const {
     float cosO = dot(wo, hit.ns);
-    float reflectance = fresnelDielectric(cosO, eta_);
+    float reflectance = fresnelDielectric(cosO, interface_.eta);
     if (uLobe < reflectance)
-        return BsdfSample{reflect(wo, hit.ns), reflectance_, reflectance, true};
-    auto t = refract(wo, hit.ns, eta_);
+        return BsdfSample{reflect(wo, hit.ns), interface_.reflectance, reflectance, true};
+    auto t = refract(wo, hit.ns, interface_.eta);
     if (!t) return std::nullopt;  // only reached by rounding: reflectance was 1
     float scale = mode == Transport::Radiance ? 1 / (t->etaRelative * t->etaRelative) : 1;
-    return BsdfSample{t->wt, transmittance_ * scale, 1 - reflectance, true};
+    return BsdfSample{t->wt, interface_.transmittance * scale, 1 - reflectance, true};
 }
 
 }  // namespace spbpm

@@ -5,10 +5,21 @@
 
 namespace spbpm {
 
+/// What a dielectric interface is, for the solid and the thin one alike: its
+/// relative index and the colours of its two lobes.
+struct DielectricInterface {
+    float eta;  // n_inside / n_outside, the inside being behind the front normal
+    Rgb reflectance, transmittance;
+
+    /// The keys both materials take (their tables list them).
+    static DielectricInterface read(const SceneNode& node);
+};
+
 class Dielectric final : public Material {
 public:
     Dielectric(float interiorIor, float exteriorIor, Rgb reflectance = Rgb(1), Rgb transmittance = Rgb(1))
-        : eta_(interiorIor / exteriorIor), reflectance_(reflectance), transmittance_(transmittance) {}
+        : interface_{interiorIor / exteriorIor, reflectance, transmittance} {}
+    explicit Dielectric(const DielectricInterface& interface) : interface_(interface) {}
     static std::unique_ptr<Material> create(const SceneNode& node);
 
     Kind kind() const override { return Kind::Specular; }
@@ -21,8 +32,7 @@ public:
                                      Transport mode) const override;
 
 private:
-    float eta_;  // n_inside / n_outside, the inside being behind the front normal
-    Rgb reflectance_, transmittance_;
+    DielectricInterface interface_;
 };
 
 }  // namespace spbpm

@@ -13,22 +13,20 @@ namespace spbpm {
 // | specular_reflectance   | 1       | [0, 1]        | a colour multiplying the reflected light |
 // | specular_transmittance | 1       | [0, 1]        | a colour multiplying the light through   |
 std::unique_ptr<Material> ThinDielectric::create(const SceneNode& node) {
-    const double ior = node.getNumberIn("ior", 1.5046, 1e-3, 1e3), extIor = node.getNumberIn("ext_ior", 1.0, 1e-3, 1e3);
-    const Rgb reflectance = node.getRgbIn("specular_reflectance", Rgb(1), 0, 1);
-    const Rgb transmittance = node.getRgbIn("specular_transmittance", Rgb(1), 0, 1);
+    const DielectricInterface interface = DielectricInterface::read(node);
     node.finish();
-    return std::make_unique<ThinDielectric>(float(ior), float(extIor), reflectance, transmittance);
+    return std::make_unique<ThinDielectric>(interface);
 }
 
 float ThinDielectric::sheetReflectance(float cosTheta) const {
-    const float r = fresnelDielectric(std::abs(cosTheta), eta_);
+    const float r = fresnelDielectric(std::abs(cosTheta), interface_.eta);
     return r < 1 ? r + (1 - r) * (1 - r) * r / (1 - r * r) : 1;
 }
 
 std::optional<BsdfSample> ThinDielectric::sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2, Transport) const {
     const float r = sheetReflectance(dot(wo, hit.ns));
-    if (uLobe < r) return BsdfSample{reflect(wo, hit.ns), reflectance_, r, true};
-    return BsdfSample{-wo, transmittance_, 1 - r, true};
+    if (uLobe < r) return BsdfSample{reflect(wo, hit.ns), interface_.reflectance, r, true};
+    return BsdfSample{-wo, interface_.transmittance, 1 - r, true};
 }
 
 }  // namespace spbpm

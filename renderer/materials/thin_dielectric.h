@@ -3,14 +3,14 @@
 // interface's Fresnel reflectance: every internal bounce summed) and otherwise
 // passes straight through, undeviated; both lobes of weight 1 (times their colours).
 #pragma once
-#include "materials/material.h"
+#include "materials/dielectric.h"
 
 namespace spbpm {
 
 class ThinDielectric final : public Material {
 public:
-    ThinDielectric(float interiorIor, float exteriorIor, Rgb reflectance = Rgb(1), Rgb transmittance = Rgb(1))
-        : eta_(interiorIor / exteriorIor), reflectance_(reflectance), transmittance_(transmittance) {}
+    ThinDielectric(float interiorIor, float exteriorIor) : interface_{interiorIor / exteriorIor, Rgb(1), Rgb(1)} {}
+    explicit ThinDielectric(const DielectricInterface& interface) : interface_(interface) {}
     static std::unique_ptr<Material> create(const SceneNode& node);
 
     Kind kind() const override { return Kind::Specular; }
@@ -21,8 +21,7 @@ public:
     float sheetReflectance(float cosTheta) const;
 
 private:
-    float eta_;
-    Rgb reflectance_, transmittance_;
+    DielectricInterface interface_;
 };
 
 }  // namespace spbpm

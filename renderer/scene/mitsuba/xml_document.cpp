@@ -78,6 +78,18 @@ std::optional<std::vector<double>> parseNumbers(const std::string& text) {
     return out;
 }
 
+Vec3 vec3Of(const std::vector<double>& v) { return {float(v[0]), float(v[1]), float(v[2])}; }
+
+/// The whole of a regular file (a folder or a device is none).
+std::optional<std::string> regularFileText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::error_code error;
+    if (!in || !fs::is_regular_file(path, error)) return std::nullopt;
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
 /// Mitsuba 3's upgrade of a 0.x name: an underscore where a lower-case letter meets
 /// an upper-case one, and that upper-case run in lower case (toWorld: to_world, intIOR: int_ior).
 std::string snakeCase(const std::string& name) {
@@ -101,11 +113,9 @@ public:
     explicit Reader(const Defines& defines) : defines_(defines) {}
 
     Object readFile(const std::string& path) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw SceneError({path, 0, 0}, "", "cannot open the file");
-        std::stringstream text;
-        text << in.rdbuf();
-        return readText(text.str(), path);
+        auto text = regularFileText(path);
+        if (!text) throw SceneError({path, 0, 0}, "", "cannot open the file");
+        return readText(std::move(*text), path);
     }
 
     Object readText(std::string text, const std::string& fileName) {
@@ -162,11 +172,9 @@ private:
     void include(const pugi::xml_node& node, const SourceFile& file, Object& scene, int depth) {
         if (depth >= kMostNestedIncludes) fail(node, file, "includes nest more than 32 deep (does a file include itself?)");
         const std::string path = resolveFile(file, attribute(node, file, "filename"));
-        std::ifstream in(path, std::ios::binary);
-        if (!in || !fs::is_regular_file(path)) fail(node, file, "cannot open '" + path + "' as a file");
-        std::stringstream text;
-        text << in.rdbuf();
-        files_.push_back(std::make_unique<SourceFile>(path, text.str()));
+        auto text = regularFileText(path);
+        if (!text) fail(node, file, "cannot open '" + path + "' as a file");
+        files_.push_back(std::make_unique<SourceFile>(path, std::move(*text)));
         readSceneFile(*files_.back(), scene, depth + 1);
     }
 
@@ -270,7 +278,7 @@ private:
         auto v = parseNumbers(text);
         if (v && v->size() == 1) return Vec3(float(v->front()));
         if (!v || v->size() != 3) fail(node, file, "expected three numbers 'r, g, b' (or one), got '" + text + "'");
-        return {float((*v)[0]), float((*v)[1]), float((*v)[2])};
+        return vec3Of(*v);
     }
 
     /// "400:0.1, 500:0.5, ...": wavelengths in nm, strictly increasing, at least two.
@@ -292,8 +300,9 @@ private:
 
     /// A .spd file: a wavelength and a value on each line; '#' starts a comment.
     SampledSpectrum spectrumFile(const pugi::xml_node& node, const SourceFile& file, const std::string& path) const {
-        std::ifstream in(path);
-        if (!in || !fs::is_regular_file(path)) fail(node, file, "cannot open '" + path + "' as a file");
+        auto text = regularFileText(path);
+        if (!text) fail(node, file, "cannot open '" + path + "' as a file");
+        std::istringstream in(*text);
         SampledSpectrum s;
         for (std::string line; std::getline(in, line);) {
             line = trim(line.substr(0, line.find('#')));
@@ -324,7 +333,7 @@ private:
         if (node.attribute("value")) {
             auto v = parseNumbers(attribute(node, file, "value"));
             if (!v || v->size() != 3) fail(node, file, "expected three numbers 'x, y, z'");
-            return {float((*v)[0]), float((*v)[1]), float((*v)[2])};
+            return vec3Of(*v);
         }
         Vec3 out(missing);
         const char* axes[3] = {"x", "y", "z"};
@@ -336,7 +345,7 @@ private:
     Vec3 vectorAttribute(const pugi::xml_node& node, const SourceFile& file, const char* key) const {
         auto v = parseNumbers(attribute(node, file, key));
         if (!v || v->size() != 3) fail(node, file, std::string("'") + key + "' must be three numbers 'x, y, z'");
-        return {float((*v)[0]), float((*v)[1]), float((*v)[2])};
+        return vec3Of(*v);
     }
 
     /// Each operation acts after those above it: M = op_n ... op_2 op_1.
