@@ -13,6 +13,7 @@
 #include "lights/light_sampler.h"
 #include "materials/material.h"
 #include "media/medium.h"
+#include "core/random.h"
 #include "scene/camera.h"
 #include "scene/pixel_filter.h"
 #include "scene/scene_file.h"
@@ -58,9 +59,11 @@ public:
     const Medium* cameraMedium = nullptr;  // the camera's `medium`; nullptr is vacuum
 
     bool hasMedia() const { return !media.empty(); }
-    /// A camera sample of `pixel` (row-major), its film position drawn from the pixel filter by u.
-    CameraSample cameraSample(uint32_t pixel, Vec2 u) const {
-        const PixelFilter::Sample s = film.filter.sample(int(pixel % uint32_t(film.width)), int(pixel / uint32_t(film.width)), u);
+    /// A camera sample of `pixel` (row-major), its film position drawn from the
+    /// pixel filter by the next two numbers of rng (x, then y).
+    CameraSample cameraSample(uint32_t pixel, Rng& rng) const {
+        const float ux = rng.uniform(), uy = rng.uniform();
+        const PixelFilter::Sample s = film.filter.sample(int(pixel % uint32_t(film.width)), int(pixel / uint32_t(film.width)), {ux, uy});
         return {camera.generateRay(s.x, s.y), s.weight};
     }
     /// The medium that contains p, by casting a ray from p to the first medium

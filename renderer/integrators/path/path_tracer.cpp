@@ -24,8 +24,7 @@ void PathTracer::iterate(int64_t index, FilmAccumulator& film, RayCounts& counts
         RayCounts& c = local.local();
         for (int p = r.begin(); p != r.end(); ++p) {
             Rng rng = rngFor(trace_.seed, index, uint64_t(p));
-            const Vec2 u{rng.uniform(), rng.uniform()};  // (in this order: x, then y)
-            ComponentRgb L = radiance(scene_.cameraSample(uint32_t(p), u), rng, c);
+            ComponentRgb L = radiance(scene_.cameraSample(uint32_t(p), rng), rng, c);
             ++c.backwardPaths;
             if (!L.total().isFinite()) {
                 ++c.rejectedSamples;

@@ -40,12 +40,6 @@ BackwardPass::Traced BackwardPass::traceOn(const VolumePhoton& at, const Medium*
     return {L * below, L * (1 - below)};
 }
 
-/// A camera sample of `pixel`, placed by the film's pixel filter.
-CameraSample BackwardPass::cameraSample(uint32_t pixel, Rng& rng) const {
-    const Vec2 u{rng.uniform(), rng.uniform()};  // (in this order: x, then y)
-    return scene_.cameraSample(pixel, u);
-}
-
 /// The squared radius of a photon at `distance` from the camera along its path.
 float BackwardPass::radius2(double distance, float radius2Factor) const {
     float footprint = float(distance) * scene_.camera.pixelAngle() * float(spbpm_.initialRadiusPixels);
@@ -79,7 +73,7 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
                                      RayCounts& counts) const {
     const Effects effects = trace_.effects;
     const bool direct = effects.has(LightComponent::Direct), volume = effects.has(LightComponent::Volume);
-    const CameraSample camera = cameraSample(pixel, rng);
+    const CameraSample camera = scene_.cameraSample(pixel, rng);
     Ray ray = camera.ray;
     const Medium* medium = scene_.cameraMedium;
     ComponentRgb L;
@@ -174,7 +168,7 @@ ComponentRgb BackwardPass::tracePathOn(uint32_t pixel, Rng& rng, float radius2Fa
             if (light.isFinite()) counts.pathLight += double(luminance(light));
         }
     } photon(*this, radius2Factor, plan, end, counts);
-    const CameraSample camera = cameraSample(pixel, rng);
+    const CameraSample camera = scene_.cameraSample(pixel, rng);
     end.kind = PathEnd::Kind::None;
     return pathRadiance(scene_, trace_, PathStart{camera.ray, scene_.cameraMedium, Rgb(camera.weight)}, rng, counts, &photon);
 }

@@ -79,7 +79,6 @@ private:
     /// returns all the light it gathered.
     ComponentRgb tracePathOn(uint32_t pixel, Rng& rng, float radius2Factor, MergePlan plan, PathEnd& end,
                              RayCounts& counts) const;
-    CameraSample cameraSample(uint32_t pixel, Rng& rng) const;
     float radius2(double distance, float radius2Factor) const;
     void leaveSurfacePhoton(const SurfaceHit& hit, Vec3 wo, Rgb beta, int segments, double pathLength, float radius2Factor,
                             PathEnd& end) const;
