@@ -30,6 +30,10 @@ add_library(spbpm_renderer STATIC
   materials/dielectric.cpp
   materials/thin_dielectric.cpp
   materials/conductor.cpp
+  materials/microfacet.cpp
+  materials/rough_conductor.cpp
+  materials/rough_dielectric.cpp
+  materials/rough_plastic.cpp
   materials/registry.cpp
   lights/area_light.cpp
   lights/point_lights.cpp

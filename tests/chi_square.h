@@ -17,6 +17,15 @@
 #include "core/random.h"
 #include "core/vector.h"
 
+/// Requires a chi-square test to accept at the file's level kAlpha (its own
+/// Sidak-corrected level); Catch's INFO reports the test's summary on failure.
+#define REQUIRE_CHI2(result)               \
+    do {                                   \
+        const chi2::Result& r_ = (result); \
+        INFO(r_.summary);                  \
+        REQUIRE(r_.pValue > kAlpha);       \
+    } while (0)
+
 namespace spbpm::chi2 {
 
 /// Q(a, x) = Gamma(a, x) / Gamma(a), the upper regularized incomplete gamma function

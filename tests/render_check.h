@@ -32,6 +32,24 @@ inline std::unique_ptr<Scene> loadProjectScene(const std::string& relative, int 
     return Scene::fromText(yaml, path);
 }
 
+/// Edits that give loadProjectScene the Cornell box with glossy surfaces: a rough gold large box, a rough glass
+/// small box and a rough plastic floor (all keep backward photons, the glass
+/// from either side), a near-specular copper back wall (passed on: the
+/// backward path samples its BSDF and the lights under MIS).
+inline const std::vector<std::pair<std::string, std::string>> kGlossyCornellBox = {
+    {"materials:\n", "materials:\n  gold: {type: roughconductor, distribution: ggx, alpha: 0.3, material: Au}\n"
+                     "  frosted: {type: roughdielectric, alpha: 0.4, ior: 1.5}\n"
+                     "  polished: {type: roughconductor, alpha: 0.15, material: Cu, reflectance: 0.8}\n"
+                     "  plastic: {type: roughplastic, distribution: ggx, alpha: 0.15, diffuse_reflectance: [0.8, 0.7, 0.6]}\n"},
+    {"name: floor,      type: rectangle, material: white", "name: floor, type: rectangle, material: plastic"},
+    {"large-box, type: cube, material: white", "large-box, type: cube, material: gold"},
+    // the glass box stands clear of the floor: a glass face that touches another
+    // surface is a different scene to every renderer (rays leave it below the floor)
+    {"small-box, type: cube, material: white, transform: \\[\\{translate: \\[0.335, -0.7,",
+     "small-box, type: cube, material: frosted, transform: [{translate: [0.335, -0.69,"},
+    {"name: back,       type: rectangle, material: white", "name: back, type: rectangle, material: polished"},
+};
+
 struct Estimate {
     double mean = 0, standardError = 0;
 };

@@ -61,6 +61,27 @@ TEST_CASE("effects: each component of SPBPM agrees with the path tracer's", "[ef
     }
 }
 
+TEST_CASE("effects: rough surfaces scatter, near-specular ones focus caustics, and each layer agrees with the path tracer's",
+          "[effects][glossy]") {
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32, test::kGlossyCornellBox);
+    const EffectAnalysis a = analyzeEffects(*scene);
+    CHECK(a.possible.names() == "direct, indirect, caustics");
+    CHECK(a.reason[size_t(LightComponent::Caustics)] == "1 specular surface");  // the near-specular back wall
+    CHECK(a.reason[size_t(LightComponent::Indirect)] == "7 non-specular surfaces");
+    RenderSettings pt = withEffects(RenderSettings::ofScene(*scene), "pt", "direct,indirect,caustics,volume");
+    RenderSettings photon = withEffects(RenderSettings::ofScene(*scene), "spbpm", "direct,indirect,caustics,volume");
+    photon.spbpm.initialRadiusPixels *= 32.0 / 256.0;
+    for (LightComponent c : {LightComponent::Direct, LightComponent::Indirect, LightComponent::Caustics}) {
+        INFO("component " << toString(c));
+        // Glossy photons in kernels of a full render's size on a 32 x 32 film are
+        // noisy: each layer is held to 2 % (8 % in a block), the caustics of the
+        // copper wall to 6 % (20 %); a path moved to the wrong layer moves far more.
+        const test::Power power = c == LightComponent::Caustics ? test::Power{0.06, 0.2} : test::Power{0.02, 0.08};
+        test::checkEstimatesAgree(test::renderBlocks(*scene, pt, 4000, 16, {}, c),
+                                  test::renderBlocks(*scene, photon, 1200, 16, {}, c), "pt", "spbpm", power);
+    }
+}
+
 TEST_CASE("effects: a render of one component is that layer of the full render", "[effects][slow]") {
     auto scene = test::loadProjectScene(kCaustics, 32);
     for (const char* integrator : {"spbpm", "pt"}) {

@@ -292,9 +292,14 @@ TEST_CASE("Mitsuba XML: a light's to_world places it as Mitsuba places it", "[mi
 }
 
 TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, line and element", "[mitsuba]") {
-    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughconductor\"/></shape>"),
-               Contains("scene.xml:9:") && Contains("<bsdf type=\"roughconductor\">") &&
-                   Contains("does not render the BSDF 'roughconductor'"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"principled\"/></shape>"),
+               Contains("scene.xml:9:") && Contains("<bsdf type=\"principled\">") &&
+                   Contains("does not render the BSDF 'principled'"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughconductor\"><float name=\"alpha_u\" value=\"0.1\"/>"
+                       "<float name=\"alpha_v\" value=\"0.3\"/></bsdf></shape>"),
+               Contains("<bsdf type=\"roughconductor\">") && Contains("anisotropic roughness"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughdielectric\"><string name=\"distribution\" value=\"phong\"/></bsdf></shape>"),
+               Contains("<bsdf type=\"roughdielectric\">.distribution") && Contains("beckmann or ggx"));
     CHECK_THAT(errorOf("<shape type=\"cube\">\n<bsdf type=\"diffuse\"><float name=\"roughness\" value=\"1\"/></bsdf></shape>"),
                Contains("scene.xml:10:") && Contains("<bsdf type=\"diffuse\">.roughness") &&
                    Contains("does not support this parameter"));
@@ -468,7 +473,7 @@ TEST_CASE("Mitsuba 3's own renders of the plugin scenes: spbpm's path tracer agr
     // tests/scenes/mitsuba/*.xml use every plugin and parameter spbpm reads; Mitsuba
     // rendered them (bench/references/render_xml_reference.py). The path tracer
     // renders what Mitsuba's does (neither sees caustics of point lights).
-    for (const char* name : {"surfaces", "media"}) {
+    for (const char* name : {"surfaces", "media", "glossy"}) {
         INFO(name);
         const std::string source = std::string(SPBPM_SOURCE_DIR);
         auto scene = Scene::load(source + "/tests/scenes/mitsuba/" + name + ".xml");

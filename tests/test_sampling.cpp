@@ -39,13 +39,6 @@ constexpr double kPiD = 3.14159265358979323846;
 constexpr int kChi2Tests = 39;
 const double kAlpha = chi2::sidakAlpha(0.01, kChi2Tests);
 
-#define REQUIRE_CHI2(result)                 \
-    do {                                     \
-        const chi2::Result& r_ = (result);   \
-        INFO(r_.summary);                    \
-        REQUIRE(r_.pValue > kAlpha);         \
-    } while (0)
-
 Vec2 u2(Rng& rng) {
     float a = rng.uniform();
     return {a, rng.uniform()};

@@ -14,33 +14,32 @@ namespace spbpm {
 // | eta         | 0       | [0, 100]    | extension: the real part of the index, a colour; instead of material |
 // | k           | 1       | [0, 100]    | extension: the imaginary part, a colour; with eta          |
 std::unique_ptr<Material> Conductor::create(const SceneNode& node) {
-    Rgb rho = node.getRgbIn("reflectance", Rgb(1), 0.0f, 1.0f);
+    const ConductorReflectance reflection = ConductorReflectance::read(node);
     const bool oneSided = node.getBool("one_sided", false);
+    node.finish();
+    return std::make_unique<Conductor>(reflection, oneSided);
+}
+
+ConductorReflectance ConductorReflectance::read(const SceneNode& node) {
+    const Rgb rho = node.getRgbIn("reflectance", Rgb(1), 0.0f, 1.0f);
     const std::string name = node.getString("material", "none");
     const bool complex = node.has("eta") || node.has("k");
     if (complex && name != "none") node.failAt("material", "give either a material or eta and k, not both");
-    std::unique_ptr<Material> m;
-    if (complex) {
-        m = std::make_unique<Conductor>(rho, node.getRgbIn("eta", Rgb(0), 0, 100), node.getRgbIn("k", Rgb(1), 0, 100), oneSided);
-    } else if (name != "none") {
-        const auto it = namedConductors().find(name);
-        if (it == namedConductors().end()) node.failAt("material", "'" + name + "' is not one of Mitsuba's named conductors");
-        m = std::make_unique<Conductor>(rho, it->second.eta, it->second.k, oneSided);
-    } else {
-        m = std::make_unique<Conductor>(rho, oneSided);
-    }
-    node.finish();
-    return m;
+    if (complex) return {rho, true, node.getRgbIn("eta", Rgb(0), 0, 100), node.getRgbIn("k", Rgb(1), 0, 100)};
+    if (name == "none") return {rho, false, Rgb(0), Rgb(0)};
+    const auto it = namedConductors().find(name);
+    if (it == namedConductors().end()) node.failAt("material", "'" + name + "' is not one of Mitsuba's named conductors");
+    return {rho, true, it->second.eta, it->second.k};
+}
+
+Rgb ConductorReflectance::at(float c) const {
+    if (!fresnel) return reflectance;
+    return reflectance * Rgb(fresnelConductor(c, eta.r, k.r), fresnelConductor(c, eta.g, k.g), fresnelConductor(c, eta.b, k.b));
 }
 
 std::optional<BsdfSample> Conductor::sample(const SurfaceHit& hit, Vec3 wo, float, Vec2, Transport) const {
     if (oneSided_ && seenFromBack(hit, wo)) return std::nullopt;
-    Rgb weight = reflectance_;
-    if (fresnel_) {
-        const float c = dot(wo, hit.ns);
-        weight = weight * Rgb(fresnelConductor(c, eta_.r, k_.r), fresnelConductor(c, eta_.g, k_.g), fresnelConductor(c, eta_.b, k_.b));
-    }
-    return BsdfSample{reflect(wo, hit.ns), weight, 1, true};
+    return BsdfSample{reflect(wo, hit.ns), reflection_.at(dot(wo, hit.ns)), 1, true};
 }
 
 }  // namespace spbpm

@@ -6,12 +6,25 @@
 
 namespace spbpm {
 
+/// What a conductor reflects, smooth or rough: its colour times, unless it is the
+/// perfect mirror, the Fresnel reflectance of its complex index eta + i k.
+struct ConductorReflectance {
+    Rgb reflectance{1};
+    bool fresnel = false;  // false: the perfect mirror
+    Rgb eta, k;
+
+    /// The keys both conductors take (their tables list them).
+    static ConductorReflectance read(const SceneNode& node);
+    /// The reflected fraction at the cosine of incidence on the (micro)surface.
+    Rgb at(float cosTheta) const;
+};
+
 class Conductor final : public Material {
 public:
-    explicit Conductor(Rgb reflectance, bool oneSided = false) : reflectance_(reflectance), oneSided_(oneSided) {}
+    explicit Conductor(Rgb reflectance, bool oneSided = false) : reflection_{reflectance, false, Rgb(0), Rgb(0)}, oneSided_(oneSided) {}
     /// A conductor of complex index eta + i k.
-    Conductor(Rgb reflectance, Rgb eta, Rgb k, bool oneSided)
-        : reflectance_(reflectance), oneSided_(oneSided), fresnel_(true), eta_(eta), k_(k) {}
+    Conductor(Rgb reflectance, Rgb eta, Rgb k, bool oneSided) : reflection_{reflectance, true, eta, k}, oneSided_(oneSided) {}
+    Conductor(const ConductorReflectance& reflection, bool oneSided) : reflection_(reflection), oneSided_(oneSided) {}
     static std::unique_ptr<Material> create(const SceneNode& node);
 
     Kind kind() const override { return Kind::Specular; }
@@ -20,10 +33,8 @@ public:
     std::optional<BsdfSample> sample(const SurfaceHit& hit, Vec3 wo, float, Vec2, Transport) const override;
 
 private:
-    Rgb reflectance_;
+    ConductorReflectance reflection_;
     bool oneSided_;
-    bool fresnel_ = false;  // false: the perfect mirror
-    Rgb eta_, k_;
 };
 
 }  // namespace spbpm

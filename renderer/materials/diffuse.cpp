@@ -3,15 +3,6 @@
 #include "core/scene_node.h"
 
 namespace spbpm {
-namespace {
-
-/// Reflection needs wo and wi on the same side of the geometric surface (no light
-/// through a wall), and on the same side of the shading normal (no negative cosine).
-bool sameSide(const SurfaceHit& hit, Vec3 wo, Vec3 wi) {
-    return dot(wo, hit.ng) * dot(wi, hit.ng) > 0 && dot(wo, hit.ns) * dot(wi, hit.ns) > 0;
-}
-
-}  // namespace
 
 // Keys of the `diffuse` material:
 // | key         | default | range       | meaning                                      |

@@ -26,14 +26,22 @@ struct BsdfSample {
 
 class Material {
 public:
-    /// Diffuse: Lambertian, f the same for every wi in the hemisphere of wo (the
-    /// photon map relies on it); Specular: delta lobes only; Null: no surface.
-    enum class Kind { Diffuse, Specular, Null };
+    /// Diffuse: Lambertian, f the same for every wi in the hemisphere of wo;
+    /// Glossy: any other f without delta lobes (microfacets); Specular: delta
+    /// lobes only; Null: no surface.
+    enum class Kind { Diffuse, Glossy, Specular, Null };
 
     virtual ~Material() = default;
     virtual Kind kind() const = 0;
     bool isSpecular() const { return kind() == Kind::Specular; }
     bool isNull() const { return kind() == Kind::Null; }
+    /// Whether a backward path ends on this surface in a backward photon, whose
+    /// forward rays' deposits evaluate f; otherwise it goes on through it as
+    /// through a specular chain. Lambertian and rough surfaces keep the photon;
+    /// specular and near-specular ones (roughness below kPhotonRoughness, whose
+    /// lobes a kernel would blur) pass the path on. The light that reaches a
+    /// photon through passing surfaces is a caustic.
+    virtual bool keepsPhoton() const { return kind() == Kind::Diffuse; }
 
     /// The BSDF value f(wo, wi) without the cosine; zero for specular lobes.
     virtual Rgb eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const = 0;
@@ -43,6 +51,19 @@ public:
     virtual std::optional<BsdfSample> sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u,
                                              Transport mode) const = 0;
 };
+
+/// The roughness (alpha) from which a glossy surface keeps backward photons.
+/// Below it a kernel's estimate of f(wo, wi) for every arriving direction has too
+/// much variance (f peaks near 1 / (pi alpha^2)): a transmissive one of 0.1 gave
+/// single iterations 20 times the image's mean, one of 0.25 five times (the
+/// Cornell box of frosted glass, tests/render_check.h), against 2.5 for diffuse.
+inline constexpr float kPhotonRoughness = 0.3f;
+
+/// Reflection needs wo and wi on the same side of the geometric surface (no light
+/// through a wall), and on the same side of the shading normal (no negative cosine).
+inline bool sameSide(const SurfaceHit& hit, Vec3 wo, Vec3 wi) {
+    return dot(wo, hit.ng) * dot(wi, hit.ng) > 0 && dot(wo, hit.ns) * dot(wi, hit.ns) > 0;
+}
 
 /// A one-sided surface (Mitsuba's diffuse and conductor, outside a `twosided`)
 /// scatters only on the front its winding gives it: seen from the back, it is black.

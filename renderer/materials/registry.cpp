@@ -4,6 +4,9 @@
 #include "materials/dielectric.h"
 #include "materials/diffuse.h"
 #include "materials/null_material.h"
+#include "materials/rough_conductor.h"
+#include "materials/rough_dielectric.h"
+#include "materials/rough_plastic.h"
 #include "materials/thin_dielectric.h"
 #include "core/scene_node.h"
 
@@ -21,6 +24,9 @@ MaterialFactory findMaterialFactory(const std::string& type) {
         {"dielectric", &Dielectric::create},
         {"thindielectric", &ThinDielectric::create},
         {"conductor", &Conductor::create},
+        {"roughconductor", &RoughConductor::create},
+        {"roughdielectric", &RoughDielectric::create},
+        {"roughplastic", &RoughPlastic::create},
         {"null", &NullMaterial::create},
     };
     return findFactory(registry, type);

@@ -6,8 +6,10 @@ namespace spbpm {
 EffectAnalysis analyzeEffects(const Scene& scene) {
     int diffuse = 0, specular = 0;
     for (const Shape& shape : scene.shapes) {
-        if (shape.material->kind() == Material::Kind::Diffuse) ++diffuse;
-        else if (shape.material->isSpecular()) ++specular;
+        // A surface that keeps photons scatters non-specularly; one that passes the
+        // backward path on (specular, near-specular) focuses caustics.
+        if (shape.material->keepsPhoton()) ++diffuse;
+        else if (!shape.material->isNull()) ++specular;
     }
     const bool lit = !scene.lights.empty();
     auto count = [](size_t n, const char* what) { return std::to_string(n) + " " + what + (n == 1 ? "" : "s"); };

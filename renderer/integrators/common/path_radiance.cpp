@@ -8,7 +8,9 @@ namespace spbpm {
 namespace {
 
 /// What a camera path has met so far, which decides the component of the light
-/// it gathers next (light_component.h).
+/// it gathers next (light_component.h). As for SPBPM's photons, surfaces that
+/// keep photons count as non-specular, those that pass the path on
+/// (Material::keepsPhoton) as specular.
 struct PathVertices {
     int nonSpecular = 0;             // non-specular surface vertices
     bool specularAfterFirst = false; // a specular vertex after the first non-specular one
@@ -21,11 +23,12 @@ struct PathVertices {
         if (nonSpecular == 1) return specularAfterFirst ? LightComponent::Caustics : LightComponent::Direct;
         return LightComponent::Indirect;
     }
-    /// Light sampled from a light at a vertex (non-specular, or in a medium) about
-    /// to be counted.
-    LightComponent ofDirectLight(bool inMedium) const {
+    /// Light sampled from a light at a vertex (in a medium, or on a surface without
+    /// delta lobes: passing marks a near-specular one) about to be counted.
+    LightComponent ofDirectLight(bool inMedium, bool passing) const {
         if (medium || inMedium) return LightComponent::Volume;
-        return nonSpecular == 0 ? LightComponent::Direct : LightComponent::Indirect;
+        if (nonSpecular == 0) return LightComponent::Direct;
+        return nonSpecular == 1 && passing ? LightComponent::Caustics : LightComponent::Indirect;
     }
     /// Whether any light the path can still gather is wanted.
     bool canStillGive(Effects e) const {
@@ -87,15 +90,17 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
             continuation = 1;
         }
         Vec3 wo = -ray.d;
-        bool diffuse = !vertex.hit || !vertex.hit->shape->material->isSpecular();
-        const bool firstNonSpecular = diffuse && path.nonSpecular == 0 && !path.medium;
+        const Material* material = vertex.hit ? vertex.hit->shape->material : nullptr;
+        const bool nonSpecular = !material || material->keepsPhoton();
+        const bool sampleLight = !material || !material->isSpecular();  // no delta lobe
+        const bool firstNonSpecular = nonSpecular && path.nonSpecular == 0 && !path.medium;
         const PhotonAtFirstVertex::Left left =
             photon && firstNonSpecular ? photon->leave(vertex, wo, beta, segments, pathLength) : PhotonAtFirstVertex::Left{};
-        if (diffuse && effects.has(path.ofDirectLight(!vertex.hit)))
-            add(path.ofDirectLight(!vertex.hit), sampleDirectLight(scene, vertex, wo, rng, counts.backwardRays, &mis),
-                mis.lightSampleMerges());
+        const LightComponent sampled = path.ofDirectLight(!vertex.hit, !nonSpecular);
+        if (sampleLight && effects.has(sampled))
+            add(sampled, sampleDirectLight(scene, vertex, wo, rng, counts.backwardRays, &mis), mis.lightSampleMerges());
         if (!vertex.hit) path.medium = true;
-        else if (diffuse) ++path.nonSpecular;
+        else if (nonSpecular) ++path.nonSpecular;
         else if (path.nonSpecular > 0) path.specularAfterFirst = true;
         if (!path.canStillGive(effects)) break;
         auto s = vertex.sample(wo, rng, Transport::Radiance);

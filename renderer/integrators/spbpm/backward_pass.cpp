@@ -53,7 +53,14 @@ void BackwardPass::leaveSurfacePhoton(const SurfaceHit& hit, Vec3 wo, Rgb beta, 
     photon.ng = faceForward(hit.ng, wo);
     photon.ns = faceForward(hit.ns, wo);
     photon.beta = beta;
-    photon.f = hit.shape->material->eval(hit, wo, wo);  // Kind::Diffuse is Lambertian: any wi of the hemisphere
+    const Material& material = *hit.shape->material;
+    if (material.kind() == Material::Kind::Diffuse) {
+        photon.f = material.eval(hit, wo, wo);  // Lambertian: any wi of the hemisphere
+        photon.glossy = {};
+    } else {  // glossy: each deposit evaluates f for its direction
+        photon.f = Rgb(1);
+        photon.glossy = GlossyPhoton{&material, wo, dot(hit.ng, wo) < 0};
+    }
     photon.radius2 = radius2(pathLength, radius2Factor);
     photon.segments = uint16_t(segments);  // max_depth is at most 65535
     photon.kernel = surfaceKernel(*scene_.geometry, *hit.shape, photon.p, photon.ng, photon.radius2, spbpm_.kernelEdges, end.nearby);
@@ -79,6 +86,10 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
     ComponentRgb L;
     Rgb beta(camera.weight);
     double pathLength = 0;  // for the pixel footprint at the backward photon
+    // The last passing vertex's sampled direction: its density and whether a delta
+    // lobe drew it (the camera counts as one).
+    float chainPdf = 0;
+    bool chainSpecular = true;
     end.kind = PathEnd::Kind::None;
     end.traced = {};
     for (int segments = 1; segments <= trace_.maxDepth; ++segments) {
@@ -107,20 +118,27 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
             break;
         }
         const SurfaceHit* hit = event.surface();
-        // Everything before the first non-specular vertex is a specular chain from
-        // the camera: emission seen on it takes full weight.
-        if (direct) L[LightComponent::Direct] += beta * emissionSeen(scene_, ray.o, ray.d, hit, 0, true);
+        // Everything before the first vertex that keeps a photon is a chain of
+        // passing vertices from the camera: specular ones, sampled by their lobes
+        // alone, and near-specular ones, which also sample the lights. Emission
+        // seen on the chain takes its MIS weight against that light sampling.
+        if (direct) L[LightComponent::Direct] += beta * emissionSeen(scene_, ray.o, ray.d, hit, chainPdf, chainSpecular);
         if (!hit || segments == trace_.maxDepth) break;
         const Material& material = *hit->shape->material;
-        if (!material.isSpecular()) {
+        if (material.keepsPhoton()) {
             if (direct)
                 L[LightComponent::Direct] += beta * directLight(scene_, ScatteringVertex::onSurface(*hit, medium), wo, rng, counts.backwardRays);
             if (effects.needsForwardRays()) leaveSurfacePhoton(*hit, wo, beta, segments, pathLength, radius2Factor, end);
             break;
         }
+        if (direct && !material.isSpecular())
+            L[LightComponent::Direct] += beta * sampleDirectLight(scene_, ScatteringVertex::onSurface(*hit, medium), wo, rng,
+                                                                  counts.backwardRays);
         auto s = material.sample(*hit, wo, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Radiance);
         if (!s) break;
         beta *= s->weight;
+        chainPdf = s->pdf;
+        chainSpecular = s->specular;
         medium = scene_.mediumAcross(*hit, s->wi, medium);
         ray = Ray{offsetOrigin(*hit, s->wi), s->wi};
     }

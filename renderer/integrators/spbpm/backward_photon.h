@@ -1,6 +1,6 @@
 // A backward photon (a visible point): where a backward path from the camera
-// first met a non-specular surface, with what forward rays need to add their
-// light to its pixel.
+// first met a surface that keeps photons (Lambertian or rough), with what
+// forward rays need to add their light to its pixel.
 #pragma once
 #include <cstdint>
 #include "core/rgb.h"
@@ -9,12 +9,31 @@
 
 namespace spbpm {
 
+class Material;
+
+/// What a deposit needs to evaluate the BSDF of a photon on a glossy surface.
+struct GlossyPhoton {
+    const Material* material = nullptr;  // nullptr: a Lambertian photon, whose f is stored
+    Vec3 wo;                             // towards the camera along its backward path
+    bool back = false;                   // wo leaves the surface's back: the photon's normals are turned
+
+    /// The surface point the BSDF sees, with the surface's own orientation.
+    SurfaceHit hit(Vec3 p, Vec3 ng, Vec3 ns) const {
+        SurfaceHit h;
+        h.p = p;
+        h.ng = back ? -ng : ng;
+        h.ns = back ? -ns : ns;
+        return h;
+    }
+};
+
 struct BackwardPhoton {
     Vec3 p;
     Vec3 ng, ns;          // geometric and shading normals, both on the side the backward path came from
     Rgb beta;             // backward-path throughput: importance / pdf up to here
-    Rgb f;                // the BSDF value: photons sit on Lambertian surfaces only, where
-                          // f is the same for every direction in the hemisphere it faces
+    Rgb f;                // a Lambertian photon's BSDF value, the same for every direction
+                          // of the hemisphere it faces; 1 for a glossy one
+    GlossyPhoton glossy;  // a glossy photon's BSDF, evaluated by each deposit
     float radius2 = 0;    // this iteration's squared radius
     SurfaceKernel kernel; // where forward rays count for it, and that support's area (pi r^2 away from edges)
     float mergeDensity = 0; // spbpm-mis: A N in its merges' weights (path_mis.h); 0: they weigh 1

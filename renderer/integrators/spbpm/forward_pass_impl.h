@@ -67,9 +67,11 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
             const Material& material = *hit.shape->material;
             const LightComponent component = forwardComponent(scatteredInMedium, nonSpecularBounce);
             arrive(event.distance, std::abs(dot(hit.ng, wi)), !material.isSpecular());
-            if (!material.isSpecular() && scatterings > 0 && effects.has(component))
+            // Backward photons lie on the surfaces that keep them only.
+            const bool photons = material.keepsPhoton();
+            if (photons && scatterings > 0 && effects.has(component))
                 deposit(ForwardHit{hit.p, faceForward(hit.ng, wi), wi, flux, segments, component, mis.atVertex()});
-            if (!material.isSpecular()) {
+            if (photons) {
                 nonSpecularBounce = true;
                 // Beyond a non-specular bounce only indirect and volume light remain.
                 if (!effects.has(LightComponent::Indirect) && !volume) return;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include "core/warp.h"
 #include "integrators/common/path_mis.h"
+#include "materials/material.h"
 
 namespace spbpm {
 namespace {
@@ -42,7 +43,10 @@ void SurfacePhotonMap::build(std::vector<BackwardPhoton> photons) {
         t.ns = ph.ns;
         t.segments = ph.segments;
         t.mergeDensity = ph.mergeDensity;
-        t.edgeCount = uint16_t(ph.kernel.edgeCount);
+        t.edgeCount = uint8_t(ph.kernel.edgeCount);
+        t.back = ph.glossy.back;
+        t.wo = ph.glossy.wo;
+        t.material = ph.glossy.material;
         t.firstEdge = uint32_t(edges_.size());
         edges_.insert(edges_.end(), ph.kernel.edges.begin(), ph.kernel.edges.begin() + ph.kernel.edgeCount);
     }
@@ -180,9 +184,14 @@ void SurfacePhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDep
         // hemisphere, geometric and shading), within a thin slab around the
         // photon's tangent plane, so that a parallel surface just behind or in
         // front (a light under a ceiling) does not leak in, and on the photon's
-        // side of its walls. (Written as !(x > 0) so that a NaN fails too.)
+        // side of its walls. A glossy photon takes light from both sides, its
+        // BSDF deciding what crosses. (Written as !(x > 0) so that a NaN fails too.)
         float cosGeometric = dot(t.ng, hit.wi), cosShading = dot(t.ns, hit.wi);
-        if (!(dot(t.ng, hit.n) > kSameSurfaceCos) || !(cosGeometric > 0) || !(cosShading > 0)) continue;
+        if (t.material) {
+            if (!(std::abs(dot(t.ng, hit.n)) > kSameSurfaceCos) || !(cosGeometric * cosShading > 0)) continue;
+        } else if (!(dot(t.ng, hit.n) > kSameSurfaceCos) || !(cosGeometric > 0) || !(cosShading > 0)) {
+            continue;
+        }
         const Vec3 offset = hit.p - e.p;
         float height = dot(offset, t.ng);
         if (!(height * height < kSlabThickness2 * e.radius2)) continue;
@@ -192,9 +201,16 @@ void SurfacePhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDep
         // The flux arrived through the geometric surface; the BSDF integrates
         // against the shading cosine: L = f Phi |w . ns| / |w . ng| / (N pi r^2).
         Rgb flux = hit.flux * (cosShading / cosGeometric);
-        // spbpm-mis: the merge's share of the path; the backward path sampled its
-        // direction with density cos / pi (Lambertian).
-        if (t.mergeDensity > 0) flux *= mergeWeight(cosShading * kInvPi, hit.misLight, t.mergeDensity);
+        // The backward path would have sampled the direction with density cos / pi
+        // (Lambertian) or its BSDF's.
+        float pdfCamera = cosShading * kInvPi;
+        if (t.material) {
+            const SurfaceHit at = t.glossy().hit(e.p, t.ng, t.ns);
+            flux *= t.material->eval(at, t.wo, hit.wi);
+            pdfCamera = t.material->pdf(at, t.wo, hit.wi);
+        }
+        // spbpm-mis: the merge's share of the path.
+        if (t.mergeDensity > 0) flux *= mergeWeight(pdfCamera, hit.misLight, t.mergeDensity);
         std::atomic<double>* sum = t.flux[fluxIndex(hit.component)];
         sum[0].fetch_add(flux.r, std::memory_order_relaxed);
         sum[1].fetch_add(flux.g, std::memory_order_relaxed);

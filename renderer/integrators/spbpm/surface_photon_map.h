@@ -2,8 +2,9 @@
 // grid over them (the paper's "voxelization"), and the flux that forward rays add
 // to each. With N the forward rays processed against it (MapSet counts them):
 //   Lphot(v) = beta_v f_v / (N pi r_v^2) * sum_j Phi_j,  |x_v - y_j| < r_v,
-// where f_v is the photon's (Lambertian) BSDF value, the same for every arriving
-// direction in its hemisphere, so only the flux needs summing.
+// where f_v is a Lambertian photon's BSDF value, the same for every arriving
+// direction in its hemisphere, so only the flux needs summing; a glossy photon
+// sums f_v(wo, wi_j) Phi_j instead (its f_v is 1).
 #pragma once
 #include <atomic>
 #include <memory>
@@ -52,11 +53,18 @@ private:
     struct alignas(64) Target {
         Vec3 ng, ns;
         uint16_t segments = 0;
-        uint16_t edgeCount = 0;   // its kernel's walls: edges_[firstEdge ..)
+        uint8_t edgeCount = 0;    // its kernel's walls: edges_[firstEdge ..)
+        bool back = false;        // GlossyPhoton::back
         uint32_t firstEdge = 0;
         float mergeDensity = 0;   // the photon's
+        Vec3 wo;                  // a glossy photon's
+        const Material* material = nullptr;  // a glossy photon's BSDF; nullptr: Lambertian
         std::atomic<double> flux[kFluxComponents][3] = {};
+
+        GlossyPhoton glossy() const { return {material, wo, back}; }
     };
+    static_assert(sizeof(Target) == 128, "a deposit reads two cache lines of its photon");
+    static_assert(SurfaceKernel::kMaxEdges <= UINT8_MAX);
     /// A grid entry repeats the photon's position and radius, so the distance test
     /// reads one contiguous run of memory.
     struct Entry {

@@ -190,25 +190,52 @@ private:
         } else if (p.type() == "diffuse") {
             m = objectMap(p, "diffuse");
             m.add("reflectance", p.colour("reflectance").value_or(number(0.5, p.where())));
-        } else if (p.type() == "dielectric" || p.type() == "thindielectric") {
+        } else if (p.type() == "dielectric" || p.type() == "thindielectric" || p.type() == "roughdielectric") {
             m = objectMap(p, p.type());
+            if (p.type() == "roughdielectric") roughness(p, m);
             m.add("ior", ior(p, "int_ior", "bk7"));
             m.add("ext_ior", ior(p, "ext_ior", "air"));
             for (const char* factor : {"specular_reflectance", "specular_transmittance"}) addIf(m, factor, p.colour(factor));
-        } else if (p.type() == "conductor") {
-            m = objectMap(p, "conductor");
+        } else if (p.type() == "conductor" || p.type() == "roughconductor") {
+            m = objectMap(p, p.type());
+            if (p.type() == "roughconductor") roughness(p, m);
             if (auto name = p.string("material")) m.add("material", p.computed("material", text(*name, {})));
             addIf(m, "eta", p.colour("eta"));
             addIf(m, "k", p.colour("k"));
             addIf(m, "reflectance", p.colour("specular_reflectance"));
+        } else if (p.type() == "roughplastic") {
+            m = objectMap(p, p.type());
+            roughness(p, m);
+            m.add("ior", ior(p, "int_ior", "polypropylene"));
+            m.add("ext_ior", ior(p, "ext_ior", "air"));
+            for (const char* colour : {"diffuse_reflectance", "specular_reflectance"}) addIf(m, colour, p.colour(colour));
+            if (auto nonlinear = p.boolean("nonlinear")) m.add("nonlinear", p.computed("nonlinear", text(*nonlinear ? "true" : "false", {})));
         } else if (p.type() == "null") {
             m = objectMap(p, "null");
         } else {
-            unsupported(p, "BSDF", "diffuse, dielectric, thindielectric, conductor, twosided, null");
+            unsupported(p, "BSDF", "diffuse, dielectric, thindielectric, roughdielectric, conductor, roughconductor, roughplastic, twosided, null");
         }
-        if (!twoSided && (p.type() == "diffuse" || p.type() == "conductor")) m.add("one_sided", text("true", p.where()));
+        const bool oneSided = p.type() == "diffuse" || p.type() == "conductor" || p.type() == "roughconductor" || p.type() == "roughplastic";
+        if (!twoSided && oneSided) m.add("one_sided", text("true", p.where()));
         p.finish();
         return m;
+    }
+
+    /// A rough BSDF's microfacets: Mitsuba's distribution and alpha (alpha_u and
+    /// alpha_v when they are equal). Mitsuba's sample_visible changes its noise
+    /// only: spbpm always samples the visible normals.
+    static void roughness(Plugin& p, SceneValue& m) {
+        if (auto d = p.string("distribution")) m.add("distribution", p.computed("distribution", text(*d, {})));
+        addIf(m, "alpha", p.number("alpha"));
+        const auto u = p.numberValue("alpha_u"), v = p.numberValue("alpha_v");
+        if (u || v) {
+            if (m.find("alpha")) p.fail("give alpha, or alpha_u and alpha_v, not both");
+            if (!u || !v || *u != *v)
+                p.fail("anisotropic roughness (alpha_u " + (u ? std::to_string(*u) : "missing") + ", alpha_v " +
+                       (v ? std::to_string(*v) : "missing") + ") is not supported yet: give alpha");
+            m.add("alpha", p.computed("alpha_u", number(*u, {})));
+        }
+        p.boolean("sample_visible");
     }
 
     /// An index of refraction: a number or one of Mitsuba's names.

@@ -1,0 +1,57 @@
+#include "materials/rough_conductor.h"
+#include "core/scene_node.h"
+
+namespace spbpm {
+
+// Keys of the `roughconductor` material:
+// | key          | default  | range         | meaning                                              |
+// |--------------|----------|---------------|------------------------------------------------------|
+// | distribution | beckmann | beckmann, ggx | the microfacet normal distribution                   |
+// | alpha        | 0.1      | [0, 4]        | its roughness (the RMS slope for Beckmann); at least 1e-4 |
+// | reflectance  | 1        | [0, 1]        | a colour multiplying the reflected light             |
+// | material     | none     | Mitsuba's     | a named conductor (Au, Ag, Cu, Al, ...); none: every microfacet a perfect mirror |
+// | eta          | 0        | [0, 100]      | the real part of the index, a colour; instead of material |
+// | k            | 1        | [0, 100]      | the imaginary part, a colour; with eta               |
+// | one_sided    | false    | true, false   | black from the back (as Mitsuba's)                   |
+std::unique_ptr<Material> RoughConductor::create(const SceneNode& node) {
+    const MicrofacetDistribution distribution = MicrofacetDistribution::read(node);
+    const ConductorReflectance reflection = ConductorReflectance::read(node);
+    const bool oneSided = node.getBool("one_sided", false);
+    node.finish();
+    return std::make_unique<RoughConductor>(distribution, reflection, oneSided);
+}
+
+bool RoughConductor::reflects(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
+    return sameSide(hit, wo, wi) && !(oneSided_ && seenFromBack(hit, wo));
+}
+
+Rgb RoughConductor::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
+    if (!reflects(hit, wo, wi)) return Rgb(0);
+    const Frame frame = frameFacing(hit, wo);
+    const Vec3 o = frame.toLocal(wo), i = frame.toLocal(wi), m = normalize(o + i);
+    const float value = distribution_.D(m) * distribution_.G(o, i, m) / (4 * o.z * i.z);
+    return reflection_.at(dot(o, m)) * value;
+}
+
+float RoughConductor::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
+    if (!reflects(hit, wo, wi)) return 0;
+    const Frame frame = frameFacing(hit, wo);
+    const Vec3 o = frame.toLocal(wo), i = frame.toLocal(wi), m = normalize(o + i);
+    // The mirror direction's density: p(m) / (4 |wi . m|).
+    return distribution_.pdfVisible(o, m) / (4 * dot(i, m));
+}
+
+std::optional<BsdfSample> RoughConductor::sample(const SurfaceHit& hit, Vec3 wo, float, Vec2 u, Transport) const {
+    if (oneSided_ && seenFromBack(hit, wo)) return std::nullopt;
+    const Frame frame = frameFacing(hit, wo);
+    const Vec3 o = frame.toLocal(wo);
+    if (!(o.z > 0)) return std::nullopt;
+    const Vec3 m = distribution_.sampleVisible(o, u), i = reflect(o, m);
+    const Vec3 wi = frame.toWorld(i);
+    if (!(i.z > 0) || !sameSide(hit, wo, wi)) return std::nullopt;
+    // f cos_i / pdf = F D G / (4 cos_o) / (G1(wo) (wo . m) D / cos_o / (4 wi . m)) = F G1(wi)
+    const float pdf = distribution_.pdfVisible(o, m) / (4 * dot(i, m));
+    return BsdfSample{wi, reflection_.at(dot(o, m)) * distribution_.G1(i, m), pdf, false};
+}
+
+}  // namespace spbpm

@@ -1,0 +1,306 @@
+// The microfacet distributions and the rough materials built on them: the
+// distributions' normalizations, visible-normal sampling and each BSDF's
+// sampling against its pdf (chi-square), their weights, energy and reciprocity.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <optional>
+
+#include "chi_square.h"
+#include "core/frame.h"
+#include "core/random.h"
+#include "materials/fresnel.h"
+#include "materials/microfacet.h"
+#include "materials/rough_conductor.h"
+#include "materials/rough_dielectric.h"
+#include "materials/rough_plastic.h"
+
+using namespace spbpm;
+using Type = MicrofacetDistribution::Type;
+
+namespace {
+
+constexpr size_t kSamples = 1000000;
+// The number of chi-square tests in this file that must accept (keep it current):
+// each runs at the Sidak-corrected level, so that all together reject a correct
+// sampler with probability 0.01.
+constexpr int kChi2Tests = 16;
+const double kAlpha = chi2::sidakAlpha(0.01, kChi2Tests);
+
+Vec3 direction(double cosTheta, double phi) {
+    const double s = std::sqrt(std::max(0.0, 1 - cosTheta * cosTheta));
+    return {float(s * std::cos(phi)), float(s * std::sin(phi)), float(cosTheta)};
+}
+
+/// The integral of g over the sphere (or the upper hemisphere), by the midpoint
+/// rule in theta and phi: fine enough in theta for lobes of roughness 0.05.
+double integrate(const std::function<double(Vec3)>& g, bool upperOnly = false) {
+    const int nTheta = 3000, nPhi = 360;
+    const double thetaMax = upperOnly ? M_PI / 2 : M_PI, dTheta = thetaMax / nTheta, dPhi = 2 * M_PI / nPhi;
+    double sum = 0;
+    for (int i = 0; i < nTheta; ++i) {
+        const double theta = (i + 0.5) * dTheta, s = std::sin(theta);
+        for (int j = 0; j < nPhi; ++j) sum += g(direction(std::cos(theta), (j + 0.5) * dPhi)) * s;
+    }
+    return sum * dTheta * dPhi;
+}
+
+SurfaceHit hitWith(Vec3 ng, Vec3 ns) {
+    SurfaceHit h;
+    h.ng = normalize(ng);
+    h.ns = normalize(ns);
+    h.offsetScale = 1e-4f;
+    return h;
+}
+
+struct Check {
+    size_t badPdf = 0, badWeight = 0;
+};
+
+/// Chi-square of a material's sample() against its pdf(), and its weights
+/// against eval |cos| / pdf.
+void checkSampling(const Material& material, const SurfaceHit& hit, Vec3 wo, Transport mode, uint64_t seed) {
+    Check c;
+    auto sample = [&](Rng& rng) -> std::optional<Vec3> {
+        const float uLobe = rng.uniform();
+        const Vec2 u{rng.uniform(), rng.uniform()};
+        auto s = material.sample(hit, wo, uLobe, u, mode);
+        if (!s) return std::nullopt;
+        if (s->specular || !(std::abs(s->pdf - material.pdf(hit, wo, s->wi)) <= 2e-3f * s->pdf)) ++c.badPdf;
+        if (mode == Transport::Radiance) {
+            const Rgb expect = material.eval(hit, wo, s->wi) * (std::abs(dot(s->wi, hit.ns)) / s->pdf);
+            if (!(std::abs(expect.g - s->weight.g) <= 2e-3f * std::max(expect.g, 1e-3f))) ++c.badWeight;
+        }
+        return s->wi;
+    };
+    REQUIRE_CHI2(chi2::testDirections(kSamples, Frame(hit.ng), -1, sample, [&](Vec3 w) { return material.pdf(hit, wo, w); },
+                                      seed, 40, 80));
+    CHECK(c.badPdf == 0);
+    CHECK(c.badWeight == 0);
+}
+
+struct Albedo {
+    double mc, standardError, quadrature;
+};
+
+/// The albedo two ways: the mean sample weight (with its standard error), and
+/// the quadrature of f |cos| (over half vectors for reflection only).
+Albedo albedo(const Material& material, const SurfaceHit& hit, Vec3 wo, bool halfVectors) {
+    Rng rng(7);
+    double sum = 0, sum2 = 0;
+    const int n = 400000;
+    for (int k = 0; k < n; ++k) {
+        const float uLobe = rng.uniform();
+        const Vec2 u{rng.uniform(), rng.uniform()};
+        if (auto s = material.sample(hit, wo, uLobe, u, Transport::Radiance)) {
+            sum += s->weight.g;
+            sum2 += double(s->weight.g) * s->weight.g;
+        }
+    }
+    const double mean = sum / n, standardError = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+    // A lobe too narrow for the grid of directions (near-specular, grazing) is
+    // smooth over half vectors: reflection's wi = reflect(wo, m) has Jacobian
+    // dwi / dm = 4 |wo . m|.
+    const double quadrature =
+        halfVectors ? integrate([&](Vec3 m) {
+            const Vec3 wi = reflect(wo, m);
+            return double(material.eval(hit, wo, wi).g) * std::abs(dot(wi, hit.ns)) * 4 * std::abs(dot(wo, m));
+        }, true)
+                    : integrate([&](Vec3 wi) { return double(material.eval(hit, wo, wi).g) * std::abs(dot(wi, hit.ns)); });
+    return {mean, standardError, quadrature};
+}
+
+}  // namespace
+
+TEST_CASE("microfacet: D is a density of projected area, and visible normals integrate to 1", "[microfacet]") {
+    for (Type type : {Type::Beckmann, Type::GGX})
+        for (float alpha : {0.05f, 0.3f, 1.0f}) {
+            INFO("type " << int(type) << ", alpha " << alpha);
+            const MicrofacetDistribution d(type, alpha);
+            CHECK(integrate([&](Vec3 m) { return double(d.D(m)) * m.z; }, true) == Approx(1).epsilon(2e-3));
+            // Smith's Lambda is exact when the visible normals' density integrates to 1.
+            for (double cosTheta : {1.0, 0.7, 0.3, 0.05}) {
+                INFO("cos theta_i " << cosTheta);
+                const Vec3 wi = direction(cosTheta, 0.4);
+                CHECK(integrate([&](Vec3 m) { return double(d.pdfVisible(wi, m)); }, true) == Approx(1).epsilon(3e-3));
+            }
+        }
+}
+
+TEST_CASE("microfacet: visible normals follow pdfVisible", "[microfacet][chi2]") {
+    for (Type type : {Type::Beckmann, Type::GGX})
+        for (auto [alpha, cosTheta] : {std::pair{0.3f, 0.8}, {0.6f, 0.2}, {1.2f, 0.99}}) {
+            INFO("type " << int(type) << ", alpha " << alpha << ", cos theta_i " << cosTheta);
+            const MicrofacetDistribution d(type, alpha);
+            const Vec3 wi = direction(cosTheta, 1.1);
+            auto sample = [&](Rng& rng) -> std::optional<Vec3> {
+                const float a = rng.uniform();
+                return d.sampleVisible(wi, {a, rng.uniform()});
+            };
+            REQUIRE_CHI2(chi2::testDirections(kSamples, Frame(Vec3(0, 0, 1)), 0, sample, [&](Vec3 m) { return d.pdfVisible(wi, m); }));
+        }
+}
+
+TEST_CASE("rough conductor: sample() follows pdf(), weight f |cos| / pdf, both sides and tilted normals",
+          "[microfacet][chi2]") {
+    const ConductorReflectance gold{Rgb(0.9f), true, Rgb(0.143f, 0.374f, 1.442f), Rgb(3.983f, 2.385f, 1.603f)};
+    const Vec3 ng = normalize(Vec3(0.2f, -0.3f, 0.9f)), tilted = normalize(ng + Vec3(0.2f, 0.1f, 0));
+    struct Case {
+        Type type;
+        float alpha;
+        Vec3 ns, wo;
+    };
+    const Case cases[] = {
+        {Type::GGX, 0.3f, ng, normalize(Vec3(0.5f, 0.1f, 0.6f))},
+        {Type::Beckmann, 0.5f, tilted, normalize(Vec3(-0.3f, 0.4f, 0.7f))},
+        {Type::GGX, 0.8f, ng, normalize(Vec3(0.1f, 0.6f, -0.5f))},  // from the back (two-sided)
+    };
+    uint64_t seed = 11;
+    for (const Case& c : cases) {
+        INFO("type " << int(c.type) << ", alpha " << c.alpha);
+        const RoughConductor metal(MicrofacetDistribution(c.type, c.alpha), gold);
+        checkSampling(metal, hitWith(ng, c.ns), c.wo, Transport::Radiance, seed++);
+    }
+}
+
+TEST_CASE("rough dielectric: sample() follows pdf(), weight f |cos| / pdf, from either side, for radiance and flux",
+          "[microfacet][chi2]") {
+    const Vec3 ng = normalize(Vec3(-0.1f, 0.2f, 0.95f)), tilted = normalize(ng + Vec3(-0.15f, 0, 0.1f));
+    struct Case {
+        Type type;
+        float alpha, eta;
+        Vec3 ns, wo;
+        Transport mode;
+    };
+    const Case cases[] = {
+        {Type::GGX, 0.3f, 1.5f, ng, normalize(Vec3(0.5f, 0.1f, 0.6f)), Transport::Radiance},
+        {Type::Beckmann, 0.4f, 1.5f, ng, normalize(Vec3(0.3f, -0.2f, -0.7f)), Transport::Radiance},  // from inside
+        {Type::GGX, 0.6f, 1.33f, tilted, normalize(Vec3(-0.6f, 0.2f, 0.4f)), Transport::Radiance},
+        {Type::Beckmann, 0.25f, 1.5f, ng, normalize(Vec3(0.75f, 0.1f, -0.3f)), Transport::Importance},  // near TIR
+        {Type::GGX, 0.5f, 0.7f, ng, normalize(Vec3(0.2f, 0.3f, 0.8f)), Transport::Importance},  // denser outside
+    };
+    uint64_t seed = 21;
+    for (const Case& c : cases) {
+        INFO("type " << int(c.type) << ", alpha " << c.alpha << ", eta " << c.eta);
+        const RoughDielectric glass(MicrofacetDistribution(c.type, c.alpha), DielectricInterface{c.eta, Rgb(1), Rgb(0.8f)});
+        checkSampling(glass, hitWith(ng, c.ns), c.wo, c.mode, seed++);
+    }
+}
+
+TEST_CASE("rough plastic: sample() follows pdf(), weight f |cos| / pdf, both sides", "[microfacet][chi2]") {
+    const Vec3 ng = normalize(Vec3(0.1f, 0.1f, 0.95f)), tilted = normalize(ng + Vec3(0.1f, -0.15f, 0));
+    const RoughPlastic ggx(MicrofacetDistribution(Type::GGX, 0.2f), {1.49f, Rgb(0.7f, 0.4f, 0.2f), Rgb(1), false});
+    const RoughPlastic beckmann(MicrofacetDistribution(Type::Beckmann, 0.4f), {1.6f, Rgb(0.3f), Rgb(0.8f), true});
+    checkSampling(ggx, hitWith(ng, ng), normalize(Vec3(0.6f, 0.2f, 0.5f)), Transport::Radiance, 31);
+    checkSampling(beckmann, hitWith(ng, tilted), normalize(Vec3(-0.2f, 0.3f, -0.8f)), Transport::Radiance, 32);
+}
+
+TEST_CASE("rough plastic: the coat's tables: smooth Fresnel in the limit, light kept at most 1", "[microfacet]") {
+    // A nearly smooth coat transmits 1 - F, and reflects from inside the diffuse
+    // light's Fresnel average 2 int F(mu, 1 / eta) mu dmu (to the 64-point mean's accuracy).
+    const float eta = 1.49f;
+    const RoughPlastic smooth(MicrofacetDistribution(Type::GGX, 0.005f), {eta, Rgb(0.5f), Rgb(1), false});
+    for (float mu : {0.95f, 0.6f, 0.3f}) CHECK(smooth.coatTransmittance(mu) == Approx(1 - fresnelDielectric(mu, eta)).margin(2e-3));
+    double fdr = 0;
+    for (int k = 0; k < 100000; ++k) {
+        const double mu = (k + 0.5) / 100000;
+        fdr += 2 * fresnelDielectric(float(mu), 1 / eta) * mu / 100000;
+    }
+    CHECK(smooth.internalReflectance() == Approx(fdr).epsilon(0.02));
+    // A white plastic keeps what the coat's masking spares, much less than 1 at
+    // high roughness: Mitsuba 3.9.1's roughplastic keeps, at cos theta_o 0.9, 0.5
+    // and 0.2 (eta 1.49, 4 M samples each), the albedos below.
+    const SurfaceHit hit = hitWith(Vec3(0, 0, 1), Vec3(0, 0, 1));
+    struct Case {
+        Type type;
+        float alpha;
+        std::array<double, 3> mitsuba;
+    };
+    for (const Case& c : {Case{Type::Beckmann, 0.1f, {0.968, 0.9695, 0.9483}}, Case{Type::Beckmann, 0.5f, {0.7415, 0.7254, 0.7321}},
+                          Case{Type::GGX, 0.1f, {0.9098, 0.9081, 0.8845}}, Case{Type::GGX, 0.5f, {0.5393, 0.5034, 0.4514}}}) {
+        const RoughPlastic white(MicrofacetDistribution(c.type, c.alpha), {eta, Rgb(1), Rgb(1), false});
+        const double cosines[] = {0.9, 0.5, 0.2};
+        for (int k = 0; k < 3; ++k) {
+            INFO("type " << int(c.type) << ", alpha " << c.alpha << ", cos theta_o " << cosines[k]);
+            const auto [mc, se, quadrature] = albedo(white, hit, direction(cosines[k], 0.3), false);
+            CHECK(se < 1.5e-3);
+            CHECK(std::abs(mc - quadrature) < 4 * se + 3e-3);
+            CHECK(std::abs(mc - c.mitsuba[size_t(k)]) < 4 * se + 3e-3);  // Mitsuba's own approximations aside
+            CHECK(mc < 1.0);
+        }
+    }
+}
+
+TEST_CASE("rough materials: white furnace: the albedo is what single scattering keeps, never more than 1",
+          "[microfacet][furnace]") {
+    const ConductorReflectance mirror{Rgb(1), false, Rgb(0), Rgb(0)};
+    const SurfaceHit hit = hitWith(Vec3(0, 0, 1), Vec3(0, 0, 1));
+    for (Type type : {Type::Beckmann, Type::GGX}) {
+        for (float alpha : {0.05f, 0.3f, 1.0f})
+            for (double cosTheta : {0.9, 0.4, 0.1}) {
+                INFO("conductor: type " << int(type) << ", alpha " << alpha << ", cos theta_o " << cosTheta);
+                const RoughConductor metal(MicrofacetDistribution(type, alpha), mirror);
+                const auto [mc, se, quadrature] = albedo(metal, hit, direction(cosTheta, 0.3), true);
+                // Every microfacet a mirror: 1 - albedo is the light lost to masking,
+                // which grows with roughness. Mitsuba 3.9.1's roughconductor keeps, for
+                // cos theta_o 0.9, 0.4 and 0.1: Beckmann 0.3: 0.9946, 0.9068, 0.9316,
+                // 1: 0.5251, 0.7987, 0.9019; GGX 0.3: 0.867, 0.8085, 0.842; 1: 0.3227,
+                // 0.4379, 0.5575 (2 M samples each, its own Smith approximations).
+                CHECK(se < 1.5e-3);
+                CHECK(std::abs(mc - quadrature) < 4 * se + 2e-4);
+                CHECK(mc <= 1.0);
+                if (alpha < 0.1f && cosTheta > 0.3) CHECK(mc > 0.98);
+                if (alpha == 1.0f) CHECK(mc < 0.97);
+            }
+        for (double cosTheta : {0.9, 0.3, -0.5}) {
+            INFO("dielectric: type " << int(type) << ", cos theta_o " << cosTheta);
+            // Transmission's radiance carries 1 / eta^2; the flux the BSDF keeps
+            // (its importance albedo) is at most 1.
+            const RoughDielectric glass(MicrofacetDistribution(type, 0.4f), DielectricInterface{1.5f, Rgb(1), Rgb(1)});
+            const auto [mc, se, quadrature] = albedo(glass, hit, direction(cosTheta, 0.3), false);
+            CHECK(se < 1.5e-3);
+            CHECK(std::abs(mc - quadrature) < 4 * se + 2e-3);
+            Rng rng(3);
+            double flux = 0;
+            for (int k = 0; k < 200000; ++k) {
+                const float uLobe = rng.uniform();
+                const Vec2 u{rng.uniform(), rng.uniform()};
+                if (auto s = glass.sample(hit, direction(cosTheta, 0.3), uLobe, u, Transport::Importance)) flux += s->weight.g;
+            }
+            CHECK(flux / 200000 <= 1.0);
+            if (cosTheta > 0) CHECK(flux / 200000 > 0.85);  // from inside, rough total internal reflection loses more
+        }
+    }
+}
+
+TEST_CASE("rough materials: reciprocity, f(wo, wi) / eta_o^2 = f(wi, wo) / eta_i^2", "[microfacet]") {
+    const ConductorReflectance gold{Rgb(1), true, Rgb(0.143f, 0.374f, 1.442f), Rgb(3.983f, 2.385f, 1.603f)};
+    const RoughConductor metal(MicrofacetDistribution(Type::GGX, 0.4f), gold);
+    const RoughDielectric glass(MicrofacetDistribution(Type::Beckmann, 0.4f), DielectricInterface{1.5f, Rgb(1), Rgb(1)});
+    const SurfaceHit hit = hitWith(Vec3(0, 0, 1), Vec3(0, 0, 1));
+    Rng rng(5);
+    int checked = 0;
+    for (int k = 0; k < 2000; ++k) {
+        const Vec3 a = direction(2 * rng.uniform() - 1, 2 * M_PI * rng.uniform());
+        const Vec3 b = direction(2 * rng.uniform() - 1, 2 * M_PI * rng.uniform());
+        const float fm = metal.eval(hit, a, b).r, fmBack = metal.eval(hit, b, a).r;
+        CHECK(fm == Approx(fmBack).epsilon(1e-4).margin(1e-6));
+        // The index on each direction's side: 1 above, 1.5 below.
+        const float etaA = a.z > 0 ? 1 : 1.5f, etaB = b.z > 0 ? 1 : 1.5f;
+        const float fg = glass.eval(hit, a, b).r, fgBack = glass.eval(hit, b, a).r;
+        CHECK(fg / (etaA * etaA) == Approx(fgBack / (etaB * etaB)).epsilon(1e-3).margin(1e-6));
+        checked += fg > 0 && a.z * b.z < 0;
+    }
+    CHECK(checked > 100);  // refraction was exercised
+}
+
+TEST_CASE("rough materials: rough lobes keep backward photons, near-specular ones pass the path on", "[microfacet]") {
+    const ConductorReflectance mirror{Rgb(1), false, Rgb(0), Rgb(0)};
+    CHECK(RoughConductor(MicrofacetDistribution(Type::GGX, 0.3f), mirror).keepsPhoton());
+    CHECK_FALSE(RoughConductor(MicrofacetDistribution(Type::GGX, 0.05f), mirror).keepsPhoton());
+    CHECK(RoughDielectric(MicrofacetDistribution(Type::Beckmann, kPhotonRoughness), DielectricInterface{1.5f, Rgb(1), Rgb(1)}).keepsPhoton());
+    CHECK(RoughDielectric(MicrofacetDistribution(Type::Beckmann, 0.01f), DielectricInterface{1.5f, Rgb(1), Rgb(1)}).kind() ==
+          Material::Kind::Glossy);
+}
