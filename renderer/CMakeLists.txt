@@ -24,6 +24,7 @@ add_library(spbpm_renderer STATIC
   geometry/shape_factories.cpp
   geometry/mesh_file.cpp
   geometry/ply_file.cpp
+  geometry/serialized_file.cpp
   geometry/geometry.cpp
   geometry/convex_polygon.cpp
   materials/diffuse.cpp
@@ -79,7 +80,7 @@ target_include_directories(spbpm_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(spbpm_renderer PUBLIC SPBPM_CONFIG_DIR="${SPBPM_CONFIG_DIR}")
 target_link_libraries(spbpm_renderer
   PUBLIC spbpm_core spbpm_media embree TBB::tbb Threads::Threads
-  PRIVATE tinyobjloader::tinyobjloader pugixml::pugixml OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json)
+  PRIVATE tinyobjloader::tinyobjloader pugixml::pugixml ZLIB::ZLIB OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json)
 
 # The command also runs batches: spbpm_jobs (in jobs/) builds on this library.
 add_executable(spbpm app/main.cpp)

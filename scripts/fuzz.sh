@@ -2,7 +2,7 @@
 # Builds libFuzzer targets with clang and runs each for SECONDS (default 30):
 #   scene-loader  (ASan + UBSan, build-fuzz/), from the project's scenes and queues;
 #   mitsuba-scene (ASan + UBSan, build-fuzz/), from the project's XML scenes;
-#   mesh-reader   (ASan + UBSan, build-fuzz/), PLY and OBJ, from the test meshes;
+#   mesh-reader   (ASan + UBSan, build-fuzz/), PLY, OBJ and serialized, from the test meshes;
 #   vdb-reader    (UBSan, build-fuzz-vdb/), from scenes/smoke/smoke.vdb.
 # Exits non-zero on the first crash, hang, leak or sanitizer report, leaving the
 # input that caused it in the build folder.
@@ -46,7 +46,7 @@ for target in "${targets[@]}"; do
       run build-fuzz mitsuba-scene 4096 65536 "" scenes/*/*.xml ;;
     mesh-reader)
       build build-fuzz address,undefined spbpm-fuzz-mesh-reader
-      run build-fuzz mesh-reader 4096 65536 "" tests/scenes/*.obj tests/scenes/*.ply ;;
+      run build-fuzz mesh-reader 4096 65536 "" tests/scenes/*.obj tests/scenes/*.ply tests/scenes/*.serialized ;;
     vdb-reader)  # UBSan only: each input forks a reader, and ASan's shadow memory makes a fork slow.
       # OpenVDB's coverage, in the child, is not the fuzzer's to see: keep the
       # whole smoke.vdb and mutate it, rather than shrink it to what covers as much.

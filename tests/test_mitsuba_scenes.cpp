@@ -469,6 +469,70 @@ TEST_CASE("meshes: OBJ and PLY (ASCII and binary) read as Mitsuba reads them, no
     CHECK(meshOf(*xml, 1).normals.empty());
 }
 
+TEST_CASE("meshes: Mitsuba's serialized files, versions 3 and 4, any mesh of a file; a damaged one is an error", "[mitsuba]") {
+    // tests/scenes/make_serialized.py wrote them; Mitsuba 3 reads the same counts and areas.
+    const std::string source = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/";
+    auto scene = Scene::fromText("camera: {fov: 40}\nshapes:\n"
+                                 "  - {type: serialized, file: two-meshes.serialized}\n"
+                                 "  - {type: serialized, file: two-meshes.serialized, shape_index: 1, compute_normals: true}\n"
+                                 "  - {type: serialized, file: two-meshes.serialized, face_normals: true}\n"
+                                 "  - {type: serialized, file: quad-v3.serialized}\n",
+                                 source + "scene.yaml");
+    const TriangleMesh& octahedron = meshOf(*scene, 0);
+    CHECK(octahedron.positions.size() == 6);
+    CHECK(octahedron.triangleCount() == 8);
+    CHECK(octahedron.normals.size() == 6);  // the file's, in single precision
+    CHECK(windsOutwards(octahedron));
+    CHECK(scene->shapes[0].area() == Approx(4 * std::sqrt(3.0)).epsilon(1e-6));  // Mitsuba: 6.928203
+    const TriangleMesh& tetrahedron = meshOf(*scene, 1);  // double precision, texture coordinates skipped
+    CHECK(tetrahedron.positions.size() == 4);
+    CHECK(tetrahedron.triangleCount() == 4);
+    CHECK(tetrahedron.normals.size() == 4);  // computed, as Mitsuba computes them
+    CHECK(scene->shapes[1].area() == Approx(4.618801593780518).epsilon(1e-6));  // Mitsuba's
+    CHECK(meshOf(*scene, 2).normals.empty());
+    CHECK(meshOf(*scene, 3).triangleCount() == 2);
+    CHECK(scene->shapes[3].area() == Approx(1));
+
+    test::TempDir dir;
+    const std::string good = test::readText(source + "two-meshes.serialized");
+    auto errorOfFile = [&](const std::string& bytes, int index = 0) -> std::string {
+        test::writeText((dir.path / "m.serialized").string(), bytes);
+        try {
+            Scene::fromText("camera: {fov: 40}\nshapes: [{type: serialized, file: m.serialized, shape_index: " + std::to_string(index) + "}]\n",
+                            (dir.path / "scene.yaml").string());
+        } catch (const SceneError& e) {
+            return e.what();
+        }
+        return "no error";
+    };
+    CHECK_THAT(errorOfFile(good, 2), Contains("shapes[0].file") && Contains("shape_index 2 is past its 2 meshes"));
+    CHECK_THAT(errorOfFile("PLY"), Contains("too short"));
+    CHECK_THAT(errorOfFile("\x1c\x05\x04\x00" + good.substr(4)), Contains("no 0x041C header"));
+    CHECK_THAT(errorOfFile(good.substr(0, 60)), Contains("damaged"));  // the first mesh's stream cut short
+    std::string flipped = good;
+    flipped[20] = char(flipped[20] ^ 0x55);  // inside the first mesh's compressed data
+    CHECK_THAT(errorOfFile(flipped), Contains("m.serialized"));
+    std::string dictionary = good;
+    dictionary[dictionary.size() - 5] = char(0x7f);  // the second mesh's offset far past the end
+    CHECK_THAT(errorOfFile(dictionary, 1), Contains("past the file's end"));
+}
+
+TEST_CASE("Mitsuba XML: a scene named relative to the working folder finds its meshes", "[mitsuba]") {
+    // Mitsuba resolves a filename against the folder of the file that names it;
+    // the scene named by a relative path must not resolve it twice.
+    const auto before = std::filesystem::current_path();
+    std::filesystem::current_path(SPBPM_SOURCE_DIR);
+    std::string error;
+    try {
+        auto scene = Scene::load("tests/scenes/mitsuba/surfaces.xml");
+        CHECK(scene->shapes.size() > 10);
+    } catch (const std::exception& e) {
+        error = e.what();
+    }
+    std::filesystem::current_path(before);
+    CHECK(error.empty());
+}
+
 TEST_CASE("Mitsuba 3's own renders of the plugin scenes: spbpm's path tracer agrees block by block", "[mitsuba][agreement]") {
     // tests/scenes/mitsuba/*.xml use every plugin and parameter spbpm reads; Mitsuba
     // rendered them (bench/references/render_xml_reference.py). The path tracer

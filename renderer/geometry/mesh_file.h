@@ -1,5 +1,6 @@
 // Triangle meshes read from files, as Mitsuba 3 reads them: Wavefront OBJ
-// (tinyobjloader, mesh_file.cpp) and PLY, ASCII or binary (ply_file.cpp). A vertex is one distinct
+// (tinyobjloader, mesh_file.cpp), PLY, ASCII or binary (ply_file.cpp), and
+// Mitsuba's serialized meshes (zlib, serialized_file.cpp). A vertex is one distinct
 // (position, texture coordinate, normal) of the file, polygons are split as fans
 // from their first vertex, and the vertex normals are the file's, or none (flat
 // shading), or computed as Mitsuba computes them: each face's normal weighted by
@@ -20,6 +21,9 @@ enum class VertexNormals {
 /// Reads the mesh; throws std::runtime_error naming the file on anything it cannot use.
 TriangleMesh readObjMesh(const std::string& path, VertexNormals normals);
 TriangleMesh readPlyMesh(const std::string& path, VertexNormals normals);
+/// Mesh `shapeIndex` of a Mitsuba `.serialized` file (serialized_file.cpp); its
+/// own face-normals flag shades it flat.
+TriangleMesh readSerializedMesh(const std::string& path, int shapeIndex, VertexNormals normals);
 
 // What the readers share:
 /// Throws the readers' error: "cannot read 'PATH': REASON".

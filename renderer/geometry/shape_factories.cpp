@@ -1,5 +1,7 @@
 // The shape registry: each `type:` builds its world-space geometry from its keys.
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include "core/frame.h"
 #include "core/registry.h"
 #include "core/transform.h"
@@ -138,7 +140,7 @@ VertexNormals vertexNormals(const SceneNode& node) {
 }
 
 /// A mesh file's triangles (polygons fan-split from their first vertex), placed.
-void meshFile(const SceneNode& node, Shape& shape, TriangleMesh (*read)(const std::string&, VertexNormals)) {
+void meshFile(const SceneNode& node, Shape& shape, const std::function<TriangleMesh(const std::string&, VertexNormals)>& read) {
     const std::string path = node.resolvePath(node.getString("file"));
     const VertexNormals normals = vertexNormals(node);
     TriangleMesh mesh;
@@ -168,11 +170,24 @@ void obj(const SceneNode& node, Shape& shape) { meshFile(node, shape, &readObjMe
 // | compute_normals | false    | true, false | where it has no normals, Mitsuba's (by angle)             |
 void ply(const SceneNode& node, Shape& shape) { meshFile(node, shape, &readPlyMesh); }
 
+// Keys of the `serialized` shape:
+// | key             | default  | range       | meaning                                                   |
+// |-----------------|----------|-------------|-----------------------------------------------------------|
+// | file            | required |             | the Mitsuba .serialized file                              |
+// | shape_index     | 0        | [0, 2^31-1] | which of its meshes                                       |
+// | transform       | identity |             | places the mesh                                           |
+// | face_normals    | false    | true, false | shade flat, whatever normals it holds                     |
+// | compute_normals | false    | true, false | where it has no normals, Mitsuba's (by angle)             |
+void serialized(const SceneNode& node, Shape& shape) {
+    const int index = node.getInt("shape_index", 0, 0, INT32_MAX);
+    meshFile(node, shape, [index](const std::string& path, VertexNormals normals) { return readSerializedMesh(path, index, normals); });
+}
+
 }  // namespace
 
 ShapeFactory findShapeFactory(const std::string& type) {
     static const Registry<ShapeFactory> registry = {
-        {"rectangle", &rectangle}, {"cube", &cube}, {"disk", &disk}, {"sphere", &sphere}, {"obj", &obj}, {"ply", &ply}, {"cylinder", &cylinder},
+        {"rectangle", &rectangle}, {"cube", &cube}, {"disk", &disk}, {"sphere", &sphere}, {"obj", &obj}, {"ply", &ply}, {"serialized", &serialized}, {"cylinder", &cylinder},
     };
     return findFactory(registry, type);
 }

@@ -302,14 +302,15 @@ private:
             for (const char* end : {"p0", "p1"})
                 if (auto v = p.vector(end)) s.add(end, p.computed(end, tripleValue(*v, {}, "")));
             addIf(s, "radius", p.number("radius"));
-        } else if (p.type() == "obj" || p.type() == "ply") {
+        } else if (p.type() == "obj" || p.type() == "ply" || p.type() == "serialized") {
             auto file = p.string("filename");
             if (!file) p.fail("give the mesh as <string name=\"filename\">");
             s.add("file", p.computed("filename", text(*file, {})));
+            if (p.type() == "serialized") addIf(s, "shape_index", p.integer("shape_index"));
             s.add(p.boolean("face_normals").value_or(false) ? "face_normals" : "compute_normals", text("true", p.where()));
             p.boolean("flip_tex_coords");  // no textures yet: texture coordinates are not read
         } else if (p.type() != "rectangle" && p.type() != "cube" && p.type() != "disk") {
-            unsupported(p, "shape", "rectangle, cube, disk, sphere, cylinder, obj, ply, shapegroup, instance");
+            unsupported(p, "shape", "rectangle, cube, disk, sphere, cylinder, obj, ply, serialized, shapegroup, instance");
         }
         auto toWorld = p.transform("to_world");
         if (outer) toWorld = *outer * toWorld.value_or(Transform());

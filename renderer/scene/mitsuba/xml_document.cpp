@@ -429,15 +429,18 @@ private:
         return out;
     }
 
-    /// The folder of the file that names it, then each <path> folder, as Mitsuba's file resolver.
+    /// The folder of the file that names it, then each <path> folder, as Mitsuba's
+    /// file resolver. The path is absolute: the scene's own keys resolve relative
+    /// paths against the scene's folder, which a path from an included file or a
+    /// <path> folder must not be (nor a scene named relative to the working folder).
     std::string resolveFile(const SourceFile& file, const std::string& name) const {
         fs::path p(name);
         if (p.is_absolute()) return p.string();
         std::vector<fs::path> folders{fs::path(*file.name).parent_path()};
         for (const std::string& s : searchPaths_) folders.emplace_back(s);
         for (const fs::path& folder : folders)
-            if (fs::exists(folder / p)) return (folder / p).lexically_normal().string();
-        return (folders.front() / p).lexically_normal().string();
+            if (fs::exists(folder / p)) return fs::absolute(folder / p).lexically_normal().string();
+        return fs::absolute(folders.front() / p).lexically_normal().string();
     }
 
     void resolveReferences() {

@@ -4,7 +4,8 @@
      roughconductor with both distributions, named, of a given eta and k, and by
      default (every microfacet a mirror), near-specular, one-sided and twosided;
      roughdielectric with both distributions, of a named and a given index, tinted;
-     roughplastic with both distributions, linear and nonlinear. -->
+     roughplastic with both distributions, linear and nonlinear; both meshes of a
+     serialized file. -->
 <scene version="3.0.0">
     <default name="res" value="64"/>
     <integrator type="path"><integer name="max_depth" value="8"/></integrator>
@@ -94,6 +95,19 @@
             <float name="specular_reflectance" value="0.8"/>
             <boolean name="nonlinear" value="true"/>
         </bsdf>
+    </shape>
+
+    <!-- the two meshes of a serialized file (tests/scenes/make_serialized.py) -->
+    <shape type="serialized">
+        <string name="filename" value="../two-meshes.serialized"/>
+        <transform name="to_world"><scale value="0.3"/><rotate y="1" angle="30"/><translate x="0.05" y="0.3" z="-0.9"/></transform>
+        <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.8, 0.75, 0.3"/></bsdf></bsdf>
+    </shape>
+    <shape type="serialized">
+        <string name="filename" value="../two-meshes.serialized"/>
+        <integer name="shape_index" value="1"/>
+        <transform name="to_world"><scale value="0.3"/><translate x="-1.3" y="0.3" z="-0.8"/></transform>
+        <bsdf type="roughconductor"><string name="material" value="Al"/><float name="alpha" value="0.3"/></bsdf>
     </shape>
 
     <!-- the lights: an area light above, a dim sky -->
