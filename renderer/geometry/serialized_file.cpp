@@ -10,6 +10,7 @@
 // Every count is checked against the bytes there are, so a damaged file is an
 // error, never a crash or an allocation it cannot back.
 #include <zlib.h>
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -124,8 +125,8 @@ TriangleMesh readSerializedMesh(const std::string& path, int shapeIndex, VertexN
         while (in.read<char>() != 0) {}  // the mesh's name
     const uint64_t vertices = in.read<uint64_t>(), triangles = in.read<uint64_t>();
     const bool dp = flags & kDoublePrecision;
-    const uint64_t real = dp ? 8 : 4, index = vertices > UINT32_MAX ? 8 : 4;
-    if (vertices > UINT32_MAX) failMeshFile(path, "it has more than 2^32 vertices");
+    if (vertices > UINT32_MAX) failMeshFile(path, "it has more than 2^32 vertices");  // their indices would be uint64
+    const uint64_t real = dp ? 8 : 4, index = sizeof(uint32_t);
     // Everything the counts promise must be there before anything is allocated.
     const uint64_t perVertex = real * (3 + (flags & kHasNormals ? 3 : 0) + (flags & kHasTexcoords ? 2 : 0) + (flags & kHasColors ? 3 : 0));
     if (vertices > in.remaining() / perVertex || triangles > (in.remaining() - vertices * perVertex) / (3 * index))

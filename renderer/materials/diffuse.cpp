@@ -16,23 +16,19 @@ std::unique_ptr<Material> Diffuse::create(const SceneNode& node) {
     return std::make_unique<Diffuse>(rho, oneSided);
 }
 
-bool Diffuse::reflects(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    return sameSide(hit, wo, wi) && !(oneSided_ && seenFromBack(hit, wo));
-}
-
 Rgb Diffuse::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    return reflects(hit, wo, wi) ? reflectance_ * kInvPi : Rgb(0);
+    return reflectsBetween(hit, wo, wi, oneSided_) ? reflectance_ * kInvPi : Rgb(0);
 }
 
 float Diffuse::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    return reflects(hit, wo, wi) ? cosineHemispherePdf(std::abs(dot(wi, hit.ns))) : 0;
+    return reflectsBetween(hit, wo, wi, oneSided_) ? cosineHemispherePdf(std::abs(dot(wi, hit.ns))) : 0;
 }
 
 std::optional<BsdfSample> Diffuse::sample(const SurfaceHit& hit, Vec3 wo, float, Vec2 u, Transport) const {
     Vec3 n = faceForward(hit.ns, wo);
     Vec3 local = sampleCosineHemisphere(u);
     Vec3 wi = Frame(n).toWorld(local);
-    if (!reflects(hit, wo, wi) || local.z <= 0) return std::nullopt;
+    if (!reflectsBetween(hit, wo, wi, oneSided_) || local.z <= 0) return std::nullopt;
     // f |cos| / pdf = (rho / pi) cos / (cos / pi) = rho
     return BsdfSample{wi, reflectance_, cosineHemispherePdf(local.z), false};
 }

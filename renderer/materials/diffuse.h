@@ -18,7 +18,6 @@ public:
     Rgb reflectance() const { return reflectance_; }
 
 private:
-    bool reflects(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const;
 
     Rgb reflectance_;
     bool oneSided_;

@@ -69,6 +69,11 @@ inline bool sameSide(const SurfaceHit& hit, Vec3 wo, Vec3 wi) {
 /// scatters only on the front its winding gives it: seen from the back, it is black.
 inline bool seenFromBack(const SurfaceHit& hit, Vec3 wo) { return dot(wo, hit.ng) <= 0; }
 
+/// Whether a reflecting surface, one-sided or not, joins wo and wi.
+inline bool reflectsBetween(const SurfaceHit& hit, Vec3 wo, Vec3 wi, bool oneSided) {
+    return sameSide(hit, wo, wi) && !(oneSided && seenFromBack(hit, wo));
+}
+
 using MaterialFactory = std::unique_ptr<Material> (*)(const SceneNode&);
 /// The registry of `type:` names: nullptr for an unknown type.
 MaterialFactory findMaterialFactory(const std::string& type);

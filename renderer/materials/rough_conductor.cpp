@@ -21,12 +21,8 @@ std::unique_ptr<Material> RoughConductor::create(const SceneNode& node) {
     return std::make_unique<RoughConductor>(distribution, reflection, oneSided);
 }
 
-bool RoughConductor::reflects(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    return sameSide(hit, wo, wi) && !(oneSided_ && seenFromBack(hit, wo));
-}
-
 Rgb RoughConductor::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    if (!reflects(hit, wo, wi)) return Rgb(0);
+    if (!reflectsBetween(hit, wo, wi, oneSided_)) return Rgb(0);
     const Frame frame = frameFacing(hit, wo);
     const Vec3 o = frame.toLocal(wo), i = frame.toLocal(wi), m = normalize(o + i);
     const float value = distribution_.D(m) * distribution_.G(o, i, m) / (4 * o.z * i.z);
@@ -34,7 +30,7 @@ Rgb RoughConductor::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
 }
 
 float RoughConductor::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    if (!reflects(hit, wo, wi)) return 0;
+    if (!reflectsBetween(hit, wo, wi, oneSided_)) return 0;
     const Frame frame = frameFacing(hit, wo);
     const Vec3 o = frame.toLocal(wo), i = frame.toLocal(wi), m = normalize(o + i);
     // The mirror direction's density: p(m) / (4 |wi . m|).

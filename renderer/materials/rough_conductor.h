@@ -22,7 +22,6 @@ public:
     std::optional<BsdfSample> sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u, Transport mode) const override;
 
 private:
-    bool reflects(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const;
     /// The shading frame turned towards wo: both directions lie above it when it reflects.
     static Frame frameFacing(const SurfaceHit& hit, Vec3 wo) { return Frame(faceForward(hit.ns, wo)); }
 

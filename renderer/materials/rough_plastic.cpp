@@ -107,10 +107,6 @@ float RoughPlastic::coatProbability(float cosO) const {
     return coat + base > 0 ? coat / (coat + base) : 0;
 }
 
-bool RoughPlastic::reflects(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    return sameSide(hit, wo, wi) && !(oneSided_ && seenFromBack(hit, wo));
-}
-
 Rgb RoughPlastic::evalLocal(Vec3 o, Vec3 i) const {
     const Vec3 m = normalize(o + i);
     const float F = fresnelDielectric(dot(o, m), layers_.eta);
@@ -125,13 +121,13 @@ float RoughPlastic::pdfLocal(Vec3 o, Vec3 i) const {
 }
 
 Rgb RoughPlastic::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    if (!reflects(hit, wo, wi)) return Rgb(0);
+    if (!reflectsBetween(hit, wo, wi, oneSided_)) return Rgb(0);
     const Frame frame(faceForward(hit.ns, wo));
     return evalLocal(frame.toLocal(wo), frame.toLocal(wi));
 }
 
 float RoughPlastic::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    if (!reflects(hit, wo, wi)) return 0;
+    if (!reflectsBetween(hit, wo, wi, oneSided_)) return 0;
     const Frame frame(faceForward(hit.ns, wo));
     return pdfLocal(frame.toLocal(wo), frame.toLocal(wi));
 }

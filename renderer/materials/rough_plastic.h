@@ -43,7 +43,6 @@ private:
         float internalReflectance;
     };
     static CoatTables coatTables(const MicrofacetDistribution& distribution, float eta);
-    bool reflects(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const;
     /// The probability of sampling the coat's lobe at cos_o.
     float coatProbability(float cosO) const;
     float pdfLocal(Vec3 o, Vec3 i) const;
