@@ -31,6 +31,9 @@ find_package(OpenVDB REQUIRED)
 find_package(PkgConfig REQUIRED)
 # OpenColorIO's CMake config on Debian 12 points at /include: take it through pkg-config.
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
+# OpenImageIO's CMake config on Debian 12 names its command-line tools, which
+# its -dev package does not install: take it through pkg-config too.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # A sanitizer's report needs file and line in its stacks, which line tables

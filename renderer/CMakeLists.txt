@@ -27,6 +27,10 @@ add_library(spbpm_renderer STATIC
   geometry/serialized_file.cpp
   geometry/geometry.cpp
   geometry/convex_polygon.cpp
+  textures/texture.cpp
+  textures/image_file.cpp
+  textures/bitmap_texture.cpp
+  textures/checkerboard_texture.cpp
   materials/diffuse.cpp
   materials/dielectric.cpp
   materials/thin_dielectric.cpp
@@ -80,7 +84,7 @@ target_include_directories(spbpm_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(spbpm_renderer PUBLIC SPBPM_CONFIG_DIR="${SPBPM_CONFIG_DIR}")
 target_link_libraries(spbpm_renderer
   PUBLIC spbpm_core spbpm_media embree TBB::tbb Threads::Threads
-  PRIVATE tinyobjloader::tinyobjloader pugixml::pugixml ZLIB::ZLIB OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json)
+  PRIVATE tinyobjloader::tinyobjloader pugixml::pugixml PkgConfig::OIIO ZLIB::ZLIB OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json)
 
 # The command also runs batches: spbpm_jobs (in jobs/) builds on this library.
 add_executable(spbpm app/main.cpp)

@@ -23,6 +23,7 @@ LAYERS = [
     ["renderer/core"],                       # vectors, colours, transforms, random numbers, the scene-file node
     ["media"],                               # phase functions, media, majorants, tracking (OpenVDB inside)
     ["renderer/geometry"],                   # shapes, the Embree scene, surface hits
+    ["renderer/textures"],                   # images (OpenImageIO inside) and the textures over surfaces
     ["renderer/materials", "renderer/lights"],
     ["renderer/scene/mitsuba"],              # Mitsuba 3's XML scenes, read into scene descriptions
     ["renderer/scene"],                      # the scene, its loader, the camera, the effects it can produce

@@ -16,7 +16,7 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libopencolorio-dev \
   libyaml-cpp-dev catch2 \
   libtinyobjloader-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev \
-  libpng-dev libpugixml-dev zlib1g-dev >/dev/null
+  libpng-dev libpugixml-dev zlib1g-dev libopenimageio-dev >/dev/null
 if [ "${1:-}" = "--test" ]; then
   $SUDO apt-get install -y -qq --no-install-recommends python3 chromium clang libclang-rt-14-dev slurm-wlm munge procps >/dev/null
 fi

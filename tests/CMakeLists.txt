@@ -14,6 +14,7 @@ add_executable(spbpm_tests
   test_microfacet.cpp
   test_scene_loading.cpp
   test_mitsuba_scenes.cpp
+  test_textures.cpp
   test_pixel_filter.cpp
   test_furnaces.cpp
   test_cornell_agreement.cpp

@@ -303,8 +303,8 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
     CHECK_THAT(errorOf("<shape type=\"cube\">\n<bsdf type=\"diffuse\"><float name=\"roughness\" value=\"1\"/></bsdf></shape>"),
                Contains("scene.xml:10:") && Contains("<bsdf type=\"diffuse\">.roughness") &&
                    Contains("does not support this parameter"));
-    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"diffuse\"><texture name=\"reflectance\" type=\"bitmap\"/></bsdf></shape>"),
-               Contains("nested <texture type=\"bitmap\"> as 'reflectance'"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughconductor\"><texture name=\"alpha\" type=\"bitmap\"/></bsdf></shape>"),
+               Contains("nested <texture type=\"bitmap\"> as 'alpha'"));
     CHECK_THAT(errorOf("<shape type=\"cube\">\n\n<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"1.5, 0, 0\"/></bsdf></shape>"),
                Contains("scene.xml:11:") && Contains("<bsdf type=\"diffuse\">.reflectance") && Contains("[0, 1]"));
     CHECK_THAT(errorOf("<shape type=\"sphere\"><string name=\"radius\" value=\"big\"/></shape>"),
@@ -537,7 +537,7 @@ TEST_CASE("Mitsuba 3's own renders of the plugin scenes: spbpm's path tracer agr
     // tests/scenes/mitsuba/*.xml use every plugin and parameter spbpm reads; Mitsuba
     // rendered them (bench/references/render_xml_reference.py). The path tracer
     // renders what Mitsuba's does (neither sees caustics of point lights).
-    for (const char* name : {"surfaces", "media", "glossy"}) {
+    for (const char* name : {"surfaces", "media", "glossy", "textures"}) {
         INFO(name);
         const std::string source = std::string(SPBPM_SOURCE_DIR);
         auto scene = Scene::load(source + "/tests/scenes/mitsuba/" + name + ".xml");

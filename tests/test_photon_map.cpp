@@ -4,6 +4,8 @@
 #include "core/random.h"
 #include "integrators/spbpm/surface_photon_map.h"
 #include "integrators/spbpm/radius_schedule.h"
+#include "materials/rough_plastic.h"
+#include "textures/texture.h"
 
 using namespace spbpm;
 
@@ -104,6 +106,38 @@ TEST_CASE("photon map: a non-finite flux is counted and kept out", "[photonmap]"
     map.deposit(hits, 64, counts);
     CHECK(counts.rejectedSamples == 1);
     CHECK(map.flux(0, LightComponent::Indirect).r == 0.0);
+}
+
+TEST_CASE("photon map: a glossy photon's deposit evaluates its BSDF at its own texture coordinates", "[photonmap][textures]") {
+    // Two photons of one textured rough plastic, in a light and a dark square of
+    // its checkerboard: each deposit is f(wo, wi) at the photon's own uv.
+    class Checks final : public Texture {
+    public:
+        Rgb eval(Vec2 uv) const override { return uv.x < 0.5f ? Rgb(0.9f) : Rgb(0.1f); }
+        Rgb mean() const override { return Rgb(0.5f); }
+    };
+    const RoughPlastic plastic(MicrofacetDistribution(MicrofacetDistribution::Type::GGX, 0.4f),
+                               {1.5f, RgbTexture(std::make_shared<Checks>()), Rgb(1), false});
+    const Vec3 n{0, 0, 1}, wo = normalize(Vec3(0.3f, 0.1f, 0.9f)), wi = normalize(Vec3(-0.5f, 0.2f, 0.7f));
+    std::vector<BackwardPhoton> photons;
+    for (float u : {0.25f, 0.75f}) {
+        BackwardPhoton ph = photonAt({u * 10, 0, 0}, n, 0.1f);
+        ph.glossy = GlossyPhoton{&plastic, wo, false, {u, 0.5f}};
+        photons.push_back(ph);
+    }
+    SurfacePhotonMap map;
+    map.build(photons);
+    std::vector<ForwardHit> hits = {ForwardHit{{2.5f, 0, 0}, n, wi, Rgb(1), 2}, ForwardHit{{7.5f, 0, 0}, n, wi, Rgb(1), 2}};
+    RayCounts counts;
+    map.deposit(hits, 64, counts);
+    REQUIRE(counts.deposits == 2);
+    for (size_t i = 0; i < 2; ++i) {
+        SurfaceHit at;
+        at.ng = at.ns = n;
+        at.uv = photons[i].glossy.uv;
+        CHECK(map.flux(i, LightComponent::Indirect).g == Approx(plastic.eval(at, wo, wi).g).epsilon(1e-5));
+    }
+    CHECK(map.flux(0, LightComponent::Indirect).g > 2 * map.flux(1, LightComponent::Indirect).g);
 }
 
 TEST_CASE("radius schedule: closed form equals the product of probabilistic PPM", "[photonmap]") {

@@ -261,9 +261,12 @@ Rgb SceneNode::getRgb(const std::string& key, Rgb fallback) const {
 
 Rgb SceneNode::getRgbIn(const std::string& key, Rgb fallback, float lo, float hi) const {
     auto c = optionalChild(key);
-    if (!c) return fallback;
-    Rgb v = c->asRgb();
-    for (int i = 0; i < 3; ++i) requireRange(*c, v[i], lo, hi, "each component ");
+    return c ? c->asRgbIn(lo, hi) : fallback;
+}
+
+Rgb SceneNode::asRgbIn(float lo, float hi) const {
+    Rgb v = asRgb();
+    for (int i = 0; i < 3; ++i) requireRange(*this, v[i], lo, hi, "each component ");
     return v;
 }
 

@@ -54,6 +54,8 @@ public:
     Vec3 asVec3() const;
     /// A colour: [r, g, b] or a single number v meaning [v, v, v].
     Rgb asRgb() const;
+    /// A colour whose every component lies in [lo, hi].
+    Rgb asRgbIn(float lo, float hi) const;
     Transform asTransform() const;
 
     // Typed values under a key, with a default when absent.

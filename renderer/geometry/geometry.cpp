@@ -182,6 +182,7 @@ int Geometry::boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCros
 void Geometry::hitOn(const Shape& shape, const Ray& ray, const RTCHit& rtcHit, float t, SurfaceHit& hit) const {
     if (std::holds_alternative<Sphere>(shape.geometry)) hitOnSphere(shape, ray, t, hit);
     else hitOnTriangles(shape, rtcHit.primID, rtcHit.u, rtcHit.v, hit);
+    if (shape.uvMap != UvMap::Mesh) hit.uv = shape.analyticUv(hit.p);
 }
 
 namespace {
@@ -304,7 +305,8 @@ bool Geometry::occluded(const Ray& ray) const {
 }
 
 /// The hit point from the barycentrics (exact to a few ulps of the vertices),
-/// the front normal from the winding, the shading normal from the vertex normals.
+/// the front normal from the winding, the shading normal from the vertex normals,
+/// the texture coordinates from the vertices' (or the barycentrics themselves).
 void Geometry::hitOnTriangles(const Shape& shape, uint32_t prim, float u, float v, SurfaceHit& hit) const {
     const auto& m = std::get<TriangleMesh>(shape.geometry);
     uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
@@ -315,6 +317,12 @@ void Geometry::hitOnTriangles(const Shape& shape, uint32_t prim, float u, float 
     if (!m.normals.empty()) {
         Vec3 n = m.normals[i0] * (1 - u - v) + m.normals[i1] * u + m.normals[i2] * v;
         if (lengthSquared(n) > 0) hit.ns = faceForward(normalize(n), hit.ng);
+    }
+    if (m.uvs.empty()) {
+        hit.uv = {u, v};
+    } else {
+        const Vec2 ta = m.uvs[i0], tb = m.uvs[i1], tc = m.uvs[i2];
+        hit.uv = {ta.x * (1 - u - v) + tb.x * u + tc.x * v, ta.y * (1 - u - v) + tb.y * u + tc.y * v};
     }
     hit.offsetScale = kRelativeOffset * std::max(magnitude(a), std::max(magnitude(b), magnitude(c)));
 }

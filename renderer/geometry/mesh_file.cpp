@@ -27,12 +27,14 @@ TriangleMesh finishedMesh(TriangleMesh mesh, VertexNormals normals, const std::s
         if (!isFinite(p)) failMeshFile(path, "a vertex is not a finite number");
     for (Vec3 n : mesh.normals)
         if (!isFinite(n)) failMeshFile(path, "a vertex normal is not a finite number");
+    for (Vec2 uv : mesh.uvs)
+        if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) failMeshFile(path, "a texture coordinate is not a finite number");
     if (normals == VertexNormals::Face) mesh.normals.clear();
     if (normals == VertexNormals::Computed && mesh.normals.empty()) computeVertexNormals(mesh);
     return mesh;
 }
 
-TriangleMesh readObjMesh(const std::string& path, VertexNormals normals) {
+TriangleMesh readObjMesh(const std::string& path, VertexNormals normals, bool flipTexCoords) {
     requireMeshFile(path);
     tinyobj::ObjReaderConfig config;
     config.triangulate = false;  // the fans are Mitsuba's
@@ -41,7 +43,7 @@ TriangleMesh readObjMesh(const std::string& path, VertexNormals normals) {
     const auto& attrib = reader.GetAttrib();
     TriangleMesh mesh;
     std::map<std::array<int, 3>, uint32_t> vertexOf;  // (v, vt, vn): one vertex of the mesh
-    bool everyCornerHasANormal = !attrib.normals.empty();
+    bool everyCornerHasANormal = !attrib.normals.empty(), everyCornerHasAUv = !attrib.texcoords.empty();
     for (const auto& shape : reader.GetShapes()) {
         size_t corner = 0;
         for (const auto count : shape.mesh.num_face_vertices) {
@@ -51,6 +53,7 @@ TriangleMesh readObjMesh(const std::string& path, VertexNormals normals) {
                 if (idx.vertex_index < 0 || size_t(idx.vertex_index) * 3 >= attrib.vertices.size())
                     failMeshFile(path, "a face names a vertex it does not list");
                 if (idx.normal_index < 0 || size_t(idx.normal_index) * 3 >= attrib.normals.size()) everyCornerHasANormal = false;
+                if (idx.texcoord_index < 0 || size_t(idx.texcoord_index) * 2 >= attrib.texcoords.size()) everyCornerHasAUv = false;
                 auto [it, added] = vertexOf.try_emplace({idx.vertex_index, idx.texcoord_index, idx.normal_index},
                                                         uint32_t(mesh.positions.size()));
                 if (added) {
@@ -58,6 +61,8 @@ TriangleMesh readObjMesh(const std::string& path, VertexNormals normals) {
                     mesh.positions.push_back({v[0], v[1], v[2]});
                     const float* n = everyCornerHasANormal ? &attrib.normals[3 * size_t(idx.normal_index)] : nullptr;
                     mesh.normals.push_back(n ? Vec3{n[0], n[1], n[2]} : Vec3(0));
+                    const float* t = everyCornerHasAUv ? &attrib.texcoords[2 * size_t(idx.texcoord_index)] : nullptr;
+                    mesh.uvs.push_back(t ? Vec2{t[0], flipTexCoords ? 1 - t[1] : t[1]} : Vec2{});
                 }
                 polygon.push_back(it->second);
             }
@@ -65,6 +70,7 @@ TriangleMesh readObjMesh(const std::string& path, VertexNormals normals) {
         }
     }
     if (!everyCornerHasANormal) mesh.normals.clear();  // normals on some faces only: none
+    if (!everyCornerHasAUv) mesh.uvs.clear();          // and so for texture coordinates
     return finishedMesh(std::move(mesh), normals, path);
 }
 

@@ -19,7 +19,9 @@ enum class VertexNormals {
 };
 
 /// Reads the mesh; throws std::runtime_error naming the file on anything it cannot use.
-TriangleMesh readObjMesh(const std::string& path, VertexNormals normals);
+/// OBJ's v runs up the image; flipTexCoords (Mitsuba's default) turns it to run down
+/// from the top row, as every other uv does.
+TriangleMesh readObjMesh(const std::string& path, VertexNormals normals, bool flipTexCoords = true);
 TriangleMesh readPlyMesh(const std::string& path, VertexNormals normals);
 /// Mesh `shapeIndex` of a Mitsuba `.serialized` file (serialized_file.cpp); its
 /// own face-normals flag shades it flat.

@@ -186,6 +186,15 @@ int indexOf(const Element& e, const std::string& name) {
     return -1;
 }
 
+/// The vertex's texture coordinates under any of the names Mitsuba reads them by;
+/// {-1, -1} when it has none.
+std::array<int, 2> uvIndices(const Element& e) {
+    static const char* kNames[4][2] = {{"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"}, {"texture_s", "texture_t"}};
+    for (const auto& pair : kNames)
+        if (int u = indexOf(e, pair[0]), v = indexOf(e, pair[1]); u >= 0 && v >= 0) return {u, v};
+    return {-1, -1};
+}
+
 }  // namespace
 
 TriangleMesh readPlyMesh(const std::string& path, VertexNormals normals) {
@@ -204,6 +213,8 @@ TriangleMesh readPlyMesh(const std::string& path, VertexNormals normals) {
         const std::array<int, 3> xyz{indexOf(e, "x"), indexOf(e, "y"), indexOf(e, "z")};
         const std::array<int, 3> nxyz{indexOf(e, "nx"), indexOf(e, "ny"), indexOf(e, "nz")};
         const bool withNormals = vertex && nxyz[0] >= 0 && nxyz[1] >= 0 && nxyz[2] >= 0;
+        const std::array<int, 2> uv = uvIndices(e);
+        const bool withUvs = vertex && uv[0] >= 0;
         int indices = face ? indexOf(e, "vertex_indices") : -1;
         if (face && indices < 0) indices = indexOf(e, "vertex_index");
         if (vertex) {
@@ -235,6 +246,7 @@ TriangleMesh readPlyMesh(const std::string& path, VertexNormals normals) {
                 mesh.positions.push_back({float(row[size_t(xyz[0])]), float(row[size_t(xyz[1])]), float(row[size_t(xyz[2])])});
                 if (withNormals)
                     mesh.normals.push_back({float(row[size_t(nxyz[0])]), float(row[size_t(nxyz[1])]), float(row[size_t(nxyz[2])])});
+                if (withUvs) mesh.uvs.push_back({float(row[size_t(uv[0])]), float(row[size_t(uv[1])])});
             }
             if (face) addFan(mesh, polygon);
         }

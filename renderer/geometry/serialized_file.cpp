@@ -138,7 +138,11 @@ TriangleMesh readSerializedMesh(const std::string& path, int shapeIndex, VertexN
         mesh.normals.resize(vertices);
         for (Vec3& n : mesh.normals) n = {in.real(dp), in.real(dp), in.real(dp)};
     }
-    in.skip(vertices * real * ((flags & kHasTexcoords ? 2 : 0) + (flags & kHasColors ? 3 : 0)));  // not rendered yet
+    if (flags & kHasTexcoords) {
+        mesh.uvs.resize(vertices);
+        for (Vec2& uv : mesh.uvs) uv = {in.real(dp), in.real(dp)};
+    }
+    in.skip(vertices * real * (flags & kHasColors ? 3 : 0));  // not rendered
     mesh.indices.resize(triangles * 3);
     for (uint32_t& i : mesh.indices) {
         i = in.read<uint32_t>();

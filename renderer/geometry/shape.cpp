@@ -1,4 +1,5 @@
 #include "geometry/shape.h"
+#include <algorithm>
 #include <cmath>
 #include "core/warp.h"
 #include "geometry/surface_hit.h"
@@ -22,6 +23,20 @@ Overloaded(F...) -> Overloaded<F...>;  // (clang 14 does not deduce aggregates y
 void TriangleMesh::flip() {
     for (size_t i = 0; i < indices.size(); i += 3) std::swap(indices[i + 1], indices[i + 2]);
     for (Vec3& n : normals) n = -n;
+}
+
+Vec2 Shape::analyticUv(Vec3 p) const {
+    const Vec3 local = worldToObject.point(p);
+    double phi = std::atan2(double(local.y), double(local.x));
+    if (phi < 0) phi += 2 * M_PI;
+    const auto turn = float(phi / (2 * M_PI));
+    switch (uvMap) {
+        case UvMap::Disk: return {std::sqrt(local.x * local.x + local.y * local.y), turn};
+        case UvMap::Cylinder: return {turn, local.z};
+        case UvMap::Sphere: return {turn, float(std::acos(std::clamp(double(local.z) / length(local), -1.0, 1.0)) / M_PI)};
+        case UvMap::Mesh: break;
+    }
+    return {};
 }
 
 Bounds3 Shape::bounds() const {

@@ -8,6 +8,7 @@
 #include <vector>
 #include "core/distribution.h"
 #include "core/rgb.h"
+#include "core/transform.h"
 #include "core/vector.h"
 
 namespace spbpm {
@@ -20,6 +21,8 @@ class SceneNode;
 struct TriangleMesh {
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;       // per vertex, optional: they shade, the winding decides the front
+    std::vector<Vec2> uvs;           // per vertex, optional: texture coordinates; without them a
+                                     // hit's uv is its barycentrics (b1, b2), as in Mitsuba
     std::vector<uint32_t> indices;   // three per triangle, counter-clockwise seen from the front
     size_t triangleCount() const { return indices.size() / 3; }
     /// The front becomes the back: the winding reverses and the normals turn.
@@ -31,6 +34,12 @@ struct Sphere {
     float radius = 1;
 };
 
+/// How a hit's texture coordinates follow from its position where they are not
+/// a mesh's own: Mitsuba's parameterizations of its analytic shapes, in the
+/// shape's object space (disk: (r, phi / 2 pi); cylinder: (phi / 2 pi, z) along
+/// its axis; sphere: (phi / 2 pi, theta / pi)), phi in [0, 2 pi) from object x.
+enum class UvMap { Mesh, Disk, Cylinder, Sphere };
+
 /// A point drawn on a shape's surface, with its front normal.
 struct SurfacePoint {
     Vec3 p, n;
@@ -39,6 +48,8 @@ struct SurfacePoint {
 struct Shape {
     std::string name;  // for messages
     std::variant<TriangleMesh, Sphere> geometry;
+    UvMap uvMap = UvMap::Mesh;
+    Transform worldToObject;  // for the analytic uv maps
     const Material* material = nullptr;
     /// Its material is `null`: no surface at all, only a medium boundary. Rays,
     /// shadow rays included, pass through it without a bounce.
@@ -53,6 +64,8 @@ struct Shape {
     bool isMediumBoundary = false;
 
     bool isEmitter() const { return !emission.isBlack(); }
+    /// The texture coordinates of point p of an analytic uv map (not UvMap::Mesh).
+    Vec2 analyticUv(Vec3 p) const;
     Bounds3 bounds() const;
     double area() const;
     /// The step that leaves any point of this shape's surface (see offsetOrigin).

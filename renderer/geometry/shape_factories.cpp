@@ -22,9 +22,15 @@ TriangleMesh transformed(TriangleMesh mesh, const Transform& m) {
     return mesh;
 }
 
-/// [-1, 1]^2 in z = 0, front +z.
+/// [-1, 1]^2 in z = 0, front +z; uv = ((x + 1) / 2, (y + 1) / 2), as Mitsuba's.
 TriangleMesh unitRectangle() {
-    return {{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, {}, {0, 1, 2, 0, 2, 3}};
+    return {{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, {}, {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {0, 1, 2, 0, 2, 3}};
+}
+
+/// A shape whose texture coordinates follow from its object space (UvMap).
+void setAnalyticUv(Shape& shape, UvMap map, const Transform& objectToWorld) {
+    shape.uvMap = map;
+    shape.worldToObject = objectToWorld.inverse();
 }
 
 // Keys of the `rectangle` shape:
@@ -35,32 +41,30 @@ void rectangle(const SceneNode& node, Shape& shape) {
     shape.geometry = transformed(unitRectangle(), node.getTransform("transform"));
 }
 
-/// [-1, 1]^3 with outward fronts: six faces, each the unit rectangle turned outward.
+/// [-1, 1]^3 with outward fronts: Mitsuba's own cube, vertex for vertex (its
+/// six faces of four vertices each, uv (0, 1), (1, 1), (1, 0), (0, 0) round each).
 // Keys of the `cube` shape:
 // | key       | default  | range | meaning          |
 // |-----------|----------|-------|------------------|
 // | transform | identity |       | places [-1, 1]^3 |
 void cube(const SceneNode& node, Shape& shape) {
-    const Transform faces[6] = {
-        Transform::translate({0, 0, 1}),
-        Transform::translate({0, 0, -1}) * Transform::rotate({0, 1, 0}, 180),
-        Transform::translate({1, 0, 0}) * Transform::rotate({0, 1, 0}, 90),
-        Transform::translate({-1, 0, 0}) * Transform::rotate({0, 1, 0}, -90),
-        Transform::translate({0, 1, 0}) * Transform::rotate({1, 0, 0}, -90),
-        Transform::translate({0, -1, 0}) * Transform::rotate({1, 0, 0}, 90),
+    static const float kCorners[24][3] = {
+        {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}, {-1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, 1, 1}, {1, 1, 1},
+        {1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1},     {1, -1, 1}, {1, 1, 1},   {-1, 1, 1}, {-1, -1, 1},
+        {-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}, {1, 1, -1}, {1, -1, -1}, {-1, -1, -1}, {-1, 1, -1},
     };
+    static const Vec2 kFaceUvs[4] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
     TriangleMesh mesh;
-    for (const Transform& f : faces) {
-        TriangleMesh face = transformed(unitRectangle(), f);
-        auto base = uint32_t(mesh.positions.size());
-        for (Vec3 p : face.positions) mesh.positions.push_back({std::round(p.x), std::round(p.y), std::round(p.z)});
-        for (uint32_t i : face.indices) mesh.indices.push_back(base + i);
+    for (int v = 0; v < 24; ++v) {
+        mesh.positions.push_back({kCorners[v][0], kCorners[v][1], kCorners[v][2]});
+        mesh.uvs.push_back(kFaceUvs[v % 4]);
     }
+    for (uint32_t f = 0; f < 6; ++f) mesh.indices.insert(mesh.indices.end(), {4 * f, 4 * f + 1, 4 * f + 2, 4 * f + 3, 4 * f, 4 * f + 2});
     shape.geometry = transformed(std::move(mesh), node.getTransform("transform"));
 }
 
 /// The unit disk in z = 0, front +z, as a fan of 256 triangles: its area is pi to
-/// within 1e-4 (relative), well below any render's noise.
+/// within 1e-4 (relative), well below any render's noise. Its uv is polar (UvMap).
 // Keys of the `disk` shape:
 // | key       | default  | range | meaning                       |
 // |-----------|----------|-------|-------------------------------|
@@ -74,12 +78,15 @@ void disk(const SceneNode& node, Shape& shape) {
         mesh.positions.push_back({float(std::cos(phi)), float(std::sin(phi)), 0});
         mesh.indices.insert(mesh.indices.end(), {0, uint32_t(1 + i), uint32_t(1 + (i + 1) % kSegments)});
     }
-    shape.geometry = transformed(std::move(mesh), node.getTransform("transform"));
+    const Transform toWorld = node.getTransform("transform");
+    shape.geometry = transformed(std::move(mesh), toWorld);
+    setAnalyticUv(shape, UvMap::Disk, toWorld);
 }
 
 /// Mitsuba's open tube from p0 to p1, outward fronts, as 512 quads round its axis
 /// with radial vertex normals: its area is 2 pi r h to within 1e-5 (relative),
-/// and it shades as the smooth tube.
+/// and it shades as the smooth tube. Its uv is Mitsuba's (UvMap), in the object
+/// space where the tube is the unit one round z from 0 to 1.
 // Keys of the `cylinder` shape:
 // | key       | default   | range    | meaning                              |
 // |-----------|-----------|----------|--------------------------------------|
@@ -104,7 +111,13 @@ void cylinder(const SceneNode& node, Shape& shape) {
         // counter-clockwise seen from outside: round the axis, then along it
         mesh.indices.insert(mesh.indices.end(), {a, b, b + 1, a, b + 1, a + 1});
     }
-    shape.geometry = transformed(std::move(mesh), node.getTransform("transform"));
+    const Transform toWorld = node.getTransform("transform");
+    shape.geometry = transformed(std::move(mesh), toWorld);
+    const Transform toFrame(Transform::Matrix{{{frame.s.x, frame.t.x, frame.n.x, 0},
+                                                                   {frame.s.y, frame.t.y, frame.n.y, 0},
+                                                                   {frame.s.z, frame.t.z, frame.n.z, 0},
+                                                                   {0, 0, 0, 1}}});
+    setAnalyticUv(shape, UvMap::Cylinder, toWorld * Transform::translate(p0) * toFrame * Transform::scale({radius, radius, length(p1 - p0)}));
 }
 
 // Keys of the `sphere` shape:
@@ -116,8 +129,9 @@ void cylinder(const SceneNode& node, Shape& shape) {
 void sphere(const SceneNode& node, Shape& shape) {
     Sphere s{node.getVec3("center", {0, 0, 0}), float(node.getNumberIn("radius", 1.0, 0, INFINITY))};
     if (s.radius <= 0) node.failAt("radius", "must be positive");
+    const Transform m = node.getTransform("transform");
+    setAnalyticUv(shape, UvMap::Sphere, m * Transform::translate(s.center) * Transform::scale(Vec3(s.radius)));
     if (node.has("transform")) {
-        Transform m = node.getTransform("transform");
         Vec3 axes[3] = {m.vector({1, 0, 0}), m.vector({0, 1, 0}), m.vector({0, 0, 1})};
         float scale = length(axes[0]);
         // equal lengths and pairwise orthogonal: a similarity (a mirror is fine too)
@@ -159,7 +173,11 @@ void meshFile(const SceneNode& node, Shape& shape, const std::function<TriangleM
 // | transform       | identity |             | places the mesh                                           |
 // | face_normals    | false    | true, false | extension: shade flat, whatever normals it holds          |
 // | compute_normals | false    | true, false | extension: where it has no normals, Mitsuba's (by angle)  |
-void obj(const SceneNode& node, Shape& shape) { meshFile(node, shape, &readObjMesh); }
+// | flip_tex_coords | true     | true, false | turn v (up the image in OBJ) to run down from its top row |
+void obj(const SceneNode& node, Shape& shape) {
+    const bool flip = node.getBool("flip_tex_coords", true);
+    meshFile(node, shape, [flip](const std::string& path, VertexNormals normals) { return readObjMesh(path, normals, flip); });
+}
 
 // Keys of the `ply` shape:
 // | key             | default  | range       | meaning                                                   |

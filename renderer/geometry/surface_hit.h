@@ -20,6 +20,7 @@ struct SurfaceHit {
     Vec3 p;                 // position, recomputed from the primitive (not o + t d)
     Vec3 ng;                // geometric normal on the shape's front side
     Vec3 ns;                // shading normal, same hemisphere as ng
+    Vec2 uv;                // texture coordinates (see TriangleMesh::uvs and UvMap)
     float offsetScale = 0;  // how far to step off the surface to leave it: see offsetOrigin
     const Shape* shape = nullptr;
     uint32_t primitive = 0;

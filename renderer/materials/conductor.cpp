@@ -8,7 +8,7 @@ namespace spbpm {
 // Keys of the `conductor` material:
 // | key         | default | range       | meaning                                                   |
 // |-------------|---------|-------------|-----------------------------------------------------------|
-// | reflectance | 1       | [0, 1]      | a colour multiplying the reflected light                  |
+// | reflectance | 1       | [0, 1]      | a colour, or (extension) a texture, multiplying the reflected light |
 // | one_sided   | false   | true, false | extension: black from the back (as Mitsuba's)             |
 // | material    | none    | Mitsuba's   | extension: a named conductor (Au, Ag, Cu, Al, ...); none: the perfect mirror |
 // | eta         | 0       | [0, 100]    | extension: the real part of the index, a colour; instead of material |
@@ -21,7 +21,7 @@ std::unique_ptr<Material> Conductor::create(const SceneNode& node) {
 }
 
 ConductorReflectance ConductorReflectance::read(const SceneNode& node) {
-    const Rgb rho = node.getRgbIn("reflectance", Rgb(1), 0.0f, 1.0f);
+    const RgbTexture rho = readRgbTexture(node.optionalChild("reflectance"), Rgb(1), {0, 1});
     const std::string name = node.getString("material", "none");
     const bool complex = node.has("eta") || node.has("k");
     if (complex && name != "none") node.failAt("material", "give either a material or eta and k, not both");
@@ -32,14 +32,14 @@ ConductorReflectance ConductorReflectance::read(const SceneNode& node) {
     return {rho, true, it->second.eta, it->second.k};
 }
 
-Rgb ConductorReflectance::at(float c) const {
-    if (!fresnel) return reflectance;
-    return reflectance * Rgb(fresnelConductor(c, eta.r, k.r), fresnelConductor(c, eta.g, k.g), fresnelConductor(c, eta.b, k.b));
+Rgb ConductorReflectance::at(const SurfaceHit& hit, float c) const {
+    if (!fresnel) return reflectance.eval(hit);
+    return reflectance.eval(hit) * Rgb(fresnelConductor(c, eta.r, k.r), fresnelConductor(c, eta.g, k.g), fresnelConductor(c, eta.b, k.b));
 }
 
 std::optional<BsdfSample> Conductor::sample(const SurfaceHit& hit, Vec3 wo, float, Vec2, Transport) const {
     if (oneSided_ && seenFromBack(hit, wo)) return std::nullopt;
-    return BsdfSample{reflect(wo, hit.ns), reflection_.at(dot(wo, hit.ns)), 1, true};
+    return BsdfSample{reflect(wo, hit.ns), reflection_.at(hit, dot(wo, hit.ns)), 1, true};
 }
 
 }  // namespace spbpm

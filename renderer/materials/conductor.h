@@ -3,20 +3,21 @@
 // reflected light. On both sides, or on the front only when one-sided.
 #pragma once
 #include "materials/material.h"
+#include "textures/texture.h"
 
 namespace spbpm {
 
 /// What a conductor reflects, smooth or rough: its colour times, unless it is the
 /// perfect mirror, the Fresnel reflectance of its complex index eta + i k.
 struct ConductorReflectance {
-    Rgb reflectance{1};
+    RgbTexture reflectance{Rgb(1)};
     bool fresnel = false;  // false: the perfect mirror
     Rgb eta, k;
 
     /// The keys both conductors take (their tables list them).
     static ConductorReflectance read(const SceneNode& node);
-    /// The reflected fraction at the cosine of incidence on the (micro)surface.
-    Rgb at(float cosTheta) const;
+    /// The reflected fraction at the hit, at the cosine of incidence on the (micro)surface.
+    Rgb at(const SurfaceHit& hit, float cosTheta) const;
 };
 
 class Conductor final : public Material {

@@ -9,8 +9,8 @@ namespace spbpm {
 // |------------------------|---------|---------------|----------------------------------------------------|
 // | ior                    | 1.5046  | [0.001, 1000] | index of refraction on the back side               |
 // | ext_ior                | 1       | [0.001, 1000] | index of refraction on the front side              |
-// | specular_reflectance   | 1       | [0, 1]        | extension: a colour multiplying the reflected light |
-// | specular_transmittance | 1       | [0, 1]        | extension: a colour multiplying the refracted light |
+// | specular_reflectance   | 1       | [0, 1]        | extension: a colour or texture multiplying the reflected light |
+// | specular_transmittance | 1       | [0, 1]        | extension: a colour or texture multiplying the refracted light |
 std::unique_ptr<Material> Dielectric::create(const SceneNode& node) {
     const DielectricInterface interface = DielectricInterface::read(node);
     node.finish();
@@ -19,8 +19,8 @@ std::unique_ptr<Material> Dielectric::create(const SceneNode& node) {
 
 DielectricInterface DielectricInterface::read(const SceneNode& node) {
     const double ior = node.getNumberIn("ior", 1.5046, 1e-3, 1e3), extIor = node.getNumberIn("ext_ior", 1.0, 1e-3, 1e3);
-    return {float(ior) / float(extIor), node.getRgbIn("specular_reflectance", Rgb(1), 0, 1),
-            node.getRgbIn("specular_transmittance", Rgb(1), 0, 1)};
+    return {float(ior) / float(extIor), readRgbTexture(node.optionalChild("specular_reflectance"), Rgb(1), {0, 1}),
+            readRgbTexture(node.optionalChild("specular_transmittance"), Rgb(1), {0, 1})};
 }
 
 std::optional<BsdfSample> Dielectric::sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2,
@@ -28,11 +28,11 @@ std::optional<BsdfSample> Dielectric::sample(const SurfaceHit& hit, Vec3 wo, flo
     float cosO = dot(wo, hit.ns);
     float reflectance = fresnelDielectric(cosO, interface_.eta);
     if (uLobe < reflectance)
-        return BsdfSample{reflect(wo, hit.ns), interface_.reflectance, reflectance, true};
+        return BsdfSample{reflect(wo, hit.ns), interface_.reflectance.eval(hit), reflectance, true};
     auto t = refract(wo, hit.ns, interface_.eta);
     if (!t) return std::nullopt;  // only reached by rounding: reflectance was 1
     float scale = mode == Transport::Radiance ? 1 / (t->etaRelative * t->etaRelative) : 1;
-    return BsdfSample{t->wt, interface_.transmittance * scale, 1 - reflectance, true};
+    return BsdfSample{t->wt, interface_.transmittance.eval(hit) * scale, 1 - reflectance, true};
 }
 
 }  // namespace spbpm

@@ -2,6 +2,7 @@
 // and refraction.
 #pragma once
 #include "materials/material.h"
+#include "textures/texture.h"
 
 namespace spbpm {
 
@@ -9,7 +10,7 @@ namespace spbpm {
 /// relative index and the colours of its two lobes.
 struct DielectricInterface {
     float eta;  // n_inside / n_outside, the inside being behind the front normal
-    Rgb reflectance, transmittance;
+    RgbTexture reflectance, transmittance;
 
     /// The keys both materials take (their tables list them).
     static DielectricInterface read(const SceneNode& node);

@@ -2,12 +2,13 @@
 // front only when one-sided.
 #pragma once
 #include "materials/material.h"
+#include "textures/texture.h"
 
 namespace spbpm {
 
 class Diffuse final : public Material {
 public:
-    explicit Diffuse(Rgb reflectance, bool oneSided = false) : reflectance_(reflectance), oneSided_(oneSided) {}
+    explicit Diffuse(RgbTexture reflectance, bool oneSided = false) : reflectance_(std::move(reflectance)), oneSided_(oneSided) {}
     static std::unique_ptr<Material> create(const SceneNode& node);
 
     Kind kind() const override { return Kind::Diffuse; }
@@ -15,11 +16,9 @@ public:
     float pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const override;
     std::optional<BsdfSample> sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u,
                                      Transport mode) const override;
-    Rgb reflectance() const { return reflectance_; }
 
 private:
-
-    Rgb reflectance_;
+    RgbTexture reflectance_;
     bool oneSided_;
 };
 

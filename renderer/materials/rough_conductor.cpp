@@ -8,7 +8,7 @@ namespace spbpm {
 // |--------------|----------|---------------|------------------------------------------------------|
 // | distribution | beckmann | beckmann, ggx | the microfacet normal distribution                   |
 // | alpha        | 0.1      | [0, 4]        | its roughness (the RMS slope for Beckmann); at least 1e-4 |
-// | reflectance  | 1        | [0, 1]        | a colour multiplying the reflected light             |
+// | reflectance  | 1        | [0, 1]        | a colour or texture multiplying the reflected light  |
 // | material     | none     | Mitsuba's     | a named conductor (Au, Ag, Cu, Al, ...); none: every microfacet a perfect mirror |
 // | eta          | 0        | [0, 100]      | the real part of the index, a colour; instead of material |
 // | k            | 1        | [0, 100]      | the imaginary part, a colour; with eta               |
@@ -26,7 +26,7 @@ Rgb RoughConductor::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
     const Frame frame = frameFacing(hit, wo);
     const Vec3 o = frame.toLocal(wo), i = frame.toLocal(wi), m = normalize(o + i);
     const float value = distribution_.D(m) * distribution_.G(o, i, m) / (4 * o.z * i.z);
-    return reflection_.at(dot(o, m)) * value;
+    return reflection_.at(hit, dot(o, m)) * value;
 }
 
 float RoughConductor::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
@@ -47,7 +47,7 @@ std::optional<BsdfSample> RoughConductor::sample(const SurfaceHit& hit, Vec3 wo,
     if (!(i.z > 0) || !sameSide(hit, wo, wi)) return std::nullopt;
     // f cos_i / pdf = F D G / (4 cos_o) / (G1(wo) (wo . m) D / cos_o / (4 wi . m)) = F G1(wi)
     const float pdf = distribution_.pdfVisible(o, m) / (4 * dot(i, m));
-    return BsdfSample{wi, reflection_.at(dot(o, m)) * distribution_.G1(i, m), pdf, false};
+    return BsdfSample{wi, reflection_.at(hit, dot(o, m)) * distribution_.G1(i, m), pdf, false};
 }
 
 }  // namespace spbpm

@@ -12,8 +12,8 @@ namespace spbpm {
 // | alpha                  | 0.1      | [0, 4]        | its roughness (the RMS slope for Beckmann); at least 1e-4 |
 // | ior                    | 1.5046   | [0.001, 1000] | index of refraction on the back side             |
 // | ext_ior                | 1        | [0.001, 1000] | index of refraction on the front side            |
-// | specular_reflectance   | 1        | [0, 1]        | a colour multiplying the reflected light         |
-// | specular_transmittance | 1        | [0, 1]        | a colour multiplying the refracted light         |
+// | specular_reflectance   | 1        | [0, 1]        | a colour or texture multiplying the reflected light |
+// | specular_transmittance | 1        | [0, 1]        | a colour or texture multiplying the refracted light |
 std::unique_ptr<Material> RoughDielectric::create(const SceneNode& node) {
     const MicrofacetDistribution distribution = MicrofacetDistribution::read(node);
     const DielectricInterface interface = DielectricInterface::read(node);
@@ -48,9 +48,9 @@ Rgb RoughDielectric::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
     if (!h) return Rgb(0);
     const float F = fresnelDielectric(dot(o, h->m), interface_.eta);
     const float DG = distribution_.D(h->m) * distribution_.G(o, i, h->m), cosines = std::abs(o.z * i.z);
-    if (h->reflection) return interface_.reflectance * (F * DG / (4 * cosines));
+    if (h->reflection) return interface_.reflectance.eval(hit) * (F * DG / (4 * cosines));
     const float denominator = dot(o, h->m) + h->eta * dot(i, h->m);
-    return interface_.transmittance *
+    return interface_.transmittance.eval(hit) *
            ((1 - F) * DG * std::abs(dot(o, h->m) * dot(i, h->m)) / (cosines * denominator * denominator));
 }
 
@@ -83,7 +83,7 @@ std::optional<BsdfSample> RoughDielectric::sample(const SurfaceHit& hit, Vec3 wo
     const auto h = halfVector(hit, o, i, wo, wi);
     if (!h || h->reflection != reflection) return std::nullopt;
     // f |cos_i| / pdf = G1(wi, m) for either lobe (as for the rough conductor)
-    const Rgb colour = reflection ? interface_.reflectance : interface_.transmittance;
+    const Rgb colour = (reflection ? interface_.reflectance : interface_.transmittance).eval(hit);
     return BsdfSample{wi, colour * (weight * distribution_.G1(i, m)), lobePdf(o, i, *h, F), false};
 }
 

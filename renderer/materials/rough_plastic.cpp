@@ -64,13 +64,8 @@ RoughPlastic::CoatTables RoughPlastic::coatTables(const MicrofacetDistribution& 
 
 RoughPlastic::RoughPlastic(MicrofacetDistribution distribution, const Layers& layers, bool oneSided)
     : MicrofacetMaterial(distribution), layers_(layers), oneSided_(oneSided), coat_(coatTables(distribution, layers.eta)) {
-    const float s = channelMean(layers.specular), d = channelMean(layers.diffuse);
+    const float s = channelMean(layers.specular.mean()), d = channelMean(layers.diffuse.mean());
     specularWeight_ = s + d > 0 ? s / (s + d) : 0.5f;
-    auto base = [&](float rho) {
-        const float R = coat_.internalReflectance, kept = 1 - (layers.nonlinear ? rho * R : R);
-        return rho / kept * kInvPi / (layers.eta * layers.eta);
-    };
-    base_ = Rgb(base(layers.diffuse.r), base(layers.diffuse.g), base(layers.diffuse.b));
 }
 
 // Keys of the `roughplastic` material:
@@ -80,16 +75,16 @@ RoughPlastic::RoughPlastic(MicrofacetDistribution distribution, const Layers& la
 // | alpha                | 0.1      | [0, 4]        | its roughness (the RMS slope for Beckmann); at least 1e-4 |
 // | ior                  | 1.49     | [0.001, 1000] | the coat's index of refraction (polypropylene)        |
 // | ext_ior              | 1        | [0.001, 1000] | the index outside; must differ from ior               |
-// | diffuse_reflectance  | 0.5      | [0, 1]        | a colour: the base's reflectance                      |
-// | specular_reflectance | 1        | [0, 1]        | a colour multiplying the coat's reflection            |
+// | diffuse_reflectance  | 0.5      | [0, 1]        | a colour or texture: the base's reflectance           |
+// | specular_reflectance | 1        | [0, 1]        | a colour or texture multiplying the coat's reflection |
 // | nonlinear            | false    | true, false   | the base's colour also darkens its internal bounces (Mitsuba's) |
 // | one_sided            | false    | true, false   | black from the back (as Mitsuba's)                    |
 std::unique_ptr<Material> RoughPlastic::create(const SceneNode& node) {
     const MicrofacetDistribution distribution = MicrofacetDistribution::read(node);
     const double ior = node.getNumberIn("ior", 1.49, 1e-3, 1e3), extIor = node.getNumberIn("ext_ior", 1.0, 1e-3, 1e3);
     if (float(ior) == float(extIor)) node.failAt("ior", "the coat's index must differ from ext_ior's");
-    const Layers layers{float(ior) / float(extIor), node.getRgbIn("diffuse_reflectance", Rgb(0.5f), 0, 1),
-                        node.getRgbIn("specular_reflectance", Rgb(1), 0, 1), node.getBool("nonlinear", false)};
+    const Layers layers{float(ior) / float(extIor), readRgbTexture(node.optionalChild("diffuse_reflectance"), Rgb(0.5f), {0, 1}),
+                        readRgbTexture(node.optionalChild("specular_reflectance"), Rgb(1), {0, 1}), node.getBool("nonlinear", false)};
     const bool oneSided = node.getBool("one_sided", false);
     node.finish();
     return std::make_unique<RoughPlastic>(distribution, layers, oneSided);
@@ -107,11 +102,15 @@ float RoughPlastic::coatProbability(float cosO) const {
     return coat + base > 0 ? coat / (coat + base) : 0;
 }
 
-Rgb RoughPlastic::evalLocal(Vec3 o, Vec3 i) const {
+Rgb RoughPlastic::evalLocal(const SurfaceHit& hit, Vec3 o, Vec3 i) const {
     const Vec3 m = normalize(o + i);
     const float F = fresnelDielectric(dot(o, m), layers_.eta);
     const float coat = F * distribution_.D(m) * distribution_.G(o, i, m) / (4 * o.z * i.z);
-    return layers_.specular * coat + base_ * (coatTransmittance(o.z) * coatTransmittance(i.z));
+    // the base: diffuse / (1 - R_int [diffuse, when nonlinear]) / (pi eta^2)
+    const Rgb rho = layers_.diffuse.eval(hit), R(coat_.internalReflectance);
+    const Rgb kept = Rgb(1) - (layers_.nonlinear ? rho * R : R);
+    const Rgb base = Rgb(rho.r / kept.r, rho.g / kept.g, rho.b / kept.b) * (kInvPi / (layers_.eta * layers_.eta));
+    return layers_.specular.eval(hit) * coat + base * (coatTransmittance(o.z) * coatTransmittance(i.z));
 }
 
 float RoughPlastic::pdfLocal(Vec3 o, Vec3 i) const {
@@ -123,7 +122,7 @@ float RoughPlastic::pdfLocal(Vec3 o, Vec3 i) const {
 Rgb RoughPlastic::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
     if (!reflectsBetween(hit, wo, wi, oneSided_)) return Rgb(0);
     const Frame frame(faceForward(hit.ns, wo));
-    return evalLocal(frame.toLocal(wo), frame.toLocal(wi));
+    return evalLocal(hit, frame.toLocal(wo), frame.toLocal(wi));
 }
 
 float RoughPlastic::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
@@ -142,7 +141,7 @@ std::optional<BsdfSample> RoughPlastic::sample(const SurfaceHit& hit, Vec3 wo, f
     if (!(i.z > 0) || !sameSide(hit, wo, wi)) return std::nullopt;
     const float pdf = pdfLocal(o, i);
     if (!(pdf > 0)) return std::nullopt;
-    return BsdfSample{wi, evalLocal(o, i) * (i.z / pdf), pdf, false};
+    return BsdfSample{wi, evalLocal(hit, o, i) * (i.z / pdf), pdf, false};
 }
 
 }  // namespace spbpm

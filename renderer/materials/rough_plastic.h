@@ -12,6 +12,7 @@
 #pragma once
 #include <array>
 #include "materials/microfacet.h"
+#include "textures/texture.h"
 
 namespace spbpm {
 
@@ -19,7 +20,7 @@ class RoughPlastic final : public MicrofacetMaterial {
 public:
     struct Layers {
         float eta;  // the coat's index over the outside's
-        Rgb diffuse, specular;
+        RgbTexture diffuse, specular;
         bool nonlinear = false;  // the base's colour also darkens its internal bounces
     };
     static constexpr int kTableSize = 64;
@@ -46,13 +47,13 @@ private:
     /// The probability of sampling the coat's lobe at cos_o.
     float coatProbability(float cosO) const;
     float pdfLocal(Vec3 o, Vec3 i) const;
-    Rgb evalLocal(Vec3 o, Vec3 i) const;
+    /// f at the hit (whose colours it looks up) in the frame of the side wo lies on.
+    Rgb evalLocal(const SurfaceHit& hit, Vec3 o, Vec3 i) const;
 
     Layers layers_;
     bool oneSided_;
     CoatTables coat_;
-    float specularWeight_;  // mean specular / (mean diffuse + mean specular)
-    Rgb base_;              // diffuse / (1 - R_int ...) / (pi eta^2)
+    float specularWeight_;  // mean specular / (mean diffuse + mean specular), the means over the textures
 };
 
 }  // namespace spbpm

@@ -10,8 +10,8 @@ namespace spbpm {
 // |------------------------|---------|---------------|-----------------------------------------|
 // | ior                    | 1.5046  | [0.001, 1000] | index of refraction of the sheet        |
 // | ext_ior                | 1       | [0.001, 1000] | index of refraction on both its sides   |
-// | specular_reflectance   | 1       | [0, 1]        | a colour multiplying the reflected light |
-// | specular_transmittance | 1       | [0, 1]        | a colour multiplying the light through   |
+// | specular_reflectance   | 1       | [0, 1]        | a colour or texture multiplying the reflected light |
+// | specular_transmittance | 1       | [0, 1]        | a colour or texture multiplying the light through   |
 std::unique_ptr<Material> ThinDielectric::create(const SceneNode& node) {
     const DielectricInterface interface = DielectricInterface::read(node);
     node.finish();
@@ -25,8 +25,8 @@ float ThinDielectric::sheetReflectance(float cosTheta) const {
 
 std::optional<BsdfSample> ThinDielectric::sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2, Transport) const {
     const float r = sheetReflectance(dot(wo, hit.ns));
-    if (uLobe < r) return BsdfSample{reflect(wo, hit.ns), interface_.reflectance, r, true};
-    return BsdfSample{-wo, interface_.transmittance, 1 - r, true};
+    if (uLobe < r) return BsdfSample{reflect(wo, hit.ns), interface_.reflectance.eval(hit), r, true};
+    return BsdfSample{-wo, interface_.transmittance.eval(hit), 1 - r, true};
 }
 
 }  // namespace spbpm

@@ -44,7 +44,7 @@ MaterialTable readMaterials(const SceneNode& section, std::vector<std::unique_pt
     for (const auto& [name, node] : section.entries()) {
         std::string type = typeOf(node);
         MaterialFactory factory = findMaterialFactory(type);
-        if (!factory) node.failAt("type", "unknown material type '" + type + "' (diffuse, dielectric, thindielectric, conductor, null)");
+        if (!factory) node.failAt("type", "unknown material type '" + type + "' (diffuse, dielectric, thindielectric, conductor, roughconductor, roughdielectric, roughplastic, null)");
         out.push_back(factory(node));
         table[name] = out.back().get();
     }
@@ -89,7 +89,7 @@ Shape readShape(const SceneNode& node, const MaterialTable& materials, const Med
     Shape shape;
     std::string type = typeOf(node);
     ShapeFactory factory = findShapeFactory(type);
-    if (!factory) node.failAt("type", "unknown shape type '" + type + "' (rectangle, cube, sphere, disk, cylinder, obj, ply)");
+    if (!factory) node.failAt("type", "unknown shape type '" + type + "' (rectangle, cube, sphere, disk, cylinder, obj, ply, serialized)");
     shape.name = node.getString("name", type + " at line " + std::to_string(node.location().line));
     shape.material = fallback;
     if (node.has("material")) {

@@ -59,7 +59,7 @@ void BackwardPass::leaveSurfacePhoton(const SurfaceHit& hit, Vec3 wo, Rgb beta, 
         photon.glossy = {};
     } else {  // glossy: each deposit evaluates f for its direction
         photon.f = Rgb(1);
-        photon.glossy = GlossyPhoton{&material, wo, dot(hit.ng, wo) < 0};
+        photon.glossy = GlossyPhoton{&material, wo, dot(hit.ng, wo) < 0, hit.uv};
     }
     photon.radius2 = radius2(pathLength, radius2Factor);
     photon.segments = uint16_t(segments);  // max_depth is at most 65535

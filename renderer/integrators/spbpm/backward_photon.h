@@ -16,6 +16,7 @@ struct GlossyPhoton {
     const Material* material = nullptr;  // nullptr: a Lambertian photon, whose f is stored
     Vec3 wo;                             // towards the camera along its backward path
     bool back = false;                   // wo leaves the surface's back: the photon's normals are turned
+    Vec2 uv;                             // the surface's texture coordinates there
 
     /// The surface point the BSDF sees, with the surface's own orientation.
     SurfaceHit hit(Vec3 p, Vec3 ng, Vec3 ns) const {
@@ -23,6 +24,7 @@ struct GlossyPhoton {
         h.p = p;
         h.ng = back ? -ng : ng;
         h.ns = back ? -ns : ns;
+        h.uv = uv;
         return h;
     }
 };

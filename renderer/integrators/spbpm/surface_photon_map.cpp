@@ -44,9 +44,7 @@ void SurfacePhotonMap::build(std::vector<BackwardPhoton> photons) {
         t.segments = ph.segments;
         t.mergeDensity = ph.mergeDensity;
         t.edgeCount = uint8_t(ph.kernel.edgeCount);
-        t.back = ph.glossy.back;
-        t.wo = ph.glossy.wo;
-        t.material = ph.glossy.material;
+        t.glossy = ph.glossy.material != nullptr;
         t.firstEdge = uint32_t(edges_.size());
         edges_.insert(edges_.end(), ph.kernel.edges.begin(), ph.kernel.edges.begin() + ph.kernel.edgeCount);
     }
@@ -187,7 +185,7 @@ void SurfacePhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDep
         // side of its walls. A glossy photon takes light from both sides, its
         // BSDF deciding what crosses. (Written as !(x > 0) so that a NaN fails too.)
         float cosGeometric = dot(t.ng, hit.wi), cosShading = dot(t.ns, hit.wi);
-        if (t.material) {
+        if (t.glossy) {
             if (!(std::abs(dot(t.ng, hit.n)) > kSameSurfaceCos) || !(cosGeometric * cosShading > 0)) continue;
         } else if (!(dot(t.ng, hit.n) > kSameSurfaceCos) || !(cosGeometric > 0) || !(cosShading > 0)) {
             continue;
@@ -204,10 +202,11 @@ void SurfacePhotonMap::depositOne(const ForwardHit& hit, size_t slot, int maxDep
         // The backward path would have sampled the direction with density cos / pi
         // (Lambertian) or its BSDF's.
         float pdfCamera = cosShading * kInvPi;
-        if (t.material) {
-            const SurfaceHit at = t.glossy().hit(e.p, t.ng, t.ns);
-            flux *= t.material->eval(at, t.wo, hit.wi);
-            pdfCamera = t.material->pdf(at, t.wo, hit.wi);
+        if (t.glossy) {  // its BSDF sits in the photon itself: a third cache line, for glossy photons only
+            const GlossyPhoton& g = photons_[e.photon].glossy;
+            const SurfaceHit at = g.hit(e.p, t.ng, t.ns);
+            flux *= g.material->eval(at, g.wo, hit.wi);
+            pdfCamera = g.material->pdf(at, g.wo, hit.wi);
         }
         // spbpm-mis: the merge's share of the path.
         if (t.mergeDensity > 0) flux *= mergeWeight(pdfCamera, hit.misLight, t.mergeDensity);

@@ -54,14 +54,10 @@ private:
         Vec3 ng, ns;
         uint16_t segments = 0;
         uint8_t edgeCount = 0;    // its kernel's walls: edges_[firstEdge ..)
-        bool back = false;        // GlossyPhoton::back
+        bool glossy = false;      // its BSDF is evaluated by each deposit: the photon's GlossyPhoton
         uint32_t firstEdge = 0;
         float mergeDensity = 0;   // the photon's
-        Vec3 wo;                  // a glossy photon's
-        const Material* material = nullptr;  // a glossy photon's BSDF; nullptr: Lambertian
         std::atomic<double> flux[kFluxComponents][3] = {};
-
-        GlossyPhoton glossy() const { return {material, wo, back}; }
     };
     static_assert(sizeof(Target) == 128, "a deposit reads two cache lines of its photon");
     static_assert(SurfaceKernel::kMaxEdges <= UINT8_MAX);

@@ -166,6 +166,15 @@ std::vector<const Child*> Plugin::children(const std::string& tag) {
     return out;
 }
 
+const Child* Plugin::namedChild(const std::string& tag, const std::string& name) {
+    for (size_t i = 0; i < object_.children.size(); ++i)
+        if (object_.children[i].object->tag == tag && object_.children[i].name == name) {
+            readChildren_[i] = true;
+            return &object_.children[i];
+        }
+    return nullptr;
+}
+
 void Plugin::acceptAll() { readParameters_.assign(readParameters_.size(), true); }
 
 void Plugin::finish() const {

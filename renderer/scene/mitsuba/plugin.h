@@ -45,6 +45,9 @@ public:
 
     /// The nested objects with this tag (references included), marked read.
     std::vector<const Child*> children(const std::string& tag);
+    /// The nested object with this tag given as parameter `name` (<texture
+    /// name="reflectance"> or <ref name="reflectance">), marked read; nullptr if none.
+    const Child* namedChild(const std::string& tag, const std::string& name);
     /// Marks every parameter read: a plugin that takes its parameters as hints.
     void acceptAll();
     /// Fails on the first parameter or nested object that nothing read.

@@ -189,26 +189,26 @@ private:
             m = bsdf(*inner.front()->object, true);
         } else if (p.type() == "diffuse") {
             m = objectMap(p, "diffuse");
-            m.add("reflectance", p.colour("reflectance").value_or(number(0.5, p.where())));
+            m.add("reflectance", colourOrTexture(p, "reflectance").value_or(number(0.5, p.where())));
         } else if (p.type() == "dielectric" || p.type() == "thindielectric" || p.type() == "roughdielectric") {
             m = objectMap(p, p.type());
             if (p.type() == "roughdielectric") roughness(p, m);
             m.add("ior", ior(p, "int_ior", "bk7"));
             m.add("ext_ior", ior(p, "ext_ior", "air"));
-            for (const char* factor : {"specular_reflectance", "specular_transmittance"}) addIf(m, factor, p.colour(factor));
+            for (const char* factor : {"specular_reflectance", "specular_transmittance"}) addIf(m, factor, colourOrTexture(p, factor));
         } else if (p.type() == "conductor" || p.type() == "roughconductor") {
             m = objectMap(p, p.type());
             if (p.type() == "roughconductor") roughness(p, m);
             if (auto name = p.string("material")) m.add("material", p.computed("material", text(*name, {})));
             addIf(m, "eta", p.colour("eta"));
             addIf(m, "k", p.colour("k"));
-            addIf(m, "reflectance", p.colour("specular_reflectance"));
+            addIf(m, "reflectance", colourOrTexture(p, "specular_reflectance"));
         } else if (p.type() == "roughplastic") {
             m = objectMap(p, p.type());
             roughness(p, m);
             m.add("ior", ior(p, "int_ior", "polypropylene"));
             m.add("ext_ior", ior(p, "ext_ior", "air"));
-            for (const char* colour : {"diffuse_reflectance", "specular_reflectance"}) addIf(m, colour, p.colour(colour));
+            for (const char* colour : {"diffuse_reflectance", "specular_reflectance"}) addIf(m, colour, colourOrTexture(p, colour));
             if (auto nonlinear = p.boolean("nonlinear")) m.add("nonlinear", p.computed("nonlinear", text(*nonlinear ? "true" : "false", {})));
         } else if (p.type() == "null") {
             m = objectMap(p, "null");
@@ -219,6 +219,41 @@ private:
         if (!twoSided && oneSided) m.add("one_sided", text("true", p.where()));
         p.finish();
         return m;
+    }
+
+    /// A colour parameter that Mitsuba also takes as a texture: a nested (or
+    /// referenced) <texture name="..."> or a colour.
+    std::optional<SceneValue> colourOrTexture(Plugin& p, const std::string& name) {
+        const Child* c = p.namedChild("texture", name);
+        if (!c) return p.colour(name);
+        if (p.has(name)) throw SceneError(c->where.location(), p.object().describe(), "'" + name + "' is given twice");
+        return texture(*c->object);
+    }
+
+    /// Mitsuba's bitmap and checkerboard, with their parameters' names.
+    SceneValue texture(const Object& o) {
+        Plugin p(o);
+        SceneValue t = objectMap(p, p.type());
+        if (p.type() == "bitmap") {
+            auto file = p.string("filename");
+            if (!file) p.fail("give the image as <string name=\"filename\">");
+            t.add("filename", p.computed("filename", text(*file, {})));
+            for (const char* name : {"filter_type", "wrap_mode"})
+                if (auto v = p.string(name)) t.add(name, p.computed(name, text(*v, {})));
+            if (auto raw = p.boolean("raw")) t.add("raw", p.computed("raw", text(*raw ? "true" : "false", {})));
+            // how Mitsuba stores the texels (fp16 or the variant's floats) and whether
+            // Dr.Jit's hardware texture lookups run: the same image to spbpm
+            p.boolean("accel");
+            if (auto format = p.string("format"); format && *format != "variant" && *format != "fp16")
+                p.fail("format must be 'variant' or 'fp16', got '" + *format + "'");
+        } else if (p.type() == "checkerboard") {
+            for (const char* name : {"color0", "color1"}) addIf(t, name, p.colour(name));
+        } else {
+            unsupported(p, "texture", "bitmap, checkerboard");
+        }
+        if (auto m = p.transform("to_uv")) t.add("to_uv", p.computed("to_uv", transformValue(*m, {})));
+        p.finish();
+        return t;
     }
 
     /// A rough BSDF's microfacets: Mitsuba's distribution and alpha (alpha_u and
@@ -308,7 +343,9 @@ private:
             s.add("file", p.computed("filename", text(*file, {})));
             if (p.type() == "serialized") addIf(s, "shape_index", p.integer("shape_index"));
             s.add(p.boolean("face_normals").value_or(false) ? "face_normals" : "compute_normals", text("true", p.where()));
-            p.boolean("flip_tex_coords");  // no textures yet: texture coordinates are not read
+            if (p.type() == "obj") {
+                if (auto flip = p.boolean("flip_tex_coords")) s.add("flip_tex_coords", p.computed("flip_tex_coords", text(*flip ? "true" : "false", {})));
+            }
         } else if (p.type() != "rectangle" && p.type() != "cube" && p.type() != "disk") {
             unsupported(p, "shape", "rectangle, cube, disk, sphere, cylinder, obj, ply, serialized, shapegroup, instance");
         }

@@ -1,0 +1,53 @@
+// Textures: colours that vary over a surface with its texture coordinates (the
+// hit's uv), as Mitsuba's `bitmap` and `checkerboard`; and the colour parameter
+// of a material, which is a constant or a texture.
+#pragma once
+#include <memory>
+#include <optional>
+#include "core/rgb.h"
+#include "core/vector.h"
+#include "geometry/surface_hit.h"
+
+namespace spbpm {
+
+class SceneNode;
+
+class Texture {
+public:
+    virtual ~Texture() = default;
+    /// The colour at texture coordinates uv.
+    virtual Rgb eval(Vec2 uv) const = 0;
+    /// Its mean over the unit square of uv (Mitsuba's Texture::mean, for sampling weights).
+    virtual Rgb mean() const = 0;
+};
+
+/// A material's colour parameter: a constant, or a texture looked up at each hit.
+class RgbTexture {
+public:
+    RgbTexture(Rgb constant = Rgb(0)) : constant_(constant) {}  // NOLINT: a colour is a constant texture
+    explicit RgbTexture(std::shared_ptr<const Texture> texture) : texture_(std::move(texture)) {}
+
+    Rgb eval(const SurfaceHit& hit) const { return texture_ ? texture_->eval(hit.uv) : constant_; }
+    Rgb mean() const { return texture_ ? texture_->mean() : constant_; }
+
+private:
+    Rgb constant_;
+    std::shared_ptr<const Texture> texture_;
+};
+
+/// The bounds a texture's every value must keep: a reflectance's [0, 1], say.
+struct ValueRange {
+    float lo, hi;
+};
+
+/// Reads a colour parameter from its value in the scene file (the plugin's
+/// optionalChild of the key): absent, the fallback; a number or [r, g, b], a
+/// constant; a mapping, a texture of the `type:` it names. Every value, a
+/// texture's texels included, must lie in range.
+RgbTexture readRgbTexture(const std::optional<SceneNode>& value, Rgb fallback, ValueRange range);
+
+using TextureFactory = std::shared_ptr<const Texture> (*)(const SceneNode&, ValueRange);
+/// The registry of texture `type:` names: nullptr for an unknown type.
+TextureFactory findTextureFactory(const std::string& type);
+
+}  // namespace spbpm

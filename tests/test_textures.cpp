@@ -1,0 +1,238 @@
+// Tests of renderer/textures and of the texture coordinates of every shape:
+// bitmap and checkerboard look up what Mitsuba 3 looks up, each shape's uv is
+// Mitsuba's (both against tests/references/mitsuba/texture-probe.json, written
+// by bench/references/probe_textures.py), the materials see their textures at
+// the hit, and bad images and keys are errors naming file, line and key.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/scene_node.h"
+#include "materials/diffuse.h"
+#include "materials/rough_conductor.h"
+#include "materials/rough_plastic.h"
+#include "scene/scene.h"
+#include "temp_dir.h"
+#include "textures/texture.h"
+
+using namespace spbpm;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const std::string kSource = SPBPM_SOURCE_DIR;
+const std::string kTextureScene = kSource + "/tests/scenes/textures/probe.yaml";  // names files beside it
+
+const nlohmann::json& probe() {
+    static const nlohmann::json record = nlohmann::json::parse(test::readText(kSource + "/tests/references/mitsuba/texture-probe.json"));
+    return record;
+}
+
+/// A probe's texture, written with spbpm's keys, as a YAML flow value.
+std::string yamlOf(const nlohmann::json& v) {
+    if (v.is_string()) return v.get<std::string>();
+    if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+    if (v.is_number()) return v.dump();
+    std::ostringstream s;
+    if (v.is_array()) {
+        s << "[";
+        for (size_t i = 0; i < v.size(); ++i) s << (i ? ", " : "") << yamlOf(v[i]);
+        s << "]";
+        return s.str();
+    }
+    s << "{";
+    bool first = true;
+    for (const auto& [key, value] : v.items()) {
+        s << (first ? "" : ", ") << key << ": ";
+        first = false;
+        if (key == "to_uv") {  // a row-major 4 x 4 matrix
+            s << "[{matrix: [";
+            for (size_t i = 0; i < 16; ++i) s << (i ? ", " : "") << value[i / 4][i % 4].dump();
+            s << "]}]";
+        } else {
+            s << yamlOf(value);
+        }
+    }
+    s << "}";
+    return s.str();
+}
+
+RgbTexture textureOf(const std::string& yaml, ValueRange range = {0, 1}) {
+    const SceneNode root = SceneNode::parse("texture: " + yaml + "\n", kTextureScene);
+    return readRgbTexture(root.optionalChild("texture"), Rgb(0), range);
+}
+
+SurfaceHit hitAt(Vec2 uv) {
+    SurfaceHit h;
+    h.ng = h.ns = {0, 0, 1};
+    h.uv = uv;
+    return h;
+}
+
+std::string loadError(const std::string& materials, const std::string& file = kTextureScene) {
+    try {
+        Scene::fromText("camera: {fov: 40, look_at: {origin: [0, 0, 5], target: [0, 0, 0]}}\n"
+                        "film: {width: 8, height: 8}\nmaterials:\n" + materials +
+                            "shapes: [{type: rectangle, material: m}]\n",
+                        file);
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    FAIL("no error");
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("textures: bitmap and checkerboard look up what Mitsuba 3 looks up", "[textures]") {
+    // Every filter and wrap mode, 8-bit sRGB, raw, one channel, float EXR, to_uv:
+    // 48 random uv each, spread over [-1.5, 2.5]^2 so that every wrap is crossed.
+    // Mitsuba computes in float as spbpm does; 1e-5 sees any texel or weight wrong.
+    double worst = 0;
+    size_t lookups = 0;
+    for (const auto& entry : probe().at("lookups")) {
+        const std::string yaml = yamlOf(entry.at("texture"));
+        INFO(yaml);
+        const RgbTexture texture = textureOf(yaml);
+        for (const auto& row : entry.at("lookups")) {
+            const Vec2 uv{row[0].get<float>(), row[1].get<float>()};
+            const Rgb ours = texture.eval(hitAt(uv)), theirs(row[2].get<float>(), row[3].get<float>(), row[4].get<float>());
+            INFO("uv (" << uv.x << ", " << uv.y << "): spbpm " << ours.r << " " << ours.g << " " << ours.b << ", Mitsuba "
+                        << theirs.r << " " << theirs.g << " " << theirs.b);
+            for (int k = 0; k < 3; ++k) {
+                const double error = std::abs(double(ours[k]) - theirs[k]);
+                worst = std::max(worst, error);
+                CHECK(error <= 1e-5 + 1e-5 * theirs[k]);
+            }
+            ++lookups;
+        }
+    }
+    CHECK(lookups >= 400);
+    WARN("texture lookups against Mitsuba: " << lookups << ", largest difference " << worst);
+}
+
+TEST_CASE("textures: every shape's texture coordinates are Mitsuba's", "[textures]") {
+    // uv-probe.xml: rectangle, cube, disk, sphere, cylinder, OBJ (flipped and not),
+    // PLY, serialized, and an OBJ without uv (its barycentrics), each turned by its
+    // to_world. The probe kept hits where uv is smooth, so the tessellated disk and
+    // cylinder (whose surfaces lie within 1e-4 of Mitsuba's) meet the same uv.
+    auto scene = Scene::load(kSource + "/tests/scenes/mitsuba/uv-probe.xml");
+    size_t compared = 0;
+    double worst = 0;
+    std::map<std::string, int> hitsOn;
+    for (const auto& h : probe().at("hits")) {
+        const Vec3 o{h["o"][0].get<float>(), h["o"][1].get<float>(), h["o"][2].get<float>()};
+        const Vec3 d{h["d"][0].get<float>(), h["d"][1].get<float>(), h["d"][2].get<float>()};
+        const Vec3 p{h["p"][0].get<float>(), h["p"][1].get<float>(), h["p"][2].get<float>()};
+        const auto hit = scene->geometry->intersect(Ray{o, d});
+        INFO("ray from (" << o.x << ", " << o.y << ", " << o.z << ") along (" << d.x << ", " << d.y << ", " << d.z << ")");
+        REQUIRE(hit);
+        CHECK(length(hit->p - p) < 2e-3f);
+        const double du = std::abs(hit->uv.x - h["uv"][0].get<double>()), dv = std::abs(hit->uv.y - h["uv"][1].get<double>());
+        INFO("on " << hit->shape->name << ": spbpm uv (" << hit->uv.x << ", " << hit->uv.y << "), Mitsuba (" << h["uv"][0] << ", " << h["uv"][1] << ")");
+        CHECK(std::max(du, dv) < 1e-3);
+        worst = std::max({worst, du, dv});
+        ++compared;
+        ++hitsOn[hit->shape->name];
+    }
+    CHECK(compared >= 600);
+    CHECK(hitsOn.size() == scene->shapes.size());  // every shape probed, 25 times at least
+    for (const auto& [name, count] : hitsOn) {
+        INFO(name);
+        CHECK(count >= 25);
+    }
+    WARN("texture coordinates against Mitsuba: " << compared << " hits, largest difference " << worst);
+}
+
+TEST_CASE("textures: materials see their textures at the hit, in eval and in sample alike", "[textures]") {
+    // A checkerboard of 0.8 and 0.2: f at a hit in a 0.8 square is four times f in a
+    // 0.2 square, and every sample's weight is f |cos| / pdf at its own hit.
+    const RgbTexture checks = textureOf("{type: checkerboard, color0: 0.8, color1: 0.2}");
+    const SurfaceHit bright = hitAt({0.2f, 0.3f}), dark = hitAt({0.7f, 0.3f});
+    const Diffuse diffuse(checks);
+    const RoughPlastic plastic(MicrofacetDistribution(MicrofacetDistribution::Type::GGX, 0.3f), {1.5f, checks, Rgb(1), false});
+    const RoughConductor metal(MicrofacetDistribution(MicrofacetDistribution::Type::Beckmann, 0.4f), ConductorReflectance{checks, false, Rgb(0), Rgb(0)});
+    const Vec3 wo = normalize(Vec3(0.3f, -0.2f, 0.9f)), wi = normalize(Vec3(-0.4f, 0.1f, 0.8f));
+    CHECK(diffuse.eval(bright, wo, wi).g == Approx(4 * diffuse.eval(dark, wo, wi).g));
+    CHECK(metal.eval(bright, wo, wi).g == Approx(4 * metal.eval(dark, wo, wi).g));
+    // the plastic's base darkens with the texture, its coat does not
+    const float plasticBright = plastic.eval(bright, wo, wi).g, plasticDark = plastic.eval(dark, wo, wi).g;
+    CHECK(plasticBright > plasticDark);
+    CHECK(plasticBright < 4 * plasticDark);
+    for (const Material* m : std::initializer_list<const Material*>{&diffuse, &plastic, &metal})
+        for (const SurfaceHit& at : {bright, dark})
+            for (float u : {0.1f, 0.35f, 0.6f, 0.85f}) {
+                auto s = m->sample(at, wo, u, {u, 1 - u}, Transport::Radiance);
+                if (!s) continue;
+                const Rgb expect = m->eval(at, wo, s->wi) * (std::abs(s->wi.z) / s->pdf);
+                CHECK(s->weight.g == Approx(expect.g).epsilon(1e-3));
+            }
+}
+
+TEST_CASE("textures: bad images and keys are errors naming file, line and key", "[textures]") {
+    CHECK_THAT(loadError("  m: {type: diffuse, reflectance: {type: bitmap, filename: missing.png}}\n"),
+               Contains("probe.yaml:4:") && Contains("materials.m.reflectance.filename") && Contains("missing.png") &&
+                   Contains("no such file"));
+    CHECK_THAT(loadError("  m: {type: diffuse, reflectance: {type: bitmap, filename: bright.exr}}\n"),
+               Contains("materials.m.reflectance.filename") && Contains("texel (0, 1)") && Contains("[0, 1]"));
+    CHECK_THAT(loadError("  m: {type: diffuse, reflectance: {type: bitmap, filename: grid.png, filter_type: cubic}}\n"),
+               Contains("materials.m.reflectance.filter_type") && Contains("bilinear or nearest"));
+    CHECK_THAT(loadError("  m: {type: diffuse, reflectance: {type: noise}}\n"),
+               Contains("materials.m.reflectance.type") && Contains("unknown texture type 'noise'"));
+    CHECK_THAT(loadError("  m: {type: diffuse, reflectance: {type: checkerboard, color0: 1.5}}\n"),
+               Contains("materials.m.reflectance.color0") && Contains("[0, 1]"));
+    CHECK_THAT(loadError("  m: {type: diffuse, reflectance: {type: checkerboard, colour0: 0.5}}\n"),
+               Contains("materials.m.reflectance.colour0") && Contains("unknown key"));
+    // damaged images: no image at all, and a PNG cut short
+    test::TempDir dir;
+    const std::string scene = (dir.path / "scene.yaml").string();
+    test::writeText((dir.path / "noise.png").string(), std::string("\x89PNG\r\n\x1a\n", 8) + std::string(200, 'x'));
+    const std::string png = test::readText(kSource + "/tests/scenes/textures/grid.png");
+    test::writeText((dir.path / "short.png").string(), png.substr(0, png.size() / 2));
+    test::writeText((dir.path / "empty.exr").string(), "");
+    for (const char* file : {"noise.png", "short.png", "empty.exr"}) {
+        INFO(file);
+        CHECK_THAT(loadError(std::string("  m: {type: diffuse, reflectance: {type: bitmap, filename: ") + file + "}}\n", scene),
+                   Contains("scene.yaml:4:") && Contains("materials.m.reflectance.filename") && Contains(std::string("cannot read '") ));
+    }
+}
+
+TEST_CASE("textures: Mitsuba's <texture> elements, nested and referenced, become spbpm's", "[textures][mitsuba]") {
+    const std::string xml =
+        "<scene version=\"3.0.0\">\n"
+        "  <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>\n"
+        "    <film type=\"hdrfilm\"><integer name=\"width\" value=\"8\"/><integer name=\"height\" value=\"8\"/></film></sensor>\n"
+        "  <texture type=\"checkerboard\" id=\"checks\"><rgb name=\"color0\" value=\"0.8, 0.7, 0.6\"/></texture>\n"
+        "  <shape type=\"rectangle\"><bsdf type=\"diffuse\"><ref name=\"reflectance\" id=\"checks\"/></bsdf></shape>\n"
+        "  <shape type=\"rectangle\"><bsdf type=\"roughplastic\">\n"
+        "    <texture type=\"bitmap\" name=\"diffuse_reflectance\"><string name=\"filename\" value=\"grid.png\"/>\n"
+        "      <string name=\"filter_type\" value=\"nearest\"/><boolean name=\"accel\" value=\"false\"/>\n"
+        "      <transform name=\"to_uv\"><scale x=\"2\" y=\"3\"/></transform></texture></bsdf></shape>\n"
+        "  SECOND\n"
+        "</scene>\n";
+    auto scene = Scene::fromText(std::regex_replace(xml, std::regex("SECOND"), ""), kSource + "/tests/scenes/textures/probe.xml");
+    CHECK(scene->shapes.size() == 2);
+    auto errorOf = [&](const std::string& second) {
+        try {
+            Scene::fromText(std::regex_replace(xml, std::regex("SECOND"), second), kSource + "/tests/scenes/textures/probe.xml");
+        } catch (const SceneError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    CHECK_THAT(errorOf("<shape type=\"rectangle\"><bsdf type=\"diffuse\"><texture type=\"mesh_attribute\" name=\"reflectance\"/></bsdf></shape>"),
+               Contains("probe.xml:10:") && Contains("spbpm does not render the texture 'mesh_attribute'"));
+    CHECK_THAT(errorOf("<shape type=\"rectangle\"><bsdf type=\"diffuse\"><float name=\"reflectance\" value=\"0.5\"/>"
+                       "<ref name=\"reflectance\" id=\"checks\"/></bsdf></shape>"),
+               Contains("probe.xml:10:") && Contains("'reflectance' is given twice"));
+    CHECK_THAT(errorOf("<shape type=\"rectangle\"><bsdf type=\"diffuse\"><texture type=\"bitmap\" name=\"reflectance\">"
+                       "<string name=\"filename\" value=\"grid.png\"/><float name=\"gamma\" value=\"2\"/></texture></bsdf></shape>"),
+               Contains("probe.xml:10:") && Contains("gamma") && Contains("does not support this parameter"));
+}
