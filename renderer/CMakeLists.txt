@@ -43,6 +43,7 @@ add_library(spbpm_renderer STATIC
   lights/area_light.cpp
   lights/point_lights.cpp
   lights/infinite_lights.cpp
+  lights/environment_map.cpp
   lights/light_sampler.cpp
   lights/registry.cpp
   integrators/common/direct_light.cpp

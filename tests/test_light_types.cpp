@@ -36,6 +36,19 @@ TEST_CASE("SPBPM and the path tracer agree through glass and mirrors with area l
     requireAgreement(*scene);
 }
 
+TEST_CASE("SPBPM and the path tracer agree under an environment map, through glass and mirrors", "[agreement][lights]") {
+    // The sky replaced by Mitsuba's envmap of a sky with a sun (tests/scenes/textures/sky.exr),
+    // turned: forward rays leave the map by its importance, and the sun's light
+    // reaches the floor through the glass ball as a caustic.
+    auto scene = test::loadProjectScene(kScene, 32, {{"  - \\{type: (spot|point|directional)[^\\n]*\\n", ""},
+                                                     {"\\{type: constant, radiance: 0.05\\}",
+                                                      "{type: envmap, filename: textures/sky.exr, scale: 0.04, "
+                                                      "transform: [{rotate: {axis: [0, 1, 0], angle: 120}}, {rotate: {axis: [1, 0, 0], angle: -20}}]}"}});
+    REQUIRE(scene->environments.size() == 1);
+    REQUIRE(scene->lights.size() == 3);
+    requireAgreement(*scene);
+}
+
 TEST_CASE("SPBPM-MIS and the path tracer agree with every light type", "[agreement][mis]") {
     auto scene = test::loadProjectScene(kScene, 32, {{"  - \\{name: (mirror|glass)-ball[^\\n]*\\n", ""}});
     requireAgreement(*scene, IntegratorType::SpbpmMis);

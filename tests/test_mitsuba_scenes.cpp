@@ -316,7 +316,8 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
                Contains("unknown transform operation <skew>"));
     CHECK_THAT(errorOf("<shape type=\"cube\"><transform name=\"to_world\"><scale value=\"0\"/></transform></shape>"),
                Contains("<scale"));
-    CHECK_THAT(errorOf("<shape type=\"cube\"/><emitter type=\"envmap\"/>"), Contains("does not render the emitter 'envmap'"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"/><emitter type=\"projector\"/>"), Contains("does not render the emitter 'projector'"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"/><emitter type=\"envmap\"/>"), Contains("<emitter type=\"envmap\">") && Contains("give the map as"));
     CHECK_THAT(errorOfText("<scene><shape type=\"cube\"/></scene>"), Contains("version"));
     CHECK_THAT(errorOfText("<scene version=\"3.0.0\"><shape type=\"cube\"/><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>"
                            "<film type=\"hdrfilm\"><rfilter type=\"lanczos\"/></film></sensor></scene>"),
@@ -537,7 +538,7 @@ TEST_CASE("Mitsuba 3's own renders of the plugin scenes: spbpm's path tracer agr
     // tests/scenes/mitsuba/*.xml use every plugin and parameter spbpm reads; Mitsuba
     // rendered them (bench/references/render_xml_reference.py). The path tracer
     // renders what Mitsuba's does (neither sees caustics of point lights).
-    for (const char* name : {"surfaces", "media", "glossy", "textures"}) {
+    for (const char* name : {"surfaces", "media", "glossy", "textures", "environment"}) {
         INFO(name);
         const std::string source = std::string(SPBPM_SOURCE_DIR);
         auto scene = Scene::load(source + "/tests/scenes/mitsuba/" + name + ".xml");

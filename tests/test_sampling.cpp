@@ -15,6 +15,7 @@
 #include "geometry/shape.h"
 #include "geometry/surface_hit.h"
 #include "lights/area_light.h"
+#include "lights/environment_map.h"
 #include "lights/infinite_lights.h"
 #include "lights/light_sampler.h"
 #include "lights/point_lights.h"
@@ -1072,7 +1073,7 @@ TEST_CASE("sampling: constant environment: uniform directions, disk origins, flu
     CHECK(off == 0);
     CHECK(bad == 0);
     CHECK(near(env.power(), flux, 1e-5));
-    CHECK(near(env.Le(), L, 0));
+    CHECK(near(env.Le(Vec3(0, 0, 1)), L, 0));
     // sampleLi: directions uniform, at pdfLi
     size_t badLi = 0;
     Vec3 ref(0.3f, 0.2f, 0.1f);
@@ -1089,6 +1090,70 @@ TEST_CASE("sampling: constant environment: uniform directions, disk origins, flu
         [](Vec3) { return double(ConstantEnvironment::pdfLi()); }));
     CHECK(badLi == 0);
     CHECK(near(ConstantEnvironment::pdfLi(), 1 / (4 * kPiD), 1e-6));
+}
+
+TEST_CASE("sampling: environment map: directions follow pdfDirection, wherever it shines, flux L / p pi R^2",
+          "[sampling][lights]") {
+    // A 24 x 9 map: a dim sky of random colours, a bright sun of 3 x 2 texels, a
+    // black band (where the bilinear light fades out next to it, the density must
+    // not vanish), turned off the axes.
+    RgbImage image;
+    image.width = 24;
+    image.height = 9;
+    Rng texels(5, 1);
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            Rgb c(0.1f + 0.2f * texels.uniform(), 0.2f + 0.2f * texels.uniform(), 0.3f + 0.3f * texels.uniform());
+            if (y == 6) c = Rgb(0);
+            if (x >= 5 && x < 8 && (y == 2 || y == 3)) c = Rgb(40, 30, 20);
+            image.texels.push_back(c);
+        }
+    const Transform turn = Transform::rotate({0, 0, 1}, 30) * Transform::rotate({1, 0, 0}, -50);
+    EnvironmentMap env(image, 1.5f, turn);
+    const SceneSphere sphere{Vec3(0.5f, -1, 2), 1.5f};
+    env.setSceneSphere(sphere);
+    size_t badLi = 0, unsupported = 0;
+    const Vec3 ref(0.1f, 0.2f, 0.3f);
+    REQUIRE_CHI2(chi2::testDirections(
+        kSamples, Frame(normalize(Vec3(0.2f, 0.7f, -0.3f))), -1,
+        [&](Rng& rng) -> std::optional<Vec3> {
+            auto ls = env.sampleLi(ref, u2(rng), rng.uniform());
+            if (!ls) return std::nullopt;
+            if (!near(ls->pdf, env.pdfDirection(ls->wi), 2e-3 * ls->pdf) || !near(ls->Li, env.Le(ls->wi), 1e-6) ||
+                !ls->infinite || ls->delta)
+                ++badLi;
+            return ls->wi;
+        },
+        [&](Vec3 w) { return double(env.pdfDirection(w)); }, 7, 40, 80));
+    CHECK(badLi == 0);
+    // The radiance over the sphere by quadrature (Le alone), against the mean flux
+    // of forward rays, Le / (p(w) p(y)); every direction that shines has a density.
+    double integral = 0;
+    const int n = 1200;
+    Rng rng(9, 2);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < 2 * n; ++j) {
+            const double z = -1 + 2 * (i + 0.5) / n, phi = 2 * kPiD * (j + 0.5) / (2 * n), r = std::sqrt(1 - z * z);
+            const Vec3 w{float(r * std::cos(phi)), float(r * std::sin(phi)), float(z)};
+            const Rgb L = env.Le(w);
+            integral += L.g * (4 * kPiD / (2.0 * n * n));
+            if (L.g > 0 && !(env.pdfDirection(w) > 0)) ++unsupported;
+        }
+    CHECK(unsupported == 0);
+    double sum = 0, sum2 = 0;
+    const int emitted = 400000;
+    for (int k = 0; k < emitted; ++k) {
+        auto e = env.sampleEmission(u2(rng), u2(rng), rng.uniform());
+        const double flux = e ? e->flux.g : 0;
+        sum += flux;
+        sum2 += flux * flux;
+    }
+    const double mean = sum / emitted, se = std::sqrt((sum2 / emitted - mean * mean) / emitted);
+    const double expected = integral * kPiD * sphere.radius * sphere.radius;
+    INFO("mean flux " << mean << " +- " << se << ", expected " << expected);
+    CHECK(se < 0.005 * expected);  // the power to see 2 %
+    CHECK(std::abs(mean - expected) < 4 * se);
+    CHECK(env.power().g == Approx(expected).epsilon(0.02));  // corner means: light selection only
 }
 
 // =================================================================================

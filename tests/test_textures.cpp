@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/scene_node.h"
+#include "lights/environment_map.h"
 #include "materials/diffuse.h"
 #include "materials/rough_conductor.h"
 #include "materials/rough_plastic.h"
@@ -52,7 +53,7 @@ std::string yamlOf(const nlohmann::json& v) {
     for (const auto& [key, value] : v.items()) {
         s << (first ? "" : ", ") << key << ": ";
         first = false;
-        if (key == "to_uv") {  // a row-major 4 x 4 matrix
+        if (key == "to_uv" || key == "transform") {  // a row-major 4 x 4 matrix
             s << "[{matrix: [";
             for (size_t i = 0; i < 16; ++i) s << (i ? ", " : "") << value[i / 4][i % 4].dump();
             s << "]}]";
@@ -116,6 +117,30 @@ TEST_CASE("textures: bitmap and checkerboard look up what Mitsuba 3 looks up", "
     }
     CHECK(lookups >= 400);
     WARN("texture lookups against Mitsuba: " << lookups << ", largest difference " << worst);
+}
+
+TEST_CASE("environment maps: Mitsuba's envmap seen along every direction", "[textures][lights]") {
+    // sky.exr as it is, and scaled and turned by a rotation; 64 random directions
+    // each, on the sun, the sky, the ground and round the seam alike.
+    double worst = 0;
+    for (const auto& entry : probe().at("environments")) {
+        const std::string yaml = yamlOf(entry.at("envmap"));  // its keys, as create() reads them
+        INFO(yaml);
+        const SceneNode root = SceneNode::parse("light: " + yaml + "\n", kTextureScene);
+        const auto env = EnvironmentMap::create(root.child("light"));
+        const auto& map = dynamic_cast<const EnvironmentMap&>(*env);
+        for (const auto& row : entry.at("lookups")) {
+            const Vec3 w{row[0].get<float>(), row[1].get<float>(), row[2].get<float>()};
+            const Rgb ours = map.Le(w), theirs(row[3].get<float>(), row[4].get<float>(), row[5].get<float>());
+            INFO("along (" << w.x << ", " << w.y << ", " << w.z << "): spbpm " << ours.g << ", Mitsuba " << theirs.g);
+            for (int k = 0; k < 3; ++k) {
+                const double error = std::abs(double(ours[k]) - theirs[k]) / std::max(1.0f, theirs[k]);
+                worst = std::max(worst, error);
+                CHECK(error <= 1e-4);
+            }
+        }
+    }
+    WARN("environment map against Mitsuba: largest relative difference " << worst);
 }
 
 TEST_CASE("textures: every shape's texture coordinates are Mitsuba's", "[textures]") {

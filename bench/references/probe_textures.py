@@ -4,10 +4,12 @@
     DRJIT_LIBLLVM_PATH=/usr/lib/x86_64-linux-gnu/libLLVM-19.so \\
     python3 bench/references/probe_textures.py -o tests/references/mitsuba/texture-probe.json
 
-Two parts, both read by tests/test_textures.cpp:
+Three parts, all read by tests/test_textures.cpp:
 - lookups: each texture of TEXTURES (bitmap over the files of tests/scenes/textures,
   every filter and wrap mode, raw, to_uv; checkerboard), written with spbpm's
   keys and evaluated by Mitsuba's plugin at random uv in [-1.5, 2.5]^2;
+- environments: Mitsuba's envmap of tests/scenes/textures/sky.exr (plain, and
+  scaled and turned by a to_world) seen along random directions;
 - hits: rays cast at the shapes of tests/scenes/mitsuba/uv-probe.xml, with the
   point and uv Mitsuba finds. Only hits where uv is stable are kept: the uv
   found again by rays whose origins are moved by 1e-4 differs by less than 1e-3
@@ -70,6 +72,32 @@ def lookups(mi, rng):
     return out
 
 
+ENVIRONMENTS = [
+    {"filename": "sky.exr"},
+    {"filename": "sky.exr", "scale": 2.5, "transform": [[0.8660254, 0, 0.5, 0], [0.25, 0.8660254, -0.4330127, 0],
+                                                        [-0.4330127, 0.5, 0.75, 0], [0, 0, 0, 1]]},
+]
+
+
+def environments(mi, rng):
+    """Mitsuba's envmap seen along random directions (and its to_world, a rotation)."""
+    out = []
+    for spec in ENVIRONMENTS:
+        d = {"type": "envmap", "filename": os.path.join(TEXTURE_DIR, spec["filename"]), "scale": spec.get("scale", 1.0)}
+        if "transform" in spec:
+            d["to_world"] = mi.ScalarTransform4f(spec["transform"])
+        emitter = mi.load_dict(d)
+        rows = []
+        for w in rng.normal(size=(64, 3)):
+            w = (w / np.linalg.norm(w)).astype(np.float32)
+            si = mi.SurfaceInteraction3f()
+            si.wi = mi.Vector3f(-w)
+            c = emitter.eval(si)
+            rows.append(f32([w[0], w[1], w[2], c[0], c[1], c[2]]))
+        out.append({"envmap": spec, "lookups": rows})
+    return out
+
+
 def hits(mi, rng, count):
     scene = mi.load_file(os.path.join(ROOT, "tests", "scenes", "mitsuba", "uv-probe.xml"))
     out = []
@@ -104,7 +132,7 @@ def main():
     mi.set_variant("scalar_rgb")
     rng = np.random.default_rng(23)
     record = {"mitsuba_version": mi.__version__, "variant": "scalar_rgb",
-              "lookups": lookups(mi, rng), "hits": hits(mi, rng, args.rays)}
+              "lookups": lookups(mi, rng), "environments": environments(mi, rng), "hits": hits(mi, rng, args.rays)}
     with open(args.output, "w") as f:
         json.dump(record, f, separators=(",", ":"))
     print(f"{args.output}: {sum(len(t['lookups']) for t in record['lookups'])} lookups, {len(record['hits'])} stable hits")

@@ -4,10 +4,7 @@
 #include "core/scene_node.h"
 
 namespace spbpm {
-namespace {
 
-/// A forward ray travelling along d from a disk of the scene sphere's radius, just
-/// outside the sphere, perpendicular to d: p(y_0) = 1 / (pi R^2).
 Vec3 originOnDisk(const SceneSphere& s, Vec3 d, Vec2 u) {
     Vec2 disk = sampleUniformDisk(u);
     Frame f(d);
@@ -27,8 +24,6 @@ LightSample towardsInfinity(const Light& light, Vec3 ref, Vec3 wi, Rgb Li, float
     ls.density = light.emissionDensity({}, -wi);
     return ls;
 }
-
-}  // namespace
 
 // Keys of the `directional` light:
 // | key        | default  | range    | meaning                                 |

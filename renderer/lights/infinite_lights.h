@@ -1,10 +1,27 @@
-// Lights at infinity: the directional light and the constant environment. Their
-// forward rays start on a disk just outside the scene's bounding sphere.
+// Lights at infinity: the directional light and the environments (constant, or
+// an image: environment_map.h). Their forward rays start on a disk just outside
+// the scene's bounding sphere.
 #pragma once
 #include "core/frame.h"
 #include "lights/light.h"
 
 namespace spbpm {
+
+/// A forward ray travelling along d from a disk of the scene sphere's radius, just
+/// outside the sphere, perpendicular to d: p(y_0) = 1 / (pi R^2).
+Vec3 originOnDisk(const SceneSphere& s, Vec3 d, Vec2 u);
+float diskArea(const SceneSphere& s);
+/// Light from direction wi at infinity, as sampleLi returns it.
+LightSample towardsInfinity(const Light& light, Vec3 ref, Vec3 wi, Rgb Li, float pdf, bool delta);
+
+/// Light arriving from every direction: what a ray that leaves the scene sees.
+class EnvironmentLight : public Light {
+public:
+    /// The radiance seen looking along the unit direction d.
+    virtual Rgb Le(Vec3 d) const = 0;
+    /// sampleLi's density of the direction d (solid angle).
+    virtual float pdfDirection(Vec3 d) const = 0;
+};
 
 class DirectionalLight final : public Light {
 public:
@@ -25,12 +42,13 @@ private:
     SceneSphere sphere_;
 };
 
-class ConstantEnvironment final : public Light {
+class ConstantEnvironment final : public EnvironmentLight {
 public:
     explicit ConstantEnvironment(Rgb radiance) : radiance_(radiance) {}
     static std::unique_ptr<Light> create(const SceneNode& node);
 
-    Rgb Le() const { return radiance_; }
+    Rgb Le(Vec3) const override { return radiance_; }
+    float pdfDirection(Vec3) const override { return pdfLi(); }
     /// Directions are drawn uniformly on the sphere.
     static float pdfLi() { return 1 / (4 * 3.14159265358979323846f); }
 

@@ -1,5 +1,6 @@
 // The light registry: `type:` names under `lights:` to constructors.
 #include "core/registry.h"
+#include "lights/environment_map.h"
 #include "lights/infinite_lights.h"
 #include "lights/point_lights.h"
 
@@ -11,6 +12,7 @@ LightFactory findLightFactory(const std::string& type) {
         {"spot", &SpotLight::create},
         {"directional", &DirectionalLight::create},
         {"constant", &ConstantEnvironment::create},
+        {"envmap", &EnvironmentMap::create},
     };
     return findFactory(registry, type);
 }

@@ -50,8 +50,8 @@ public:
     std::vector<std::unique_ptr<Material>> materials;
     std::vector<Shape> shapes;
     std::vector<std::unique_ptr<Light>> lights;  // area lights included
-    /// The constant environments among the lights (radiance seen by escaping rays).
-    std::vector<const ConstantEnvironment*> environments;
+    /// The environments among the lights (radiance seen by escaping rays).
+    std::vector<const EnvironmentLight*> environments;
     LightSampler lightSampler;
     std::unique_ptr<Geometry> geometry;
     SceneSphere sphere;

@@ -152,7 +152,7 @@ std::unique_ptr<Scene> Scene::build(const SceneNode& root) {
         for (const SceneNode& node : section->elements()) {
             std::string type = typeOf(node);
             LightFactory factory = findLightFactory(type);
-            if (!factory) node.failAt("type", "unknown light type '" + type + "' (point, spot, directional, constant)");
+            if (!factory) node.failAt("type", "unknown light type '" + type + "' (point, spot, directional, constant, envmap)");
             scene->lights.push_back(factory(node));
         }
     }
@@ -183,7 +183,7 @@ void Scene::finalize() {
     for (auto& light : lights) {
         light->setSceneSphere(sphere);
         all.push_back(light.get());
-        if (auto* env = dynamic_cast<const ConstantEnvironment*>(light.get())) environments.push_back(env);
+        if (auto* env = dynamic_cast<const EnvironmentLight*>(light.get())) environments.push_back(env);
     }
     lightSampler = LightSampler(all);
     if (hasMedia())

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the texture test files of tests/scenes/textures/: grid.png (16 x 8,
 8-bit sRGB RGB), grey.png (8 x 8, one 8-bit channel), linear.exr (8 x 4, float
-RGB), bright.exr (2 x 2, one texel of 2: too bright for a reflectance), and a
+RGB), sky.exr (32 x 16, a latitude-longitude sky with a sun), bright.exr (2 x 2, one texel of 2: too bright for a reflectance), and a
 quad with texture coordinates as quad-uv.obj and quad-uv.ply. Mitsuba 3 writes
 the images (pip install mitsuba); the values are seeded, so the files are the
 same at every run. tests/scenes/mitsuba/textures.xml and uv-probe.xml use them,
@@ -27,6 +27,14 @@ def main():
     mi.Bitmap(grey, pixel_format=mi.Bitmap.PixelFormat.Y).write(os.path.join(HERE, "grey.png"))
     linear = rng.uniform(0.02, 0.98, size=(4, 8, 3)).astype(np.float32)
     mi.Bitmap(linear, pixel_format=mi.Bitmap.PixelFormat.RGB).write(os.path.join(HERE, "linear.exr"))
+    # a sky: blue above, brown below, a small sun of 3 x 2 texels
+    sky = np.zeros((16, 32, 3), dtype=np.float32)
+    for y in range(16):
+        up = 1 - y / 15
+        sky[y, :] = [0.3 + 0.5 * (1 - up), 0.4 + 0.3 * up, 0.3 + 0.9 * up] if y < 8 else [0.25, 0.18, 0.1]
+    sky += rng.uniform(0, 0.05, size=sky.shape).astype(np.float32)
+    sky[3:5, 20:23] = [60, 55, 45]
+    mi.Bitmap(sky, pixel_format=mi.Bitmap.PixelFormat.RGB).write(os.path.join(HERE, "sky.exr"))
     bright = np.full((2, 2, 3), 0.5, dtype=np.float32)
     bright[1, 0] = [0.5, 2.0, 0.5]
     mi.Bitmap(bright, pixel_format=mi.Bitmap.PixelFormat.RGB).write(os.path.join(HERE, "bright.exr"))

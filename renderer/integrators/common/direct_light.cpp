@@ -58,10 +58,12 @@ Rgb emissionSeen(const Scene& scene, Vec3 from, Vec3 direction, const SurfaceHit
                  bool predecessorSpecular, const BackwardPathMis* mis) {
     if (!hit) {
         Rgb L;
-        for (const ConstantEnvironment* env : scene.environments) {
+        for (const EnvironmentLight* env : scene.environments) {
+            const Rgb Le = env->Le(direction);
+            if (Le.isBlack()) continue;
             const float pick = scene.lightSampler.probability(env);
-            L += env->Le() * emissionWeight(bsdfPdf, predecessorSpecular, pick, pick * ConstantEnvironment::pdfLi(),
-                                            env->emissionDensity({}, -direction), mis);
+            L += Le * emissionWeight(bsdfPdf, predecessorSpecular, pick, pick * env->pdfDirection(direction),
+                                     env->emissionDensity({}, -direction), mis);
         }
         return L;
     }

@@ -409,10 +409,17 @@ private:
             addIf(l, "irradiance", p.emittedColour("irradiance"));
         } else if (p.type() == "constant") {
             addIf(l, "radiance", p.emittedColour("radiance"));
+        } else if (p.type() == "envmap") {
+            auto file = p.string("filename");
+            if (!file) p.fail("give the map as <string name=\"filename\">");
+            l.add("filename", p.computed("filename", text(*file, {})));
+            addIf(l, "scale", p.number("scale"));
+            if (!toWorld.isIdentity()) l.add("transform", p.computed("to_world", transformValue(toWorld, {})));
+            p.boolean("mis_compensation");  // how Mitsuba samples the map: the image is the same
         } else if (p.type() == "area") {
             p.fail("an area emitter goes inside the <shape> that emits");
         } else {
-            unsupported(p, "emitter", "area, point, spot, directional, constant");
+            unsupported(p, "emitter", "area, point, spot, directional, constant, envmap");
         }
         p.finish();
         return l;
