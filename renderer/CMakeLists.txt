@@ -39,6 +39,7 @@ add_library(spbpm_renderer STATIC
   materials/rough_conductor.cpp
   materials/rough_dielectric.cpp
   materials/rough_plastic.cpp
+  materials/blend_bsdf.cpp
   materials/registry.cpp
   lights/area_light.cpp
   lights/point_lights.cpp

@@ -11,6 +11,8 @@
 #include "chi_square.h"
 #include "core/frame.h"
 #include "core/random.h"
+#include "materials/blend_bsdf.h"
+#include "materials/diffuse.h"
 #include "materials/fresnel.h"
 #include "materials/microfacet.h"
 #include "materials/rough_conductor.h"
@@ -195,6 +197,50 @@ TEST_CASE("rough plastic: sample() follows pdf(), weight f |cos| / pdf, both sid
     const RoughPlastic beckmann(MicrofacetDistribution(Type::Beckmann, 0.4f), {1.6f, Rgb(0.3f), Rgb(0.8f), true});
     checkSampling(ggx, hitWith(ng, ng), normalize(Vec3(0.6f, 0.2f, 0.5f)), Transport::Radiance, 31);
     checkSampling(beckmann, hitWith(ng, tilted), normalize(Vec3(-0.2f, 0.3f, -0.8f)), Transport::Radiance, 32);
+}
+
+namespace {
+
+/// A weight of 0.25 left of u = 1/2, 0.8 right of it.
+class HalfAndHalf final : public Texture {
+public:
+    Rgb eval(Vec2 uv) const override { return uv.x < 0.5f ? Rgb(0.25f) : Rgb(0.8f); }
+    Rgb mean() const override { return Rgb(0.525f); }
+    float minimumLuminance() const override { return 0.25f; }
+};
+
+}  // namespace
+
+TEST_CASE("blendbsdf: sample() follows the mixture's pdf(), weight f |cos| / pdf, at each weight", "[microfacet][chi2]") {
+    const Vec3 ng = normalize(Vec3(0.1f, -0.1f, 0.95f));
+    const ConductorReflectance gold{Rgb(0.9f), true, Rgb(0.143f, 0.374f, 1.442f), Rgb(3.983f, 2.385f, 1.603f)};
+    const BlendBsdf blend(std::make_unique<Diffuse>(Rgb(0.6f, 0.5f, 0.4f)),
+                          std::make_unique<RoughConductor>(MicrofacetDistribution(Type::GGX, 0.25f), gold),
+                          RgbTexture(std::make_shared<HalfAndHalf>()));
+    SurfaceHit left = hitWith(ng, ng), right = left;
+    left.uv = {0.2f, 0.5f};
+    right.uv = {0.7f, 0.5f};
+    checkSampling(blend, left, normalize(Vec3(0.4f, 0.2f, 0.6f)), Transport::Radiance, 41);
+    checkSampling(blend, right, normalize(Vec3(-0.3f, 0.1f, 0.8f)), Transport::Radiance, 42);
+    CHECK(blend.kind() == Material::Kind::Glossy);
+    CHECK_FALSE(blend.keepsPhoton());  // GGX 0.25 passes the path on
+}
+
+TEST_CASE("blendbsdf: white furnace: the albedo is the blend of the albedos", "[microfacet][furnace]") {
+    const ConductorReflectance mirror{Rgb(1), false, Rgb(0), Rgb(0)};
+    const SurfaceHit hit = hitWith(Vec3(0, 0, 1), Vec3(0, 0, 1));
+    const Vec3 wo = direction(0.5, 0.3);
+    const RoughConductor metal(MicrofacetDistribution(Type::Beckmann, 0.6f), mirror);
+    const float w = 0.35f;
+    const BlendBsdf blend(std::make_unique<Diffuse>(Rgb(1)), std::make_unique<RoughConductor>(MicrofacetDistribution(Type::Beckmann, 0.6f), mirror),
+                          Rgb(w));
+    const auto [mcMetal, seMetal, quadMetal] = albedo(metal, hit, wo, false);
+    const auto [mc, se, quadrature] = albedo(blend, hit, wo, false);
+    const double expected = (1 - w) * 1.0 + w * quadMetal;
+    CHECK(se < 1.5e-3);
+    CHECK(std::abs(mc - expected) < 4 * se + 2e-4);
+    CHECK(std::abs(quadrature - expected) < 2e-3);
+    CHECK(mc <= 1.0);
 }
 
 TEST_CASE("rough plastic: the coat's tables: smooth Fresnel in the limit, light kept at most 1", "[microfacet]") {

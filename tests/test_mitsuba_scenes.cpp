@@ -303,7 +303,7 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
     CHECK_THAT(errorOf("<shape type=\"cube\">\n<bsdf type=\"diffuse\"><float name=\"roughness\" value=\"1\"/></bsdf></shape>"),
                Contains("scene.xml:10:") && Contains("<bsdf type=\"diffuse\">.roughness") &&
                    Contains("does not support this parameter"));
-    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughconductor\"><texture name=\"alpha\" type=\"bitmap\"/></bsdf></shape>"),
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughplastic\"><texture name=\"alpha\" type=\"bitmap\"/></bsdf></shape>"),
                Contains("nested <texture type=\"bitmap\"> as 'alpha'"));
     CHECK_THAT(errorOf("<shape type=\"cube\">\n\n<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"1.5, 0, 0\"/></bsdf></shape>"),
                Contains("scene.xml:11:") && Contains("<bsdf type=\"diffuse\">.reflectance") && Contains("[0, 1]"));

@@ -115,6 +115,7 @@ TEST_CASE("photon map: a glossy photon's deposit evaluates its BSDF at its own t
     public:
         Rgb eval(Vec2 uv) const override { return uv.x < 0.5f ? Rgb(0.9f) : Rgb(0.1f); }
         Rgb mean() const override { return Rgb(0.5f); }
+        float minimumLuminance() const override { return 0.1f; }
     };
     const RoughPlastic plastic(MicrofacetDistribution(MicrofacetDistribution::Type::GGX, 0.4f),
                                {1.5f, RgbTexture(std::make_shared<Checks>()), Rgb(1), false});

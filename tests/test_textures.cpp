@@ -191,7 +191,17 @@ TEST_CASE("textures: materials see their textures at the hit, in eval and in sam
     const float plasticBright = plastic.eval(bright, wo, wi).g, plasticDark = plastic.eval(dark, wo, wi).g;
     CHECK(plasticBright > plasticDark);
     CHECK(plasticBright < 4 * plasticDark);
-    for (const Material* m : std::initializer_list<const Material*>{&diffuse, &plastic, &metal})
+    // a roughness texture: at each hit, the material of the roughness there
+    const RgbTexture roughness = textureOf("{type: checkerboard, color0: 0.6, color1: 0.2}");
+    const auto ggx = MicrofacetDistribution::Type::GGX;
+    const ConductorReflectance silver{Rgb(0.9f), false, Rgb(0), Rgb(0)};
+    const RoughConductor texturedMetal(MicrofacetDistribution(ggx, 0.1f), silver, false, roughness);
+    CHECK(texturedMetal.eval(bright, wo, wi).g == Approx(RoughConductor(MicrofacetDistribution(ggx, 0.6f), silver).eval(bright, wo, wi).g));
+    CHECK(texturedMetal.eval(dark, wo, wi).g == Approx(RoughConductor(MicrofacetDistribution(ggx, 0.2f), silver).eval(dark, wo, wi).g));
+    CHECK_FALSE(texturedMetal.keepsPhoton());  // smooth in places: it passes the path on everywhere
+    CHECK(RoughConductor(MicrofacetDistribution(ggx, 0.1f), silver, false, textureOf("{type: checkerboard, color0: 0.6, color1: 0.35}", {0, 4}))
+              .keepsPhoton());
+    for (const Material* m : std::initializer_list<const Material*>{&diffuse, &plastic, &metal, &texturedMetal})
         for (const SurfaceHit& at : {bright, dark})
             for (float u : {0.1f, 0.35f, 0.6f, 0.85f}) {
                 auto s = m->sample(at, wo, u, {u, 1 - u}, Transport::Radiance);
@@ -260,4 +270,11 @@ TEST_CASE("textures: Mitsuba's <texture> elements, nested and referenced, become
     CHECK_THAT(errorOf("<shape type=\"rectangle\"><bsdf type=\"diffuse\"><texture type=\"bitmap\" name=\"reflectance\">"
                        "<string name=\"filename\" value=\"grid.png\"/><float name=\"gamma\" value=\"2\"/></texture></bsdf></shape>"),
                Contains("probe.xml:10:") && Contains("gamma") && Contains("does not support this parameter"));
+    // a blend of a delta BSDF is refused by name; of two reflecting ones, read with its weight texture
+    CHECK_THAT(errorOf("<shape type=\"rectangle\"><bsdf type=\"blendbsdf\"><bsdf type=\"dielectric\"/><bsdf type=\"diffuse\"/></bsdf></shape>"),
+               Contains("probe.xml:10:") && Contains("blends reflecting BSDFs") && Contains("not 'dielectric'"));
+    CHECK_THAT(errorOf("<shape type=\"rectangle\"><bsdf type=\"blendbsdf\"><bsdf type=\"diffuse\"/></bsdf></shape>"),
+               Contains("blends two BSDFs"));
+    CHECK(errorOf("<shape type=\"rectangle\"><bsdf type=\"blendbsdf\"><ref name=\"weight\" id=\"checks\"/>"
+                  "<bsdf type=\"diffuse\"/><bsdf type=\"roughplastic\"/></bsdf></shape>") == "no error");
 }

@@ -41,25 +41,57 @@ void rectangle(const SceneNode& node, Shape& shape) {
     shape.geometry = transformed(unitRectangle(), node.getTransform("transform"));
 }
 
-/// [-1, 1]^3 with outward fronts: Mitsuba's own cube, vertex for vertex (its
-/// six faces of four vertices each, uv (0, 1), (1, 1), (1, 0), (0, 0) round each).
+/// [-1, 1]^3 with outward fronts: six faces, each the unit rectangle turned
+/// outward, with the texture coordinates of Mitsuba's cube: on each face, those
+/// of the corner of Mitsuba's vertex table at the same place (uv is affine over a
+/// face, so it is Mitsuba's everywhere). Mitsuba's own triangulation, which
+/// splits the faces along the other diagonals, is not taken: with it, the
+/// spbpm-mis renders of the exact fog rooms (test_exact_rooms.cpp) had 12 times
+/// the standard error, a dependence on the split that is not understood yet.
 // Keys of the `cube` shape:
 // | key       | default  | range | meaning          |
 // |-----------|----------|-------|------------------|
 // | transform | identity |       | places [-1, 1]^3 |
 void cube(const SceneNode& node, Shape& shape) {
-    static const float kCorners[24][3] = {
+    const Transform faces[6] = {
+        Transform::translate({0, 0, 1}),
+        Transform::translate({0, 0, -1}) * Transform::rotate({0, 1, 0}, 180),
+        Transform::translate({1, 0, 0}) * Transform::rotate({0, 1, 0}, 90),
+        Transform::translate({-1, 0, 0}) * Transform::rotate({0, 1, 0}, -90),
+        Transform::translate({0, 1, 0}) * Transform::rotate({1, 0, 0}, -90),
+        Transform::translate({0, -1, 0}) * Transform::rotate({1, 0, 0}, 90),
+    };
+    // Mitsuba's cube: four corners a face, uv (0, 1), (1, 1), (1, 0), (0, 0) round each
+    static const float kMitsubaCorners[24][3] = {
         {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}, {-1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, 1, 1}, {1, 1, 1},
         {1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1},     {1, -1, 1}, {1, 1, 1},   {-1, 1, 1}, {-1, -1, 1},
         {-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}, {1, 1, -1}, {1, -1, -1}, {-1, -1, -1}, {-1, 1, -1},
     };
-    static const Vec2 kFaceUvs[4] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+    static const Vec2 kMitsubaUvs[4] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+    auto mitsubaUv = [](Vec3 p, Vec3 normal) {
+        for (int face = 0; face < 6; ++face) {
+            const float* c = kMitsubaCorners[4 * face];
+            const float* d = kMitsubaCorners[4 * face + 2];  // the opposite corner: the face's centre is between
+            if (dot(Vec3((c[0] + d[0]) / 2, (c[1] + d[1]) / 2, (c[2] + d[2]) / 2), normal) < 0.5f) continue;
+            for (int k = 0; k < 4; ++k) {
+                const float* q = kMitsubaCorners[4 * face + k];
+                if (p.x == q[0] && p.y == q[1] && p.z == q[2]) return kMitsubaUvs[k];
+            }
+        }
+        return Vec2{};
+    };
     TriangleMesh mesh;
-    for (int v = 0; v < 24; ++v) {
-        mesh.positions.push_back({kCorners[v][0], kCorners[v][1], kCorners[v][2]});
-        mesh.uvs.push_back(kFaceUvs[v % 4]);
+    for (const Transform& f : faces) {
+        TriangleMesh face = transformed(unitRectangle(), f);
+        const auto base = uint32_t(mesh.positions.size());
+        const Vec3 normal = f.vector({0, 0, 1});
+        for (Vec3 p : face.positions) {
+            const Vec3 corner{std::round(p.x), std::round(p.y), std::round(p.z)};
+            mesh.positions.push_back(corner);
+            mesh.uvs.push_back(mitsubaUv(corner, normal));
+        }
+        for (uint32_t i : face.indices) mesh.indices.push_back(base + i);
     }
-    for (uint32_t f = 0; f < 6; ++f) mesh.indices.insert(mesh.indices.end(), {4 * f, 4 * f + 1, 4 * f + 2, 4 * f + 3, 4 * f, 4 * f + 2});
     shape.geometry = transformed(std::move(mesh), node.getTransform("transform"));
 }
 

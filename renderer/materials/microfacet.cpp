@@ -96,6 +96,13 @@ Vec3 MicrofacetDistribution::sampleVisible(Vec3 wi, Vec2 u) const {
 
 // Reads `distribution` (beckmann, ggx) and `alpha`, the keys every rough
 // material lists in its table.
+std::pair<MicrofacetDistribution, RgbTexture> MicrofacetMaterial::readTexturedRoughness(const SceneNode& node) {
+    const auto type = node.getEnum("distribution", MicrofacetDistribution::Type::Beckmann, MicrofacetDistribution::kTypeNames);
+    const auto alpha = node.optionalChild("alpha");
+    if (alpha && alpha->isMap()) return {MicrofacetDistribution(type, 0.1f), readRgbTexture(alpha, Rgb(0.1f), {0, 4})};
+    return {MicrofacetDistribution(type, float(node.getNumberIn("alpha", 0.1, 0, 4))), RgbTexture()};
+}
+
 MicrofacetDistribution MicrofacetDistribution::read(const SceneNode& node) {
     const Type type = node.getEnum("distribution", Type::Beckmann, kTypeNames);
     return MicrofacetDistribution(type, float(node.getNumberIn("alpha", 0.1, 0, 4)));

@@ -13,6 +13,7 @@
 #include "core/enum_names.h"
 #include "core/vector.h"
 #include "materials/material.h"
+#include "textures/texture.h"
 
 namespace spbpm {
 
@@ -49,15 +50,28 @@ private:
 };
 
 /// A material whose lobes are microfacets: glossy, and keeping backward photons
-/// from kPhotonRoughness on (a smoother one is near-specular).
+/// from kPhotonRoughness on (a smoother one is near-specular). Its roughness may
+/// be a texture (Mitsuba's eval_1: the luminance at the hit); then it keeps
+/// photons only where the texture is rough everywhere, its least value deciding.
 class MicrofacetMaterial : public Material {
 public:
-    explicit MicrofacetMaterial(MicrofacetDistribution distribution) : distribution_(distribution) {}
+    explicit MicrofacetMaterial(MicrofacetDistribution distribution, RgbTexture alpha = {})
+        : distribution_(distribution), alpha_(std::move(alpha)) {}
     Kind kind() const override { return Kind::Glossy; }
-    bool keepsPhoton() const override { return distribution_.alpha() >= kPhotonRoughness; }
+    bool keepsPhoton() const override {
+        return (alpha_.isConstant() ? distribution_.alpha() : alpha_.minimumLuminance()) >= kPhotonRoughness;
+    }
+    /// The keys of a rough material whose alpha may be a texture (their tables list them).
+    static std::pair<MicrofacetDistribution, RgbTexture> readTexturedRoughness(const SceneNode& node);
 
 protected:
+    /// The distribution at the hit: a textured roughness is looked up there.
+    MicrofacetDistribution distributionAt(const SurfaceHit& hit) const {
+        return alpha_.isConstant() ? distribution_ : MicrofacetDistribution(distribution_.type(), luminance(alpha_.eval(hit)));
+    }
+
     MicrofacetDistribution distribution_;
+    RgbTexture alpha_;  // a constant (distribution_'s alpha) when the roughness is not a texture
 };
 
 }  // namespace spbpm

@@ -1,5 +1,6 @@
 // The material registry: `type:` names to constructors.
 #include "core/registry.h"
+#include "materials/blend_bsdf.h"
 #include "materials/conductor.h"
 #include "materials/dielectric.h"
 #include "materials/diffuse.h"
@@ -27,6 +28,7 @@ MaterialFactory findMaterialFactory(const std::string& type) {
         {"roughconductor", &RoughConductor::create},
         {"roughdielectric", &RoughDielectric::create},
         {"roughplastic", &RoughPlastic::create},
+        {"blendbsdf", &BlendBsdf::create},
         {"null", &NullMaterial::create},
     };
     return findFactory(registry, type);

@@ -12,8 +12,9 @@ namespace spbpm {
 
 class RoughConductor final : public MicrofacetMaterial {
 public:
-    RoughConductor(MicrofacetDistribution distribution, const ConductorReflectance& reflection, bool oneSided = false)
-        : MicrofacetMaterial(distribution), reflection_(reflection), oneSided_(oneSided) {}
+    RoughConductor(MicrofacetDistribution distribution, const ConductorReflectance& reflection, bool oneSided = false,
+                   RgbTexture alpha = {})
+        : MicrofacetMaterial(distribution, std::move(alpha)), reflection_(reflection), oneSided_(oneSided) {}
     static std::unique_ptr<Material> create(const SceneNode& node);
 
     Rgb eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const override;

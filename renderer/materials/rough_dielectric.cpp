@@ -9,16 +9,16 @@ namespace spbpm {
 // | key                    | default  | range         | meaning                                          |
 // |------------------------|----------|---------------|--------------------------------------------------|
 // | distribution           | beckmann | beckmann, ggx | the microfacet normal distribution               |
-// | alpha                  | 0.1      | [0, 4]        | its roughness (the RMS slope for Beckmann); at least 1e-4 |
+// | alpha                  | 0.1      | [0, 4]        | its roughness (the RMS slope for Beckmann), or a texture of it; at least 1e-4 |
 // | ior                    | 1.5046   | [0.001, 1000] | index of refraction on the back side             |
 // | ext_ior                | 1        | [0.001, 1000] | index of refraction on the front side            |
 // | specular_reflectance   | 1        | [0, 1]        | a colour or texture multiplying the reflected light |
 // | specular_transmittance | 1        | [0, 1]        | a colour or texture multiplying the refracted light |
 std::unique_ptr<Material> RoughDielectric::create(const SceneNode& node) {
-    const MicrofacetDistribution distribution = MicrofacetDistribution::read(node);
+    auto [distribution, alpha] = readTexturedRoughness(node);
     const DielectricInterface interface = DielectricInterface::read(node);
     node.finish();
-    return std::make_unique<RoughDielectric>(distribution, interface);
+    return std::make_unique<RoughDielectric>(distribution, interface, std::move(alpha));
 }
 
 std::optional<RoughDielectric::HalfVector> RoughDielectric::halfVector(const SurfaceHit& hit, Vec3 o, Vec3 i, Vec3 wo,
@@ -34,8 +34,8 @@ std::optional<RoughDielectric::HalfVector> RoughDielectric::halfVector(const Sur
     return HalfVector{m, reflection, eta};
 }
 
-float RoughDielectric::lobePdf(Vec3 o, Vec3 i, const HalfVector& h, float fresnel) const {
-    const float visible = distribution_.pdfVisible(o.z > 0 ? o : -o, h.m);
+float RoughDielectric::lobePdf(const MicrofacetDistribution& distribution, Vec3 o, Vec3 i, const HalfVector& h, float fresnel) {
+    const float visible = distribution.pdfVisible(o.z > 0 ? o : -o, h.m);
     if (h.reflection) return fresnel * visible / (4 * std::abs(dot(i, h.m)));
     const float denominator = dot(o, h.m) + h.eta * dot(i, h.m);
     return (1 - fresnel) * visible * h.eta * h.eta * std::abs(dot(i, h.m)) / (denominator * denominator);
@@ -43,11 +43,12 @@ float RoughDielectric::lobePdf(Vec3 o, Vec3 i, const HalfVector& h, float fresne
 
 Rgb RoughDielectric::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
     const Frame frame(hit.ns);
+    const MicrofacetDistribution distribution = distributionAt(hit);
     const Vec3 o = frame.toLocal(wo), i = frame.toLocal(wi);
     const auto h = halfVector(hit, o, i, wo, wi);
     if (!h) return Rgb(0);
     const float F = fresnelDielectric(dot(o, h->m), interface_.eta);
-    const float DG = distribution_.D(h->m) * distribution_.G(o, i, h->m), cosines = std::abs(o.z * i.z);
+    const float DG = distribution.D(h->m) * distribution.G(o, i, h->m), cosines = std::abs(o.z * i.z);
     if (h->reflection) return interface_.reflectance.eval(hit) * (F * DG / (4 * cosines));
     const float denominator = dot(o, h->m) + h->eta * dot(i, h->m);
     return interface_.transmittance.eval(hit) *
@@ -56,17 +57,19 @@ Rgb RoughDielectric::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
 
 float RoughDielectric::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
     const Frame frame(hit.ns);
+    const MicrofacetDistribution distribution = distributionAt(hit);
     const Vec3 o = frame.toLocal(wo), i = frame.toLocal(wi);
     const auto h = halfVector(hit, o, i, wo, wi);
-    return h ? lobePdf(o, i, *h, fresnelDielectric(dot(o, h->m), interface_.eta)) : 0;
+    return h ? lobePdf(distribution, o, i, *h, fresnelDielectric(dot(o, h->m), interface_.eta)) : 0;
 }
 
 std::optional<BsdfSample> RoughDielectric::sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u,
                                                   Transport mode) const {
     const Frame frame(hit.ns);
+    const MicrofacetDistribution distribution = distributionAt(hit);
     const Vec3 o = frame.toLocal(wo);
     if (o.z == 0) return std::nullopt;
-    const Vec3 m = distribution_.sampleVisible(o.z > 0 ? o : -o, u);
+    const Vec3 m = distribution.sampleVisible(o.z > 0 ? o : -o, u);
     const float F = fresnelDielectric(dot(o, m), interface_.eta);
     const bool reflection = uLobe < F;
     Vec3 i;
@@ -84,7 +87,7 @@ std::optional<BsdfSample> RoughDielectric::sample(const SurfaceHit& hit, Vec3 wo
     if (!h || h->reflection != reflection) return std::nullopt;
     // f |cos_i| / pdf = G1(wi, m) for either lobe (as for the rough conductor)
     const Rgb colour = (reflection ? interface_.reflectance : interface_.transmittance).eval(hit);
-    return BsdfSample{wi, colour * (weight * distribution_.G1(i, m)), lobePdf(o, i, *h, F), false};
+    return BsdfSample{wi, colour * (weight * distribution.G1(i, m)), lobePdf(distribution, o, i, *h, F), false};
 }
 
 }  // namespace spbpm

@@ -13,8 +13,8 @@ namespace spbpm {
 
 class RoughDielectric final : public MicrofacetMaterial {
 public:
-    RoughDielectric(MicrofacetDistribution distribution, const DielectricInterface& interface)
-        : MicrofacetMaterial(distribution), interface_(interface) {}
+    RoughDielectric(MicrofacetDistribution distribution, const DielectricInterface& interface, RgbTexture alpha = {})
+        : MicrofacetMaterial(distribution, std::move(alpha)), interface_(interface) {}
     static std::unique_ptr<Material> create(const SceneNode& node);
 
     Rgb eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const override;
@@ -34,7 +34,7 @@ private:
     };
     std::optional<HalfVector> halfVector(const SurfaceHit& hit, Vec3 o, Vec3 i, Vec3 wo, Vec3 wi) const;
     /// The density of wi: the lobe's probability, the visible normal's, the Jacobian.
-    float lobePdf(Vec3 o, Vec3 i, const HalfVector& h, float fresnel) const;
+    static float lobePdf(const MicrofacetDistribution& distribution, Vec3 o, Vec3 i, const HalfVector& h, float fresnel);
 
     DielectricInterface interface_;
 };

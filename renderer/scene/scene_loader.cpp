@@ -44,7 +44,7 @@ MaterialTable readMaterials(const SceneNode& section, std::vector<std::unique_pt
     for (const auto& [name, node] : section.entries()) {
         std::string type = typeOf(node);
         MaterialFactory factory = findMaterialFactory(type);
-        if (!factory) node.failAt("type", "unknown material type '" + type + "' (diffuse, dielectric, thindielectric, conductor, roughconductor, roughdielectric, roughplastic, null)");
+        if (!factory) node.failAt("type", "unknown material type '" + type + "' (diffuse, dielectric, thindielectric, conductor, roughconductor, roughdielectric, roughplastic, blendbsdf, null)");
         out.push_back(factory(node));
         table[name] = out.back().get();
     }

@@ -19,11 +19,13 @@ public:
     static constexpr EnumNames<Wrap, 3> kWrapNames{{{{Wrap::Repeat, "repeat"}, {Wrap::Mirror, "mirror"}, {Wrap::Clamp, "clamp"}}}};
 
     BitmapTexture(std::shared_ptr<const RgbImage> image, Filter filter, Wrap wrap, const Transform& toUv)
-        : image_(std::move(image)), filter_(filter), wrap_(wrap), toUv_(toUv), mean_(meanOf(*image_)) {}
+        : image_(std::move(image)), filter_(filter), wrap_(wrap), toUv_(toUv), mean_(meanOf(*image_)),
+          minimumLuminance_(minimumLuminanceOf(*image_)) {}
     static std::shared_ptr<const Texture> create(const SceneNode& node, ValueRange range);
 
     Rgb eval(Vec2 uv) const override;
     Rgb mean() const override { return mean_; }
+    float minimumLuminance() const override { return minimumLuminance_; }
 
 private:
     /// Texel (x, y) of the unbounded plane the wrap mode tiles.
@@ -34,6 +36,7 @@ private:
     Wrap wrap_;
     Transform toUv_;
     Rgb mean_;
+    float minimumLuminance_;  // interpolation never goes below it
 };
 
 }  // namespace spbpm

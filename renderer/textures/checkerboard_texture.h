@@ -1,6 +1,7 @@
 // Mitsuba's `checkerboard`: two colours in squares of half a unit of u and v,
 // color0 where u and v (their fractions) are on the same side of 1/2.
 #pragma once
+#include <algorithm>
 #include "core/transform.h"
 #include "textures/texture.h"
 
@@ -13,6 +14,7 @@ public:
 
     Rgb eval(Vec2 uv) const override;
     Rgb mean() const override { return (color0_ + color1_) * 0.5f; }
+    float minimumLuminance() const override { return std::min(luminance(color0_), luminance(color1_)); }
 
 private:
     Rgb color0_, color1_;

@@ -30,6 +30,12 @@ Rgb meanOf(const RgbImage& image) {
     return {float(sum[0] / n), float(sum[1] / n), float(sum[2] / n)};
 }
 
+float minimumLuminanceOf(const RgbImage& image) {
+    float least = INFINITY;
+    for (const Rgb& c : image.texels) least = std::min(least, luminance(c));
+    return least;
+}
+
 RgbImage readRgbImage(const std::string& path, bool raw) {
     std::error_code error;
     if (!std::filesystem::is_regular_file(path, error)) fail(path, "no such file");

@@ -15,8 +15,9 @@ struct RgbImage {
     Rgb at(int x, int y) const { return texels[size_t(y) * size_t(width) + size_t(x)]; }
 };
 
-/// The mean of its texels (summed in double).
+/// The mean of its texels (summed in double), and the smallest texel luminance.
 Rgb meanOf(const RgbImage& image);
+float minimumLuminanceOf(const RgbImage& image);
 
 /// The most texels an image may have: 2^27 (16384 x 8192), 1.5 GiB as linear RGB.
 inline constexpr size_t kMaxImageTexels = size_t(1) << 27;

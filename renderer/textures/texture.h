@@ -19,6 +19,8 @@ public:
     virtual Rgb eval(Vec2 uv) const = 0;
     /// Its mean over the unit square of uv (Mitsuba's Texture::mean, for sampling weights).
     virtual Rgb mean() const = 0;
+    /// The smallest luminance it takes anywhere.
+    virtual float minimumLuminance() const = 0;
 };
 
 /// A material's colour parameter: a constant, or a texture looked up at each hit.
@@ -29,6 +31,8 @@ public:
 
     Rgb eval(const SurfaceHit& hit) const { return texture_ ? texture_->eval(hit.uv) : constant_; }
     Rgb mean() const { return texture_ ? texture_->mean() : constant_; }
+    bool isConstant() const { return !texture_; }
+    float minimumLuminance() const { return texture_ ? texture_->minimumLuminance() : luminance(constant_); }
 
 private:
     Rgb constant_;

@@ -210,10 +210,18 @@ private:
             m.add("ext_ior", ior(p, "ext_ior", "air"));
             for (const char* colour : {"diffuse_reflectance", "specular_reflectance"}) addIf(m, colour, colourOrTexture(p, colour));
             if (auto nonlinear = p.boolean("nonlinear")) m.add("nonlinear", p.computed("nonlinear", text(*nonlinear ? "true" : "false", {})));
+        } else if (p.type() == "blendbsdf") {
+            m = objectMap(p, "blendbsdf");
+            addIf(m, "weight", colourOrTexture(p, "weight"));
+            const auto inner = p.children("bsdf");
+            if (inner.size() != 2) p.fail("a blendbsdf blends two BSDFs");
+            SceneValue list = SceneValue::list(p.where());
+            for (const Child* c : inner) list.items.push_back(bsdf(*c->object, twoSided));
+            m.add("bsdfs", std::move(list));
         } else if (p.type() == "null") {
             m = objectMap(p, "null");
         } else {
-            unsupported(p, "BSDF", "diffuse, dielectric, thindielectric, roughdielectric, conductor, roughconductor, roughplastic, twosided, null");
+            unsupported(p, "BSDF", "diffuse, dielectric, thindielectric, roughdielectric, conductor, roughconductor, roughplastic, blendbsdf, twosided, null");
         }
         const bool oneSided = p.type() == "diffuse" || p.type() == "conductor" || p.type() == "roughconductor" || p.type() == "roughplastic";
         if (!twoSided && oneSided) m.add("one_sided", text("true", p.where()));
@@ -259,8 +267,12 @@ private:
     /// A rough BSDF's microfacets: Mitsuba's distribution and alpha (alpha_u and
     /// alpha_v when they are equal). Mitsuba's sample_visible changes its noise
     /// only: spbpm always samples the visible normals.
-    static void roughness(Plugin& p, SceneValue& m) {
+    void roughness(Plugin& p, SceneValue& m) {
         if (auto d = p.string("distribution")) m.add("distribution", p.computed("distribution", text(*d, {})));
+        // Mitsuba's roughplastic takes a number only; the others a texture too
+        const Child* textured = p.type() == "roughplastic" ? nullptr : p.namedChild("texture", "alpha");
+        if (textured && p.has("alpha")) throw SceneError(textured->where.location(), p.object().describe(), "'alpha' is given twice");
+        if (textured) m.add("alpha", texture(*textured->object));
         addIf(m, "alpha", p.number("alpha"));
         const auto u = p.numberValue("alpha_u"), v = p.numberValue("alpha_v");
         if (u || v) {

@@ -4,7 +4,8 @@
      bitmap (8-bit sRGB, one channel, float EXR; bilinear and nearest; repeat,
      mirror and clamp; raw; to_uv) and checkerboard (its defaults, given colours,
      to_uv), as the reflectances of diffuse, roughplastic, roughconductor,
-     conductor and thindielectric, nested and referenced, on the texture
+     conductor and thindielectric and the roughness of roughconductor and
+     roughdielectric and the weight of blendbsdf, nested and referenced, on the texture
      coordinates of every shape (tests/scenes/make_textures.py writes the files). -->
 <scene version="3.0.0">
     <default name="res" value="64"/>
@@ -66,12 +67,19 @@
             </texture>
         </bsdf></bsdf>
     </shape>
-    <!-- a rough metal PLY quad, its colour Mitsuba's default checkerboard -->
+    <!-- a rough metal PLY quad, its colour Mitsuba's default checkerboard, its
+         roughness the EXR's luminance (near-specular in places: SPBPM passes it on;
+         not a checkerboard: Mitsuba 3.9.1's checkerboard read as one channel swaps
+         its two colours) -->
     <shape type="ply">
         <string name="filename" value="../textures/quad-uv.ply"/>
         <transform name="to_world"><scale value="0.35"/><rotate y="1" angle="30"/><translate x="0.2" y="0.5" z="-0.9"/></transform>
         <bsdf type="twosided"><bsdf type="roughconductor">
-            <float name="alpha" value="0.35"/>
+            <texture type="bitmap" name="alpha">
+                <string name="filename" value="../textures/linear.exr"/>
+                <string name="filter_type" value="nearest"/>
+                <transform name="to_uv"><scale value="2"/></transform>
+            </texture>
             <string name="material" value="Al"/>
             <texture type="checkerboard" name="specular_reflectance"/>
         </bsdf></bsdf>
@@ -110,6 +118,32 @@
             <texture type="checkerboard" name="specular_transmittance">
                 <rgb name="color0" value="0.9, 0.8, 0.3"/>
                 <rgb name="color1" value="0.3, 0.6, 0.9"/>
+            </texture>
+        </bsdf>
+    </shape>
+
+    <!-- a blend of clay and rough gold, by the grey image (raw) -->
+    <shape type="sphere">
+        <point name="center" x="-0.45" y="0.18" z="1.05"/>
+        <float name="radius" value="0.18"/>
+        <bsdf type="blendbsdf">
+            <texture type="bitmap" name="weight">
+                <string name="filename" value="../textures/grey.png"/>
+                <boolean name="raw" value="true"/>
+            </texture>
+            <bsdf type="diffuse"><rgb name="reflectance" value="0.7, 0.35, 0.2"/></bsdf>
+            <bsdf type="roughconductor"><string name="material" value="Au"/><float name="alpha" value="0.3"/></bsdf>
+        </bsdf>
+    </shape>
+    <!-- frosted glass whose roughness is the grey image, raw -->
+    <shape type="sphere">
+        <point name="center" x="1.35" y="0.2" z="0.35"/>
+        <float name="radius" value="0.2"/>
+        <bsdf type="roughdielectric">
+            <string name="distribution" value="ggx"/>
+            <texture type="bitmap" name="alpha">
+                <string name="filename" value="../textures/grey.png"/>
+                <boolean name="raw" value="true"/>
             </texture>
         </bsdf>
     </shape>
