@@ -1109,7 +1109,7 @@ TEST_CASE("sampling: environment map: directions follow pdfDirection, wherever i
             image.texels.push_back(c);
         }
     const Transform turn = Transform::rotate({0, 0, 1}, 30) * Transform::rotate({1, 0, 0}, -50);
-    EnvironmentMap env(image, 1.5f, turn);
+    EnvironmentMap env(std::make_shared<const RgbImage>(image), 1.5f, turn);
     const SceneSphere sphere{Vec3(0.5f, -1, 2), 1.5f};
     env.setSceneSphere(sphere);
     size_t badLi = 0, unsupported = 0;

@@ -119,6 +119,15 @@ Vec3 Transform::normal(Vec3 n) const {
 
 bool Transform::isIdentity() const { return m_ == identity(); }
 
+std::optional<float> Transform::similarityScale() const {
+    const Vec3 axes[3] = {vector({1, 0, 0}), vector({0, 1, 0}), vector({0, 0, 1})};
+    const float scale = length(axes[0]);
+    for (int i = 0; i < 3; ++i)
+        if (std::abs(length(axes[i]) - scale) > 1e-5f * scale || std::abs(dot(axes[i], axes[(i + 1) % 3])) > 1e-5f * scale * scale)
+            return std::nullopt;
+    return scale;
+}
+
 double Transform::determinant3() const {
     return m_[0][0] * (m_[1][1] * m_[2][2] - m_[1][2] * m_[2][1]) -
            m_[0][1] * (m_[1][0] * m_[2][2] - m_[1][2] * m_[2][0]) +

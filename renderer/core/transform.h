@@ -3,6 +3,7 @@
 // so the rightmost operation acts on a point first.
 #pragma once
 #include <array>
+#include <optional>
 #include "core/vector.h"
 
 namespace spbpm {
@@ -34,6 +35,9 @@ public:
 
     const Matrix& matrix() const { return m_; }
     bool isIdentity() const;
+    /// The scale of a similarity (rotations, mirrors, translations and one uniform
+    /// scale: axes of equal length, pairwise orthogonal, to 1e-5); none otherwise.
+    std::optional<float> similarityScale() const;
     /// Determinant of the linear part: negative when the transform mirrors.
     double determinant3() const;
 

@@ -164,15 +164,10 @@ void sphere(const SceneNode& node, Shape& shape) {
     const Transform m = node.getTransform("transform");
     setAnalyticUv(shape, UvMap::Sphere, m * Transform::translate(s.center) * Transform::scale(Vec3(s.radius)));
     if (node.has("transform")) {
-        Vec3 axes[3] = {m.vector({1, 0, 0}), m.vector({0, 1, 0}), m.vector({0, 0, 1})};
-        float scale = length(axes[0]);
-        // equal lengths and pairwise orthogonal: a similarity (a mirror is fine too)
-        for (int i = 0; i < 3; ++i)
-            if (std::abs(length(axes[i]) - scale) > 1e-5f * scale ||
-                std::abs(dot(axes[i], axes[(i + 1) % 3])) > 1e-5f * scale * scale)
-                node.failAt("transform", "a sphere takes only rotations, translations and uniform scales");
+        const auto scale = m.similarityScale();
+        if (!scale) node.failAt("transform", "a sphere takes only rotations, translations and uniform scales");
         s.center = m.point(s.center);
-        s.radius *= scale;
+        s.radius *= *scale;
     }
     shape.geometry = s;
 }

@@ -1,27 +1,13 @@
 #include "lights/environment_map.h"
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include "core/scene_node.h"
 #include "core/warp.h"
 
 namespace spbpm {
-namespace {
-
-/// Whether m turns directions without stretching them (a rotation, or a mirror).
-bool isOrthogonal(const Transform& m) {
-    const Vec3 axes[3] = {m.vector({1, 0, 0}), m.vector({0, 1, 0}), m.vector({0, 0, 1})};
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-            if (std::abs(dot(axes[i], axes[j]) - (i == j ? 1.0f : 0.0f)) > 1e-5f) return false;
-    return true;
-}
-
-}  // namespace
-
-EnvironmentMap::EnvironmentMap(RgbImage image, float scale, const Transform& toWorld)
+EnvironmentMap::EnvironmentMap(std::shared_ptr<const RgbImage> image, float scale, const Transform& toWorld)
     : image_(std::move(image)), scale_(scale), toWorld_(toWorld), toLocal_(toWorld.inverse()) {
-    const int W = image_.width, H = image_.height;
+    const int W = image_->width, H = image_->height;
     std::vector<double> rowWeights(static_cast<size_t>(H - 1));
     cells_.reserve(size_t(H - 1));
     double intensity[3] = {0, 0, 0};
@@ -53,35 +39,31 @@ EnvironmentMap::EnvironmentMap(RgbImage image, float scale, const Transform& toW
 // | scale     | 1        | [0, inf)       | multiplies its radiance                                    |
 // | transform | identity | rotations only | turns the map: its +y is the image's top row               |
 std::unique_ptr<Light> EnvironmentMap::create(const SceneNode& node) {
-    const std::string path = node.resolvePath(node.getString("filename"));
-    RgbImage image;
-    try {
-        image = readRgbImage(path, false);
-    } catch (const std::runtime_error& e) {
-        node.failAt("filename", e.what());
-    }
-    if (image.height < 2) node.failAt("filename", "'" + path + "' has one row: a map needs one at each pole");
-    for (const Rgb& c : image.texels)
-        if (std::min({c.r, c.g, c.b}) < 0) node.failAt("filename", "'" + path + "' has a negative texel: light is never negative");
+    std::shared_ptr<const RgbImage> image = loadImage(node, false, {0, INFINITY});  // light is never negative
+    if (image->height < 2) node.failAt("filename", "the map has one row: it needs one at each pole");
     const auto scale = float(node.getNumberIn("scale", 1.0, 0, INFINITY));
     const Transform toWorld = node.getTransform("transform");
-    if (!isOrthogonal(toWorld)) node.failAt("transform", "an environment map takes rotations (and mirrors) only");
+    if (const auto stretch = toWorld.similarityScale(); !stretch || std::abs(*stretch - 1) > 1e-5f) node.failAt("transform", "an environment map takes rotations (and mirrors) only");
     node.finish();
     return std::make_unique<EnvironmentMap>(std::move(image), scale, toWorld);
 }
 
 double EnvironmentMap::solidAngle(int y) const {
-    const double rows = image_.height - 1;
-    return (std::cos(M_PI * y / rows) - std::cos(M_PI * (y + 1) / rows)) * 2 * M_PI / image_.width;
+    const double rows = image_->height - 1;
+    return (std::cos(M_PI * y / rows) - std::cos(M_PI * (y + 1) / rows)) * 2 * M_PI / image_->width;
+}
+
+float EnvironmentMap::cellPdf(size_t x, size_t y) const {
+    return float(double(rows_.probability(y)) * cells_[y].probability(x) / solidAngle(int(y)));
 }
 
 EnvironmentMap::Cell EnvironmentMap::cellOf(Vec3 local, float& x, float& y) const {
-    double turn = std::atan2(double(local.x), -double(local.z)) / (2 * M_PI) - 0.5 / image_.width;
+    double turn = std::atan2(double(local.x), -double(local.z)) / (2 * M_PI) - 0.5 / image_->width;
     turn -= std::floor(turn);
     const double theta = std::acos(std::clamp(double(local.y), -1.0, 1.0));
-    x = float(turn * image_.width);
-    y = float(theta / M_PI * (image_.height - 1));
-    return {std::min(int(x), image_.width - 1), std::min(int(y), image_.height - 2)};
+    x = float(turn * image_->width);
+    y = float(theta / M_PI * (image_->height - 1));
+    return {std::min(int(x), image_->width - 1), std::min(int(y), image_->height - 2)};
 }
 
 Rgb EnvironmentMap::Le(Vec3 d) const {
@@ -96,20 +78,20 @@ Rgb EnvironmentMap::Le(Vec3 d) const {
 float EnvironmentMap::pdfDirection(Vec3 d) const {
     float x, y;
     const Cell c = cellOf(normalize(toLocal_.vector(d)), x, y);
-    return float(double(rows_.probability(size_t(c.y))) * cells_[size_t(c.y)].probability(size_t(c.x)) / solidAngle(c.y));
+    return cellPdf(size_t(c.x), size_t(c.y));
 }
 
 Vec3 EnvironmentMap::sampleDirection(Vec2 u, float& pdf) const {
     pdf = 0;
     if (!(rows_.total() > 0)) return {0, 1, 0};
     const size_t row = rows_.sample(u.y), column = cells_[row].sample(u.x);
-    const int W = image_.width, rows = image_.height - 1;
+    const int W = image_->width, rows = image_->height - 1;
     // uniform in solid angle within the cell: phi uniform, cos theta uniform
     const double phi = 2 * M_PI * (double(column) + u.x + 0.5) / W;
     const double cos0 = std::cos(M_PI * double(row) / rows), cos1 = std::cos(M_PI * double(row + 1) / rows);
     const double cosTheta = cos0 + u.y * (cos1 - cos0), sinTheta = std::sqrt(std::max(0.0, 1 - cosTheta * cosTheta));
     const Vec3 local{float(sinTheta * std::sin(phi)), float(cosTheta), float(-sinTheta * std::cos(phi))};
-    pdf = float(double(rows_.probability(row)) * cells_[row].probability(column) / solidAngle(int(row)));
+    pdf = cellPdf(column, row);
     return normalize(toWorld_.vector(local));
 }
 

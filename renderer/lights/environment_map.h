@@ -19,7 +19,7 @@ namespace spbpm {
 
 class EnvironmentMap final : public EnvironmentLight {
 public:
-    EnvironmentMap(RgbImage image, float scale, const Transform& toWorld);
+    EnvironmentMap(std::shared_ptr<const RgbImage> image, float scale, const Transform& toWorld);
     static std::unique_ptr<Light> create(const SceneNode& node);
 
     Rgb Le(Vec3 d) const override;
@@ -28,8 +28,6 @@ public:
     std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
     EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override { return radiantIntensity_ * diskArea(sphere_); }
-    void setSceneSphere(const SceneSphere& s) override { sphere_ = s; }
-    Vec3 referencePoint() const override { return sphere_.center + Vec3(2 * sphere_.radius, 0, 0); }
 
     /// A direction drawn towards the map (towards the light), with its density.
     Vec3 sampleDirection(Vec2 u, float& pdf) const;
@@ -41,15 +39,16 @@ private:
     /// The cell a direction in the map's frame falls in, and where in it (x, y continuous).
     Cell cellOf(Vec3 local, float& x, float& y) const;
     double solidAngle(int y) const;  // of a cell of row y
-    Rgb texel(int x, int y) const { return image_.at(((x % image_.width) + image_.width) % image_.width, y); }
+    /// The density of the directions of cell (x, y): its probability over its solid angle.
+    float cellPdf(size_t x, size_t y) const;
+    Rgb texel(int x, int y) const { return image_->at(((x % image_->width) + image_->width) % image_->width, y); }
 
-    RgbImage image_;
+    std::shared_ptr<const RgbImage> image_;
     float scale_;
     Transform toWorld_, toLocal_;
     Distribution1D rows_;                // the cells' rows, by their weights' sums
     std::vector<Distribution1D> cells_;  // within each row
     Rgb radiantIntensity_;               // the integral of Le over the sphere
-    SceneSphere sphere_;
 };
 
 }  // namespace spbpm

@@ -14,8 +14,19 @@ float diskArea(const SceneSphere& s);
 /// Light from direction wi at infinity, as sampleLi returns it.
 LightSample towardsInfinity(const Light& light, Vec3 ref, Vec3 wi, Rgb Li, float pdf, bool delta);
 
+/// A light at infinity: it learns the scene's bounding sphere, and its forward
+/// rays start outside it.
+class LightAtInfinity : public Light {
+public:
+    void setSceneSphere(const SceneSphere& s) final { sphere_ = s; }
+    Vec3 referencePoint() const final { return sphere_.center + Vec3(2 * sphere_.radius, 0, 0); }
+
+protected:
+    SceneSphere sphere_;
+};
+
 /// Light arriving from every direction: what a ray that leaves the scene sees.
-class EnvironmentLight : public Light {
+class EnvironmentLight : public LightAtInfinity {
 public:
     /// The radiance seen looking along the unit direction d.
     virtual Rgb Le(Vec3 d) const = 0;
@@ -23,7 +34,7 @@ public:
     virtual float pdfDirection(Vec3 d) const = 0;
 };
 
-class DirectionalLight final : public Light {
+class DirectionalLight final : public LightAtInfinity {
 public:
     DirectionalLight(Vec3 direction, Rgb irradiance) : direction_(normalize(direction)), irradiance_(irradiance) {}
     static std::unique_ptr<Light> create(const SceneNode& node);
@@ -32,14 +43,10 @@ public:
     std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
     EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override;
-    void setSceneSphere(const SceneSphere& s) override { sphere_ = s; }
-    /// Forward rays start outside the scene's bounding sphere.
-    Vec3 referencePoint() const override { return sphere_.center + Vec3(2 * sphere_.radius, 0, 0); }
 
 private:
     Vec3 direction_;  // the direction light travels in
     Rgb irradiance_;  // on a surface perpendicular to direction_
-    SceneSphere sphere_;
 };
 
 class ConstantEnvironment final : public EnvironmentLight {
@@ -56,13 +63,9 @@ public:
     std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
     EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override;
-    void setSceneSphere(const SceneSphere& s) override { sphere_ = s; }
-    /// Forward rays start outside the scene's bounding sphere.
-    Vec3 referencePoint() const override { return sphere_.center + Vec3(2 * sphere_.radius, 0, 0); }
 
 private:
     Rgb radiance_;
-    SceneSphere sphere_;
 };
 
 }  // namespace spbpm

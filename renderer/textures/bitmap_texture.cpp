@@ -1,25 +1,9 @@
 #include "textures/bitmap_texture.h"
 #include <cmath>
-#include <map>
-#include <mutex>
-#include <sstream>
 #include "core/scene_node.h"
 
 namespace spbpm {
 namespace {
-
-/// The decoded images by (file, raw), shared by every texture that reads one
-/// (Mitsuba's scenes often name one file in several BSDFs), while any holds it.
-std::shared_ptr<const RgbImage> sharedImage(const std::string& path, bool raw) {
-    static std::mutex mutex;
-    static std::map<std::pair<std::string, bool>, std::weak_ptr<const RgbImage>> cache;
-    const std::lock_guard<std::mutex> lock(mutex);
-    std::weak_ptr<const RgbImage>& entry = cache[{path, raw}];
-    if (auto image = entry.lock()) return image;
-    auto image = std::make_shared<const RgbImage>(readRgbImage(path, raw));
-    entry = image;
-    return image;
-}
 
 /// Index i of a row or column of n texels, wrapped into [0, n).
 int64_t wrapped(int64_t i, int64_t n, BitmapTexture::Wrap wrap) {
@@ -51,22 +35,7 @@ int64_t floorIndex(float x) {
 // | raw         | false    | true, false           | take an 8- or 16-bit file's values as they are, not as sRGB    |
 // | to_uv       | identity |                       | a transform of (u, v, 0) applied before the lookup             |
 std::shared_ptr<const Texture> BitmapTexture::create(const SceneNode& node, ValueRange range) {
-    const std::string path = node.resolvePath(node.getString("filename"));
-    const bool raw = node.getBool("raw", false);
-    std::shared_ptr<const RgbImage> image;
-    try {
-        image = sharedImage(path, raw);
-    } catch (const std::runtime_error& e) {
-        node.failAt("filename", e.what());
-    }
-    for (int y = 0; y < image->height; ++y)
-        for (int x = 0; x < image->width; ++x)
-            if (const Rgb c = image->at(x, y); std::min({c.r, c.g, c.b}) < range.lo || std::max({c.r, c.g, c.b}) > range.hi) {
-                std::ostringstream s;
-                s << "texel (" << x << ", " << y << ") of '" << path << "' is (" << c.r << ", " << c.g << ", " << c.b
-                  << "): every value must lie in [" << range.lo << ", " << range.hi << "]";
-                node.failAt("filename", s.str());
-            }
+    std::shared_ptr<const RgbImage> image = loadImage(node, node.getBool("raw", false), range);
     const auto filter = node.getEnum("filter_type", Filter::Bilinear, kFilterNames);
     const auto wrap = node.getEnum("wrap_mode", Wrap::Repeat, kWrapNames);
     const Transform toUv = node.getTransform("to_uv");

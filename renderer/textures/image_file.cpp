@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <mutex>
+#include <sstream>
 #include <stdexcept>
+#include "core/scene_node.h"
 
 namespace spbpm {
 namespace {
@@ -17,7 +21,38 @@ float srgbToLinear(float v) {
     return v <= 0.04045f ? v / 12.92f : float(std::pow((double(v) + 0.055) / 1.055, 2.4));
 }
 
+/// The decoded images by (file, raw), while any holds them.
+std::shared_ptr<const RgbImage> sharedImage(const std::string& path, bool raw) {
+    static std::mutex mutex;
+    static std::map<std::pair<std::string, bool>, std::weak_ptr<const RgbImage>> cache;
+    const std::lock_guard<std::mutex> lock(mutex);
+    std::weak_ptr<const RgbImage>& entry = cache[{path, raw}];
+    if (auto image = entry.lock()) return image;
+    auto image = std::make_shared<const RgbImage>(readRgbImage(path, raw));
+    entry = image;
+    return image;
+}
+
 }  // namespace
+
+std::shared_ptr<const RgbImage> loadImage(const SceneNode& node, bool raw, ValueRange range) {
+    const std::string path = node.resolvePath(node.getString("filename"));
+    std::shared_ptr<const RgbImage> image;
+    try {
+        image = sharedImage(path, raw);
+    } catch (const std::runtime_error& e) {
+        node.failAt("filename", e.what());
+    }
+    for (int y = 0; y < image->height; ++y)
+        for (int x = 0; x < image->width; ++x)
+            if (const Rgb c = image->at(x, y); std::min({c.r, c.g, c.b}) < range.lo || std::max({c.r, c.g, c.b}) > range.hi) {
+                std::ostringstream s;
+                s << "texel (" << x << ", " << y << ") of '" << path << "' is (" << c.r << ", " << c.g << ", " << c.b
+                  << "): every value must lie in [" << range.lo << ", " << range.hi << "]";
+                node.failAt("filename", s.str());
+            }
+    return image;
+}
 
 Rgb meanOf(const RgbImage& image) {
     double sum[3] = {0, 0, 0};

@@ -3,11 +3,19 @@
 // maps look up.
 #pragma once
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 #include "core/rgb.h"
 
 namespace spbpm {
+
+class SceneNode;
+
+/// The bounds an image's every value must keep: a reflectance's [0, 1], say.
+struct ValueRange {
+    float lo, hi;
+};
 
 struct RgbImage {
     int width = 0, height = 0;
@@ -28,5 +36,12 @@ inline constexpr size_t kMaxImageTexels = size_t(1) << 27;
 /// are grey and alpha, three or more begin with R, G and B; alpha is dropped.
 /// Throws std::runtime_error "cannot read 'PATH': REASON" on anything unusable.
 RgbImage readRgbImage(const std::string& path, bool raw);
+
+/// The image a scene object names by its `filename` key (relative to its file),
+/// every texel within range; an error names the file, the key and the first
+/// texel outside. One decoded image (of a file, raw or not) is shared by every
+/// object that reads it while any holds it: Mitsuba's scenes often name one
+/// file in several places.
+std::shared_ptr<const RgbImage> loadImage(const SceneNode& node, bool raw, ValueRange range);
 
 }  // namespace spbpm

@@ -7,6 +7,7 @@
 #include "core/rgb.h"
 #include "core/vector.h"
 #include "geometry/surface_hit.h"
+#include "textures/image_file.h"
 
 namespace spbpm {
 
@@ -37,11 +38,6 @@ public:
 private:
     Rgb constant_;
     std::shared_ptr<const Texture> texture_;
-};
-
-/// The bounds a texture's every value must keep: a reflectance's [0, 1], say.
-struct ValueRange {
-    float lo, hi;
 };
 
 /// Reads a colour parameter from its value in the scene file (the plugin's

@@ -232,10 +232,23 @@ private:
     /// A colour parameter that Mitsuba also takes as a texture: a nested (or
     /// referenced) <texture name="..."> or a colour.
     std::optional<SceneValue> colourOrTexture(Plugin& p, const std::string& name) {
+        const Child* c = namedTexture(p, name);
+        return c ? texture(*c->object) : p.colour(name);
+    }
+
+    /// The <texture> given as parameter `name`, if one is; an error if the
+    /// parameter is given as a value too.
+    static const Child* namedTexture(Plugin& p, const std::string& name) {
         const Child* c = p.namedChild("texture", name);
-        if (!c) return p.colour(name);
-        if (p.has(name)) throw SceneError(c->where.location(), p.object().describe(), "'" + name + "' is given twice");
-        return texture(*c->object);
+        if (c && p.has(name)) throw SceneError(c->where.location(), p.object().describe(), "'" + name + "' is given twice");
+        return c;
+    }
+
+    /// The file a plugin names by its required `filename`.
+    static SceneValue requiredFile(Plugin& p, const std::string& what) {
+        auto file = p.string("filename");
+        if (!file) p.fail("give the " + what + " as <string name=\"filename\">");
+        return p.computed("filename", text(*file, {}));
     }
 
     /// Mitsuba's bitmap and checkerboard, with their parameters' names.
@@ -243,9 +256,7 @@ private:
         Plugin p(o);
         SceneValue t = objectMap(p, p.type());
         if (p.type() == "bitmap") {
-            auto file = p.string("filename");
-            if (!file) p.fail("give the image as <string name=\"filename\">");
-            t.add("filename", p.computed("filename", text(*file, {})));
+            t.add("filename", requiredFile(p, "image"));
             for (const char* name : {"filter_type", "wrap_mode"})
                 if (auto v = p.string(name)) t.add(name, p.computed(name, text(*v, {})));
             if (auto raw = p.boolean("raw")) t.add("raw", p.computed("raw", text(*raw ? "true" : "false", {})));
@@ -270,9 +281,8 @@ private:
     void roughness(Plugin& p, SceneValue& m) {
         if (auto d = p.string("distribution")) m.add("distribution", p.computed("distribution", text(*d, {})));
         // Mitsuba's roughplastic takes a number only; the others a texture too
-        const Child* textured = p.type() == "roughplastic" ? nullptr : p.namedChild("texture", "alpha");
-        if (textured && p.has("alpha")) throw SceneError(textured->where.location(), p.object().describe(), "'alpha' is given twice");
-        if (textured) m.add("alpha", texture(*textured->object));
+        if (const Child* textured = p.type() == "roughplastic" ? nullptr : namedTexture(p, "alpha"))
+            m.add("alpha", texture(*textured->object));
         addIf(m, "alpha", p.number("alpha"));
         const auto u = p.numberValue("alpha_u"), v = p.numberValue("alpha_v");
         if (u || v) {
@@ -350,9 +360,7 @@ private:
                 if (auto v = p.vector(end)) s.add(end, p.computed(end, tripleValue(*v, {}, "")));
             addIf(s, "radius", p.number("radius"));
         } else if (p.type() == "obj" || p.type() == "ply" || p.type() == "serialized") {
-            auto file = p.string("filename");
-            if (!file) p.fail("give the mesh as <string name=\"filename\">");
-            s.add("file", p.computed("filename", text(*file, {})));
+            s.add("file", requiredFile(p, "mesh"));
             if (p.type() == "serialized") addIf(s, "shape_index", p.integer("shape_index"));
             s.add(p.boolean("face_normals").value_or(false) ? "face_normals" : "compute_normals", text("true", p.where()));
             if (p.type() == "obj") {
@@ -422,9 +430,7 @@ private:
         } else if (p.type() == "constant") {
             addIf(l, "radiance", p.emittedColour("radiance"));
         } else if (p.type() == "envmap") {
-            auto file = p.string("filename");
-            if (!file) p.fail("give the map as <string name=\"filename\">");
-            l.add("filename", p.computed("filename", text(*file, {})));
+            l.add("filename", requiredFile(p, "map"));
             addIf(l, "scale", p.number("scale"));
             if (!toWorld.isIdentity()) l.add("transform", p.computed("to_world", transformValue(toWorld, {})));
             p.boolean("mis_compensation");  // how Mitsuba samples the map: the image is the same
