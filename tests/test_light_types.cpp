@@ -14,9 +14,9 @@ using namespace spbpm;
 
 namespace {
 
-void requireAgreement(const Scene& scene, IntegratorType photon = IntegratorType::Spbpm) {
+void requireAgreement(const Scene& scene, IntegratorType photon = IntegratorType::Spbpm, int photonIterations = 600) {
     // The radius of a 256 x 256 render, as in the Cornell test.
-    auto r = test::checkIntegratorsAgree(scene, 1500, 600, 8, 32.0 / 256.0, {}, photon);
+    auto r = test::checkIntegratorsAgree(scene, 1500, photonIterations, 8, 32.0 / 256.0, {}, photon);
     CHECK(r.spbpm.whole.standardError < 0.01 * r.spbpm.whole.mean);
 }
 
@@ -46,7 +46,9 @@ TEST_CASE("SPBPM and the path tracer agree under an environment map, through gla
                                                       "transform: [{rotate: {axis: [0, 1, 0], angle: 120}}, {rotate: {axis: [1, 0, 0], angle: -20}}]}"}});
     REQUIRE(scene->environments.size() == 1);
     REQUIRE(scene->lights.size() == 3);
-    requireAgreement(*scene);
+    // the sun's caustic under the glass ball is SPBPM's noisiest block: at 600
+    // iterations its error came within 2 % of the bound that sees a 2 % bias
+    requireAgreement(*scene, IntegratorType::Spbpm, 1200);
 }
 
 TEST_CASE("SPBPM-MIS and the path tracer agree with every light type", "[agreement][mis]") {
