@@ -38,7 +38,11 @@ add_library(spbpm_renderer STATIC
   materials/microfacet.cpp
   materials/rough_conductor.cpp
   materials/rough_dielectric.cpp
+  materials/plastic_layers.cpp
   materials/rough_plastic.cpp
+  materials/smooth_plastic.cpp
+  materials/mixed_material.cpp
+  materials/mask.cpp
   materials/blend_bsdf.cpp
   materials/registry.cpp
   lights/area_light.cpp

@@ -50,6 +50,24 @@ inline const std::vector<std::pair<std::string, std::string>> kGlossyCornellBox 
     {"name: back,       type: rectangle, material: white", "name: back, type: rectangle, material: polished"},
 };
 
+/// Edits that give loadProjectScene the Cornell box of two-part materials: a
+/// smooth plastic floor, a red nonlinear plastic small box (their mirrors pass
+/// backward paths on, their bases keep the photons), a large box that is a
+/// checkered mask over white (seen into through its holes) and a back wall
+/// that is a mask over plastic (three parts).
+inline const std::vector<std::pair<std::string, std::string>> kLayeredCornellBox = {
+    {"materials:\n", "materials:\n  plastic: {type: plastic, diffuse_reflectance: [0.8, 0.7, 0.6]}\n"
+                     "  red-plastic: {type: plastic, ior: 1.6, nonlinear: true, specular_reflectance: 0.8,"
+                     " diffuse_reflectance: [0.7, 0.1, 0.1]}\n"
+                     "  lattice: {type: mask, opacity: {type: checkerboard, color0: 0.9, color1: 0.15}, bsdf: {type: diffuse,"
+                     " reflectance: 0.8}}\n"
+                     "  veiled: {type: mask, opacity: 0.7, bsdf: {type: plastic, diffuse_reflectance: [0.3, 0.4, 0.7]}}\n"},
+    {"name: floor,      type: rectangle, material: white", "name: floor, type: rectangle, material: plastic"},
+    {"small-box, type: cube, material: white", "small-box, type: cube, material: red-plastic"},
+    {"large-box, type: cube, material: white", "large-box, type: cube, material: lattice"},
+    {"name: back,       type: rectangle, material: white", "name: back, type: rectangle, material: veiled"},
+};
+
 struct Estimate {
     double mean = 0, standardError = 0;
 };

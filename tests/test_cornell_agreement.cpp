@@ -19,14 +19,33 @@ TEST_CASE("spbpm-mis and the path tracer agree on the Cornell box", "[agreement]
     test::checkIntegratorsAgree(*scene, 400, 200, 16, 64.0 / 256.0, {}, IntegratorType::SpbpmMis, TechniqueBudgetKind::Auto);
 }
 
+namespace {
+
+/// A Cornell box of other materials (edits to the project's scene, 64 x 64, the
+/// photon radius a full render's): the photon integrator against the path tracer,
+/// with the fixed mix of spbpm-mis (4 forward rays, every path going on), whose
+/// weights are then those of photons and paths on these materials, not a budget's choice.
+void checkCornellVariantAgrees(const std::vector<std::pair<std::string, std::string>>& edits,
+                               IntegratorType integrator = IntegratorType::Spbpm) {
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 64, edits);
+    test::checkIntegratorsAgree(*scene, 1600, 800, 16, 64.0 / 256.0, {}, integrator, TechniqueBudgetKind::Fixed);
+}
+
+}  // namespace
+
 TEST_CASE("SPBPM and the path tracer agree on a Cornell box of rough metal and glass", "[agreement][glossy]") {
-    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 64, test::kGlossyCornellBox);
-    test::checkIntegratorsAgree(*scene, 1600, 800, 16, 64.0 / 256.0);
+    checkCornellVariantAgrees(test::kGlossyCornellBox);
 }
 
 TEST_CASE("spbpm-mis and the path tracer agree on a Cornell box of rough metal and glass", "[agreement][glossy][mis]") {
-    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 64, test::kGlossyCornellBox);
-    // The fixed mix (4 forward rays, every path going on): the weights of glossy
-    // photons and of paths through near-specular vertices, not the budget's choice.
-    test::checkIntegratorsAgree(*scene, 1600, 800, 16, 64.0 / 256.0, {}, IntegratorType::SpbpmMis, TechniqueBudgetKind::Fixed);
+    checkCornellVariantAgrees(test::kGlossyCornellBox, IntegratorType::SpbpmMis);
+}
+
+TEST_CASE("SPBPM and the path tracer agree on a Cornell box of smooth plastics and masks", "[agreement][mixed]") {
+    checkCornellVariantAgrees(test::kLayeredCornellBox);
+}
+
+TEST_CASE("spbpm-mis and the path tracer agree on a Cornell box of smooth plastics and masks", "[agreement][mixed][mis]") {
+    // the merge weights of photons on a part of a material
+    checkCornellVariantAgrees(test::kLayeredCornellBox, IntegratorType::SpbpmMis);
 }

@@ -31,6 +31,21 @@ test::Power layerPower(LightComponent c) {
     return c == LightComponent::Caustics ? test::Power{0.05, 0.1} : test::Power{0.01, 0.03};
 }
 
+/// The direct, indirect and caustic layers of SPBPM (at a full render's radius
+/// on a 32 x 32 film) against the path tracer's, each to 2 % (8 % in a block),
+/// the caustics to the power given.
+void checkLayersAgree(const Scene& scene, test::Power caustics) {
+    RenderSettings pt = withEffects(RenderSettings::ofScene(scene), "pt", "direct,indirect,caustics,volume");
+    RenderSettings photon = withEffects(RenderSettings::ofScene(scene), "spbpm", "direct,indirect,caustics,volume");
+    photon.spbpm.initialRadiusPixels *= 32.0 / 256.0;
+    for (LightComponent c : {LightComponent::Direct, LightComponent::Indirect, LightComponent::Caustics}) {
+        INFO("component " << toString(c));
+        const test::Power power = c == LightComponent::Caustics ? caustics : test::Power{0.02, 0.08};
+        test::checkEstimatesAgree(test::renderBlocks(scene, pt, 4000, 16, {}, c),
+                                  test::renderBlocks(scene, photon, 1200, 16, {}, c), "pt", "spbpm", power);
+    }
+}
+
 }  // namespace
 
 TEST_CASE("effects: what each scene can produce, and why", "[effects]") {
@@ -68,18 +83,10 @@ TEST_CASE("effects: rough surfaces scatter, near-specular ones focus caustics, a
     CHECK(a.possible.names() == "direct, indirect, caustics");
     CHECK(a.reason[size_t(LightComponent::Caustics)] == "1 specular surface");  // the near-specular back wall
     CHECK(a.reason[size_t(LightComponent::Indirect)] == "7 non-specular surfaces");
-    RenderSettings pt = withEffects(RenderSettings::ofScene(*scene), "pt", "direct,indirect,caustics,volume");
-    RenderSettings photon = withEffects(RenderSettings::ofScene(*scene), "spbpm", "direct,indirect,caustics,volume");
-    photon.spbpm.initialRadiusPixels *= 32.0 / 256.0;
-    for (LightComponent c : {LightComponent::Direct, LightComponent::Indirect, LightComponent::Caustics}) {
-        INFO("component " << toString(c));
-        // Glossy photons in kernels of a full render's size on a 32 x 32 film are
-        // noisy: each layer is held to 2 % (8 % in a block), the caustics of the
-        // copper wall to 6 % (20 %); a path moved to the wrong layer moves far more.
-        const test::Power power = c == LightComponent::Caustics ? test::Power{0.06, 0.2} : test::Power{0.02, 0.08};
-        test::checkEstimatesAgree(test::renderBlocks(*scene, pt, 4000, 16, {}, c),
-                                  test::renderBlocks(*scene, photon, 1200, 16, {}, c), "pt", "spbpm", power);
-    }
+    // Glossy photons in kernels of a full render's size on a 32 x 32 film are
+    // noisy: each layer is held to 2 % (8 % in a block), the caustics of the
+    // copper wall to 6 % (20 %); a path moved to the wrong layer moves far more.
+    checkLayersAgree(*scene, {0.06, 0.2});
 }
 
 TEST_CASE("effects: a render of one component is that layer of the full render", "[effects][slow]") {
@@ -139,4 +146,18 @@ TEST_CASE("effects: the EXR's layers sum to its image, and what a scene cannot p
     CHECK(d.counts.forwardRays == 0);
     CHECK(d.counts.deposits == 0);
     CHECK(luminance(direct.componentImage(LightComponent::Indirect).pixels[300]) == 0);
+}
+
+TEST_CASE("effects: a smooth plastic's base scatters, its mirror and a mask's holes pass light on as caustics, and each "
+          "layer agrees with the path tracer's", "[effects][mixed]") {
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 32, test::kLayeredCornellBox);
+    const EffectAnalysis a = analyzeEffects(*scene);
+    CHECK(a.possible.names() == "direct, indirect, caustics");
+    // the plastic floor and small box, the lattice and the veiled back wall
+    CHECK(a.reason[size_t(LightComponent::Caustics)] == "4 specular surfaces");
+    CHECK(a.reason[size_t(LightComponent::Indirect)] == "8 non-specular surfaces");
+    // A path whose lobe the two estimators counted apart would move light between
+    // layers. Each layer is held to 2 % (8 % in a block), the caustics (the
+    // mirrors' and the holes', 1.5 % of the image) to 6 % (25 %).
+    checkLayersAgree(*scene, {0.06, 0.25});
 }

@@ -1,6 +1,7 @@
-// The microfacet distributions and the rough materials built on them: the
-// distributions' normalizations, visible-normal sampling and each BSDF's
-// sampling against its pdf (chi-square), their weights, energy and reciprocity.
+// The microfacet distributions and the rough materials built on them, and the
+// materials of two parts (smooth plastic, mask): the distributions'
+// normalizations, visible-normal sampling and each BSDF's sampling against its
+// pdf (chi-square), their weights, energy and reciprocity.
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -12,12 +13,15 @@
 #include "core/frame.h"
 #include "core/random.h"
 #include "materials/blend_bsdf.h"
+#include "materials/conductor.h"
 #include "materials/diffuse.h"
 #include "materials/fresnel.h"
+#include "materials/mask.h"
 #include "materials/microfacet.h"
 #include "materials/rough_conductor.h"
 #include "materials/rough_dielectric.h"
 #include "materials/rough_plastic.h"
+#include "materials/smooth_plastic.h"
 
 using namespace spbpm;
 using Type = MicrofacetDistribution::Type;
@@ -28,7 +32,7 @@ constexpr size_t kSamples = 1000000;
 // The number of chi-square tests in this file that must accept (keep it current):
 // each runs at the Sidak-corrected level, so that all together reject a correct
 // sampler with probability 0.01.
-constexpr int kChi2Tests = 16;
+constexpr int kChi2Tests = 26;
 const double kAlpha = chi2::sidakAlpha(0.01, kChi2Tests);
 
 Vec3 direction(double cosTheta, double phi) {
@@ -62,14 +66,17 @@ struct Check {
 };
 
 /// Chi-square of a material's sample() against its pdf(), and its weights
-/// against eval |cos| / pdf.
-void checkSampling(const Material& material, const SurfaceHit& hit, Vec3 wo, Transport mode, uint64_t seed) {
+/// against eval |cos| / pdf. With deltaLobes, the samples of delta lobes count
+/// in the outside cell, which expects 1 minus the pdf's integral: their share.
+void checkSampling(const Material& material, const SurfaceHit& hit, Vec3 wo, Transport mode, uint64_t seed,
+                   bool deltaLobes = false) {
     Check c;
     auto sample = [&](Rng& rng) -> std::optional<Vec3> {
         const float uLobe = rng.uniform();
         const Vec2 u{rng.uniform(), rng.uniform()};
         auto s = material.sample(hit, wo, uLobe, u, mode);
         if (!s) return std::nullopt;
+        if (s->specular && deltaLobes) return std::nullopt;
         if (s->specular || !(std::abs(s->pdf - material.pdf(hit, wo, s->wi)) <= 2e-3f * s->pdf)) ++c.badPdf;
         if (mode == Transport::Radiance) {
             const Rgb expect = material.eval(hit, wo, s->wi) * (std::abs(dot(s->wi, hit.ns)) / s->pdf);
@@ -118,9 +125,9 @@ Albedo albedo(const Material& material, const SurfaceHit& hit, Vec3 wo, bool hal
 
 TEST_CASE("microfacet: D is a density of projected area, and visible normals integrate to 1", "[microfacet]") {
     for (Type type : {Type::Beckmann, Type::GGX})
-        for (float alpha : {0.05f, 0.3f, 1.0f}) {
-            INFO("type " << int(type) << ", alpha " << alpha);
-            const MicrofacetDistribution d(type, alpha);
+        for (auto [alpha, alphaV] : {std::pair{0.05f, 0.05f}, {0.3f, 0.3f}, {1.0f, 1.0f}, {0.1f, 0.5f}, {0.9f, 0.2f}}) {
+            INFO("type " << int(type) << ", alpha_u " << alpha << ", alpha_v " << alphaV);
+            const MicrofacetDistribution d(type, alpha, alphaV);
             CHECK(integrate([&](Vec3 m) { return double(d.D(m)) * m.z; }, true) == Approx(1).epsilon(2e-3));
             // Smith's Lambda is exact when the visible normals' density integrates to 1.
             for (double cosTheta : {1.0, 0.7, 0.3, 0.05}) {
@@ -132,10 +139,15 @@ TEST_CASE("microfacet: D is a density of projected area, and visible normals int
 }
 
 TEST_CASE("microfacet: visible normals follow pdfVisible", "[microfacet][chi2]") {
+    struct Case {
+        float alphaU, alphaV;
+        double cosTheta;
+    };
     for (Type type : {Type::Beckmann, Type::GGX})
-        for (auto [alpha, cosTheta] : {std::pair{0.3f, 0.8}, {0.6f, 0.2}, {1.2f, 0.99}}) {
-            INFO("type " << int(type) << ", alpha " << alpha << ", cos theta_i " << cosTheta);
-            const MicrofacetDistribution d(type, alpha);
+        for (const Case c : {Case{0.3f, 0.3f, 0.8}, {0.6f, 0.6f, 0.2}, {1.2f, 1.2f, 0.99}, {0.15f, 0.7f, 0.4}}) {
+            const auto [alpha, alphaV, cosTheta] = c;
+            INFO("type " << int(type) << ", alpha_u " << alpha << ", alpha_v " << alphaV << ", cos theta_i " << cosTheta);
+            const MicrofacetDistribution d(type, alpha, alphaV);
             const Vec3 wi = direction(cosTheta, 1.1);
             auto sample = [&](Rng& rng) -> std::optional<Vec3> {
                 const float a = rng.uniform();
@@ -349,4 +361,185 @@ TEST_CASE("rough materials: rough lobes keep backward photons, near-specular one
     CHECK(RoughDielectric(MicrofacetDistribution(Type::Beckmann, kPhotonRoughness), DielectricInterface{1.5f, Rgb(1), Rgb(1)}).keepsPhoton());
     CHECK(RoughDielectric(MicrofacetDistribution(Type::Beckmann, 0.01f), DielectricInterface{1.5f, Rgb(1), Rgb(1)}).kind() ==
           Material::Kind::Glossy);
+}
+
+namespace {
+
+/// F_dr = 2 int_0^1 F(mu, eta) mu dmu, by the midpoint rule.
+double diffuseFresnel(float eta) {
+    double sum = 0;
+    const int n = 100000;
+    for (int k = 0; k < n; ++k) {
+        const double mu = (k + 0.5) / n;
+        sum += 2 * fresnelDielectric(float(mu), eta) * mu / n;
+    }
+    return sum;
+}
+
+}  // namespace
+
+TEST_CASE("plastic: Mitsuba's fits of the diffuse Fresnel reflectance agree with its integral", "[microfacet]") {
+    for (float eta : {1.2f, 1.49f, 1.8f, 2.5f}) {
+        INFO("eta " << eta);
+        CHECK(fresnelDiffuseReflectance(eta) == Approx(diffuseFresnel(eta)).epsilon(3e-3));
+        CHECK(fresnelDiffuseReflectance(1 / eta) == Approx(diffuseFresnel(1 / eta)).epsilon(6e-3));
+    }
+}
+
+TEST_CASE("plastic: sample() follows pdf() (its mirror's share outside it), weight f |cos| / pdf, both sides",
+          "[microfacet][chi2]") {
+    const Vec3 ng = normalize(Vec3(0.1f, 0.1f, 0.95f)), tilted = normalize(ng + Vec3(0.1f, -0.15f, 0));
+    const SmoothPlastic red({1.49f, Rgb(0.7f, 0.4f, 0.2f), Rgb(1), false});
+    const SmoothPlastic dark({1.7f, Rgb(0.1f), Rgb(0.8f), true});
+    checkSampling(red, hitWith(ng, ng), normalize(Vec3(0.6f, 0.2f, 0.5f)), Transport::Radiance, 51, true);
+    checkSampling(red, hitWith(ng, tilted), normalize(Vec3(0.9f, 0.1f, 0.2f)), Transport::Radiance, 52, true);  // grazing: mostly mirror
+    checkSampling(dark, hitWith(ng, tilted), normalize(Vec3(-0.2f, 0.3f, -0.8f)), Transport::Radiance, 53, true);
+}
+
+TEST_CASE("plastic: its mirror reflects F specular, drawn with Mitsuba's probability", "[microfacet]") {
+    const float eta = 1.49f, cosO = 0.6f;
+    const SmoothPlastic plastic({eta, Rgb(0.3f, 0.5f, 0.7f), Rgb(0.9f), false});
+    const SurfaceHit hit = hitWith(Vec3(0, 0, 1), Vec3(0, 0, 1));
+    const Vec3 wo = direction(cosO, 0.4);
+    const float F = fresnelDielectric(cosO, eta), s = 0.9f / (0.9f + 0.5f);  // the means' share
+    const float p = F * s / (F * s + (1 - F) * (1 - s));
+    auto mirror = plastic.sample(hit, wo, 0.5f * p, {0.3f, 0.3f}, Transport::Radiance);
+    REQUIRE(mirror);
+    CHECK(mirror->specular);
+    CHECK(length(mirror->wi - reflect(wo, hit.ns)) < 1e-6f);
+    CHECK(mirror->pdf == Approx(p).epsilon(1e-5));
+    CHECK(mirror->weight.g == Approx(0.9f * F / p).epsilon(1e-5));
+    auto base = plastic.sample(hit, wo, p + 0.5f * (1 - p), {0.3f, 0.3f}, Transport::Radiance);
+    REQUIRE(base);
+    CHECK_FALSE(base->specular);
+    CHECK(base->pdf == Approx((1 - p) * base->wi.z / M_PI).epsilon(1e-5));
+    // Mitsuba's base: rho / (1 - F_dr(1 / eta)) (1 - F_i)(1 - F_o) / (pi eta^2)
+    const float Fi = fresnelDielectric(base->wi.z, eta);
+    CHECK(plastic.eval(hit, wo, base->wi).b ==
+          Approx(0.7f / (1 - fresnelDiffuseReflectance(1 / eta)) * (1 - F) * (1 - Fi) / (M_PI * eta * eta)).epsilon(1e-5));
+    CHECK(plastic.keepsPhoton());
+    CHECK(plastic.passesPaths());
+    // Mitsuba 3.9.1's plastic of these colours, int_ior 1.49 and ext_ior 1, from
+    // the same wo: f cos and pdf towards (0.3, 0.2, 0.93274), and its F_dr(eta), F_dr(1 / eta).
+    const SmoothPlastic mitsuba({eta, Rgb(0.3f, 0.5f, 0.7f), Rgb(1), false});
+    const Vec3 wi(0.3f, 0.2f, std::sqrt(0.87f));
+    const Rgb fCos = mitsuba.eval(hit, wo, wi) * wi.z;
+    CHECK(fCos.r == Approx(0.0882643).epsilon(1e-5));
+    CHECK(fCos.g == Approx(0.147107).epsilon(1e-5));
+    CHECK(fCos.b == Approx(0.20595).epsilon(1e-5));
+    CHECK(mitsuba.pdf(hit, wo, wi) == Approx(0.2617030).epsilon(1e-5));
+    CHECK(fresnelDiffuseReflectance(eta) == Approx(0.09029997).epsilon(1e-6));
+    CHECK(fresnelDiffuseReflectance(1 / eta) == Approx(0.5907325).epsilon(1e-6));
+}
+
+TEST_CASE("plastic: white furnace: a white plastic keeps all the light, its mirror and its base together",
+          "[microfacet][furnace]") {
+    // With diffuse 1 the base's light is (1 - F_i) (1 - F_dr,ext) / (eta^2 (1 - F_dr,int)),
+    // and 1 - F_dr(eta) = eta^2 (1 - F_dr(1 / eta)): all of 1 - F_i comes out.
+    const SurfaceHit hit = hitWith(Vec3(0, 0, 1), Vec3(0, 0, 1));
+    for (float eta : {1.33f, 1.49f, 1.9f})
+        for (double cosTheta : {0.9, 0.5, 0.15}) {
+            INFO("eta " << eta << ", cos theta_o " << cosTheta);
+            const SmoothPlastic white({eta, Rgb(1), Rgb(1), false});
+            const Vec3 wo = direction(cosTheta, 0.3);
+            const auto [mc, se, quadrature] = albedo(white, hit, wo, false);
+            const double mirror = fresnelDielectric(float(cosTheta), eta);
+            CHECK(se < 1.5e-3);
+            CHECK(std::abs(mc - (quadrature + mirror)) < 4 * se + 2e-4);
+            CHECK(std::abs(mc - 1) < 4 * se + 6e-3);  // the fits' accuracy
+        }
+}
+
+TEST_CASE("mask: sample() follows pdf() (the holes' share outside it), weight f |cos| / pdf, where the opacity varies",
+          "[microfacet][chi2]") {
+    const Vec3 ng = normalize(Vec3(-0.1f, 0.1f, 0.95f));
+    const ConductorReflectance gold{Rgb(0.9f), true, Rgb(0.143f, 0.374f, 1.442f), Rgb(3.983f, 2.385f, 1.603f)};
+    const Mask mask(std::make_unique<RoughConductor>(MicrofacetDistribution(Type::GGX, 0.4f), gold),
+                    RgbTexture(std::make_shared<HalfAndHalf>()));
+    SurfaceHit left = hitWith(ng, ng), right = left;
+    left.uv = {0.2f, 0.5f};
+    right.uv = {0.7f, 0.5f};
+    checkSampling(mask, left, normalize(Vec3(0.4f, 0.2f, 0.6f)), Transport::Radiance, 61, true);
+    const Vec3 wo = normalize(Vec3(-0.3f, 0.1f, 0.8f));
+    checkSampling(mask, right, wo, Transport::Radiance, 62, true);
+    // Through a hole: straight on, weight 1, drawn with 1 - opacity.
+    auto hole = mask.sample(right, wo, 0.1f, {0.5f, 0.5f}, Transport::Radiance);
+    REQUIRE(hole);
+    CHECK(hole->specular);
+    CHECK(length(hole->wi + wo) < 1e-6f);
+    CHECK(hole->weight.g == Approx(1));
+    CHECK(hole->pdf == Approx(0.2f));
+    CHECK(mask.keepsPhoton());
+    CHECK(mask.passesPaths());  // through its holes
+}
+
+TEST_CASE("mixed materials: a backward path's part, drawn with its probability, weighs what it stands for",
+          "[microfacet]") {
+    // A mask of opacity 0.6 over a plastic: three parts, the hole (weight 1 - o of
+    // the whole), the mirror and the base (o each); mean weight x [part] is that share.
+    const Mask mask(std::make_unique<SmoothPlastic>(PlasticLayers{1.49f, Rgb(0.5f), Rgb(1), false}), Rgb(0.6f));
+    const auto plastic = static_cast<const MixedMaterial*>(mask.parts()[1])->parts();
+    const SurfaceHit hit = hitWith(Vec3(0, 0, 1), Vec3(0, 0, 1));
+    const Vec3 wo = direction(0.3, 1.0);
+    Rng rng(9);
+    const int n = 400000;
+    double hole = 0, mirror = 0, base = 0;
+    for (int k = 0; k < n; ++k) {
+        const Material::Part part = mask.choosePart(hit, wo, rng.uniform());
+        REQUIRE(part.material->kind() != Material::Kind::Mixed);
+        (part.material == mask.parts()[0] ? hole : part.material == plastic[0] ? mirror : base) += part.weight;
+        if (part.material == plastic[1]) CHECK(part.material->keepsPhoton());
+    }
+    // standard errors 0.0008, 0.003 (the mirror, drawn 1 time in 10 with weight 6) and 0.001
+    CHECK(hole / n == Approx(0.4).margin(0.004));
+    CHECK(mirror / n == Approx(0.6).margin(0.01));
+    CHECK(base / n == Approx(0.6).margin(0.004));
+}
+
+TEST_CASE("anisotropic roughness: the lobe stretches along the surface's u, sampled by its pdf", "[microfacet][chi2]") {
+    // A hit whose u direction is a tilted tangent: the frame's x follows it.
+    const Vec3 ng = normalize(Vec3(0.1f, -0.2f, 0.95f));
+    SurfaceHit hit = hitWith(ng, normalize(ng + Vec3(0.1f, 0.05f, 0)));
+    hit.dpdu = Vec3(1, 0.3f, 0.2f);
+    const Frame frame = hit.tangentFrame(hit.ns);
+    CHECK(std::abs(dot(frame.s, hit.ns)) < 1e-6f);
+    CHECK(dot(frame.s, normalize(hit.dpdu)) > 0.9f);
+    const ConductorReflectance mirror{Rgb(1), false, Rgb(0), Rgb(0)};
+    const RoughConductor brushed(MicrofacetDistribution(Type::GGX, 0.08f, 0.5f), mirror);
+    checkSampling(brushed, hit, normalize(Vec3(0.3f, 0.2f, 0.8f)), Transport::Radiance, 71);
+    const RoughDielectric frosted(MicrofacetDistribution(Type::Beckmann, 0.6f, 0.2f), DielectricInterface{1.5f, Rgb(1), Rgb(1)});
+    checkSampling(frosted, hit, normalize(Vec3(-0.2f, 0.4f, 0.7f)), Transport::Radiance, 72);
+    // Light off a mirror-like normal spreads along v (alpha 0.5), not along u (0.08):
+    // f at a direction turned from the reflection about u (in the ns-v plane) far exceeds f turned about v.
+    const Vec3 wo = frame.toWorld(direction(0.8, 0.0)), r = reflect(wo, hit.ns);
+    const Vec3 alongV = normalize(r + frame.t * 0.5f), alongU = normalize(r + frame.s * 0.5f);
+    CHECK(brushed.eval(hit, wo, alongV).g > 20 * brushed.eval(hit, wo, alongU).g);
+    CHECK_FALSE(brushed.keepsPhoton());  // smooth along u: it passes the path on
+    CHECK(RoughConductor(MicrofacetDistribution(Type::GGX, 0.4f, 0.3f), mirror).keepsPhoton());
+}
+
+TEST_CASE("blendbsdf of a smooth BSDF: its mirror's share outside the density, weights f |cos| / pdf, albedo the blend's",
+          "[microfacet][chi2][furnace]") {
+    // A mirror blended with a textured weight into a rough gold: two parts.
+    const ConductorReflectance gold{Rgb(0.9f), true, Rgb(0.143f, 0.374f, 1.442f), Rgb(3.983f, 2.385f, 1.603f)};
+    const DeltaBlend blend(std::make_unique<Conductor>(Rgb(1)), std::make_unique<RoughConductor>(MicrofacetDistribution(Type::GGX, 0.35f), gold),
+                           RgbTexture(std::make_shared<HalfAndHalf>()), true);
+    const Vec3 ng = normalize(Vec3(0.1f, 0.1f, 0.95f));
+    SurfaceHit left = hitWith(ng, ng), right = left;
+    left.uv = {0.2f, 0.5f};
+    right.uv = {0.7f, 0.5f};
+    checkSampling(blend, left, normalize(Vec3(0.4f, 0.2f, 0.6f)), Transport::Radiance, 81, true);
+    checkSampling(blend, right, normalize(Vec3(-0.3f, 0.1f, 0.8f)), Transport::Radiance, 82, true);
+    // the mirror's weight 0.8 where the texture is bright: albedo 0.8 + 0.2 of the gold's
+    const SurfaceHit flat = [&] {
+        SurfaceHit h = hitWith(Vec3(0, 0, 1), Vec3(0, 0, 1));
+        h.uv = right.uv;
+        return h;
+    }();
+    const Vec3 wo = direction(0.6, 0.2);
+    const auto [mcGold, seGold, quadGold] = albedo(RoughConductor(MicrofacetDistribution(Type::GGX, 0.35f), gold), flat, wo, false);
+    const auto [mc, se, quadrature] = albedo(blend, flat, wo, false);
+    CHECK(se < 1.5e-3);
+    CHECK(std::abs(mc - (0.8 + 0.2 * quadGold)) < 4 * se + 1e-3);
+    CHECK(std::abs(quadrature - 0.2 * quadGold) < 2e-3);  // f holds the gold's lobe only
 }

@@ -296,8 +296,13 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
                Contains("scene.xml:9:") && Contains("<bsdf type=\"principled\">") &&
                    Contains("does not render the BSDF 'principled'"));
     CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughconductor\"><float name=\"alpha_u\" value=\"0.1\"/>"
+                       "<float name=\"alpha\" value=\"0.3\"/></bsdf></shape>"),
+               Contains("scene.xml:9:") && Contains("give alpha, or alpha_u and alpha_v, not both"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughdielectric\"><float name=\"alpha_u\" value=\"0.1\"/></bsdf></shape>"),
+               Contains("give both alpha_u and alpha_v"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughplastic\"><float name=\"alpha_u\" value=\"0.1\"/>"
                        "<float name=\"alpha_v\" value=\"0.3\"/></bsdf></shape>"),
-               Contains("<bsdf type=\"roughconductor\">") && Contains("anisotropic roughness"));
+               Contains("<bsdf type=\"roughplastic\">.alpha_u") && Contains("does not support this parameter"));
     CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughdielectric\"><string name=\"distribution\" value=\"phong\"/></bsdf></shape>"),
                Contains("<bsdf type=\"roughdielectric\">.distribution") && Contains("beckmann or ggx"));
     CHECK_THAT(errorOf("<shape type=\"cube\">\n<bsdf type=\"diffuse\"><float name=\"roughness\" value=\"1\"/></bsdf></shape>"),
@@ -309,6 +314,10 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
                Contains("scene.xml:11:") && Contains("<bsdf type=\"diffuse\">.reflectance") && Contains("[0, 1]"));
     CHECK_THAT(errorOf("<shape type=\"sphere\"><string name=\"radius\" value=\"big\"/></shape>"),
                Contains("<shape type=\"sphere\">.radius") && Contains("expected a <float>"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"mask\"><bsdf type=\"diffuse\"/><bsdf type=\"plastic\"/></bsdf></shape>"),
+               Contains("scene.xml:9:") && Contains("<bsdf type=\"mask\">") && Contains("a mask holds one BSDF"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"plastic\"><float name=\"alpha\" value=\"0.1\"/></bsdf></shape>"),
+               Contains("<bsdf type=\"plastic\">.alpha") && Contains("does not support this parameter"));
     CHECK_THAT(errorOf("<shape type=\"cube\"/><shiny/>"), Contains("scene.xml:9:") && Contains("unknown element <shiny>"));
     CHECK_THAT(errorOf("<shape type=\"cube\" colour=\"red\"/>"), Contains("unknown attribute 'colour'"));
     CHECK_THAT(errorOf("<shape type=\"cube\">"), Contains("XML syntax"));
@@ -325,7 +334,7 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
     CHECK_THAT(errorOfText("<scene version=\"3.0.0\"><shape type=\"cube\"/></scene>"), Contains("no <sensor>"));
 }
 
-TEST_CASE("Mitsuba XML: a bare diffuse or conductor is black from the back, twosided reflects on both sides", "[mitsuba]") {
+TEST_CASE("Mitsuba XML: a bare diffuse, conductor or plastic is black from the back, twosided reflects on both sides", "[mitsuba]") {
     // The camera sees the back of a wall (front +z, away from it), lit by a point
     // light on the camera's side: Mitsuba renders it black unless it is twosided.
     auto meanOf = [](const std::string& bsdf, IntegratorType integrator) {
@@ -353,6 +362,11 @@ TEST_CASE("Mitsuba XML: a bare diffuse or conductor is black from the back, twos
         INFO(int(integrator));
         CHECK(meanOf("<bsdf type=\"diffuse\"/>", integrator) == 0);
         CHECK(meanOf("<bsdf type=\"twosided\"><bsdf type=\"diffuse\"/></bsdf>", integrator) > 0.01);
+        CHECK(meanOf("<bsdf type=\"plastic\"/>", integrator) == 0);
+        CHECK(meanOf("<bsdf type=\"twosided\"><bsdf type=\"plastic\"/></bsdf>", integrator) > 0.01);
+        // a mask's hole is two-sided, its surface as its BSDF
+        CHECK(meanOf("<bsdf type=\"mask\"><bsdf type=\"diffuse\"/></bsdf>", integrator) == 0);
+        CHECK(meanOf("<bsdf type=\"mask\"><bsdf type=\"twosided\"><bsdf type=\"diffuse\"/></bsdf></bsdf>", integrator) > 0.01);
     }
 }
 
@@ -538,7 +552,7 @@ TEST_CASE("Mitsuba 3's own renders of the plugin scenes: spbpm's path tracer agr
     // tests/scenes/mitsuba/*.xml use every plugin and parameter spbpm reads; Mitsuba
     // rendered them (bench/references/render_xml_reference.py). The path tracer
     // renders what Mitsuba's does (neither sees caustics of point lights).
-    for (const char* name : {"surfaces", "media", "glossy", "textures", "environment"}) {
+    for (const char* name : {"surfaces", "media", "glossy", "textures", "environment", "layered"}) {
         INFO(name);
         const std::string source = std::string(SPBPM_SOURCE_DIR);
         auto scene = Scene::load(source + "/tests/scenes/mitsuba/" + name + ".xml");

@@ -4,6 +4,7 @@
 #include "core/random.h"
 #include "integrators/spbpm/surface_photon_map.h"
 #include "integrators/spbpm/radius_schedule.h"
+#include "materials/rough_conductor.h"
 #include "materials/rough_plastic.h"
 #include "textures/texture.h"
 
@@ -123,7 +124,7 @@ TEST_CASE("photon map: a glossy photon's deposit evaluates its BSDF at its own t
     std::vector<BackwardPhoton> photons;
     for (float u : {0.25f, 0.75f}) {
         BackwardPhoton ph = photonAt({u * 10, 0, 0}, n, 0.1f);
-        ph.glossy = GlossyPhoton{&plastic, wo, false, {u, 0.5f}};
+        ph.glossy = GlossyPhoton{&plastic, wo, false, {u, 0.5f}, {1, 0, 0}};
         photons.push_back(ph);
     }
     SurfacePhotonMap map;
@@ -139,6 +140,35 @@ TEST_CASE("photon map: a glossy photon's deposit evaluates its BSDF at its own t
         CHECK(map.flux(i, LightComponent::Indirect).g == Approx(plastic.eval(at, wo, wi).g).epsilon(1e-5));
     }
     CHECK(map.flux(0, LightComponent::Indirect).g > 2 * map.flux(1, LightComponent::Indirect).g);
+}
+
+TEST_CASE("photon map: an anisotropic glossy photon's deposit evaluates its BSDF along its own u direction",
+          "[photonmap]") {
+    // Two photons of one brushed metal whose surfaces' u point along x and along y:
+    // the same forward ray deposits f of each one's own orientation.
+    const ConductorReflectance mirror{Rgb(1), false, Rgb(0), Rgb(0)};
+    const RoughConductor brushed(MicrofacetDistribution(MicrofacetDistribution::Type::GGX, 0.3f, 1.2f), mirror);
+    const Vec3 n{0, 0, 1}, wo = normalize(Vec3(0.6f, 0, 0.8f)), wi = normalize(Vec3(-0.3f, 0.5f, 0.8f));
+    std::vector<BackwardPhoton> photons;
+    for (Vec3 u : {Vec3(1, 0, 0), Vec3(0, 1, 0)}) {
+        BackwardPhoton ph = photonAt({photons.empty() ? 0.0f : 5.0f, 0, 0}, n, 0.1f);
+        ph.glossy = GlossyPhoton{&brushed, wo, false, {}, u};
+        photons.push_back(ph);
+    }
+    SurfacePhotonMap map;
+    map.build(photons);
+    std::vector<ForwardHit> hits = {ForwardHit{{0, 0, 0}, n, wi, Rgb(1), 2}, ForwardHit{{5, 0, 0}, n, wi, Rgb(1), 2}};
+    RayCounts counts;
+    map.deposit(hits, 64, counts);
+    REQUIRE(counts.deposits == 2);
+    for (size_t i = 0; i < 2; ++i) {
+        SurfaceHit at;
+        at.ng = at.ns = n;
+        at.dpdu = photons[i].glossy.dpdu;
+        CHECK(map.flux(i, LightComponent::Indirect).g == Approx(brushed.eval(at, wo, wi).g).epsilon(1e-5));
+    }
+    const double ratio = map.flux(0, LightComponent::Indirect).g / map.flux(1, LightComponent::Indirect).g;
+    CHECK(std::abs(std::log(ratio)) > std::log(1.5));  // the orientations differ
 }
 
 TEST_CASE("radius schedule: closed form equals the product of probabilistic PPM", "[photonmap]") {

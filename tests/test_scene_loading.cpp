@@ -389,9 +389,9 @@ TEST_CASE("an unknown type: is an error", "[scene][errors]") {
         REQUIRE_THAT(e, Contains("scene.yaml:3:12: shapes[0].type: unknown shape type 'torus'"));
     }
     SECTION("material") {
-        std::string e = errorOf(lines({kCamera.c_str(), "materials:", "  white: {type: plastic}", "shapes:",
+        std::string e = errorOf(lines({kCamera.c_str(), "materials:", "  white: {type: velvet}", "shapes:",
                                        "  - {type: rectangle, material: white}"}));
-        REQUIRE_THAT(e, Contains("scene.yaml:3:17: materials.white.type: unknown material type 'plastic'"));
+        REQUIRE_THAT(e, Contains("scene.yaml:3:17: materials.white.type: unknown material type 'velvet'"));
     }
     SECTION("light") {
         std::string e = errorOf(lines({kCamera.c_str(), "shapes:", "  - {type: rectangle}", "lights:", "  - {type: area}"}));

@@ -143,14 +143,14 @@ TEST_CASE("environment maps: Mitsuba's envmap seen along every direction", "[tex
     WARN("environment map against Mitsuba: largest relative difference " << worst);
 }
 
-TEST_CASE("textures: every shape's texture coordinates are Mitsuba's", "[textures]") {
+TEST_CASE("textures: every shape's texture coordinates and tangents are Mitsuba's", "[textures]") {
     // uv-probe.xml: rectangle, cube, disk, sphere, cylinder, OBJ (flipped and not),
     // PLY, serialized, and an OBJ without uv (its barycentrics), each turned by its
     // to_world. The probe kept hits where uv is smooth, so the tessellated disk and
     // cylinder (whose surfaces lie within 1e-4 of Mitsuba's) meet the same uv.
     auto scene = Scene::load(kSource + "/tests/scenes/mitsuba/uv-probe.xml");
     size_t compared = 0;
-    double worst = 0;
+    double worst = 0, worstTangent = 0;
     std::map<std::string, int> hitsOn;
     for (const auto& h : probe().at("hits")) {
         const Vec3 o{h["o"][0].get<float>(), h["o"][1].get<float>(), h["o"][2].get<float>()};
@@ -164,6 +164,11 @@ TEST_CASE("textures: every shape's texture coordinates are Mitsuba's", "[texture
         INFO("on " << hit->shape->name << ": spbpm uv (" << hit->uv.x << ", " << hit->uv.y << "), Mitsuba (" << h["uv"][0] << ", " << h["uv"][1] << ")");
         CHECK(std::max(du, dv) < 1e-3);
         worst = std::max({worst, du, dv});
+        // the shading frame's s, along u: where anisotropic roughness points
+        const Vec3 s{h["s"][0].get<float>(), h["s"][1].get<float>(), h["s"][2].get<float>()}, ours = hit->tangentFrame(hit->ns).s;
+        INFO("tangent: spbpm (" << ours.x << ", " << ours.y << ", " << ours.z << "), Mitsuba (" << s.x << ", " << s.y << ", " << s.z << ")");
+        CHECK(dot(ours, s) > 1 - 1e-3f);
+        worstTangent = std::max(worstTangent, 1 - double(dot(ours, s)));
         ++compared;
         ++hitsOn[hit->shape->name];
     }
@@ -173,7 +178,8 @@ TEST_CASE("textures: every shape's texture coordinates are Mitsuba's", "[texture
         INFO(name);
         CHECK(count >= 25);
     }
-    WARN("texture coordinates against Mitsuba: " << compared << " hits, largest difference " << worst);
+    WARN("texture coordinates against Mitsuba: " << compared << " hits, largest difference " << worst
+                                                   << "; tangents: largest 1 - cos " << worstTangent);
 }
 
 TEST_CASE("textures: materials see their textures at the hit, in eval and in sample alike", "[textures]") {
@@ -195,12 +201,12 @@ TEST_CASE("textures: materials see their textures at the hit, in eval and in sam
     const RgbTexture roughness = textureOf("{type: checkerboard, color0: 0.6, color1: 0.2}");
     const auto ggx = MicrofacetDistribution::Type::GGX;
     const ConductorReflectance silver{Rgb(0.9f), false, Rgb(0), Rgb(0)};
-    const RoughConductor texturedMetal(MicrofacetDistribution(ggx, 0.1f), silver, false, roughness);
+    const RoughConductor texturedMetal(Roughness(ggx, roughness, roughness), silver);
     CHECK(texturedMetal.eval(bright, wo, wi).g == Approx(RoughConductor(MicrofacetDistribution(ggx, 0.6f), silver).eval(bright, wo, wi).g));
     CHECK(texturedMetal.eval(dark, wo, wi).g == Approx(RoughConductor(MicrofacetDistribution(ggx, 0.2f), silver).eval(dark, wo, wi).g));
     CHECK_FALSE(texturedMetal.keepsPhoton());  // smooth in places: it passes the path on everywhere
-    CHECK(RoughConductor(MicrofacetDistribution(ggx, 0.1f), silver, false, textureOf("{type: checkerboard, color0: 0.6, color1: 0.35}", {0, 4}))
-              .keepsPhoton());
+    const RgbTexture rougher = textureOf("{type: checkerboard, color0: 0.6, color1: 0.35}", {0, 4});
+    CHECK(RoughConductor(Roughness(ggx, rougher, rougher), silver).keepsPhoton());
     for (const Material* m : std::initializer_list<const Material*>{&diffuse, &plastic, &metal, &texturedMetal})
         for (const SurfaceHit& at : {bright, dark})
             for (float u : {0.1f, 0.35f, 0.6f, 0.85f}) {
@@ -270,9 +276,12 @@ TEST_CASE("textures: Mitsuba's <texture> elements, nested and referenced, become
     CHECK_THAT(errorOf("<shape type=\"rectangle\"><bsdf type=\"diffuse\"><texture type=\"bitmap\" name=\"reflectance\">"
                        "<string name=\"filename\" value=\"grid.png\"/><float name=\"gamma\" value=\"2\"/></texture></bsdf></shape>"),
                Contains("probe.xml:10:") && Contains("gamma") && Contains("does not support this parameter"));
-    // a blend of a delta BSDF is refused by name; of two reflecting ones, read with its weight texture
-    CHECK_THAT(errorOf("<shape type=\"rectangle\"><bsdf type=\"blendbsdf\"><bsdf type=\"dielectric\"/><bsdf type=\"diffuse\"/></bsdf></shape>"),
-               Contains("probe.xml:10:") && Contains("blends reflecting BSDFs") && Contains("not 'dielectric'"));
+    // a blend of two BSDFs with densities, one of which refracts, is refused by name; of a smooth
+    // one and any other, or of two reflecting ones, read with its weight texture
+    CHECK_THAT(errorOf("<shape type=\"rectangle\"><bsdf type=\"blendbsdf\"><bsdf type=\"roughdielectric\"/><bsdf type=\"diffuse\"/></bsdf></shape>"),
+               Contains("probe.xml:10:") && Contains("only if both reflect") && Contains("not 'roughdielectric'"));
+    CHECK(errorOf("<shape type=\"rectangle\"><bsdf type=\"blendbsdf\"><bsdf type=\"dielectric\"/><bsdf type=\"roughdielectric\"/></bsdf></shape>") ==
+          "no error");
     CHECK_THAT(errorOf("<shape type=\"rectangle\"><bsdf type=\"blendbsdf\"><bsdf type=\"diffuse\"/></bsdf></shape>"),
                Contains("blends two BSDFs"));
     CHECK(errorOf("<shape type=\"rectangle\"><bsdf type=\"blendbsdf\"><ref name=\"weight\" id=\"checks\"/>"

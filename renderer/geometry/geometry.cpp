@@ -182,7 +182,11 @@ int Geometry::boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCros
 void Geometry::hitOn(const Shape& shape, const Ray& ray, const RTCHit& rtcHit, float t, SurfaceHit& hit) const {
     if (std::holds_alternative<Sphere>(shape.geometry)) hitOnSphere(shape, ray, t, hit);
     else hitOnTriangles(shape, rtcHit.primID, rtcHit.u, rtcHit.v, hit);
-    if (shape.uvMap != UvMap::Mesh) hit.uv = shape.analyticUv(hit.p);
+    if (shape.uvMap != UvMap::Mesh) {
+        const Shape::Parameters at = shape.analyticParameters(hit.p);
+        hit.uv = at.uv;
+        hit.dpdu = at.dpdu;
+    }
 }
 
 namespace {
@@ -318,11 +322,17 @@ void Geometry::hitOnTriangles(const Shape& shape, uint32_t prim, float u, float 
         Vec3 n = m.normals[i0] * (1 - u - v) + m.normals[i1] * u + m.normals[i2] * v;
         if (lengthSquared(n) > 0) hit.ns = faceForward(normalize(n), hit.ng);
     }
+    // dp/du as Mitsuba 3.9's: from the uv parametrization, or (no uvs, or a
+    // degenerate one) of the barycentric one, u = b1
+    hit.dpdu = b - a;
     if (m.uvs.empty()) {
         hit.uv = {u, v};
     } else {
         const Vec2 ta = m.uvs[i0], tb = m.uvs[i1], tc = m.uvs[i2];
         hit.uv = {ta.x * (1 - u - v) + tb.x * u + tc.x * v, ta.y * (1 - u - v) + tb.y * u + tc.y * v};
+        const Vec2 duv0{tb.x - ta.x, tb.y - ta.y}, duv1{tc.x - ta.x, tc.y - ta.y};
+        const float det = duv0.x * duv1.y - duv0.y * duv1.x;
+        if (det != 0) hit.dpdu = ((b - a) * duv1.y - (c - a) * duv0.y) / det;
     }
     hit.offsetScale = kRelativeOffset * std::max(magnitude(a), std::max(magnitude(b), magnitude(c)));
 }

@@ -25,15 +25,22 @@ void TriangleMesh::flip() {
     for (Vec3& n : normals) n = -n;
 }
 
-Vec2 Shape::analyticUv(Vec3 p) const {
+Shape::Parameters Shape::analyticParameters(Vec3 p) const {
     const Vec3 local = worldToObject.point(p);
     double phi = std::atan2(double(local.y), double(local.x));
     if (phi < 0) phi += 2 * M_PI;
     const auto turn = float(phi / (2 * M_PI));
+    const float radial = std::sqrt(local.x * local.x + local.y * local.y);
+    // d/du of the point: along the radius for the disk (u = r), around the axis
+    // for the cylinder and sphere (u = phi / 2 pi); only the direction matters.
+    const Vec3 around{-local.y, local.x, 0};
     switch (uvMap) {
-        case UvMap::Disk: return {std::sqrt(local.x * local.x + local.y * local.y), turn};
-        case UvMap::Cylinder: return {turn, local.z};
-        case UvMap::Sphere: return {turn, float(std::acos(std::clamp(double(local.z) / length(local), -1.0, 1.0)) / M_PI)};
+        case UvMap::Disk:
+            return {{radial, turn}, objectToWorld.vector(radial > 0 ? Vec3{local.x, local.y, 0} / radial : Vec3{})};
+        case UvMap::Cylinder: return {{turn, local.z}, objectToWorld.vector(around)};
+        case UvMap::Sphere:
+            return {{turn, float(std::acos(std::clamp(double(local.z) / length(local), -1.0, 1.0)) / M_PI)},
+                    objectToWorld.vector(around)};
         case UvMap::Mesh: break;
     }
     return {};

@@ -49,7 +49,7 @@ struct Shape {
     std::string name;  // for messages
     std::variant<TriangleMesh, Sphere> geometry;
     UvMap uvMap = UvMap::Mesh;
-    Transform worldToObject;  // for the analytic uv maps
+    Transform worldToObject, objectToWorld;  // for the analytic uv maps
     const Material* material = nullptr;
     /// Its material is `null`: no surface at all, only a medium boundary. Rays,
     /// shadow rays included, pass through it without a bounce.
@@ -64,8 +64,13 @@ struct Shape {
     bool isMediumBoundary = false;
 
     bool isEmitter() const { return !emission.isBlack(); }
-    /// The texture coordinates of point p of an analytic uv map (not UvMap::Mesh).
-    Vec2 analyticUv(Vec3 p) const;
+    /// The texture coordinates of point p of an analytic uv map (not UvMap::Mesh),
+    /// and the surface's derivative along u there (world space; 0 where u is singular).
+    struct Parameters {
+        Vec2 uv;
+        Vec3 dpdu;
+    };
+    Parameters analyticParameters(Vec3 p) const;
     Bounds3 bounds() const;
     double area() const;
     /// The step that leaves any point of this shape's surface (see offsetOrigin).

@@ -31,6 +31,7 @@ TriangleMesh unitRectangle() {
 void setAnalyticUv(Shape& shape, UvMap map, const Transform& objectToWorld) {
     shape.uvMap = map;
     shape.worldToObject = objectToWorld.inverse();
+    shape.objectToWorld = objectToWorld;
 }
 
 // Keys of the `rectangle` shape:

@@ -1,5 +1,6 @@
 // What a ray learns where it hits a surface.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include "core/frame.h"
 #include "core/vector.h"
@@ -21,11 +22,25 @@ struct SurfaceHit {
     Vec3 ng;                // geometric normal on the shape's front side
     Vec3 ns;                // shading normal, same hemisphere as ng
     Vec2 uv;                // texture coordinates (see TriangleMesh::uvs and UvMap)
+    Vec3 dpdu;              // the surface's derivative along u (Mitsuba's dp_du): where anisotropy points
     float offsetScale = 0;  // how far to step off the surface to leave it: see offsetOrigin
     const Shape* shape = nullptr;
     uint32_t primitive = 0;
 
     Frame shadingFrame() const { return Frame(ns); }
+    /// The frame of normal n (ns, or -ns seen from the back) whose s follows u, as
+    /// Mitsuba's shading frame: s = normalize(dpdu - n (n . dpdu)), t = n x s.
+    /// Where dpdu vanishes or lies along n, Frame(n).
+    Frame tangentFrame(Vec3 n) const {
+        const Vec3 s = dpdu - n * dot(n, dpdu);
+        const float len2 = lengthSquared(s);
+        if (!(len2 > 1e-12f * lengthSquared(dpdu))) return Frame(n);
+        Frame f;
+        f.n = n;
+        f.s = s / std::sqrt(len2);
+        f.t = cross(n, f.s);
+        return f;
+    }
     /// True when w leaves the surface on its front side.
     bool onFront(Vec3 w) const { return dot(w, ng) > 0; }
 };

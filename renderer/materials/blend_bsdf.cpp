@@ -6,18 +6,14 @@ namespace spbpm {
 
 namespace {
 
-/// One of the two materials, by its own `type` through the registry: one that
-/// reflects, without delta lobes (a refracting one would weigh radiance and
-/// flux apart, by 1 / eta^2).
-std::unique_ptr<Material> blendedMaterial(const SceneNode& material) {
+/// Refuses, at its `type`, a material that cannot be one of two BSDFs blended
+/// by their mixture's density: one must reflect, without delta lobes (a
+/// refracting one would weigh radiance and flux apart, by 1 / eta^2).
+void requireBlendsByDensity(const SceneNode& material, const Material& m) {
     const std::string type = material.getString("type");
-    const MaterialFactory create = findMaterialFactory(type);
-    if (!create) material.failAt("type", "unknown material type '" + type + "'");
-    std::unique_ptr<Material> m = create(material);
-    if (m->kind() == Material::Kind::Specular || m->kind() == Material::Kind::Null || type == "roughdielectric")
-        material.failAt("type", "spbpm blends reflecting BSDFs without delta lobes (diffuse, roughconductor, roughplastic, "
-                                "blendbsdf), not '" + type + "'");
-    return m;
+    if ((m.kind() == Material::Kind::Diffuse || m.kind() == Material::Kind::Glossy) && type != "roughdielectric") return;
+    material.failAt("type", "spbpm blends two BSDFs with lobes of a density only if both reflect without delta lobes "
+                            "(diffuse, roughconductor, roughplastic, blendbsdf), not '" + type + "'; the other may be smooth or null");
 }
 
 }  // namespace
@@ -32,18 +28,27 @@ BlendBsdf::BlendBsdf(std::unique_ptr<Material> first, std::unique_ptr<Material> 
 // | key    | default  | range  | meaning                                                              |
 // |--------|----------|--------|----------------------------------------------------------------------|
 // | weight | 0.5      | [0, 1] | a number or texture: how much of the second BSDF                     |
-// | bsdfs  | required | two    | the two materials, each a mapping as under `materials:`, without delta lobes |
+// | bsdfs  | required | two    | the two materials, each a mapping as under `materials:` |
 std::unique_ptr<Material> BlendBsdf::create(const SceneNode& node) {
     const RgbTexture weight = readRgbTexture(node.optionalChild("weight"), Rgb(0.5f), {0, 1});
     const auto list = node.child("bsdfs");
     const std::vector<SceneNode> children = list.elements();
     if (children.size() != 2) list.fail("a blend takes exactly two BSDFs");
-    std::unique_ptr<Material> bsdfs[2] = {blendedMaterial(children[0]), blendedMaterial(children[1])};
+    std::unique_ptr<Material> bsdfs[2] = {createMaterial(children[0]), createMaterial(children[1])};
     node.finish();
+    for (int k : {0, 1})
+        if (!hasDensity(*bsdfs[k]))
+            return std::make_unique<DeltaBlend>(std::move(bsdfs[k]), std::move(bsdfs[1 - k]), weight, k == 1);
+    for (int k : {0, 1}) requireBlendsByDensity(children[size_t(k)], *bsdfs[k]);
     return std::make_unique<BlendBsdf>(std::move(bsdfs[0]), std::move(bsdfs[1]), weight);
 }
 
-float BlendBsdf::weightAt(const SurfaceHit& hit) const { return std::clamp(luminance(weight_.eval(hit)), 0.0f, 1.0f); }
+MixedMaterial::Parts DeltaBlend::partsAt(const SurfaceHit& hit, Vec3) const {
+    const float w = weight_.fractionAt(hit), delta = deltaIsSecond_ ? w : 1 - w;
+    return {WeightedPart{delta_.get(), delta, delta}, WeightedPart{other_.get(), 1 - delta, 1 - delta}};
+}
+
+float BlendBsdf::weightAt(const SurfaceHit& hit) const { return weight_.fractionAt(hit); }
 
 Rgb BlendBsdf::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
     const float w = weightAt(hit);

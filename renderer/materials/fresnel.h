@@ -26,6 +26,16 @@ inline float fresnelDielectric(float cosThetaI, float eta) {
     return (rParallel * rParallel + rPerpendicular * rPerpendicular) / 2;
 }
 
+/// The diffuse Fresnel reflectance F_dr: the mean of F over a cosine-weighted
+/// hemisphere of arriving light, 2 int F(mu, eta) mu dmu, by Mitsuba's fits:
+/// Egan and Hilgeman (1973) for eta < 1, d'Eon and Irving (2011) otherwise
+/// (relative errors below 0.6 % and 0.2 % for the indices of real materials).
+inline float fresnelDiffuseReflectance(float eta) {
+    if (eta < 1) return 0.0636f / eta + eta * (eta * -1.4399f + 0.7099f) + 0.6681f;
+    const float x = 1 / eta;
+    return 0.919317f + x * (-3.4793f + x * (6.75335f + x * (-7.80989f + x * (4.98554f + x * -1.36881f))));
+}
+
 /// Unpolarized Fresnel reflectance of a conductor of complex index eta + i k
 /// (relative to the outside) for light arriving at |cosThetaI|, as Mitsuba's
 /// fresnel_conductor (after Moeller, Optics): eta 0, k 1 reflects everything.

@@ -28,8 +28,9 @@ class Material {
 public:
     /// Diffuse: Lambertian, f the same for every wi in the hemisphere of wo;
     /// Glossy: any other f without delta lobes (microfacets); Specular: delta
-    /// lobes only; Null: no surface.
-    enum class Kind { Diffuse, Glossy, Specular, Null };
+    /// lobes only; Null: no surface; Mixed: a sum of parts of those kinds
+    /// (mixed_material.h), one of which a backward path picks at each vertex.
+    enum class Kind { Diffuse, Glossy, Specular, Null, Mixed };
 
     virtual ~Material() = default;
     virtual Kind kind() const = 0;
@@ -42,6 +43,19 @@ public:
     /// lobes a kernel would blur) pass the path on. The light that reaches a
     /// photon through passing surfaces is a caustic.
     virtual bool keepsPhoton() const { return kind() == Kind::Diffuse; }
+    /// Whether some backward paths go on through it (by a delta lobe, a
+    /// near-specular one or a mask's hole) instead of keeping their photon:
+    /// light that reaches photons that way is a caustic.
+    virtual bool passesPaths() const { return !keepsPhoton() && kind() != Kind::Null; }
+
+    /// The material a backward path scatters by here, and the factor its
+    /// throughput takes: a mixed material's part k, drawn by u with probability
+    /// P_k(wo), weighs |part k| / P_k; any other material is its own only part, of weight 1.
+    struct Part {
+        const Material* material;
+        float weight;
+    };
+    virtual Part choosePart(const SurfaceHit&, Vec3, float) const { return {this, 1}; }
 
     /// The BSDF value f(wo, wi) without the cosine; zero for specular lobes.
     virtual Rgb eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const = 0;
@@ -75,7 +89,8 @@ inline bool reflectsBetween(const SurfaceHit& hit, Vec3 wo, Vec3 wi, bool oneSid
 }
 
 using MaterialFactory = std::unique_ptr<Material> (*)(const SceneNode&);
-/// The registry of `type:` names: nullptr for an unknown type.
-MaterialFactory findMaterialFactory(const std::string& type);
+/// A material built by the registry's constructor for its `type:`; an unknown
+/// type is an error naming the known ones.
+std::unique_ptr<Material> createMaterial(const SceneNode& node);
 
 }  // namespace spbpm

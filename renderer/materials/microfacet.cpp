@@ -35,21 +35,24 @@ double invertSlopeCdf(double target, double tanTheta, double hi) {
 
 }  // namespace
 
-MicrofacetDistribution::MicrofacetDistribution(Type type, float alpha) : type_(type), alpha_(std::max(alpha, kMinAlpha)) {}
+MicrofacetDistribution::MicrofacetDistribution(Type type, float alphaU, float alphaV)
+    : type_(type), alphaU_(std::max(alphaU, kMinAlpha)), alphaV_(std::max(alphaV, kMinAlpha)) {}
 
 float MicrofacetDistribution::D(Vec3 m) const {
     if (!(m.z > 0)) return 0;
-    const float a2 = alpha_ * alpha_, z2 = m.z * m.z, xy2 = m.x * m.x + m.y * m.y;
-    if (type_ == Type::Beckmann) return std::exp(-xy2 / (a2 * z2)) / (kPi * a2 * z2 * z2);
-    const float k = xy2 / a2 + z2;
-    return 1 / (kPi * a2 * k * k);
+    const float z2 = m.z * m.z, ax = m.x / alphaU_, ay = m.y / alphaV_, s = ax * ax + ay * ay;  // s = slope^2 z^2
+    const float area = kPi * alphaU_ * alphaV_;
+    if (type_ == Type::Beckmann) return std::exp(-s / z2) / (area * z2 * z2);
+    const float k = s + z2;
+    return 1 / (area * k * k);
 }
 
 float MicrofacetDistribution::lambda(Vec3 v) const {
-    const float t2 = tan2Theta(v);
-    if (!(t2 > 0)) return 0;
-    if (type_ == Type::GGX) return 0.5f * (std::sqrt(1 + alpha_ * alpha_ * t2) - 1);
-    const double a = 1 / (double(alpha_) * std::sqrt(double(t2)));
+    if (!(tan2Theta(v) > 0)) return 0;
+    // alpha^2 tan^2 in v's azimuth: (alpha_u^2 v_x^2 + alpha_v^2 v_y^2) / v_z^2
+    const double ax = double(alphaU_) * v.x, ay = double(alphaV_) * v.y, a2t2 = (ax * ax + ay * ay) / (double(v.z) * v.z);
+    if (type_ == Type::GGX) return float(0.5 * (std::sqrt(1 + a2t2) - 1));
+    const double a = 1 / std::sqrt(a2t2);
     return float(0.5 * (std::erf(a) - 1) + std::exp(-a * a) * kInvSqrtPi / (2 * a));
 }
 
@@ -75,7 +78,7 @@ Vec2 MicrofacetDistribution::sampleVisibleSlope(float cosThetaI, Vec2 u) const {
 Vec3 MicrofacetDistribution::sampleVisible(Vec3 wi, Vec2 u) const {
     // Both distributions are a unit-roughness one stretched by alpha: sample its
     // visible normals as seen from wi stretched back.
-    const Vec3 stretched = normalize(Vec3{alpha_ * wi.x, alpha_ * wi.y, wi.z});
+    const Vec3 stretched = normalize(Vec3{alphaU_ * wi.x, alphaV_ * wi.y, wi.z});
     if (type_ == Type::GGX) {  // Heitz 2018: a point on the projected hemisphere
         const float len2 = stretched.x * stretched.x + stretched.y * stretched.y;
         const Vec3 t1 = len2 > 0 ? Vec3{-stretched.y, stretched.x, 0} / std::sqrt(len2) : Vec3{1, 0, 0};
@@ -84,23 +87,30 @@ Vec3 MicrofacetDistribution::sampleVisible(Vec3 wi, Vec2 u) const {
         const float p1 = r * std::cos(phi), s = 0.5f * (1 + stretched.z);
         const float p2 = (1 - s) * std::sqrt(std::max(0.0f, 1 - p1 * p1)) + s * r * std::sin(phi);
         const Vec3 n = t1 * p1 + t2 * p2 + stretched * std::sqrt(std::max(0.0f, 1 - p1 * p1 - p2 * p2));
-        return normalize(Vec3{alpha_ * n.x, alpha_ * n.y, std::max(1e-7f, n.z)});
+        return normalize(Vec3{alphaU_ * n.x, alphaV_ * n.y, std::max(1e-7f, n.z)});
     }
     // Beckmann: a slope seen from theta in the plane of wi, turned to its azimuth.
     const Vec2 slope = sampleVisibleSlope(stretched.z, u);
     const float len = std::hypot(stretched.x, stretched.y);
     const float cosPhi = len > 0 ? stretched.x / len : 1, sinPhi = len > 0 ? stretched.y / len : 0;
     const float sx = cosPhi * slope.x - sinPhi * slope.y, sy = sinPhi * slope.x + cosPhi * slope.y;
-    return normalize(Vec3{-alpha_ * sx, -alpha_ * sy, 1});
+    return normalize(Vec3{-alphaU_ * sx, -alphaV_ * sy, 1});
 }
 
-// Reads `distribution` (beckmann, ggx) and `alpha`, the keys every rough
-// material lists in its table.
-std::pair<MicrofacetDistribution, RgbTexture> MicrofacetMaterial::readTexturedRoughness(const SceneNode& node) {
+// Reads `distribution` (beckmann, ggx), and `alpha` or `alpha_u` and `alpha_v`,
+// the keys of the anisotropic rough materials' tables.
+Roughness Roughness::read(const SceneNode& node) {
     const auto type = node.getEnum("distribution", MicrofacetDistribution::Type::Beckmann, MicrofacetDistribution::kTypeNames);
-    const auto alpha = node.optionalChild("alpha");
-    if (alpha && alpha->isMap()) return {MicrofacetDistribution(type, 0.1f), readRgbTexture(alpha, Rgb(0.1f), {0, 4})};
-    return {MicrofacetDistribution(type, float(node.getNumberIn("alpha", 0.1, 0, 4))), RgbTexture()};
+    const bool anisotropic = node.has("alpha_u") || node.has("alpha_v");
+    if (anisotropic && node.has("alpha")) node.failAt("alpha", "give alpha, or alpha_u and alpha_v, not both");
+    if (!anisotropic) {
+        const RgbTexture alpha = readRgbTexture(node.optionalChild("alpha"), Rgb(0.1f), {0, 4});
+        return {type, alpha, alpha};
+    }
+    if (!node.has("alpha_u") || !node.has("alpha_v"))
+        node.failAt(node.has("alpha_u") ? "alpha_u" : "alpha_v", "give both alpha_u and alpha_v");
+    return {type, readRgbTexture(node.optionalChild("alpha_u"), Rgb(0.1f), {0, 4}),
+            readRgbTexture(node.optionalChild("alpha_v"), Rgb(0.1f), {0, 4})};
 }
 
 MicrofacetDistribution MicrofacetDistribution::read(const SceneNode& node) {

@@ -4,10 +4,12 @@
 #include "materials/conductor.h"
 #include "materials/dielectric.h"
 #include "materials/diffuse.h"
+#include "materials/mask.h"
 #include "materials/null_material.h"
 #include "materials/rough_conductor.h"
 #include "materials/rough_dielectric.h"
 #include "materials/rough_plastic.h"
+#include "materials/smooth_plastic.h"
 #include "materials/thin_dielectric.h"
 #include "core/scene_node.h"
 
@@ -19,7 +21,7 @@ std::unique_ptr<Material> NullMaterial::create(const SceneNode& node) {
     return std::make_unique<NullMaterial>();
 }
 
-MaterialFactory findMaterialFactory(const std::string& type) {
+std::unique_ptr<Material> createMaterial(const SceneNode& node) {
     static const Registry<MaterialFactory> registry = {
         {"diffuse", &Diffuse::create},
         {"dielectric", &Dielectric::create},
@@ -27,11 +29,22 @@ MaterialFactory findMaterialFactory(const std::string& type) {
         {"conductor", &Conductor::create},
         {"roughconductor", &RoughConductor::create},
         {"roughdielectric", &RoughDielectric::create},
+        {"plastic", &SmoothPlastic::create},
         {"roughplastic", &RoughPlastic::create},
         {"blendbsdf", &BlendBsdf::create},
+        {"mask", &Mask::create},
         {"null", &NullMaterial::create},
     };
-    return findFactory(registry, type);
+    // YAML reads a bare `null` as no value, which here can only mean the null material.
+    const SceneNode typeNode = node.child("type");
+    const std::string type = typeNode.isNull() ? "null" : typeNode.asString();
+    const MaterialFactory create = findFactory(registry, type);
+    if (!create) {
+        std::string names;
+        for (const auto& entry : registry) names += (names.empty() ? "" : ", ") + entry.first;
+        node.failAt("type", "unknown material type '" + type + "' (" + names + ")");
+    }
+    return create(node);
 }
 
 }  // namespace spbpm

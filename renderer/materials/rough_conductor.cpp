@@ -8,17 +8,19 @@ namespace spbpm {
 // |--------------|----------|---------------|------------------------------------------------------|
 // | distribution | beckmann | beckmann, ggx | the microfacet normal distribution                   |
 // | alpha        | 0.1      | [0, 4]        | its roughness (the RMS slope for Beckmann), or a texture of it; at least 1e-4 |
+// | alpha_u      | 0.1      | [0, 4]        | instead of alpha: the roughness along the surface's u direction, a number or texture |
+// | alpha_v      | 0.1      | [0, 4]        | with alpha_u: the roughness along v                  |
 // | reflectance  | 1        | [0, 1]        | a colour or texture multiplying the reflected light  |
 // | material     | none     | Mitsuba's     | a named conductor (Au, Ag, Cu, Al, ...); none: every microfacet a perfect mirror |
 // | eta          | 0        | [0, 100]      | the real part of the index, a colour; instead of material |
 // | k            | 1        | [0, 100]      | the imaginary part, a colour; with eta               |
 // | one_sided    | false    | true, false   | black from the back (as Mitsuba's)                   |
 std::unique_ptr<Material> RoughConductor::create(const SceneNode& node) {
-    auto [distribution, alpha] = readTexturedRoughness(node);
+    Roughness roughness = Roughness::read(node);
     const ConductorReflectance reflection = ConductorReflectance::read(node);
     const bool oneSided = node.getBool("one_sided", false);
     node.finish();
-    return std::make_unique<RoughConductor>(distribution, reflection, oneSided, std::move(alpha));
+    return std::make_unique<RoughConductor>(std::move(roughness), reflection, oneSided);
 }
 
 Rgb RoughConductor::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {

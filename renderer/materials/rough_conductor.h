@@ -12,9 +12,8 @@ namespace spbpm {
 
 class RoughConductor final : public MicrofacetMaterial {
 public:
-    RoughConductor(MicrofacetDistribution distribution, const ConductorReflectance& reflection, bool oneSided = false,
-                   RgbTexture alpha = {})
-        : MicrofacetMaterial(distribution, std::move(alpha)), reflection_(reflection), oneSided_(oneSided) {}
+    RoughConductor(Roughness roughness, const ConductorReflectance& reflection, bool oneSided = false)
+        : MicrofacetMaterial(std::move(roughness)), reflection_(reflection), oneSided_(oneSided) {}
     static std::unique_ptr<Material> create(const SceneNode& node);
 
     Rgb eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const override;
@@ -24,7 +23,7 @@ public:
 
 private:
     /// The shading frame turned towards wo: both directions lie above it when it reflects.
-    static Frame frameFacing(const SurfaceHit& hit, Vec3 wo) { return Frame(faceForward(hit.ns, wo)); }
+    static Frame frameFacing(const SurfaceHit& hit, Vec3 wo) { return frameAt(hit, faceForward(hit.ns, wo)); }
 
     ConductorReflectance reflection_;
     bool oneSided_;

@@ -10,15 +10,17 @@ namespace spbpm {
 // |------------------------|----------|---------------|--------------------------------------------------|
 // | distribution           | beckmann | beckmann, ggx | the microfacet normal distribution               |
 // | alpha                  | 0.1      | [0, 4]        | its roughness (the RMS slope for Beckmann), or a texture of it; at least 1e-4 |
+// | alpha_u                | 0.1      | [0, 4]        | instead of alpha: the roughness along the surface's u direction, a number or texture |
+// | alpha_v                | 0.1      | [0, 4]        | with alpha_u: the roughness along v              |
 // | ior                    | 1.5046   | [0.001, 1000] | index of refraction on the back side             |
 // | ext_ior                | 1        | [0.001, 1000] | index of refraction on the front side            |
 // | specular_reflectance   | 1        | [0, 1]        | a colour or texture multiplying the reflected light |
 // | specular_transmittance | 1        | [0, 1]        | a colour or texture multiplying the refracted light |
 std::unique_ptr<Material> RoughDielectric::create(const SceneNode& node) {
-    auto [distribution, alpha] = readTexturedRoughness(node);
+    Roughness roughness = Roughness::read(node);
     const DielectricInterface interface = DielectricInterface::read(node);
     node.finish();
-    return std::make_unique<RoughDielectric>(distribution, interface, std::move(alpha));
+    return std::make_unique<RoughDielectric>(std::move(roughness), interface);
 }
 
 std::optional<RoughDielectric::HalfVector> RoughDielectric::halfVector(const SurfaceHit& hit, Vec3 o, Vec3 i, Vec3 wo,
@@ -42,7 +44,7 @@ float RoughDielectric::lobePdf(const MicrofacetDistribution& distribution, Vec3 
 }
 
 Rgb RoughDielectric::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    const Frame frame(hit.ns);
+    const Frame frame = frameAt(hit, hit.ns);
     const MicrofacetDistribution distribution = distributionAt(hit);
     const Vec3 o = frame.toLocal(wo), i = frame.toLocal(wi);
     const auto h = halfVector(hit, o, i, wo, wi);
@@ -56,7 +58,7 @@ Rgb RoughDielectric::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
 }
 
 float RoughDielectric::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
-    const Frame frame(hit.ns);
+    const Frame frame = frameAt(hit, hit.ns);
     const MicrofacetDistribution distribution = distributionAt(hit);
     const Vec3 o = frame.toLocal(wo), i = frame.toLocal(wi);
     const auto h = halfVector(hit, o, i, wo, wi);
@@ -65,7 +67,7 @@ float RoughDielectric::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
 
 std::optional<BsdfSample> RoughDielectric::sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u,
                                                   Transport mode) const {
-    const Frame frame(hit.ns);
+    const Frame frame = frameAt(hit, hit.ns);
     const MicrofacetDistribution distribution = distributionAt(hit);
     const Vec3 o = frame.toLocal(wo);
     if (o.z == 0) return std::nullopt;

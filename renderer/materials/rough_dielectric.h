@@ -13,8 +13,8 @@ namespace spbpm {
 
 class RoughDielectric final : public MicrofacetMaterial {
 public:
-    RoughDielectric(MicrofacetDistribution distribution, const DielectricInterface& interface, RgbTexture alpha = {})
-        : MicrofacetMaterial(distribution, std::move(alpha)), interface_(interface) {}
+    RoughDielectric(Roughness roughness, const DielectricInterface& interface)
+        : MicrofacetMaterial(std::move(roughness)), interface_(interface) {}
     static std::unique_ptr<Material> create(const SceneNode& node);
 
     Rgb eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const override;

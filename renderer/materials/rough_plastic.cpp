@@ -40,8 +40,6 @@ double coatAverage(const MicrofacetDistribution& d, float eta, float mu, bool tr
 /// The cosines of the table: k / 63, the first kept off 0.
 float tableCosine(int k) { return std::max(1e-6f, float(k) / float(RoughPlastic::kTableSize - 1)); }
 
-float channelMean(Rgb c) { return (c.r + c.g + c.b) / 3; }
-
 }  // namespace
 
 RoughPlastic::CoatTables RoughPlastic::coatTables(const MicrofacetDistribution& distribution, float eta) {
@@ -49,7 +47,7 @@ RoughPlastic::CoatTables RoughPlastic::coatTables(const MicrofacetDistribution& 
     static std::mutex mutex;
     static std::map<std::tuple<int, float, float>, CoatTables> cache;
     const std::lock_guard<std::mutex> lock(mutex);
-    const auto key = std::make_tuple(int(distribution.type()), distribution.alpha(), eta);
+    const auto key = std::make_tuple(int(distribution.type()), distribution.alphaU(), eta);
     if (auto it = cache.find(key); it != cache.end()) return it->second;
     CoatTables tables;
     double internal = 0;
@@ -63,10 +61,8 @@ RoughPlastic::CoatTables RoughPlastic::coatTables(const MicrofacetDistribution& 
 }
 
 RoughPlastic::RoughPlastic(MicrofacetDistribution distribution, const Layers& layers, bool oneSided)
-    : MicrofacetMaterial(distribution), layers_(layers), oneSided_(oneSided), coat_(coatTables(distribution, layers.eta)) {
-    const float s = channelMean(layers.specular.mean()), d = channelMean(layers.diffuse.mean());
-    specularWeight_ = s + d > 0 ? s / (s + d) : 0.5f;
-}
+    : MicrofacetMaterial(distribution), distribution_(distribution), layers_(layers), oneSided_(oneSided), coat_(coatTables(distribution, layers.eta)),
+      specularWeight_(layers.specularWeight()) {}
 
 // Keys of the `roughplastic` material:
 // | key                  | default  | range         | meaning                                               |
@@ -81,10 +77,7 @@ RoughPlastic::RoughPlastic(MicrofacetDistribution distribution, const Layers& la
 // | one_sided            | false    | true, false   | black from the back (as Mitsuba's)                    |
 std::unique_ptr<Material> RoughPlastic::create(const SceneNode& node) {
     const MicrofacetDistribution distribution = MicrofacetDistribution::read(node);
-    const double ior = node.getNumberIn("ior", 1.49, 1e-3, 1e3), extIor = node.getNumberIn("ext_ior", 1.0, 1e-3, 1e3);
-    if (float(ior) == float(extIor)) node.failAt("ior", "the coat's index must differ from ext_ior's");
-    const Layers layers{float(ior) / float(extIor), readRgbTexture(node.optionalChild("diffuse_reflectance"), Rgb(0.5f), {0, 1}),
-                        readRgbTexture(node.optionalChild("specular_reflectance"), Rgb(1), {0, 1}), node.getBool("nonlinear", false)};
+    const PlasticLayers layers = PlasticLayers::read(node);
     const bool oneSided = node.getBool("one_sided", false);
     node.finish();
     return std::make_unique<RoughPlastic>(distribution, layers, oneSided);
@@ -106,11 +99,7 @@ Rgb RoughPlastic::evalLocal(const SurfaceHit& hit, Vec3 o, Vec3 i) const {
     const Vec3 m = normalize(o + i);
     const float F = fresnelDielectric(dot(o, m), layers_.eta);
     const float coat = F * distribution_.D(m) * distribution_.G(o, i, m) / (4 * o.z * i.z);
-    // the base: diffuse / (1 - R_int [diffuse, when nonlinear]) / (pi eta^2)
-    const Rgb rho = layers_.diffuse.eval(hit), R(coat_.internalReflectance);
-    const Rgb kept = Rgb(1) - (layers_.nonlinear ? rho * R : R);
-    const Rgb base = Rgb(rho.r / kept.r, rho.g / kept.g, rho.b / kept.b) * (kInvPi / (layers_.eta * layers_.eta));
-    return layers_.specular.eval(hit) * coat + base * (coatTransmittance(o.z) * coatTransmittance(i.z));
+    return layers_.specular.eval(hit) * coat + layers_.base(hit, coat_.internalReflectance) * (coatTransmittance(o.z) * coatTransmittance(i.z));
 }
 
 float RoughPlastic::pdfLocal(Vec3 o, Vec3 i) const {

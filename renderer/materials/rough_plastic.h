@@ -12,17 +12,13 @@
 #pragma once
 #include <array>
 #include "materials/microfacet.h"
-#include "textures/texture.h"
+#include "materials/plastic_layers.h"
 
 namespace spbpm {
 
 class RoughPlastic final : public MicrofacetMaterial {
 public:
-    struct Layers {
-        float eta;  // the coat's index over the outside's
-        RgbTexture diffuse, specular;
-        bool nonlinear = false;  // the base's colour also darkens its internal bounces
-    };
+    using Layers = PlasticLayers;
     static constexpr int kTableSize = 64;
 
     RoughPlastic(MicrofacetDistribution distribution, const Layers& layers, bool oneSided = false);
@@ -50,10 +46,11 @@ private:
     /// f at the hit (whose colours it looks up) in the frame of the side wo lies on.
     Rgb evalLocal(const SurfaceHit& hit, Vec3 o, Vec3 i) const;
 
+    MicrofacetDistribution distribution_;  // Mitsuba's roughplastic is isotropic, its alpha a number
     Layers layers_;
     bool oneSided_;
     CoatTables coat_;
-    float specularWeight_;  // mean specular / (mean diffuse + mean specular), the means over the textures
+    float specularWeight_;  // PlasticLayers::specularWeight
 };
 
 }  // namespace spbpm

@@ -6,10 +6,11 @@ namespace spbpm {
 EffectAnalysis analyzeEffects(const Scene& scene) {
     int diffuse = 0, specular = 0;
     for (const Shape& shape : scene.shapes) {
-        // A surface that keeps photons scatters non-specularly; one that passes the
-        // backward path on (specular, near-specular) focuses caustics.
+        // A surface that keeps photons scatters non-specularly; one that passes
+        // backward paths on (specular, near-specular, a mask's holes) makes
+        // caustics. A smooth plastic does both.
         if (shape.material->keepsPhoton()) ++diffuse;
-        else if (!shape.material->isNull()) ++specular;
+        if (shape.material->passesPaths()) ++specular;
     }
     const bool lit = !scene.lights.empty();
     auto count = [](size_t n, const char* what) { return std::to_string(n) + " " + what + (n == 1 ? "" : "s"); };

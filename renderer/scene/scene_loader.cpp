@@ -42,10 +42,7 @@ std::string typeOf(const SceneNode& node) {
 MaterialTable readMaterials(const SceneNode& section, std::vector<std::unique_ptr<Material>>& out) {
     MaterialTable table;
     for (const auto& [name, node] : section.entries()) {
-        std::string type = typeOf(node);
-        MaterialFactory factory = findMaterialFactory(type);
-        if (!factory) node.failAt("type", "unknown material type '" + type + "' (diffuse, dielectric, thindielectric, conductor, roughconductor, roughdielectric, roughplastic, blendbsdf, null)");
-        out.push_back(factory(node));
+        out.push_back(createMaterial(node));
         table[name] = out.back().get();
     }
     return table;

@@ -2,6 +2,7 @@
 // hit's uv), as Mitsuba's `bitmap` and `checkerboard`; and the colour parameter
 // of a material, which is a constant or a texture.
 #pragma once
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include "core/rgb.h"
@@ -31,6 +32,8 @@ public:
     explicit RgbTexture(std::shared_ptr<const Texture> texture) : texture_(std::move(texture)) {}
 
     Rgb eval(const SurfaceHit& hit) const { return texture_ ? texture_->eval(hit.uv) : constant_; }
+    /// A weight at the hit: the luminance (Mitsuba's eval_1) clamped to [0, 1].
+    float fractionAt(const SurfaceHit& hit) const { return std::clamp(luminance(eval(hit)), 0.0f, 1.0f); }
     Rgb mean() const { return texture_ ? texture_->mean() : constant_; }
     bool isConstant() const { return !texture_; }
     float minimumLuminance() const { return texture_ ? texture_->minimumLuminance() : luminance(constant_); }

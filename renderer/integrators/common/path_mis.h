@@ -50,8 +50,10 @@ public:
     /// The forward ray leaves the vertex it reached: pdfLight is the density of its
     /// direction, pdfCamera that of the reverse (a backward path sampling the
     /// direction the forward ray came from), cosOut its |cos| (1 in a medium).
-    void scatter(float pdfLight, float pdfCamera, float cosOut) {
-        carried_ = (double(pdfCamera) * a_ + b_) * cosOut / pdfLight;
+    /// delta: it left by a delta lobe of a surface that also has others (a smooth
+    /// plastic's mirror, a mask's hole), which light sampling there cannot draw.
+    void scatter(float pdfLight, float pdfCamera, float cosOut, bool delta = false) {
+        carried_ = (double(pdfCamera) * a_ + (delta ? 0.0 : b_)) * cosOut / pdfLight;
     }
     /// Reaches the next vertex, with |cos| cosIn there (1 in a medium).
     void arrive(float cosIn) {

@@ -30,6 +30,12 @@ struct PathVertices {
         if (nonSpecular == 0) return LightComponent::Direct;
         return nonSpecular == 1 && passing ? LightComponent::Caustics : LightComponent::Indirect;
     }
+    /// Counts a surface vertex: non-specular if it scattered the path by a lobe of
+    /// a surface that keeps photons.
+    void countSurface(bool nonSpecularScattering) {
+        if (nonSpecularScattering) ++nonSpecular;
+        else if (nonSpecular > 0) specularAfterFirst = true;
+    }
     /// Whether any light the path can still gather is wanted.
     bool canStillGive(Effects e) const {
         using C = LightComponent;
@@ -90,7 +96,10 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
             continuation = 1;
         }
         Vec3 wo = -ray.d;
-        const Material* material = vertex.hit ? vertex.hit->shape->material : nullptr;
+        // Up to its first non-specular vertex the path scatters by one part of a
+        // mixed material (mixed_material.h), as SPBPM's backward paths do.
+        if (path.nonSpecular == 0 && !path.medium) vertex.choosePart(wo, rng, beta);
+        const Material* material = vertex.hit ? vertex.material : nullptr;
         const bool nonSpecular = !material || material->keepsPhoton();
         const bool sampleLight = !material || !material->isSpecular();  // no delta lobe
         const bool firstNonSpecular = nonSpecular && path.nonSpecular == 0 && !path.medium;
@@ -99,12 +108,13 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
         const LightComponent sampled = path.ofDirectLight(!vertex.hit, !nonSpecular);
         if (sampleLight && effects.has(sampled))
             add(sampled, sampleDirectLight(scene, vertex, wo, rng, counts.backwardRays, &mis), mis.lightSampleMerges());
-        if (!vertex.hit) path.medium = true;
-        else if (nonSpecular) ++path.nonSpecular;
-        else if (path.nonSpecular > 0) path.specularAfterFirst = true;
-        if (!path.canStillGive(effects)) break;
         auto s = vertex.sample(wo, rng, Transport::Radiance);
         if (!s) break;
+        // A mixed material's vertex is what its drawn lobe makes it: its mirror
+        // or hole a specular one (every other material draws lobes of its kind).
+        if (!vertex.hit) path.medium = true;
+        else path.countSurface(nonSpecular && !s->specular);
+        if (!path.canStillGive(effects)) break;
         if (left.mergeDensity > 0) {
             mis.leavePhoton(left.mergeDensity, s->pdf, vertex.cosine(s->wi));
             continuation = left.continuation;

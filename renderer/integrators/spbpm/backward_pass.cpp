@@ -46,20 +46,19 @@ float BackwardPass::radius2(double distance, float radius2Factor) const {
     return footprint * footprint * radius2Factor;
 }
 
-void BackwardPass::leaveSurfacePhoton(const SurfaceHit& hit, Vec3 wo, Rgb beta, int segments, double pathLength,
-                                      float radius2Factor, PathEnd& end) const {
+void BackwardPass::leaveSurfacePhoton(const SurfaceHit& hit, const Material& material, Vec3 wo, Rgb beta, int segments,
+                                      double pathLength, float radius2Factor, PathEnd& end) const {
     BackwardPhoton& photon = end.surface;
     photon.p = hit.p;
     photon.ng = faceForward(hit.ng, wo);
     photon.ns = faceForward(hit.ns, wo);
     photon.beta = beta;
-    const Material& material = *hit.shape->material;
     if (material.kind() == Material::Kind::Diffuse) {
         photon.f = material.eval(hit, wo, wo);  // Lambertian: any wi of the hemisphere
         photon.glossy = {};
     } else {  // glossy: each deposit evaluates f for its direction
         photon.f = Rgb(1);
-        photon.glossy = GlossyPhoton{&material, wo, dot(hit.ng, wo) < 0, hit.uv};
+        photon.glossy = GlossyPhoton{&material, wo, dot(hit.ng, wo) < 0, hit.uv, hit.dpdu};
     }
     photon.radius2 = radius2(pathLength, radius2Factor);
     photon.segments = uint16_t(segments);  // max_depth is at most 65535
@@ -124,16 +123,16 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
         // seen on the chain takes its MIS weight against that light sampling.
         if (direct) L[LightComponent::Direct] += beta * emissionSeen(scene_, ray.o, ray.d, hit, chainPdf, chainSpecular);
         if (!hit || segments == trace_.maxDepth) break;
-        const Material& material = *hit->shape->material;
+        ScatteringVertex vertex = ScatteringVertex::onSurface(*hit, medium);
+        vertex.choosePart(wo, rng, beta);  // a mixed material's part: the photon holds one with a density
+        const Material& material = *vertex.material;
         if (material.keepsPhoton()) {
-            if (direct)
-                L[LightComponent::Direct] += beta * directLight(scene_, ScatteringVertex::onSurface(*hit, medium), wo, rng, counts.backwardRays);
-            if (effects.needsForwardRays()) leaveSurfacePhoton(*hit, wo, beta, segments, pathLength, radius2Factor, end);
+            if (direct) L[LightComponent::Direct] += beta * directLight(scene_, vertex, wo, rng, counts.backwardRays);
+            if (effects.needsForwardRays()) leaveSurfacePhoton(*hit, material, wo, beta, segments, pathLength, radius2Factor, end);
             break;
         }
         if (direct && !material.isSpecular())
-            L[LightComponent::Direct] += beta * sampleDirectLight(scene_, ScatteringVertex::onSurface(*hit, medium), wo, rng,
-                                                                  counts.backwardRays);
+            L[LightComponent::Direct] += beta * sampleDirectLight(scene_, vertex, wo, rng, counts.backwardRays);
         auto s = material.sample(*hit, wo, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Radiance);
         if (!s) break;
         beta *= s->weight;
@@ -165,7 +164,7 @@ ComponentRgb BackwardPass::tracePathOn(uint32_t pixel, Rng& rng, float radius2Fa
             const Effects effects = pass.trace_.effects;
             if (forwardRays == 0) return {};  // no merge planned: no photon, the path tracer's weights
             if (v.hit && effects.needsForwardRays()) {
-                pass.leaveSurfacePhoton(*v.hit, wo, beta, segments, pathLength, radius2Factor, end);
+                pass.leaveSurfacePhoton(*v.hit, *v.material, wo, beta, segments, pathLength, radius2Factor, end);
                 end.surface.mergeDensity = float(double(end.surface.kernel.area) * forwardRays / continuation);
             } else if (!v.hit && effects.has(LightComponent::Volume)) {
                 // Both parts of p merged: the weights share it between merge and path.

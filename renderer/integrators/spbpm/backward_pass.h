@@ -80,8 +80,9 @@ private:
     ComponentRgb tracePathOn(uint32_t pixel, Rng& rng, float radius2Factor, MergePlan plan, PathEnd& end,
                              RayCounts& counts) const;
     float radius2(double distance, float radius2Factor) const;
-    void leaveSurfacePhoton(const SurfaceHit& hit, Vec3 wo, Rgb beta, int segments, double pathLength, float radius2Factor,
-                            PathEnd& end) const;
+    /// A photon on the hit that scatters by `material` (its shape's, or the part of it the path chose).
+    void leaveSurfacePhoton(const SurfaceHit& hit, const Material& material, Vec3 wo, Rgb beta, int segments,
+                            double pathLength, float radius2Factor, PathEnd& end) const;
     void leaveVolumePhoton(Vec3 p, const Medium* medium, Vec3 wo, Rgb beta, int segments, double pathLength,
                            float radius2Factor, MergeShares merge, PathEnd& end, RayCounts& counts) const;
     double volumeFootprintDistance(Vec3 p, const Medium* medium, double pathLength) const;

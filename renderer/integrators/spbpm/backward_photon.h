@@ -17,6 +17,7 @@ struct GlossyPhoton {
     Vec3 wo;                             // towards the camera along its backward path
     bool back = false;                   // wo leaves the surface's back: the photon's normals are turned
     Vec2 uv;                             // the surface's texture coordinates there
+    Vec3 dpdu;                           // and its u direction, for anisotropic roughness
 
     /// The surface point the BSDF sees, with the surface's own orientation.
     SurfaceHit hit(Vec3 p, Vec3 ng, Vec3 ns) const {
@@ -25,6 +26,7 @@ struct GlossyPhoton {
         h.ng = back ? -ng : ng;
         h.ns = back ? -ns : ns;
         h.uv = uv;
+        h.dpdu = dpdu;
         return h;
     }
 };

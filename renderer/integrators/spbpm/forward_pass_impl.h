@@ -71,17 +71,20 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
             const bool photons = material.keepsPhoton();
             if (photons && scatterings > 0 && effects.has(component))
                 deposit(ForwardHit{hit.p, faceForward(hit.ng, wi), wi, flux, segments, component, mis.atVertex()});
-            if (photons) {
+            auto s = material.sample(hit, wi, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Importance);
+            if (!s) return;
+            // A bounce is non-specular by a lobe of a surface that keeps photons
+            // (not a smooth plastic's mirror, not a mask's hole), as for backward paths.
+            if (photons && !s->specular) {
                 nonSpecularBounce = true;
                 // Beyond a non-specular bounce only indirect and volume light remain.
                 if (!effects.has(LightComponent::Indirect) && !volume) return;
             }
-            auto s = material.sample(hit, wi, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Importance);
-            if (!s) return;
             // Flux transport with shading normals needs the adjoint correction
             // |wi . ns| |wo . ng| / (|wi . ng| |wo . ns|) (Veach 1997, 5.3).
             wo = s->wi;
-            if (weighMerges_) mis.scatter(s->pdf, s->specular ? s->pdf : material.pdf(hit, wo, wi), std::abs(dot(hit.ng, wo)));
+            if (weighMerges_)
+                mis.scatter(s->pdf, s->specular ? s->pdf : material.pdf(hit, wo, wi), std::abs(dot(hit.ng, wo)), s->specular);
             float correction = std::abs(dot(wi, hit.ns) * dot(wo, hit.ng)) / std::abs(dot(wi, hit.ng) * dot(wo, hit.ns));
             next = flux * s->weight * (std::isfinite(correction) ? correction : 0.0f);
             medium = scene_.mediumAcross(hit, wo, medium);

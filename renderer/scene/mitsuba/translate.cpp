@@ -203,9 +203,9 @@ private:
             addIf(m, "eta", p.colour("eta"));
             addIf(m, "k", p.colour("k"));
             addIf(m, "reflectance", colourOrTexture(p, "specular_reflectance"));
-        } else if (p.type() == "roughplastic") {
+        } else if (p.type() == "plastic" || p.type() == "roughplastic") {
             m = objectMap(p, p.type());
-            roughness(p, m);
+            if (p.type() == "roughplastic") roughness(p, m);
             m.add("ior", ior(p, "int_ior", "polypropylene"));
             m.add("ext_ior", ior(p, "ext_ior", "air"));
             for (const char* colour : {"diffuse_reflectance", "specular_reflectance"}) addIf(m, colour, colourOrTexture(p, colour));
@@ -218,12 +218,20 @@ private:
             SceneValue list = SceneValue::list(p.where());
             for (const Child* c : inner) list.items.push_back(bsdf(*c->object, twoSided));
             m.add("bsdfs", std::move(list));
+        } else if (p.type() == "mask") {
+            m = objectMap(p, "mask");
+            addIf(m, "opacity", colourOrTexture(p, "opacity"));
+            const auto inner = p.children("bsdf");
+            if (inner.size() != 1) p.fail("a mask holds one BSDF");
+            m.add("bsdf", bsdf(*inner.front()->object, twoSided));
         } else if (p.type() == "null") {
             m = objectMap(p, "null");
         } else {
-            unsupported(p, "BSDF", "diffuse, dielectric, thindielectric, roughdielectric, conductor, roughconductor, roughplastic, blendbsdf, twosided, null");
+            unsupported(p, "BSDF", "diffuse, dielectric, thindielectric, roughdielectric, conductor, roughconductor, plastic, roughplastic, "
+                                  "blendbsdf, mask, twosided, null");
         }
-        const bool oneSided = p.type() == "diffuse" || p.type() == "conductor" || p.type() == "roughconductor" || p.type() == "roughplastic";
+        const bool oneSided = p.type() == "diffuse" || p.type() == "conductor" || p.type() == "roughconductor" || p.type() == "plastic" ||
+                              p.type() == "roughplastic";
         if (!twoSided && oneSided) m.add("one_sided", text("true", p.where()));
         p.finish();
         return m;
@@ -275,22 +283,17 @@ private:
         return t;
     }
 
-    /// A rough BSDF's microfacets: Mitsuba's distribution and alpha (alpha_u and
-    /// alpha_v when they are equal). Mitsuba's sample_visible changes its noise
-    /// only: spbpm always samples the visible normals.
+    /// A rough BSDF's microfacets: Mitsuba's distribution, and alpha or alpha_u
+    /// and alpha_v. Mitsuba's sample_visible changes its noise only: spbpm always
+    /// samples the visible normals.
     void roughness(Plugin& p, SceneValue& m) {
         if (auto d = p.string("distribution")) m.add("distribution", p.computed("distribution", text(*d, {})));
-        // Mitsuba's roughplastic takes a number only; the others a texture too
-        if (const Child* textured = p.type() == "roughplastic" ? nullptr : namedTexture(p, "alpha"))
-            m.add("alpha", texture(*textured->object));
-        addIf(m, "alpha", p.number("alpha"));
-        const auto u = p.numberValue("alpha_u"), v = p.numberValue("alpha_v");
-        if (u || v) {
-            if (m.find("alpha")) p.fail("give alpha, or alpha_u and alpha_v, not both");
-            if (!u || !v || *u != *v)
-                p.fail("anisotropic roughness (alpha_u " + (u ? std::to_string(*u) : "missing") + ", alpha_v " +
-                       (v ? std::to_string(*v) : "missing") + ") is not supported yet: give alpha");
-            m.add("alpha", p.computed("alpha_u", number(*u, {})));
+        // Mitsuba's roughplastic takes an isotropic number only; the others textures too
+        const bool plastic = p.type() == "roughplastic";
+        for (const char* name : {"alpha", "alpha_u", "alpha_v"}) {
+            if (plastic && std::string(name) != "alpha") continue;
+            if (const Child* textured = plastic ? nullptr : namedTexture(p, name)) m.add(name, texture(*textured->object));
+            addIf(m, name, p.number(name));
         }
         p.boolean("sample_visible");
     }

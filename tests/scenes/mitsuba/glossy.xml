@@ -2,7 +2,8 @@
 <!-- A scene of Mitsuba 3's rough BSDFs that spbpm reads, rendered by Mitsuba as
      tests/references/mitsuba/glossy.exr (bench/references/render_xml_reference.py):
      roughconductor with both distributions, named, of a given eta and k, and by
-     default (every microfacet a mirror), near-specular, one-sided and twosided;
+     default (every microfacet a mirror), near-specular, anisotropic (on a
+     rectangle and a sphere, along their u), one-sided and twosided;
      roughdielectric with both distributions, of a named and a given index, tinted;
      roughplastic with both distributions, linear and nonlinear; both meshes of a
      serialized file. -->
@@ -24,14 +25,26 @@
         <transform name="to_world"><scale value="3"/><rotate x="1" angle="-90"/></transform>
         <bsdf type="diffuse"><rgb name="reflectance" value="0.65, 0.65, 0.6"/></bsdf>
     </shape>
-    <!-- the back wall, twosided rough copper -->
+    <!-- the back wall, twosided rough copper, brushed across (smoother along its u, x) -->
     <shape type="rectangle">
         <transform name="to_world"><scale x="3" y="1.5"/><translate y="1.5" z="-1.5"/></transform>
         <bsdf type="twosided">
             <bsdf type="roughconductor">
                 <string name="material" value="Cu"/>
-                <float name="alpha" value="0.2"/>
+                <float name="alpha_u" value="0.08"/>
+                <float name="alpha_v" value="0.3"/>
             </bsdf>
+        </bsdf>
+    </shape>
+    <!-- a brushed aluminium ball, GGX, smooth around its axis (u) and rough along its meridians -->
+    <shape type="sphere">
+        <point name="center" x="-0.45" y="0.2" z="-0.45"/>
+        <float name="radius" value="0.2"/>
+        <bsdf type="roughconductor">
+            <string name="distribution" value="ggx"/>
+            <string name="material" value="Al"/>
+            <float name="alpha_u" value="0.05"/>
+            <float name="alpha_v" value="0.4"/>
         </bsdf>
     </shape>
     <!-- a GGX sphere of a given index, sampled without visible normals -->
