@@ -1,6 +1,8 @@
 // The backward photon map on its own: which forward-ray hits deposit into which
 // backward photons, and the progressive radius sequence.
 #include <catch2/catch.hpp>
+#include <array>
+#include <cmath>
 #include "core/random.h"
 #include "integrators/spbpm/surface_photon_map.h"
 #include "integrators/spbpm/radius_schedule.h"
@@ -109,6 +111,40 @@ TEST_CASE("photon map: a non-finite flux is counted and kept out", "[photonmap]"
     CHECK(map.flux(0, LightComponent::Indirect).r == 0.0);
 }
 
+namespace {
+
+/// Two glossy photons at x = 0 and x = 5 on the plane z = 0, and a forward ray
+/// from wi landing on each: the flux each takes, checked to be f(wo, wi) of its
+/// own surface point (its uv and u direction).
+std::array<double, 2> glossyDeposits(const std::array<GlossyPhoton, 2>& glossy, Vec3 wi) {
+    const Vec3 n{0, 0, 1};
+    std::vector<BackwardPhoton> photons;
+    std::vector<ForwardHit> hits;
+    for (size_t i = 0; i < 2; ++i) {
+        BackwardPhoton ph = photonAt({5.0f * float(i), 0, 0}, n, 0.1f);
+        ph.glossy = glossy[i];
+        photons.push_back(ph);
+        hits.push_back(ForwardHit{{5.0f * float(i), 0, 0}, n, wi, Rgb(1), 2});
+    }
+    SurfacePhotonMap map;
+    map.build(photons);
+    RayCounts counts;
+    map.deposit(hits, 64, counts);
+    REQUIRE(counts.deposits == 2);
+    std::array<double, 2> flux{};
+    for (size_t i = 0; i < 2; ++i) {
+        SurfaceHit at;
+        at.ng = at.ns = n;
+        at.uv = glossy[i].uv;
+        at.dpdu = glossy[i].dpdu;
+        flux[i] = map.flux(i, LightComponent::Indirect).g;
+        CHECK(flux[i] == Approx(glossy[i].material->eval(at, glossy[i].wo, wi).g).epsilon(1e-5));
+    }
+    return flux;
+}
+
+}  // namespace
+
 TEST_CASE("photon map: a glossy photon's deposit evaluates its BSDF at its own texture coordinates", "[photonmap][textures]") {
     // Two photons of one textured rough plastic, in a light and a dark square of
     // its checkerboard: each deposit is f(wo, wi) at the photon's own uv.
@@ -120,26 +156,10 @@ TEST_CASE("photon map: a glossy photon's deposit evaluates its BSDF at its own t
     };
     const RoughPlastic plastic(MicrofacetDistribution(MicrofacetDistribution::Type::GGX, 0.4f),
                                {1.5f, RgbTexture(std::make_shared<Checks>()), Rgb(1), false});
-    const Vec3 n{0, 0, 1}, wo = normalize(Vec3(0.3f, 0.1f, 0.9f)), wi = normalize(Vec3(-0.5f, 0.2f, 0.7f));
-    std::vector<BackwardPhoton> photons;
-    for (float u : {0.25f, 0.75f}) {
-        BackwardPhoton ph = photonAt({u * 10, 0, 0}, n, 0.1f);
-        ph.glossy = GlossyPhoton{&plastic, wo, false, {u, 0.5f}, {1, 0, 0}};
-        photons.push_back(ph);
-    }
-    SurfacePhotonMap map;
-    map.build(photons);
-    std::vector<ForwardHit> hits = {ForwardHit{{2.5f, 0, 0}, n, wi, Rgb(1), 2}, ForwardHit{{7.5f, 0, 0}, n, wi, Rgb(1), 2}};
-    RayCounts counts;
-    map.deposit(hits, 64, counts);
-    REQUIRE(counts.deposits == 2);
-    for (size_t i = 0; i < 2; ++i) {
-        SurfaceHit at;
-        at.ng = at.ns = n;
-        at.uv = photons[i].glossy.uv;
-        CHECK(map.flux(i, LightComponent::Indirect).g == Approx(plastic.eval(at, wo, wi).g).epsilon(1e-5));
-    }
-    CHECK(map.flux(0, LightComponent::Indirect).g > 2 * map.flux(1, LightComponent::Indirect).g);
+    const Vec3 wo = normalize(Vec3(0.3f, 0.1f, 0.9f)), wi = normalize(Vec3(-0.5f, 0.2f, 0.7f));
+    const auto flux = glossyDeposits({GlossyPhoton{&plastic, wo, false, {0.25f, 0.5f}, {1, 0, 0}},
+                                      GlossyPhoton{&plastic, wo, false, {0.75f, 0.5f}, {1, 0, 0}}}, wi);
+    CHECK(flux[0] > 2 * flux[1]);
 }
 
 TEST_CASE("photon map: an anisotropic glossy photon's deposit evaluates its BSDF along its own u direction",
@@ -148,27 +168,10 @@ TEST_CASE("photon map: an anisotropic glossy photon's deposit evaluates its BSDF
     // the same forward ray deposits f of each one's own orientation.
     const ConductorReflectance mirror{Rgb(1), false, Rgb(0), Rgb(0)};
     const RoughConductor brushed(MicrofacetDistribution(MicrofacetDistribution::Type::GGX, 0.3f, 1.2f), mirror);
-    const Vec3 n{0, 0, 1}, wo = normalize(Vec3(0.6f, 0, 0.8f)), wi = normalize(Vec3(-0.3f, 0.5f, 0.8f));
-    std::vector<BackwardPhoton> photons;
-    for (Vec3 u : {Vec3(1, 0, 0), Vec3(0, 1, 0)}) {
-        BackwardPhoton ph = photonAt({photons.empty() ? 0.0f : 5.0f, 0, 0}, n, 0.1f);
-        ph.glossy = GlossyPhoton{&brushed, wo, false, {}, u};
-        photons.push_back(ph);
-    }
-    SurfacePhotonMap map;
-    map.build(photons);
-    std::vector<ForwardHit> hits = {ForwardHit{{0, 0, 0}, n, wi, Rgb(1), 2}, ForwardHit{{5, 0, 0}, n, wi, Rgb(1), 2}};
-    RayCounts counts;
-    map.deposit(hits, 64, counts);
-    REQUIRE(counts.deposits == 2);
-    for (size_t i = 0; i < 2; ++i) {
-        SurfaceHit at;
-        at.ng = at.ns = n;
-        at.dpdu = photons[i].glossy.dpdu;
-        CHECK(map.flux(i, LightComponent::Indirect).g == Approx(brushed.eval(at, wo, wi).g).epsilon(1e-5));
-    }
-    const double ratio = map.flux(0, LightComponent::Indirect).g / map.flux(1, LightComponent::Indirect).g;
-    CHECK(std::abs(std::log(ratio)) > std::log(1.5));  // the orientations differ
+    const Vec3 wo = normalize(Vec3(0.6f, 0, 0.8f)), wi = normalize(Vec3(-0.3f, 0.5f, 0.8f));
+    const auto flux = glossyDeposits({GlossyPhoton{&brushed, wo, false, {}, {1, 0, 0}},
+                                      GlossyPhoton{&brushed, wo, false, {}, {0, 1, 0}}}, wi);
+    CHECK(std::abs(std::log(flux[0] / flux[1])) > std::log(1.5));  // the orientations differ
 }
 
 TEST_CASE("radius schedule: closed form equals the product of probabilistic PPM", "[photonmap]") {
