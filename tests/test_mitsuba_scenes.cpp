@@ -318,6 +318,9 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
                Contains("scene.xml:9:") && Contains("<bsdf type=\"mask\">") && Contains("a mask holds one BSDF"));
     CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"plastic\"><float name=\"alpha\" value=\"0.1\"/></bsdf></shape>"),
                Contains("<bsdf type=\"plastic\">.alpha") && Contains("does not support this parameter"));
+    CHECK_THAT(errorOf("<bsdf type=\"twosided\" id=\"loop\"><bsdf type=\"mask\"><ref id=\"loop\"/></bsdf></bsdf>"
+                       "<shape type=\"cube\"><ref id=\"loop\"/></shape>"),
+               Contains("scene.xml:9:") && Contains("the reference to 'loop' makes an object contain itself"));
     CHECK_THAT(errorOf("<shape type=\"cube\"/><shiny/>"), Contains("scene.xml:9:") && Contains("unknown element <shiny>"));
     CHECK_THAT(errorOf("<shape type=\"cube\" colour=\"red\"/>"), Contains("unknown attribute 'colour'"));
     CHECK_THAT(errorOf("<shape type=\"cube\">"), Contains("XML syntax"));

@@ -443,7 +443,37 @@ private:
         return fs::absolute(folders.front() / p).lexically_normal().string();
     }
 
+    /// Links every <ref> to its object. An object that would contain itself is
+    /// an error; on any error the links are undone, so that no cycle of objects
+    /// outlives it.
     void resolveReferences() {
+        try {
+            linkReferences();
+            for (const PendingReference& r : pending_)
+                if (contains(*r.parent->children[r.child].object, r.parent))
+                    throw SceneError(r.where.location(), r.element, "the reference to '" + r.id + "' makes an object contain itself");
+        } catch (...) {
+            for (const PendingReference& r : pending_) r.parent->children[r.child].object.reset();
+            throw;
+        }
+    }
+
+    /// Whether `object` is `target` or holds it, through children and references.
+    static bool contains(const Object& object, const Object* target) {
+        std::set<const Object*> seen;
+        std::vector<const Object*> stack{&object};
+        while (!stack.empty()) {
+            const Object* o = stack.back();
+            stack.pop_back();
+            if (o == target) return true;
+            if (!seen.insert(o).second) continue;
+            for (const Child& c : o->children)
+                if (c.object) stack.push_back(c.object.get());
+        }
+        return false;
+    }
+
+    void linkReferences() {
         for (const Alias& a : aliases_) {
             auto it = byId_.find(a.id);
             if (it == byId_.end()) throw SceneError(a.where.location(), a.element, "no object has the id '" + a.id + "'");
