@@ -475,8 +475,9 @@ TEST_CASE("mask: sample() follows pdf() (the holes' share outside it), weight f 
 
 TEST_CASE("mixed materials: a backward path's part, drawn with its probability, weighs what it stands for",
           "[microfacet]") {
-    // A mask of opacity 0.6 over a plastic: three parts, the hole (weight 1 - o of
-    // the whole), the mirror and the base (o each); mean weight x [part] is that share.
+    // A mask of opacity 0.6 over a plastic: three parts, the hole (1 - o of the
+    // whole), the plastic's mirror (o F(cos_o) times a mirror) and its base
+    // (o (1 - F) times the base); a part's mean weight is that share.
     const Mask mask(std::make_unique<SmoothPlastic>(PlasticLayers{1.49f, Rgb(0.5f), Rgb(1), false}), Rgb(0.6f));
     const auto plastic = static_cast<const MixedMaterial*>(mask.parts()[1])->parts();
     const SurfaceHit hit = hitWith(Vec3(0, 0, 1), Vec3(0, 0, 1));
@@ -490,10 +491,11 @@ TEST_CASE("mixed materials: a backward path's part, drawn with its probability, 
         (part.material == mask.parts()[0] ? hole : part.material == plastic[0] ? mirror : base) += part.weight;
         if (part.material == plastic[1]) CHECK(part.material->keepsPhoton());
     }
-    // standard errors 0.0008, 0.003 (the mirror, drawn 1 time in 10 with weight 6) and 0.001
+    const double F = fresnelDielectric(wo.z, 1.49f);
+    // standard errors 0.0008, 0.0004 (the mirror, F = 0.21, drawn 1 time in 5 with weight 0.6) and 0.0009
     CHECK(hole / n == Approx(0.4).margin(0.004));
-    CHECK(mirror / n == Approx(0.6).margin(0.01));
-    CHECK(base / n == Approx(0.6).margin(0.004));
+    CHECK(mirror / n == Approx(0.6 * F).margin(0.002));
+    CHECK(base / n == Approx(0.6 * (1 - F)).margin(0.004));
 }
 
 TEST_CASE("anisotropic roughness: the lobe stretches along the surface's u, sampled by its pdf", "[microfacet][chi2]") {

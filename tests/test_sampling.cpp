@@ -37,7 +37,7 @@ constexpr double kPiD = 3.14159265358979323846;
 // The number of chi-square tests in this file that must accept (keep it current):
 // each runs at the Sidak-corrected level, so that all together reject a correct
 // sampler with probability 0.01.
-constexpr int kChi2Tests = 39;
+constexpr int kChi2Tests = 40;
 const double kAlpha = chi2::sidakAlpha(0.01, kChi2Tests);
 
 Vec2 u2(Rng& rng) {
@@ -371,6 +371,29 @@ TEST_CASE("sampling: distribution1d: frequencies match probability(i), zero weig
         CHECK(gap.sample(u) == 2);
         CHECK(u == 0);
     }
+}
+
+TEST_CASE("sampling: chooseFirst: the first with probability p, u uniform again given the choice", "[sampling][distribution]") {
+    const float p = 0.3f;
+    const int uBins = 20;
+    std::vector<double> observed(2 * uBins, 0), expected(2 * uBins, 0);
+    Rng rng(12);
+    size_t badU = 0;
+    for (size_t k = 0; k < kSamples; ++k) {
+        float u = rng.uniform();
+        const int choice = chooseFirst(p, u) ? 0 : 1;
+        if (!(u >= 0 && u < 1)) { ++badU; continue; }
+        observed[size_t(choice * uBins + std::min(uBins - 1, int(u * uBins)))] += 1;
+    }
+    for (int b = 0; b < uBins; ++b) {
+        expected[size_t(b)] = double(kSamples) * p / uBins;
+        expected[size_t(uBins + b)] = double(kSamples) * (1 - p) / uBins;
+    }
+    CHECK(badU == 0);
+    REQUIRE_CHI2(chi2::pearson(observed, expected));
+    float u = 0x1.fffffep-1f;
+    CHECK(!chooseFirst(p, u));
+    CHECK(u < 1);
 }
 
 // =================================================================================

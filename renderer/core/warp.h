@@ -1,6 +1,7 @@
 // Sampling routines: each maps uniform numbers in [0,1)^2 to a distribution, and
 // each has its density beside it. tests/test_sampling.cpp checks every pair by chi-square.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include "core/vector.h"
 
@@ -26,6 +27,14 @@ inline Vec3 sampleCosineHemisphere(Vec2 u) {
     return {d.x, d.y, z};
 }
 inline float cosineHemispherePdf(float cosTheta) { return cosTheta > 0 ? cosTheta * kInvPi : 0; }
+
+/// A choice between two: true (the first) with probability p, and u rescaled in
+/// place to a fresh uniform number in [0, 1) for the chosen one's own choices.
+inline bool chooseFirst(float p, float& u) {
+    const bool first = u < p;
+    u = std::min(first ? u / p : (u - p) / (1 - p), 0x1.fffffep-1f);
+    return first;
+}
 
 /// Uniform on the unit sphere: pdf = 1 / (4 pi).
 inline Vec3 sampleUniformSphere(Vec2 u) {

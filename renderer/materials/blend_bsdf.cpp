@@ -1,6 +1,6 @@
 #include "materials/blend_bsdf.h"
-#include <algorithm>
 #include "core/scene_node.h"
+#include "core/warp.h"
 
 namespace spbpm {
 
@@ -62,9 +62,8 @@ float BlendBsdf::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
 
 std::optional<BsdfSample> BlendBsdf::sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u, Transport mode) const {
     const float w = weightAt(hit);
-    const bool second = uLobe < w;
-    const float uInner = second ? uLobe / w : (uLobe - w) / (1 - w);  // a fresh number for the chosen BSDF's own lobes
-    auto s = bsdfs_[second ? 1 : 0]->sample(hit, wo, std::min(uInner, 0x1.fffffep-1f), u, mode);
+    const bool second = chooseFirst(w, uLobe);  // the second BSDF with probability w
+    auto s = bsdfs_[second ? 1 : 0]->sample(hit, wo, uLobe, u, mode);
     if (!s) return std::nullopt;
     const float pdf = this->pdf(hit, wo, s->wi);
     if (!(pdf > 0)) return std::nullopt;

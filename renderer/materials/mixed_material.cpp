@@ -1,20 +1,7 @@
 #include "materials/mixed_material.h"
-#include <algorithm>
+#include "core/warp.h"
 
 namespace spbpm {
-
-namespace {
-
-/// Part 0 for u below its probability, part 1 otherwise, and u rescaled to a
-/// fresh uniform number for the part's own choices.
-size_t pick(float p0, float& u) {
-    const bool first = u < p0;
-    u = first ? u / p0 : (u - p0) / (1 - p0);
-    u = std::min(u, 0x1.fffffep-1f);
-    return first ? 0 : 1;
-}
-
-}  // namespace
 
 bool hasDensity(const Material& material) {
     switch (material.kind()) {
@@ -34,7 +21,7 @@ bool MixedMaterial::keepsPhoton() const {
 
 Material::Part MixedMaterial::choosePart(const SurfaceHit& hit, Vec3 wo, float u) const {
     const Parts parts = partsAt(hit, wo);
-    const WeightedPart& chosen = parts[pick(parts[0].probability, u)];
+    const WeightedPart& chosen = parts[chooseFirst(parts[0].probability, u) ? 0 : 1];
     const Part inner = chosen.material->choosePart(hit, wo, u);  // a mixed part picks again
     return {inner.material, inner.weight * chosen.scale / chosen.probability};
 }
@@ -51,7 +38,7 @@ float MixedMaterial::pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
 
 std::optional<BsdfSample> MixedMaterial::sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u, Transport mode) const {
     const Parts parts = partsAt(hit, wo);
-    const WeightedPart& chosen = parts[pick(parts[0].probability, uLobe)];
+    const WeightedPart& chosen = parts[chooseFirst(parts[0].probability, uLobe) ? 0 : 1];
     auto s = chosen.material->sample(hit, wo, uLobe, u, mode);
     if (!s) return std::nullopt;
     s->weight *= chosen.scale / chosen.probability;

@@ -36,20 +36,16 @@ MixedMaterial::Parts SmoothPlastic::partsAt(const SurfaceHit& hit, Vec3 wo) cons
     const float F = c > 0 ? fresnelDielectric(c, layers_.eta) : 0;
     const float coat = F * specularWeight_, base = (1 - F) * (1 - specularWeight_);
     const float p = coat + base > 0 ? coat / (coat + base) : 0;
-    return {WeightedPart{&coat_, p, 1}, WeightedPart{&base_, 1 - p, 1}};
+    return {WeightedPart{&coat_, p, F}, WeightedPart{&base_, 1 - p, 1 - F}};
 }
 
 std::optional<BsdfSample> SmoothPlastic::Coat::sample(const SurfaceHit& hit, Vec3 wo, float, Vec2, Transport) const {
-    const float c = plastic_.cosineOut(hit, wo);
-    if (!(c > 0)) return std::nullopt;
-    const Rgb weight = plastic_.layers_.specular.eval(hit) * fresnelDielectric(c, plastic_.layers_.eta);
-    return BsdfSample{reflect(wo, hit.ns), weight, 1, true};
+    return BsdfSample{reflect(wo, hit.ns), plastic_.layers_.specular.eval(hit), 1, true};
 }
 
 Rgb SmoothPlastic::Base::eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const {
     if (!reflectsBetween(hit, wo, wi, plastic_.oneSided_)) return Rgb(0);
-    const float eta = plastic_.layers_.eta;
-    const float through = (1 - fresnelDielectric(std::abs(dot(wo, hit.ns)), eta)) * (1 - fresnelDielectric(std::abs(dot(wi, hit.ns)), eta));
+    const float through = 1 - fresnelDielectric(std::abs(dot(wi, hit.ns)), plastic_.layers_.eta);
     return plastic_.layers_.base(hit, plastic_.internalReflectance_) * through;
 }
 

@@ -1,8 +1,9 @@
 // A smooth plastic (Mitsuba's plastic): a diffuse base under a smooth
-// dielectric coat of relative index eta. Its two parts (mixed_material.h):
-//   the coat, a delta reflection of F(cos_o) specular;
-//   the base, f = diffuse / (1 - F_dr,int [diffuse, when nonlinear])
-//                  (1 - F(cos_o)) (1 - F(cos_i)) / (pi eta^2),
+// dielectric coat of relative index eta. Its two parts (mixed_material.h),
+// each scaled by the Fresnel factor of wo, so that F(cos_o) is computed once:
+//   the coat, F(cos_o) times a mirror of reflectance specular;
+//   the base, (1 - F(cos_o)) times
+//             f = diffuse / (1 - F_dr,int [diffuse, when nonlinear]) (1 - F(cos_i)) / (pi eta^2),
 // where F_dr,int = F_dr(1 / eta) is the share of the base's diffuse light the
 // coat reflects back down. The coat is drawn with probability
 // F s / (F s + (1 - F)(1 - s)), s the specular mean over both means (Mitsuba's
