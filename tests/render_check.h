@@ -68,6 +68,26 @@ inline const std::vector<std::pair<std::string, std::string>> kLayeredCornellBox
     {"name: back,       type: rectangle, material: white", "name: back, type: rectangle, material: veiled"},
 };
 
+/// Edits that give loadProjectScene the Cornell box of normal maps: an
+/// egg-crate of bumps (tests/scenes/textures/normals.png) on a diffuse floor
+/// (Lambertian in a bent frame: glossy photons), a rough gold large box, a
+/// smooth mirror small box (it passes paths on) and a back wall bent the same
+/// way everywhere, mirrored from the back.
+inline const std::vector<std::pair<std::string, std::string>> kBumpyCornellBox = {
+    {"materials:\n", "materials:\n"
+                     "  bumpy-floor: {type: normalmap, normalmap: {type: bitmap, filename: ../../tests/scenes/textures/normals.png,"
+                     " raw: true, to_uv: [{scale: 3}]}, bsdf: {type: diffuse, reflectance: 0.75}}\n"
+                     "  hammered-gold: {type: normalmap, normalmap: {type: bitmap, filename: ../../tests/scenes/textures/normals.png,"
+                     " raw: true}, bsdf: {type: roughconductor, alpha: 0.35, material: Au}}\n"
+                     "  hammered-mirror: {type: normalmap, normalmap: {type: bitmap, filename: ../../tests/scenes/textures/normals.png,"
+                     " raw: true}, shadow_terminator: false, bsdf: {type: conductor}}\n"
+                     "  tilted-wall: {type: normalmap, normalmap: [0.65, 0.45, 0.95], mirrored_back: true, bsdf: {type: diffuse, reflectance: 0.7}}\n"},
+    {"name: floor,      type: rectangle, material: white", "name: floor, type: rectangle, material: bumpy-floor"},
+    {"large-box, type: cube, material: white", "large-box, type: cube, material: hammered-gold"},
+    {"small-box, type: cube, material: white", "small-box, type: cube, material: hammered-mirror"},
+    {"name: back,       type: rectangle, material: white", "name: back, type: rectangle, material: tilted-wall"},
+};
+
 struct Estimate {
     double mean = 0, standardError = 0;
 };

@@ -1,7 +1,7 @@
-// The microfacet distributions and the rough materials built on them, and the
-// materials of two parts (smooth plastic, mask): the distributions'
-// normalizations, visible-normal sampling and each BSDF's sampling against its
-// pdf (chi-square), their weights, energy and reciprocity.
+// The microfacet distributions and the rough materials built on them, the
+// materials of two parts (smooth plastic, mask) and normal maps: the
+// distributions' normalizations, visible-normal sampling and each BSDF's
+// sampling against its pdf (chi-square), their weights, energy and reciprocity.
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -18,6 +18,7 @@
 #include "materials/fresnel.h"
 #include "materials/mask.h"
 #include "materials/microfacet.h"
+#include "materials/normal_map.h"
 #include "materials/rough_conductor.h"
 #include "materials/rough_dielectric.h"
 #include "materials/rough_plastic.h"
@@ -32,7 +33,7 @@ constexpr size_t kSamples = 1000000;
 // The number of chi-square tests in this file that must accept (keep it current):
 // each runs at the Sidak-corrected level, so that all together reject a correct
 // sampler with probability 0.01.
-constexpr int kChi2Tests = 26;
+constexpr int kChi2Tests = 32;
 const double kAlpha = chi2::sidakAlpha(0.01, kChi2Tests);
 
 Vec3 direction(double cosTheta, double phi) {
@@ -71,21 +72,22 @@ struct Check {
 void checkSampling(const Material& material, const SurfaceHit& hit, Vec3 wo, Transport mode, uint64_t seed,
                    bool deltaLobes = false) {
     Check c;
+    // the density of the transport's sampling (a normal map's differs for importance)
+    auto pdf = [&](Vec3 w) { return mode == Transport::Importance ? material.importancePdf(hit, wo, w) : material.pdf(hit, wo, w); };
     auto sample = [&](Rng& rng) -> std::optional<Vec3> {
         const float uLobe = rng.uniform();
         const Vec2 u{rng.uniform(), rng.uniform()};
         auto s = material.sample(hit, wo, uLobe, u, mode);
         if (!s) return std::nullopt;
         if (s->specular && deltaLobes) return std::nullopt;
-        if (s->specular || !(std::abs(s->pdf - material.pdf(hit, wo, s->wi)) <= 2e-3f * s->pdf)) ++c.badPdf;
+        if (s->specular || !(std::abs(s->pdf - pdf(s->wi)) <= 2e-3f * s->pdf)) ++c.badPdf;
         if (mode == Transport::Radiance) {
             const Rgb expect = material.eval(hit, wo, s->wi) * (std::abs(dot(s->wi, hit.ns)) / s->pdf);
             if (!(std::abs(expect.g - s->weight.g) <= 2e-3f * std::max(expect.g, 1e-3f))) ++c.badWeight;
         }
         return s->wi;
     };
-    REQUIRE_CHI2(chi2::testDirections(kSamples, Frame(hit.ng), -1, sample, [&](Vec3 w) { return material.pdf(hit, wo, w); },
-                                      seed, 40, 80));
+    REQUIRE_CHI2(chi2::testDirections(kSamples, Frame(hit.ng), -1, sample, pdf, seed, 40, 80));
     CHECK(c.badPdf == 0);
     CHECK(c.badWeight == 0);
 }
@@ -544,4 +546,107 @@ TEST_CASE("blendbsdf of a smooth BSDF: its mirror's share outside the density, w
     CHECK(se < 1.5e-3);
     CHECK(std::abs(mc - (0.8 + 0.2 * quadGold)) < 4 * se + 1e-3);
     CHECK(std::abs(quadrature - 0.2 * quadGold) < 2e-3);  // f holds the gold's lobe only
+}
+
+namespace {
+
+/// A flat hit facing +z whose u runs along +x (Mitsuba's rectangle).
+SurfaceHit flatHit() {
+    SurfaceHit h = hitWith(Vec3(0, 0, 1), Vec3(0, 0, 1));
+    h.dpdu = Vec3(2, 0, 0);
+    return h;
+}
+
+/// A constant normal map's colour for the normal n of the surface's frame.
+Rgb storedNormal(Vec3 n) { return Rgb((n.x + 1) / 2, (n.y + 1) / 2, (n.z + 1) / 2); }
+
+NormalMap::Options normalMapOptions(bool mirroredBack, bool flip, bool terminator) {
+    NormalMap::Options o;
+    o.mirroredBack = mirroredBack;
+    o.flipInvalidNormals = flip;
+    o.shadowTerminator = terminator;
+    return o;
+}
+
+}  // namespace
+
+TEST_CASE("normal maps: f |cos| is Mitsuba's, its normal mirrored where the view is behind it, shadowed or not",
+          "[microfacet]") {
+    // Mitsuba 3.9.1's normalmap (rgb 0.725, 0.4, 0.935) over a white one-sided diffuse on
+    // its rectangle: eval(view, light), which holds the cosine.
+    struct Case {
+        Vec3 view, light;
+        float shadowed, plain;
+    };
+    const Case cases[] = {
+        {{0.200916f, 0.100458f, 0.974444f}, {-0.505076f, 0.303046f, 0.808122f}, 0.131497f, 0.132193f},
+        {{-0.947368f, 0.052632f, 0.315789f}, {0.309426f, -0.206284f, 0.928279f}, 0.199354f, 0.199673f},  // mirrored
+        {{0.105409f, 0.843274f, 0.527046f}, {0.952579f, 0.136083f, 0.272166f}, 0.182666f, 0.203215f},
+        {{-0.978550f, 0, 0.206010f}, {0.717137f, 0.597614f, 0.358569f}, 0.032555f, 0.034632f},  // mirrored
+    };
+    const Rgb stored(0.725f, 0.4f, 0.935f);
+    const SurfaceHit hit = flatHit();
+    for (bool terminator : {true, false}) {
+        const NormalMap bumpy(std::make_unique<Diffuse>(Rgb(1), true), stored, normalMapOptions(false, true, terminator));
+        CHECK(bumpy.kind() == Material::Kind::Glossy);  // f changes with wi
+        CHECK(bumpy.keepsPhoton());
+        for (const Case& c : cases) {
+            INFO("view " << c.view.x << " " << c.view.y << " " << c.view.z << ", terminator " << terminator);
+            const float f = bumpy.eval(hit, c.view, c.light).g * std::abs(c.light.z);
+            CHECK(f == Approx(terminator ? c.shadowed : c.plain).epsilon(2e-5));
+        }
+    }
+}
+
+TEST_CASE("normal maps: sample() follows pdf() in the bent frame, weight f |cos| / pdf, from either side, either transport",
+          "[microfacet][chi2]") {
+    const SurfaceHit hit = flatHit();
+    const Rgb tilted = storedNormal(normalize(Vec3(0.5f, -0.3f, 0.8f)));
+    const NormalMap diffuse(std::make_unique<Diffuse>(Rgb(0.8f), false), tilted, normalMapOptions(false, true, true));
+    checkSampling(diffuse, hit, normalize(Vec3(0.3f, 0.2f, 0.9f)), Transport::Radiance, 61);
+    checkSampling(diffuse, hit, normalize(Vec3(-0.9f, 0.3f, 0.25f)), Transport::Radiance, 62);  // mirrored to the view
+    const ConductorReflectance copper{Rgb(1), true, Rgb(0.27f, 0.68f, 1.3f), Rgb(3.6f, 2.6f, 2.3f)};
+    const NormalMap metal(std::make_unique<RoughConductor>(MicrofacetDistribution(Type::GGX, 0.3f), copper), tilted,
+                          normalMapOptions(true, true, true));
+    checkSampling(metal, hit, normalize(Vec3(0.2f, -0.4f, 0.7f)), Transport::Radiance, 63);
+    checkSampling(metal, hit, normalize(Vec3(0.2f, -0.4f, -0.7f)), Transport::Radiance, 64);  // the mirrored back
+    // a forward ray's view, drawn in either frame (importancePdf)
+    checkSampling(diffuse, hit, normalize(Vec3(-0.6f, 0.3f, 0.5f)), Transport::Importance, 65);
+    checkSampling(metal, hit, normalize(Vec3(0.5f, 0.1f, -0.6f)), Transport::Importance, 66);
+}
+
+TEST_CASE("normal maps: a forward ray's view, drawn in either frame, weighs f(view, light) |cos| / pdf on average",
+          "[microfacet]") {
+    // Importance transport knows the light's side only: the mean weight over the
+    // views it draws is the integral of f(v, wi) |v . ns| over v, f with the view
+    // on the camera's side as eval has it, for a light from which some views
+    // see the normal mirrored and some do not.
+    const SurfaceHit hit = flatHit();
+    const Rgb tilted = storedNormal(normalize(Vec3(0.6f, 0.2f, 0.75f)));
+    for (bool mirroredBack : {false, true}) {
+        const NormalMap bumpy(std::make_unique<Diffuse>(Rgb(0.9f), false), tilted, normalMapOptions(mirroredBack, true, true));
+        for (Vec3 wi : {normalize(Vec3(0.2f, 0.1f, 0.9f)), normalize(Vec3(-0.7f, 0.2f, 0.4f)), normalize(Vec3(0.5f, 0.3f, -0.6f))}) {
+            INFO("light " << wi.x << " " << wi.y << " " << wi.z << ", mirrored back " << mirroredBack);
+            Rng rng(71);
+            const int n = 1000000;
+            double sum = 0, sum2 = 0;
+            size_t badWeight = 0;
+            for (int k = 0; k < n; ++k) {
+                const float uLobe = rng.uniform();
+                const Vec2 u{rng.uniform(), rng.uniform()};
+                auto s = bumpy.sample(hit, wi, uLobe, u, Transport::Importance);
+                if (!s) continue;
+                const double expect = double(bumpy.eval(hit, s->wi, wi).g) * std::abs(s->wi.z) / s->pdf;
+                if (!(std::abs(expect - s->weight.g) <= 2e-3 * std::max(expect, 1e-3))) ++badWeight;
+                sum += s->weight.g;
+                sum2 += double(s->weight.g) * s->weight.g;
+            }
+            const double mean = sum / n, standardError = std::sqrt((sum2 / n - mean * mean) / n);
+            const double exact = integrate([&](Vec3 v) { return double(bumpy.eval(hit, v, wi).g) * std::abs(v.z); });
+            CHECK(badWeight == 0);
+            CHECK(exact > 0.1);
+            CHECK(standardError < 0.003 * exact);  // sees a 1.2 % error at 4 standard errors
+            CHECK(std::abs(mean - exact) < 4 * standardError + 1e-4);
+        }
+    }
 }

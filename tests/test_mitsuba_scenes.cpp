@@ -316,6 +316,11 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
                Contains("<shape type=\"sphere\">.radius") && Contains("expected a <float>"));
     CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"mask\"><bsdf type=\"diffuse\"/><bsdf type=\"plastic\"/></bsdf></shape>"),
                Contains("scene.xml:9:") && Contains("<bsdf type=\"mask\">") && Contains("a mask holds one BSDF"));
+    CHECK_THAT(errorOf("<shape type=\"cube\">\n<bsdf type=\"normalmap\"><rgb name=\"normalmap\" value=\"0.5, 0.6, 1\"/>\n"
+                       "<bsdf type=\"plastic\"/></bsdf></shape>"),
+               Contains("scene.xml:11:") && Contains("<bsdf type=\"plastic\">") && Contains("a BSDF of one part only"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"normalmap\"><bsdf type=\"diffuse\"/></bsdf></shape>"),
+               Contains("scene.xml:9:") && Contains("<bsdf type=\"normalmap\">") && Contains("give the normals"));
     CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"plastic\"><float name=\"alpha\" value=\"0.1\"/></bsdf></shape>"),
                Contains("<bsdf type=\"plastic\">.alpha") && Contains("does not support this parameter"));
     CHECK_THAT(errorOf("<bsdf type=\"twosided\" id=\"loop\"><bsdf type=\"mask\"><ref id=\"loop\"/></bsdf></bsdf>"
@@ -555,7 +560,10 @@ TEST_CASE("Mitsuba 3's own renders of the plugin scenes: spbpm's path tracer agr
     // tests/scenes/mitsuba/*.xml use every plugin and parameter spbpm reads; Mitsuba
     // rendered them (bench/references/render_xml_reference.py). The path tracer
     // renders what Mitsuba's does (neither sees caustics of point lights).
-    for (const char* name : {"surfaces", "media", "glossy", "textures", "environment", "layered"}) {
+    // bumpy's glass ball under the light makes rare bright paths: more of them (at 1024, one block came out at 4.2 sigma)
+    const std::pair<const char*, int> scenes[] = {{"surfaces", 1024}, {"media", 1024},   {"glossy", 1024}, {"textures", 1024},
+                                                  {"environment", 1024}, {"layered", 1024}, {"bumpy", 2048}};
+    for (const auto& [name, iterations] : scenes) {
         INFO(name);
         const std::string source = std::string(SPBPM_SOURCE_DIR);
         auto scene = Scene::load(source + "/tests/scenes/mitsuba/" + name + ".xml");
@@ -569,7 +577,7 @@ TEST_CASE("Mitsuba 3's own renders of the plugin scenes: spbpm's path tracer agr
         RenderSettings settings = RenderSettings::ofScene(*scene);
         settings.integrator = IntegratorType::PathTracer;
         settings.threads = 2;
-        const test::BlockEstimates ours = test::renderBlocks(*scene, settings, 1024, record.at("block"), {}, std::nullopt, 32);
+        const test::BlockEstimates ours = test::renderBlocks(*scene, settings, iterations, record.at("block"), {}, std::nullopt, 32);
         REQUIRE(ours.blocks.size() == mitsuba.blocks.size());
         test::checkEstimatesAgree(ours, mitsuba, "spbpm", "Mitsuba");  // the power to see 2 % in a block
     }

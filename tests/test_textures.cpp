@@ -245,6 +245,20 @@ TEST_CASE("textures: bad images and keys are errors naming file, line and key", 
     }
 }
 
+TEST_CASE("normal maps: bad keys are errors naming file, line and key", "[textures]") {
+    CHECK_THAT(loadError("  m: {type: normalmap, normalmap: 0.5, bsdf: {type: mask, bsdf: {type: diffuse}}}\n"),
+               Contains("probe.yaml:4:") && Contains("materials.m.bsdf.type") && Contains("one part only"));
+    CHECK_THAT(loadError("  m: {type: normalmap, bsdf: {type: diffuse}}\n"), Contains("materials.m") && Contains("normalmap"));
+    CHECK_THAT(loadError("  m: {type: blendbsdf, bsdfs: [{type: diffuse}, {type: normalmap, normalmap: 0.5, bsdf: {type: diffuse}}]}\n"),
+               Contains("materials.m.bsdfs[1].type") && Contains("not 'normalmap'"));
+    CHECK_THAT(loadError("  m: {type: normalmap, normalmap: [0.5, 0.5, 1.5], bsdf: {type: diffuse}}\n"),
+               Contains("materials.m.normalmap") && Contains("[0, 1]"));
+    CHECK_THAT(loadError("  m: {type: normalmap, normalmap: {type: bitmap, filename: bright.exr}, bsdf: {type: diffuse}}\n"),
+               Contains("materials.m.normalmap.filename") && Contains("[0, 1]"));
+    CHECK_THAT(loadError("  m: {type: normalmap, normalmap: 0.5, bsdf: {type: diffuse}, flip: true}\n"),
+               Contains("materials.m.flip") && Contains("unknown key"));
+}
+
 TEST_CASE("textures: Mitsuba's <texture> elements, nested and referenced, become spbpm's", "[textures][mitsuba]") {
     const std::string xml =
         "<scene version=\"3.0.0\">\n"

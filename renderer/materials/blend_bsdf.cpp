@@ -7,11 +7,14 @@ namespace spbpm {
 namespace {
 
 /// Refuses, at its `type`, a material that cannot be one of two BSDFs blended
-/// by their mixture's density: one must reflect, without delta lobes (a
-/// refracting one would weigh radiance and flux apart, by 1 / eta^2).
+/// by their mixture's density: one must reflect, without delta lobes, and be
+/// sampled alike for radiance and importance (a refracting one weighs them
+/// apart, by 1 / eta^2; a normal map draws a forward ray's view by another density).
 void requireBlendsByDensity(const SceneNode& material, const Material& m) {
     const std::string type = material.getString("type");
-    if ((m.kind() == Material::Kind::Diffuse || m.kind() == Material::Kind::Glossy) && type != "roughdielectric") return;
+    if ((m.kind() == Material::Kind::Diffuse || m.kind() == Material::Kind::Glossy) && type != "roughdielectric" &&
+        type != "normalmap")
+        return;
     material.failAt("type", "spbpm blends two BSDFs with lobes of a density only if both reflect without delta lobes "
                             "(diffuse, roughconductor, roughplastic, blendbsdf), not '" + type + "'; the other may be smooth or null");
 }

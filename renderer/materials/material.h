@@ -61,6 +61,10 @@ public:
     virtual Rgb eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const = 0;
     /// The solid-angle density with which sample() returns wi; zero for specular lobes.
     virtual float pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const = 0;
+    /// The density with which sample(hit, wo, ..., Transport::Importance) returns
+    /// wi: pdf() where the sampling does not depend on the transport (a normal
+    /// map's does: its frame follows the view, which importance transport draws).
+    virtual float importancePdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const { return pdf(hit, wo, wi); }
     /// Draws wi; uLobe picks between lobes (reflection or refraction), u the direction.
     virtual std::optional<BsdfSample> sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u,
                                              Transport mode) const = 0;

@@ -5,6 +5,7 @@
 #include "materials/dielectric.h"
 #include "materials/diffuse.h"
 #include "materials/mask.h"
+#include "materials/normal_map.h"
 #include "materials/null_material.h"
 #include "materials/rough_conductor.h"
 #include "materials/rough_dielectric.h"
@@ -33,6 +34,7 @@ std::unique_ptr<Material> createMaterial(const SceneNode& node) {
         {"roughplastic", &RoughPlastic::create},
         {"blendbsdf", &BlendBsdf::create},
         {"mask", &Mask::create},
+        {"normalmap", &NormalMap::create},
         {"null", &NullMaterial::create},
     };
     // YAML reads a bare `null` as no value, which here can only mean the null material.

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes the texture test files of tests/scenes/textures/: grid.png (16 x 8,
 8-bit sRGB RGB), grey.png (8 x 8, one 8-bit channel), linear.exr (8 x 4, float
-RGB), sky.exr (32 x 16, a latitude-longitude sky with a sun), bright.exr (2 x 2, one texel of 2: too bright for a reflectance), and a
+RGB), sky.exr (32 x 16, a latitude-longitude sky with a sun), bright.exr (2 x 2, one texel of 2: too bright for a reflectance),
+normals.png (32 x 32, 8-bit raw RGB: the normal map of an egg-crate of bumps, tilts up to 40 degrees), and a
 quad with texture coordinates as quad-uv.obj and quad-uv.ply. Mitsuba 3 writes
 the images (pip install mitsuba); the values are seeded, so the files are the
 same at every run. tests/scenes/mitsuba/textures.xml and uv-probe.xml use them,
@@ -38,6 +39,15 @@ def main():
     bright = np.full((2, 2, 3), 0.5, dtype=np.float32)
     bright[1, 0] = [0.5, 2.0, 0.5]
     mi.Bitmap(bright, pixel_format=mi.Bitmap.PixelFormat.RGB).write(os.path.join(HERE, "bright.exr"))
+    # the normals of the height h = 0.067 sin(4 pi u) sin(4 pi v), n ~ (-dh/du, -dh/dv, 1), stored as (n + 1) / 2
+    u = (np.arange(32) + 0.5) / 32
+    uu, vv = np.meshgrid(u, u)
+    dhdu = 0.067 * 4 * np.pi * np.cos(4 * np.pi * uu) * np.sin(4 * np.pi * vv)
+    dhdv = 0.067 * 4 * np.pi * np.sin(4 * np.pi * uu) * np.cos(4 * np.pi * vv)
+    n = np.stack([-dhdu, -dhdv, np.ones_like(uu)], axis=-1)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    encoded = np.round((n + 1) / 2 * 255).astype(np.uint8)
+    mi.Bitmap(encoded, pixel_format=mi.Bitmap.PixelFormat.RGB).write(os.path.join(HERE, "normals.png"))
     # a unit quad in z = 0, front +z, whose uv is neither its position nor its barycentrics
     corners = [(-1, -1), (1, -1), (1, 1), (-1, 1)]
     uvs = [(0.1, 0.2), (0.9, 0.1), (0.8, 0.95), (0.05, 0.7)]

@@ -22,7 +22,7 @@ Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rn
     float weight;
     if (mis && mis->lightSampleMerges()) {  // balance heuristic over the three techniques (path_mis.h)
         const double bsdf = ls->delta ? 0.0 : double(v.pdf(wo, ls->wi)) / pdfLight;
-        weight = balanceWeight(bsdf + mis->lightSampleRatio(*ls, v.pdf(ls->wi, wo), v.cosine(ls->wi)));
+        weight = balanceWeight(bsdf + mis->lightSampleRatio(*ls, v.importancePdf(ls->wi, wo), v.cosine(ls->wi)));
     } else {
         weight = ls->delta ? 1.0f : powerHeuristic(pdfLight, v.pdf(wo, ls->wi));
     }

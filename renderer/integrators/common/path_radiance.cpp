@@ -119,7 +119,7 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
             mis.leavePhoton(left.mergeDensity, s->pdf, vertex.cosine(s->wi));
             continuation = left.continuation;
         } else if (mis.active()) {
-            mis.scatter(s->pdf, s->specular ? s->pdf : vertex.pdf(s->wi, wo), vertex.cosine(s->wi));
+            mis.scatter(s->pdf, s->specular ? s->pdf : vertex.importancePdf(s->wi, wo), vertex.cosine(s->wi));
         }
         beta *= s->weight;
         specular = s->specular;

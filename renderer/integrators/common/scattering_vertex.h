@@ -31,6 +31,10 @@ struct ScatteringVertex {
     float pdf(Vec3 wo, Vec3 wi) const {
         return hit ? material->pdf(*hit, wo, wi) : medium->phase().pdf(wo, wi);
     }
+    /// The density with which a forward ray arriving from wo leaves towards wi.
+    float importancePdf(Vec3 wo, Vec3 wi) const {
+        return hit ? material->importancePdf(*hit, wo, wi) : medium->phase().pdf(wo, wi);
+    }
     /// Samples the BSDF or the phase function (weight f / pdf, exactly 1 for phases).
     std::optional<BsdfSample> sample(Vec3 wo, Rng& rng, Transport mode) const {
         if (hit) return material->sample(*hit, wo, rng.uniform(), {rng.uniform(), rng.uniform()}, mode);

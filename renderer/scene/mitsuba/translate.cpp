@@ -224,11 +224,24 @@ private:
             const auto inner = p.children("bsdf");
             if (inner.size() != 1) p.fail("a mask holds one BSDF");
             m.add("bsdf", bsdf(*inner.front()->object, twoSided));
+        } else if (p.type() == "normalmap") {
+            m = objectMap(p, "normalmap");
+            auto normals = colourOrTexture(p, "normalmap");
+            if (!normals) p.fail("give the normals as <texture name=\"normalmap\">");
+            m.add("normalmap", std::move(*normals));
+            const auto inner = p.children("bsdf");
+            if (inner.size() != 1) p.fail("a normalmap holds one BSDF");
+            m.add("bsdf", bsdf(*inner.front()->object, twoSided));
+            // a twosided around it flips the frame that the map then bends
+            if (twoSided) m.add("mirrored_back", text("true", p.where()));
+            for (const auto& [mitsuba, spbpm] : {std::pair{"flip_invalid_normals", "flip_invalid_normals"},
+                                                 std::pair{"use_shadowing_function", "shadow_terminator"}})
+                if (auto on = p.boolean(mitsuba)) m.add(spbpm, p.computed(mitsuba, text(*on ? "true" : "false", {})));
         } else if (p.type() == "null") {
             m = objectMap(p, "null");
         } else {
             unsupported(p, "BSDF", "diffuse, dielectric, thindielectric, roughdielectric, conductor, roughconductor, plastic, roughplastic, "
-                                  "blendbsdf, mask, twosided, null");
+                                  "blendbsdf, mask, normalmap, twosided, null");
         }
         const bool oneSided = p.type() == "diffuse" || p.type() == "conductor" || p.type() == "roughconductor" || p.type() == "plastic" ||
                               p.type() == "roughplastic";
