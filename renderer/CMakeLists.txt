@@ -43,7 +43,9 @@ add_library(spbpm_renderer STATIC
   materials/smooth_plastic.cpp
   materials/mixed_material.cpp
   materials/mask.cpp
+  materials/perturbed_material.cpp
   materials/normal_map.cpp
+  materials/bump_map.cpp
   materials/blend_bsdf.cpp
   materials/registry.cpp
   lights/area_light.cpp

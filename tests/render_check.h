@@ -68,11 +68,11 @@ inline const std::vector<std::pair<std::string, std::string>> kLayeredCornellBox
     {"name: back,       type: rectangle, material: white", "name: back, type: rectangle, material: veiled"},
 };
 
-/// Edits that give loadProjectScene the Cornell box of normal maps: an
+/// Edits that give loadProjectScene the Cornell box of normal and bump maps: an
 /// egg-crate of bumps (tests/scenes/textures/normals.png) on a diffuse floor
 /// (Lambertian in a bent frame: glossy photons), a rough gold large box, a
-/// smooth mirror small box (it passes paths on) and a back wall bent the same
-/// way everywhere, mirrored from the back.
+/// smooth mirror small box (it passes paths on), a back wall bent the same
+/// way everywhere, mirrored from the back, and a red wall bumped by a height map.
 inline const std::vector<std::pair<std::string, std::string>> kBumpyCornellBox = {
     {"materials:\n", "materials:\n"
                      "  bumpy-floor: {type: normalmap, normalmap: {type: bitmap, filename: ../../tests/scenes/textures/normals.png,"
@@ -81,11 +81,14 @@ inline const std::vector<std::pair<std::string, std::string>> kBumpyCornellBox =
                      " raw: true}, bsdf: {type: roughconductor, alpha: 0.35, material: Au}}\n"
                      "  hammered-mirror: {type: normalmap, normalmap: {type: bitmap, filename: ../../tests/scenes/textures/normals.png,"
                      " raw: true}, shadow_terminator: false, bsdf: {type: conductor}}\n"
-                     "  tilted-wall: {type: normalmap, normalmap: [0.65, 0.45, 0.95], mirrored_back: true, bsdf: {type: diffuse, reflectance: 0.7}}\n"},
+                     "  tilted-wall: {type: normalmap, normalmap: [0.65, 0.45, 0.95], mirrored_back: true, bsdf: {type: diffuse, reflectance: 0.7}}\n"
+                     "  bumped-red: {type: bumpmap, height: {type: bitmap, filename: ../../tests/scenes/textures/grey.png, raw: true},"
+                     " scale: 0.1, bsdf: {type: diffuse, reflectance: [0.570068, 0.0430135, 0.0443706]}}\n"},
     {"name: floor,      type: rectangle, material: white", "name: floor, type: rectangle, material: bumpy-floor"},
     {"large-box, type: cube, material: white", "large-box, type: cube, material: hammered-gold"},
     {"small-box, type: cube, material: white", "small-box, type: cube, material: hammered-mirror"},
     {"name: back,       type: rectangle, material: white", "name: back, type: rectangle, material: tilted-wall"},
+    {"name: red-wall,   type: rectangle, material: red", "name: red-wall, type: rectangle, material: bumped-red"},
 };
 
 struct Estimate {

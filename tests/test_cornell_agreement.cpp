@@ -50,12 +50,12 @@ TEST_CASE("spbpm-mis and the path tracer agree on a Cornell box of smooth plasti
     checkCornellVariantAgrees(test::kLayeredCornellBox, IntegratorType::SpbpmMis);
 }
 
-TEST_CASE("SPBPM and the path tracer agree on a Cornell box of normal maps", "[agreement][normalmap]") {
+TEST_CASE("SPBPM and the path tracer agree on a Cornell box of normal and bump maps", "[agreement][normalmap]") {
     // photons in bent frames, and forward rays that draw their views in them
     checkCornellVariantAgrees(test::kBumpyCornellBox);
 }
 
-TEST_CASE("spbpm-mis and the path tracer agree on a Cornell box of normal maps", "[agreement][normalmap][mis]") {
+TEST_CASE("spbpm-mis and the path tracer agree on a Cornell box of normal and bump maps", "[agreement][normalmap][mis]") {
     // the merge weights of photons whose BSDF is not symmetric
     checkCornellVariantAgrees(test::kBumpyCornellBox, IntegratorType::SpbpmMis);
 }

@@ -10,9 +10,11 @@
 #include <optional>
 
 #include "chi_square.h"
+#include "core/scene_node.h"
 #include "core/frame.h"
 #include "core/random.h"
 #include "materials/blend_bsdf.h"
+#include "materials/bump_map.h"
 #include "materials/conductor.h"
 #include "materials/diffuse.h"
 #include "materials/fresnel.h"
@@ -648,5 +650,38 @@ TEST_CASE("normal maps: a forward ray's view, drawn in either frame, weighs f(vi
             CHECK(standardError < 0.003 * exact);  // sees a 1.2 % error at 4 standard errors
             CHECK(std::abs(mean - exact) < 4 * standardError + 1e-4);
         }
+    }
+}
+
+TEST_CASE("bump maps: f |cos| is Mitsuba's, the height's slopes bending the frame along dp/du and dp/dv", "[microfacet]") {
+    // Mitsuba 3.9.1's bumpmap (scale 0.04) of tests/scenes/textures/grey.png (raw, to_uv
+    // scaled by (2, 1.5)) over a white one-sided diffuse, on a rectangle turned by 30
+    // degrees and stretched by 1.5 along x: its uv, dp/du, dp/dv and eval at three hits.
+    struct Case {
+        Vec2 uv;
+        Vec3 dpdu, dpdv, ns, view, light;
+        float f;
+    };
+    const Case cases[] = {
+        {{0.562201f, 0.561602f}, {2.598076f, 1.5f, 0}, {-1, 1.732051f, 0}, {0, 0, 1}, {0.200916f, 0.100458f, 0.974444f},
+         {-0.505076f, 0.303046f, 0.808122f}, 0.272041f},
+        {{0.385128f, 0.801554f}, {2.598076f, 1.5f, 0}, {-1, 1.732051f, 0}, {0, 0, 1}, {-0.358569f, 0.597614f, 0.717137f},
+         {0.398015f, -0.199007f, 0.895533f}, 0.299880f},
+        {{0.618739f, 0.108494f}, {2.598076f, 1.5f, 0}, {-1, 1.732051f, 0}, {0, 0, 1}, {0.884652f, 0.147442f, 0.442326f},
+         {-0.226455f, 0.792594f, 0.566139f}, 0.160963f},
+    };
+    const SceneNode root = SceneNode::parse("height: {type: bitmap, filename: grey.png, raw: true, to_uv: [{scale: [2, 1.5, 1]}]}\n",
+                                            std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/textures/probe.yaml");
+    const RgbTexture height = readRgbTexture(root.optionalChild("height"), Rgb(0), {0, 1});
+    const BumpMap bumpy(std::make_unique<Diffuse>(Rgb(1), true), height, 0.04f, normalMapOptions(false, true, true));
+    for (const Case& c : cases) {
+        INFO("uv " << c.uv.x << " " << c.uv.y);
+        SurfaceHit hit = hitWith(c.ns, c.ns);
+        hit.uv = c.uv;
+        hit.dpdu = c.dpdu;
+        hit.dpdv = c.dpdv;
+        const float f = bumpy.eval(hit, c.view, c.light).g * std::abs(dot(c.light, hit.ns));
+        CHECK(f == Approx(c.f).epsilon(2e-5));
+        CHECK(std::abs(f - std::abs(c.light.z) / float(M_PI)) > 0.005f);  // the bend shows
     }
 }

@@ -319,6 +319,8 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
     CHECK_THAT(errorOf("<shape type=\"cube\">\n<bsdf type=\"normalmap\"><rgb name=\"normalmap\" value=\"0.5, 0.6, 1\"/>\n"
                        "<bsdf type=\"plastic\"/></bsdf></shape>"),
                Contains("scene.xml:11:") && Contains("<bsdf type=\"plastic\">") && Contains("a BSDF of one part only"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"bumpmap\"><bsdf type=\"diffuse\"/></bsdf></shape>"),
+               Contains("scene.xml:9:") && Contains("<bsdf type=\"bumpmap\">") && Contains("one texture, the height"));
     CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"normalmap\"><bsdf type=\"diffuse\"/></bsdf></shape>"),
                Contains("scene.xml:9:") && Contains("<bsdf type=\"normalmap\">") && Contains("give the normals"));
     CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"plastic\"><float name=\"alpha\" value=\"0.1\"/></bsdf></shape>"),

@@ -143,14 +143,14 @@ TEST_CASE("environment maps: Mitsuba's envmap seen along every direction", "[tex
     WARN("environment map against Mitsuba: largest relative difference " << worst);
 }
 
-TEST_CASE("textures: every shape's texture coordinates and tangents are Mitsuba's", "[textures]") {
+TEST_CASE("textures: every shape's texture coordinates, tangents and derivatives are Mitsuba's", "[textures]") {
     // uv-probe.xml: rectangle, cube, disk, sphere, cylinder, OBJ (flipped and not),
     // PLY, serialized, and an OBJ without uv (its barycentrics), each turned by its
     // to_world. The probe kept hits where uv is smooth, so the tessellated disk and
     // cylinder (whose surfaces lie within 1e-4 of Mitsuba's) meet the same uv.
     auto scene = Scene::load(kSource + "/tests/scenes/mitsuba/uv-probe.xml");
     size_t compared = 0;
-    double worst = 0, worstTangent = 0;
+    double worst = 0, worstTangent = 0, worstDerivative = 0;
     std::map<std::string, int> hitsOn;
     for (const auto& h : probe().at("hits")) {
         const Vec3 o{h["o"][0].get<float>(), h["o"][1].get<float>(), h["o"][2].get<float>()};
@@ -169,6 +169,15 @@ TEST_CASE("textures: every shape's texture coordinates and tangents are Mitsuba'
         INFO("tangent: spbpm (" << ours.x << ", " << ours.y << ", " << ours.z << "), Mitsuba (" << s.x << ", " << s.y << ", " << s.z << ")");
         CHECK(dot(ours, s) > 1 - 1e-3f);
         worstTangent = std::max(worstTangent, 1 - double(dot(ours, s)));
+        // dp/du and dp/dv themselves, whose lengths a bump map's slopes are measured against
+        for (const auto& [key, derivative] : {std::pair{"dpdu", hit->dpdu}, std::pair{"dpdv", hit->dpdv}}) {
+            const Vec3 m{h[key][0].get<float>(), h[key][1].get<float>(), h[key][2].get<float>()};
+            INFO(key << ": spbpm (" << derivative.x << ", " << derivative.y << ", " << derivative.z << "), Mitsuba (" << m.x << ", "
+                     << m.y << ", " << m.z << ")");
+            const double error = length(derivative - m) / std::max(length(m), 1e-6f);
+            CHECK(error < 2e-3);
+            worstDerivative = std::max(worstDerivative, error);
+        }
         ++compared;
         ++hitsOn[hit->shape->name];
     }
@@ -179,7 +188,8 @@ TEST_CASE("textures: every shape's texture coordinates and tangents are Mitsuba'
         CHECK(count >= 25);
     }
     WARN("texture coordinates against Mitsuba: " << compared << " hits, largest difference " << worst
-                                                   << "; tangents: largest 1 - cos " << worstTangent);
+                                                   << "; tangents: largest 1 - cos " << worstTangent
+                                                   << "; dp/du, dp/dv: largest relative error " << worstDerivative);
 }
 
 TEST_CASE("textures: materials see their textures at the hit, in eval and in sample alike", "[textures]") {
@@ -245,7 +255,30 @@ TEST_CASE("textures: bad images and keys are errors naming file, line and key", 
     }
 }
 
-TEST_CASE("normal maps: bad keys are errors naming file, line and key", "[textures]") {
+TEST_CASE("textures: a bitmap's luminance slopes are Mitsuba's eval_1_grad, through to_uv", "[textures]") {
+    // Mitsuba 3.9.1 at uv (0.37, 0.61). Its luminance weighs (0.212671, 0.715160,
+    // 0.072169), spbpm's the accuracy metric's (0.2126, 0.7152, 0.0722): 3e-4 apart
+    // on the colourful grid's slopes, where texels' differences cancel.
+    const SurfaceHit hit = hitAt({0.37f, 0.61f});
+    const Vec2 grid = textureOf("{type: bitmap, filename: grid.png, raw: true, to_uv: [{scale: [2, 3, 1]}]}").luminanceGradient(hit);
+    CHECK(grid.x == Approx(-12.9474).epsilon(5e-4));
+    CHECK(grid.y == Approx(1.40998).epsilon(5e-4));
+    const Vec2 grey = textureOf("{type: bitmap, filename: grey.png}").luminanceGradient(hit);
+    CHECK(grey.x == Approx(0.462924).epsilon(1e-4));
+    CHECK(grey.y == Approx(1.25691).epsilon(1e-4));
+    const Vec2 nearest = textureOf("{type: bitmap, filename: grey.png, filter_type: nearest}").luminanceGradient(hit);
+    CHECK((nearest.x == 0 && nearest.y == 0));
+    // and they are the slopes of the lookup itself, by central differences inside a texel
+    const RgbTexture heights = textureOf("{type: bitmap, filename: linear.exr, to_uv: [{rotate: {axis: [0, 0, 1], angle: 20}}]}");
+    const float h = 1e-3f;
+    const Vec2 slope = heights.luminanceGradient(hitAt({0.3f, 0.4f}));
+    const double du = (luminance(heights.eval(hitAt({0.3f + h, 0.4f}))) - luminance(heights.eval(hitAt({0.3f - h, 0.4f})))) / (2 * h);
+    const double dv = (luminance(heights.eval(hitAt({0.3f, 0.4f + h}))) - luminance(heights.eval(hitAt({0.3f, 0.4f - h})))) / (2 * h);
+    CHECK(slope.x == Approx(du).epsilon(2e-3));
+    CHECK(slope.y == Approx(dv).epsilon(2e-3));
+}
+
+TEST_CASE("normal and bump maps: bad keys are errors naming file, line and key", "[textures]") {
     CHECK_THAT(loadError("  m: {type: normalmap, normalmap: 0.5, bsdf: {type: mask, bsdf: {type: diffuse}}}\n"),
                Contains("probe.yaml:4:") && Contains("materials.m.bsdf.type") && Contains("one part only"));
     CHECK_THAT(loadError("  m: {type: normalmap, bsdf: {type: diffuse}}\n"), Contains("materials.m") && Contains("normalmap"));
@@ -257,6 +290,11 @@ TEST_CASE("normal maps: bad keys are errors naming file, line and key", "[textur
                Contains("materials.m.normalmap.filename") && Contains("[0, 1]"));
     CHECK_THAT(loadError("  m: {type: normalmap, normalmap: 0.5, bsdf: {type: diffuse}, flip: true}\n"),
                Contains("materials.m.flip") && Contains("unknown key"));
+    CHECK_THAT(loadError("  m: {type: bumpmap, height: {type: checkerboard}, bsdf: {type: diffuse}}\n"),
+               Contains("materials.m.height.type") && Contains("no slopes"));
+    CHECK_THAT(loadError("  m: {type: bumpmap, height: {type: bitmap, filename: grey.png}, bsdf: {type: bumpmap, "
+                         "height: {type: bitmap, filename: grey.png}, bsdf: {type: diffuse}}}\n"),
+               Contains("materials.m.bsdf.type") && Contains("another normalmap or bumpmap"));
 }
 
 TEST_CASE("textures: Mitsuba's <texture> elements, nested and referenced, become spbpm's", "[textures][mitsuba]") {

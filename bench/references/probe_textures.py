@@ -11,7 +11,7 @@ Three parts, all read by tests/test_textures.cpp:
 - environments: Mitsuba's envmap of tests/scenes/textures/sky.exr (plain, and
   scaled and turned by a to_world) seen along random directions;
 - hits: rays cast at the shapes of tests/scenes/mitsuba/uv-probe.xml, with the
-  point, uv and shading frame tangent (sh_frame.s) Mitsuba finds. Only hits where uv is stable are kept: the uv
+  point, uv, shading frame tangent (sh_frame.s) and dp_du, dp_dv Mitsuba finds. Only hits where uv is stable are kept: the uv
   found again by rays whose origins are moved by 1e-4 differs by less than 1e-3
   (no seam, pole, edge or silhouette), so that spbpm's tessellated disk and
   cylinder meet the same uv there.
@@ -119,7 +119,8 @@ def hits(mi, rng, count):
                 stable = False
                 break
         if stable:
-            out.append({"o": f32(origin), "d": f32(direction), "p": f32(si.p), "uv": f32(si.uv), "s": f32(si.sh_frame.s)})
+            out.append({"o": f32(origin), "d": f32(direction), "p": f32(si.p), "uv": f32(si.uv), "s": f32(si.sh_frame.s),
+                        "dpdu": f32(si.dp_du), "dpdv": f32(si.dp_dv)})
     return out
 
 

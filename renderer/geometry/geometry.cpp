@@ -186,6 +186,7 @@ void Geometry::hitOn(const Shape& shape, const Ray& ray, const RTCHit& rtcHit, f
         const Shape::Parameters at = shape.analyticParameters(hit.p);
         hit.uv = at.uv;
         hit.dpdu = at.dpdu;
+        hit.dpdv = at.dpdv;
     }
 }
 
@@ -322,9 +323,10 @@ void Geometry::hitOnTriangles(const Shape& shape, uint32_t prim, float u, float 
         Vec3 n = m.normals[i0] * (1 - u - v) + m.normals[i1] * u + m.normals[i2] * v;
         if (lengthSquared(n) > 0) hit.ns = faceForward(normalize(n), hit.ng);
     }
-    // dp/du as Mitsuba 3.9's: from the uv parametrization, or (no uvs, or a
-    // degenerate one) of the barycentric one, u = b1
+    // dp/du and dp/dv as Mitsuba 3.9's: from the uv parametrization, or (no uvs,
+    // or a degenerate one) of the barycentric one, u = b1, v = b2
     hit.dpdu = b - a;
+    hit.dpdv = c - a;
     if (m.uvs.empty()) {
         hit.uv = {u, v};
     } else {
@@ -332,7 +334,10 @@ void Geometry::hitOnTriangles(const Shape& shape, uint32_t prim, float u, float 
         hit.uv = {ta.x * (1 - u - v) + tb.x * u + tc.x * v, ta.y * (1 - u - v) + tb.y * u + tc.y * v};
         const Vec2 duv0{tb.x - ta.x, tb.y - ta.y}, duv1{tc.x - ta.x, tc.y - ta.y};
         const float det = duv0.x * duv1.y - duv0.y * duv1.x;
-        if (det != 0) hit.dpdu = ((b - a) * duv1.y - (c - a) * duv0.y) / det;
+        if (det != 0) {
+            hit.dpdu = ((b - a) * duv1.y - (c - a) * duv0.y) / det;
+            hit.dpdv = ((c - a) * duv0.x - (b - a) * duv1.x) / det;
+        }
     }
     hit.offsetScale = kRelativeOffset * std::max(magnitude(a), std::max(magnitude(b), magnitude(c)));
 }

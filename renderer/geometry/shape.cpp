@@ -31,16 +31,17 @@ Shape::Parameters Shape::analyticParameters(Vec3 p) const {
     if (phi < 0) phi += 2 * M_PI;
     const auto turn = float(phi / (2 * M_PI));
     const float radial = std::sqrt(local.x * local.x + local.y * local.y);
-    // d/du of the point: along the radius for the disk (u = r), around the axis
-    // for the cylinder and sphere (u = phi / 2 pi); only the direction matters.
-    const Vec3 around{-local.y, local.x, 0};
+    // d/dphi of the point, around the axis; d/du is 2 pi of it where u = phi / 2 pi
+    const Vec3 around = objectToWorld.vector(Vec3{-local.y, local.x, 0}) * float(2 * M_PI);
+    const Vec3 outward = radial > 0 ? Vec3{local.x, local.y, 0} / radial : Vec3{};
     switch (uvMap) {
-        case UvMap::Disk:
-            return {{radial, turn}, objectToWorld.vector(radial > 0 ? Vec3{local.x, local.y, 0} / radial : Vec3{})};
-        case UvMap::Cylinder: return {{turn, local.z}, objectToWorld.vector(around)};
-        case UvMap::Sphere:
-            return {{turn, float(std::acos(std::clamp(double(local.z) / length(local), -1.0, 1.0)) / M_PI)},
-                    objectToWorld.vector(around)};
+        case UvMap::Disk: return {{radial, turn}, objectToWorld.vector(outward), around};  // u = r, v = phi / 2 pi
+        case UvMap::Cylinder: return {{turn, local.z}, around, objectToWorld.vector(Vec3{0, 0, 1})};  // v = z
+        case UvMap::Sphere: {  // v = theta / pi: d/dtheta = (z cos phi, z sin phi, -r sin theta) times pi
+            const Vec3 down = outward * local.z - Vec3{0, 0, radial};
+            return {{turn, float(std::acos(std::clamp(double(local.z) / length(local), -1.0, 1.0)) / M_PI)}, around,
+                    radial > 0 ? objectToWorld.vector(down) * float(M_PI) : Vec3{}};
+        }
         case UvMap::Mesh: break;
     }
     return {};

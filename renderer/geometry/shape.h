@@ -65,10 +65,11 @@ struct Shape {
 
     bool isEmitter() const { return !emission.isBlack(); }
     /// The texture coordinates of point p of an analytic uv map (not UvMap::Mesh),
-    /// and the surface's derivative along u there (world space; 0 where u is singular).
+    /// and the surface's derivatives along u and v there (world space, Mitsuba's
+    /// dp_du and dp_dv; 0 where they are singular).
     struct Parameters {
         Vec2 uv;
-        Vec3 dpdu;
+        Vec3 dpdu, dpdv;
     };
     Parameters analyticParameters(Vec3 p) const;
     Bounds3 bounds() const;

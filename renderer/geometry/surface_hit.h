@@ -22,7 +22,8 @@ struct SurfaceHit {
     Vec3 ng;                // geometric normal on the shape's front side
     Vec3 ns;                // shading normal, same hemisphere as ng
     Vec2 uv;                // texture coordinates (see TriangleMesh::uvs and UvMap)
-    Vec3 dpdu;              // the surface's derivative along u (Mitsuba's dp_du): where anisotropy points
+    Vec3 dpdu, dpdv;        // the surface's derivatives along u and v (Mitsuba's dp_du, dp_dv): where
+                            // anisotropy points, and what a bump map's slopes bend
     float offsetScale = 0;  // how far to step off the surface to leave it: see offsetOrigin
     const Shape* shape = nullptr;
     uint32_t primitive = 0;

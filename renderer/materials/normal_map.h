@@ -1,70 +1,23 @@
-// Mitsuba's `normalmap`: a BSDF seen through a bent shading frame. A texture's
-// colour c gives the bent normal in the surface's frame B = (s, t, n_b): s
-// along u, t = n_b x s, n_b the shading normal (its opposite, with
-// mirrored_back, where the view is behind it: Mitsuba's twosided around a
-// normalmap, which flips the frame before the map bends it). Then
-//   n = 2 c - 1, mirrored to (-x, -y, z) where the view lies below it
-//       (flip_invalid_normals; Schuessler et al. 2017), normalized;
-//   the nested BSDF sees the frame (s', n x s', n), s' = s made orthogonal to n,
-//   and the cosine at n:  f(wo, wi) |wi . ns| = f_nested(wo, wi) |wi . n| G(wi),
-//   zero unless wi lies on the same side of n_b and of n;
-//   G = 2 / (1 + sqrt(1 + a^2 tan^2 theta_i)), a^2 = min(tan^2 theta_n / 8, 1),
-//   angles from n_b: the shadow terminator of Estevez et al. 2019 (shadow_terminator).
-// The bent frame depends on the view wo, so f is not symmetric. A forward ray
-// arriving from the light knows no view yet: it draws one by the frame unmirrored
-// or mirrored, with probability 1/2 each, and keeps it where that is the frame
-// the view sees (the two frames' views partition the sphere), so that its weight
-// is that of f with the view on the camera's side, as photons evaluate it.
+// Mitsuba's `normalmap`: the bent normal of a BSDF's frame
+// (perturbed_material.h) is a texture's colour c, n = 2 c - 1 in the
+// surface's frame (s along u, z the shading normal), so that (0.5, 0.5, 1)
+// bends nothing.
 #pragma once
-#include <memory>
-#include "core/frame.h"
-#include "materials/material.h"
+#include "materials/perturbed_material.h"
 #include "textures/texture.h"
 
 namespace spbpm {
 
-class NormalMap final : public Material {
+class NormalMap final : public PerturbedMaterial {
 public:
-    struct Options {
-        bool mirroredBack = false;
-        bool flipInvalidNormals = true;
-        bool shadowTerminator = true;
-    };
-    NormalMap(std::unique_ptr<Material> bsdf, RgbTexture normals, Options options);
+    NormalMap(std::unique_ptr<Material> bsdf, RgbTexture normals, Options options)
+        : PerturbedMaterial(std::move(bsdf), options), normals_(std::move(normals)) {}
     static std::unique_ptr<Material> create(const SceneNode& node);
 
-    /// The nested BSDF's, but a Lambertian one is glossy here: f changes with wi.
-    Kind kind() const override { return kind_; }
-    bool keepsPhoton() const override { return bsdf_->keepsPhoton(); }
-    Rgb eval(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const override;
-    float pdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const override;
-    float importancePdf(const SurfaceHit& hit, Vec3 wo, Vec3 wi) const override;
-    std::optional<BsdfSample> sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u, Transport mode) const override;
-
 private:
-    /// The surface as the nested BSDF sees it, and what the bent cosine needs.
-    struct Bent {
-        SurfaceHit hit;     // ns the bent normal (in ng's hemisphere), dpdu along s'
-        Vec3 normal, base;  // n and n_b, on the sides they face
-        float alpha2;       // the shadow terminator's a^2
-        bool keeps(Vec3 wi) const { return dot(wi, base) * dot(wi, normal) > 0; }
-        /// |wi . n| G(wi)
-        float cosine(Vec3 wi, bool terminator) const;
-    };
-    Frame baseFrame(const SurfaceHit& hit, Vec3 wo) const;
-    Vec3 mappedNormal(const SurfaceHit& hit) const;  // in the base frame, before mirroring
-    bool mirrors(Vec3 n, Vec3 woLocal) const { return options_.flipInvalidNormals && woLocal.z * dot(woLocal, n) <= 0; }
-    static Bent bend(const SurfaceHit& hit, const Frame& base, Vec3 n, bool mirrored);
-    /// The frame the view wo sees.
-    Bent bentFor(const SurfaceHit& hit, Vec3 wo) const;
-    std::optional<BsdfSample> sampleView(const SurfaceHit& hit, Vec3 wi, float uLobe, Vec2 u) const;
-    /// Whether a forward ray draws its view in one of two frames, and the frames' probability.
-    bool drawsInTwoFrames(Vec3 n) const { return options_.flipInvalidNormals && (n.x != 0 || n.y != 0); }
+    Vec3 perturbation(const SurfaceHit& hit) const override;
 
-    std::unique_ptr<Material> bsdf_;
     RgbTexture normals_;
-    Options options_;
-    Kind kind_;
 };
 
 }  // namespace spbpm

@@ -1,6 +1,7 @@
 // The material registry: `type:` names to constructors.
 #include "core/registry.h"
 #include "materials/blend_bsdf.h"
+#include "materials/bump_map.h"
 #include "materials/conductor.h"
 #include "materials/dielectric.h"
 #include "materials/diffuse.h"
@@ -35,6 +36,7 @@ std::unique_ptr<Material> createMaterial(const SceneNode& node) {
         {"blendbsdf", &BlendBsdf::create},
         {"mask", &Mask::create},
         {"normalmap", &NormalMap::create},
+        {"bumpmap", &BumpMap::create},
         {"null", &NullMaterial::create},
     };
     // YAML reads a bare `null` as no value, which here can only mean the null material.

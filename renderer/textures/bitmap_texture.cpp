@@ -47,16 +47,35 @@ Rgb BitmapTexture::texel(int64_t x, int64_t y) const {
     return image_->at(int(wrapped(x, image_->width, wrap_)), int(wrapped(y, image_->height, wrap_)));
 }
 
-Rgb BitmapTexture::eval(Vec2 uv) const {
+BitmapTexture::Footprint BitmapTexture::footprint(Vec2 uv) const {
     const Vec3 st = toUv_.point({uv.x, uv.y, 0});
     const float x = st.x * float(image_->width), y = st.y * float(image_->height);
-    if (filter_ == Filter::Nearest) return texel(floorIndex(x), floorIndex(y));
     // texel (i, j) is centred at (i + 1/2, j + 1/2)
     const int64_t x0 = floorIndex(x - 0.5f), y0 = floorIndex(y - 0.5f);
-    const float fx = std::clamp(x - 0.5f - float(x0), 0.0f, 1.0f), fy = std::clamp(y - 0.5f - float(y0), 0.0f, 1.0f);
+    return {x0, y0, std::clamp(x - 0.5f - float(x0), 0.0f, 1.0f), std::clamp(y - 0.5f - float(y0), 0.0f, 1.0f)};
+}
+
+Rgb BitmapTexture::eval(Vec2 uv) const {
+    if (filter_ == Filter::Nearest) {
+        const Vec3 st = toUv_.point({uv.x, uv.y, 0});
+        return texel(floorIndex(st.x * float(image_->width)), floorIndex(st.y * float(image_->height)));
+    }
+    const auto [x0, y0, fx, fy] = footprint(uv);
     const Rgb top = texel(x0, y0) * (1 - fx) + texel(x0 + 1, y0) * fx;
     const Rgb bottom = texel(x0, y0 + 1) * (1 - fx) + texel(x0 + 1, y0 + 1) * fx;
     return top * (1 - fy) + bottom * fy;
+}
+
+Vec2 BitmapTexture::luminanceGradient(Vec2 uv) const {
+    if (filter_ == Filter::Nearest) return {};
+    const auto [x0, y0, fx, fy] = footprint(uv);
+    const float l00 = luminance(texel(x0, y0)), l10 = luminance(texel(x0 + 1, y0));
+    const float l01 = luminance(texel(x0, y0 + 1)), l11 = luminance(texel(x0 + 1, y0 + 1));
+    // per texel, then per unit of st, then through to_uv's linear part
+    const float dx = ((l10 - l00) * (1 - fy) + (l11 - l01) * fy) * float(image_->width);
+    const float dy = ((l01 - l00) * (1 - fx) + (l11 - l10) * fx) * float(image_->height);
+    const Vec3 alongU = toUv_.vector({1, 0, 0}), alongV = toUv_.vector({0, 1, 0});
+    return {dx * alongU.x + dy * alongU.y, dx * alongV.x + dy * alongV.y};
 }
 
 }  // namespace spbpm

@@ -24,12 +24,21 @@ public:
     static std::shared_ptr<const Texture> create(const SceneNode& node, ValueRange range);
 
     Rgb eval(Vec2 uv) const override;
+    /// Of the bilinear interpolation (a nearest lookup's is zero), through to_uv.
+    Vec2 luminanceGradient(Vec2 uv) const override;
     Rgb mean() const override { return mean_; }
     float minimumLuminance() const override { return minimumLuminance_; }
 
 private:
     /// Texel (x, y) of the unbounded plane the wrap mode tiles.
     Rgb texel(int64_t x, int64_t y) const;
+    /// Where bilinear interpolation looks: the texel (x0, y0) at the top left
+    /// of the four round uv, and the fractions (fx, fy) towards (x0 + 1, y0 + 1).
+    struct Footprint {
+        int64_t x0, y0;
+        float fx, fy;
+    };
+    Footprint footprint(Vec2 uv) const;
 
     std::shared_ptr<const RgbImage> image_;
     Filter filter_;

@@ -23,6 +23,9 @@ public:
     virtual Rgb mean() const = 0;
     /// The smallest luminance it takes anywhere.
     virtual float minimumLuminance() const = 0;
+    /// d luminance / d(u, v) at uv, a height field's slopes (Mitsuba's
+    /// eval_1_grad); zero for a piecewise constant texture.
+    virtual Vec2 luminanceGradient(Vec2) const { return {}; }
 };
 
 /// A material's colour parameter: a constant, or a texture looked up at each hit.
@@ -34,6 +37,8 @@ public:
     Rgb eval(const SurfaceHit& hit) const { return texture_ ? texture_->eval(hit.uv) : constant_; }
     /// A weight at the hit: the luminance (Mitsuba's eval_1) clamped to [0, 1].
     float fractionAt(const SurfaceHit& hit) const { return std::clamp(luminance(eval(hit)), 0.0f, 1.0f); }
+    /// The slopes of its luminance at the hit, over (u, v).
+    Vec2 luminanceGradient(const SurfaceHit& hit) const { return texture_ ? texture_->luminanceGradient(hit.uv) : Vec2{}; }
     Rgb mean() const { return texture_ ? texture_->mean() : constant_; }
     bool isConstant() const { return !texture_; }
     float minimumLuminance() const { return texture_ ? texture_->minimumLuminance() : luminance(constant_); }

@@ -58,7 +58,7 @@ void BackwardPass::leaveSurfacePhoton(const SurfaceHit& hit, const Material& mat
         photon.glossy = {};
     } else {  // glossy: each deposit evaluates f for its direction
         photon.f = Rgb(1);
-        photon.glossy = GlossyPhoton{&material, wo, dot(hit.ng, wo) < 0, hit.uv, hit.dpdu};
+        photon.glossy = GlossyPhoton{&material, wo, dot(hit.ng, wo) < 0, hit.uv, hit.dpdu, hit.dpdv};
     }
     photon.radius2 = radius2(pathLength, radius2Factor);
     photon.segments = uint16_t(segments);  // max_depth is at most 65535

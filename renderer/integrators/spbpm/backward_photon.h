@@ -17,7 +17,7 @@ struct GlossyPhoton {
     Vec3 wo;                             // towards the camera along its backward path
     bool back = false;                   // wo leaves the surface's back: the photon's normals are turned
     Vec2 uv;                             // the surface's texture coordinates there
-    Vec3 dpdu;                           // and its u direction, for anisotropic roughness
+    Vec3 dpdu, dpdv;                     // and its derivatives, for anisotropic roughness and bump maps
 
     /// The surface point the BSDF sees, with the surface's own orientation.
     SurfaceHit hit(Vec3 p, Vec3 ng, Vec3 ns) const {
@@ -27,6 +27,7 @@ struct GlossyPhoton {
         h.ns = back ? -ns : ns;
         h.uv = uv;
         h.dpdu = dpdu;
+        h.dpdv = dpdv;
         return h;
     }
 };

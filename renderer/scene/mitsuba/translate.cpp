@@ -229,25 +229,37 @@ private:
             auto normals = colourOrTexture(p, "normalmap");
             if (!normals) p.fail("give the normals as <texture name=\"normalmap\">");
             m.add("normalmap", std::move(*normals));
-            const auto inner = p.children("bsdf");
-            if (inner.size() != 1) p.fail("a normalmap holds one BSDF");
-            m.add("bsdf", bsdf(*inner.front()->object, twoSided));
-            // a twosided around it flips the frame that the map then bends
-            if (twoSided) m.add("mirrored_back", text("true", p.where()));
-            for (const auto& [mitsuba, spbpm] : {std::pair{"flip_invalid_normals", "flip_invalid_normals"},
-                                                 std::pair{"use_shadowing_function", "shadow_terminator"}})
-                if (auto on = p.boolean(mitsuba)) m.add(spbpm, p.computed(mitsuba, text(*on ? "true" : "false", {})));
+            perturbed(p, m, twoSided);
+        } else if (p.type() == "bumpmap") {
+            m = objectMap(p, "bumpmap");
+            const auto heights = p.children("texture");  // Mitsuba takes its one texture, whatever its name
+            if (heights.size() != 1) p.fail("a bumpmap holds one texture, the height");
+            m.add("height", texture(*heights.front()->object));
+            addIf(m, "scale", p.number("scale"));
+            perturbed(p, m, twoSided);
         } else if (p.type() == "null") {
             m = objectMap(p, "null");
         } else {
             unsupported(p, "BSDF", "diffuse, dielectric, thindielectric, roughdielectric, conductor, roughconductor, plastic, roughplastic, "
-                                  "blendbsdf, mask, normalmap, twosided, null");
+                                  "blendbsdf, mask, normalmap, bumpmap, twosided, null");
         }
         const bool oneSided = p.type() == "diffuse" || p.type() == "conductor" || p.type() == "roughconductor" || p.type() == "plastic" ||
                               p.type() == "roughplastic";
         if (!twoSided && oneSided) m.add("one_sided", text("true", p.where()));
         p.finish();
         return m;
+    }
+
+    /// What normalmap and bumpmap share: the nested BSDF and the bend's options.
+    void perturbed(Plugin& p, SceneValue& m, bool twoSided) {
+        const auto inner = p.children("bsdf");
+        if (inner.size() != 1) p.fail("a " + p.type() + " holds one BSDF");
+        m.add("bsdf", bsdf(*inner.front()->object, twoSided));
+        // a twosided around it flips the frame that the map then bends
+        if (twoSided) m.add("mirrored_back", text("true", p.where()));
+        for (const auto& [mitsuba, spbpm] : {std::pair{"flip_invalid_normals", "flip_invalid_normals"},
+                                             std::pair{"use_shadowing_function", "shadow_terminator"}})
+            if (auto on = p.boolean(mitsuba)) m.add(spbpm, p.computed(mitsuba, text(*on ? "true" : "false", {})));
     }
 
     /// A colour parameter that Mitsuba also takes as a texture: a nested (or

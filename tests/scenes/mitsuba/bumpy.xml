@@ -1,12 +1,13 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- A scene of Mitsuba 3's normalmap that spbpm reads, rendered by Mitsuba as
+<!-- A scene of Mitsuba 3's normalmap and bumpmap that spbpm reads, rendered by Mitsuba as
      tests/references/mitsuba/bumpy.exr (bench/references/render_xml_reference.py):
      an egg-crate of bumps (tests/scenes/textures/normals.png, raw) bending the
      shading normals of a diffuse floor, a rough copper wall, a rough plastic
      sphere (twosided), a gold cube and a glass sphere, and two
      sheets seen from their backs: a twosided around the normalmap (the frame
      flipped, then bent) and a normalmap around a twosided (the bent normal
-     seen from behind). A low point light rakes across the bumps. -->
+     seen from behind); and the bumps of two height maps on a cylinder and a
+     disk. A low point light rakes across the bumps. -->
 <scene version="3.0.0">
     <default name="res" value="64"/>
     <integrator type="path"><integer name="max_depth" value="12"/></integrator>
@@ -77,6 +78,32 @@
             <ref name="normalmap" id="bumps"/>
             <boolean name="flip_invalid_normals" value="false"/>
             <bsdf type="dielectric"/>
+        </bsdf>
+    </shape>
+    <!-- a bumped rough aluminium cylinder and a bumped diffuse disk on the floor: the
+         heights' slopes along each shape's own dp/du and dp/dv -->
+    <shape type="cylinder">
+        <point name="p0" x="-0.15" y="0" z="1.1"/>
+        <point name="p1" x="-0.15" y="0.55" z="1.1"/>
+        <float name="radius" value="0.15"/>
+        <bsdf type="twosided">
+            <bsdf type="bumpmap">
+                <texture type="bitmap" name="height">
+                    <string name="filename" value="../textures/grey.png"/>
+                    <boolean name="raw" value="true"/>
+                    <transform name="to_uv"><scale x="3" y="2"/></transform>
+                </texture>
+                <float name="scale" value="0.05"/>
+                <bsdf type="roughconductor"><string name="material" value="Al"/><float name="alpha" value="0.2"/></bsdf>
+            </bsdf>
+        </bsdf>
+    </shape>
+    <shape type="disk">
+        <transform name="to_world"><scale value="0.35"/><rotate x="1" angle="-90"/><translate x="0.95" y="0.003" z="1.45"/></transform>
+        <bsdf type="bumpmap">
+            <texture type="bitmap" name="height"><string name="filename" value="../textures/linear.exr"/></texture>
+            <float name="scale" value="0.02"/>
+            <bsdf type="diffuse"><rgb name="reflectance" value="0.75, 0.7, 0.4"/></bsdf>
         </bsdf>
     </shape>
     <!-- two sheets that face away from the camera: a twosided around the normalmap,
