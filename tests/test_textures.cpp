@@ -290,6 +290,8 @@ TEST_CASE("normal and bump maps: bad keys are errors naming file, line and key",
                Contains("materials.m.normalmap.filename") && Contains("[0, 1]"));
     CHECK_THAT(loadError("  m: {type: normalmap, normalmap: 0.5, bsdf: {type: diffuse}, flip: true}\n"),
                Contains("materials.m.flip") && Contains("unknown key"));
+    CHECK_THAT(loadError("  m: {type: normalmap, normalmap: 0.5, mirrored_back: true, bsdf: {type: dielectric}}\n"),
+               Contains("materials.m.bsdf.type") && Contains("reflects only"));
     CHECK_THAT(loadError("  m: {type: bumpmap, height: {type: checkerboard}, bsdf: {type: diffuse}}\n"),
                Contains("materials.m.height.type") && Contains("no slopes"));
     CHECK_THAT(loadError("  m: {type: bumpmap, height: {type: bitmap, filename: grey.png}, bsdf: {type: bumpmap, "

@@ -28,7 +28,7 @@ std::unique_ptr<Material> BumpMap::create(const SceneNode& node) {
     RgbTexture height = readHeight(node.child("height"));
     const auto scale = float(node.getNumberIn("scale", 1, -1e6, 1e6));
     const Options options = Options::read(node);
-    std::unique_ptr<Material> bsdf = createBendable(node.child("bsdf"));
+    std::unique_ptr<Material> bsdf = createBendable(node.child("bsdf"), options);
     node.finish();
     return std::make_unique<BumpMap>(std::move(bsdf), std::move(height), scale, options);
 }

@@ -14,7 +14,7 @@ namespace spbpm {
 std::unique_ptr<Material> NormalMap::create(const SceneNode& node) {
     RgbTexture normals = readRgbTexture(node.child("normalmap"), Rgb(0.5f, 0.5f, 1), {0, 1});
     const Options options = Options::read(node);
-    std::unique_ptr<Material> bsdf = createBendable(node.child("bsdf"));
+    std::unique_ptr<Material> bsdf = createBendable(node.child("bsdf"), options);
     node.finish();
     return std::make_unique<NormalMap>(std::move(bsdf), std::move(normals), options);
 }

@@ -18,7 +18,10 @@ PerturbedMaterial::Options PerturbedMaterial::Options::read(const SceneNode& nod
     return options;
 }
 
-std::unique_ptr<Material> PerturbedMaterial::createBendable(const SceneNode& node) {
+std::unique_ptr<Material> PerturbedMaterial::createBendable(const SceneNode& node, const Options& options) {
+    const std::string type = node.isMap() && node.has("type") ? node.getString("type") : "";
+    if (options.mirroredBack && (type == "dielectric" || type == "thindielectric" || type == "roughdielectric"))
+        node.failAt("type", "a mirrored back needs a BSDF that reflects only, not '" + type + "' (Mitsuba's twosided takes none that transmits)");
     std::unique_ptr<Material> bsdf = createMaterial(node);
     if (bsdf->kind() == Kind::Mixed || bsdf->isNull() || dynamic_cast<const PerturbedMaterial*>(bsdf.get()))
         node.failAt("type", "spbpm bends the frame of a BSDF of one part only (not plastic, mask, a blend of a smooth BSDF, "

@@ -42,8 +42,10 @@ public:
     std::optional<BsdfSample> sample(const SurfaceHit& hit, Vec3 wo, float uLobe, Vec2 u, Transport mode) const override;
 
 protected:
-    /// The material of the map's `bsdf`: one of a single part, with a surface.
-    static std::unique_ptr<Material> createBendable(const SceneNode& node);
+    /// The material of the map's `bsdf`: one of a single part, with a surface;
+    /// with a mirrored back, one that does not transmit (both sides of its
+    /// frame are then the view's, which the light's side tells forward rays).
+    static std::unique_ptr<Material> createBendable(const SceneNode& node, const Options& options);
     /// The bent normal, unnormalized, in the surface's own frame hit.tangentFrame(hit.ns).
     virtual Vec3 perturbation(const SurfaceHit& hit) const = 0;
 
