@@ -51,6 +51,11 @@ void addIf(SceneValue& map, const std::string& key, std::optional<SceneValue> va
     if (value) map.add(key, std::move(*value));
 }
 
+/// The plugin's <boolean> `name`, if given, as `key` of map.
+void addBoolean(Plugin& p, SceneValue& map, const std::string& name, const std::string& key) {
+    if (auto on = p.boolean(name)) map.add(key, p.computed(name, text(*on ? "true" : "false", {})));
+}
+
 [[noreturn]] void unsupported(const Plugin& plugin, const std::string& kind, const std::string& supported) {
     plugin.fail("spbpm does not render the " + kind + " '" + plugin.type() + "' (it reads " + supported + ")");
 }
@@ -209,7 +214,7 @@ private:
             m.add("ior", ior(p, "int_ior", "polypropylene"));
             m.add("ext_ior", ior(p, "ext_ior", "air"));
             for (const char* colour : {"diffuse_reflectance", "specular_reflectance"}) addIf(m, colour, colourOrTexture(p, colour));
-            if (auto nonlinear = p.boolean("nonlinear")) m.add("nonlinear", p.computed("nonlinear", text(*nonlinear ? "true" : "false", {})));
+            addBoolean(p, m, "nonlinear", "nonlinear");
         } else if (p.type() == "blendbsdf") {
             m = objectMap(p, "blendbsdf");
             addIf(m, "weight", colourOrTexture(p, "weight"));
@@ -259,7 +264,7 @@ private:
         if (twoSided) m.add("mirrored_back", text("true", p.where()));
         for (const auto& [mitsuba, spbpm] : {std::pair{"flip_invalid_normals", "flip_invalid_normals"},
                                              std::pair{"use_shadowing_function", "shadow_terminator"}})
-            if (auto on = p.boolean(mitsuba)) m.add(spbpm, p.computed(mitsuba, text(*on ? "true" : "false", {})));
+            addBoolean(p, m, mitsuba, spbpm);
     }
 
     /// A colour parameter that Mitsuba also takes as a texture: a nested (or
@@ -292,7 +297,7 @@ private:
             t.add("filename", requiredFile(p, "image"));
             for (const char* name : {"filter_type", "wrap_mode"})
                 if (auto v = p.string(name)) t.add(name, p.computed(name, text(*v, {})));
-            if (auto raw = p.boolean("raw")) t.add("raw", p.computed("raw", text(*raw ? "true" : "false", {})));
+            addBoolean(p, t, "raw", "raw");
             // how Mitsuba stores the texels (fp16 or the variant's floats) and whether
             // Dr.Jit's hardware texture lookups run: the same image to spbpm
             p.boolean("accel");
@@ -392,7 +397,7 @@ private:
             if (p.type() == "serialized") addIf(s, "shape_index", p.integer("shape_index"));
             s.add(p.boolean("face_normals").value_or(false) ? "face_normals" : "compute_normals", text("true", p.where()));
             if (p.type() == "obj") {
-                if (auto flip = p.boolean("flip_tex_coords")) s.add("flip_tex_coords", p.computed("flip_tex_coords", text(*flip ? "true" : "false", {})));
+                addBoolean(p, s, "flip_tex_coords", "flip_tex_coords");
             }
         } else if (p.type() != "rectangle" && p.type() != "cube" && p.type() != "disk") {
             unsupported(p, "shape", "rectangle, cube, disk, sphere, cylinder, obj, ply, serialized, shapegroup, instance");
