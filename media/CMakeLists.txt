@@ -8,6 +8,7 @@ add_library(spbpm_media STATIC
   grid_medium.cpp
   registry.cpp
   density_grid.cpp
+  vol_file.cpp
 )
 target_include_directories(spbpm_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(spbpm_media PUBLIC spbpm_core PRIVATE OpenVDB::openvdb)

@@ -114,6 +114,14 @@ struct DenseVoxels {
     IndexCoord origin{};
     std::array<std::int64_t, 3> dims{};
     std::vector<float> values;
+    /// The density is read where origin + [from, to) holds the point on every axis, and
+    /// is zero elsewhere; to <= dims - 1, so that both corners i and i + 1 are in the array.
+    std::array<float, 3> from{}, to{};
+
+    /// Reads the whole array but its last layer: an OpenVDB grid's, zero at the padding.
+    void readEverywhere() {
+        for (int a = 0; a < 3; ++a) to[a] = float(dims[a] - 1);
+    }
 
     std::int64_t offset(std::int64_t x, std::int64_t y, std::int64_t z) const {
         return x + dims[0] * (y + dims[1] * z);
@@ -275,6 +283,7 @@ std::unique_ptr<DensityGrid> DensityGrid::load(const std::string& path, const st
         impl->values.resize(count);  // 0 for a grid with no active voxel (its dims are 0)
         const std::size_t bytes = impl->values.size() * sizeof(float);
         complete = readAll(fds[0], impl->values.data(), bytes) == bytes;
+        impl->readEverywhere();
     } else if (kind == 'E') {
         char chunk[4096];
         for (std::size_t n; (n = readAll(fds[0], chunk, sizeof chunk)) > 0;) message.append(chunk, n);
@@ -297,6 +306,36 @@ std::unique_ptr<DensityGrid> DensityGrid::load(const std::string& path, const st
     return result;
 }
 
+/// The padding holds copies of the edge cells, so that interpolation holds
+/// their values out to the box's faces, where the read range ends.
+std::unique_ptr<DensityGrid> DensityGrid::ofCells(IndexCoord res, const std::vector<float>& values,
+                                                  const Transform& indexToWorld) {
+    auto impl = std::make_unique<Impl>();
+    std::size_t count = 1;
+    for (int a = 0; a < 3; ++a) {
+        if (res[a] <= 0) throw std::invalid_argument("a grid of cells needs at least one cell on each axis");
+        impl->origin[a] = -1;
+        impl->dims[a] = res[a] + 2;
+        impl->from[a] = 0.5f;
+        impl->to[a] = float(res[a]) + 0.5f;
+        count *= std::size_t(impl->dims[a]);
+    }
+    if (values.size() != std::size_t(res[0]) * std::size_t(res[1]) * std::size_t(res[2]))
+        throw std::invalid_argument("the values do not fill the grid of cells");
+    impl->values.resize(count);
+    auto clamped = [&](std::int64_t i, int a) { return std::clamp<std::int64_t>(i - 1, 0, res[a] - 1); };
+    for (std::int64_t z = 0; z < impl->dims[2]; ++z)
+        for (std::int64_t y = 0; y < impl->dims[1]; ++y)
+            for (std::int64_t x = 0; x < impl->dims[0]; ++x)
+                impl->values[std::size_t(impl->offset(x, y, z))] =
+                    values[std::size_t(clamped(x, 0) + res[0] * (clamped(y, 1) + res[1] * clamped(z, 2)))];
+    std::unique_ptr<DensityGrid> grid(new DensityGrid(std::move(impl)));
+    grid->indexToWorld_ = indexToWorld;
+    grid->lower_ = {0, 0, 0};
+    grid->upper_ = {res[0] - 1, res[1] - 1, res[2] - 1};
+    return grid;
+}
+
 /// With i = floor(x) and f = x - i on each axis,
 /// density = sum over the 8 corners c in {0,1}^3 of v[i + c] * prod_a (c_a ? f_a : 1 - f_a).
 float DensityGrid::density(Vec3 indexPoint) const {
@@ -304,11 +343,8 @@ float DensityGrid::density(Vec3 indexPoint) const {
     float x = indexPoint.x - float(g.origin[0]);
     float y = indexPoint.y - float(g.origin[1]);
     float z = indexPoint.z - float(g.origin[2]);
-    // Corners i and i + 1 must both lie in the padded box; beyond it every corner is 0.
-    // (Written so that NaN also fails.)
-    if (!(x >= 0 && y >= 0 && z >= 0 && x < float(g.dims[0] - 1) && y < float(g.dims[1] - 1) &&
-          z < float(g.dims[2] - 1)))
-        return 0;
+    // Outside the read range the density is 0 (written so that NaN also fails).
+    if (!(x >= g.from[0] && y >= g.from[1] && z >= g.from[2] && x < g.to[0] && y < g.to[1] && z < g.to[2])) return 0;
     std::int64_t i = std::int64_t(x), j = std::int64_t(y), k = std::int64_t(z);
     float fx = x - float(i), fy = y - float(j), fz = z - float(k);
     const float* v = g.values.data() + g.offset(i, j, k);

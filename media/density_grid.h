@@ -1,7 +1,8 @@
 // A scalar density grid read from an OpenVDB file, sampled as the scene format
 // says: trilinear in index space with voxel centres at integer index coordinates
-// (OpenVDB's box sampler), and zero outside the grid's active voxels. OpenVDB's
-// headers stay in density_grid.cpp; this header is all the rest of spbpm sees.
+// (OpenVDB's box sampler), and zero outside the grid's active voxels; or a grid
+// of cells from a Mitsuba .vol file (ofCells). OpenVDB's headers stay in
+// density_grid.cpp; this header is all the rest of spbpm sees.
 #pragma once
 #include <array>
 #include <memory>
@@ -21,6 +22,13 @@ public:
     /// no float grid of that name, has a non-affine transform, or holds a negative,
     /// NaN or infinite value (the message names the voxel's index coordinate).
     static std::unique_ptr<DensityGrid> load(const std::string& path, const std::string& gridName);
+    /// A grid of cells, as Mitsuba's gridvolume samples one: values[x + res[0] * (y +
+    /// res[1] * z)] is cell (x, y, z), centred at index (x, y, z); trilinear between
+    /// the centres, the edge cells' values held out to the faces of the grid's box
+    /// [-1/2, res - 1/2] on each axis (Mitsuba's clamp), and zero outside it.
+    /// Every cell is active. The values must be finite and non-negative.
+    static std::unique_ptr<DensityGrid> ofCells(IndexCoord res, const std::vector<float>& values,
+                                                const Transform& indexToWorld);
     ~DensityGrid();
     DensityGrid(const DensityGrid&) = delete;
     DensityGrid& operator=(const DensityGrid&) = delete;

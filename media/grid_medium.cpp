@@ -1,6 +1,7 @@
 #include "media/grid_medium.h"
 #include <stdexcept>
 #include "media/tracking.h"
+#include "media/vol_file.h"
 #include "core/scene_node.h"
 
 namespace spbpm {
@@ -13,6 +14,54 @@ GridMedium::GridMedium(std::string name, std::unique_ptr<DensityGrid> grid, cons
 }
 
 GridMedium::~GridMedium() = default;
+
+namespace {
+
+/// What the `vdb` and `vol` media share: the extinction and albedo per unit
+/// density, the phase function, and the placement after the grid's own.
+struct GridCoefficients {
+    Rgb sigmaT, albedo;
+    Transform transform;
+    PhaseFunction phase;
+};
+
+GridCoefficients readGridCoefficients(const SceneNode& node) {
+    GridCoefficients c;
+    c.sigmaT = node.getRgbIn("sigma_t", Rgb(1), 0, INFINITY) * float(node.getNumberIn("scale", 1, 0, INFINITY));
+    c.albedo = node.getRgbIn("albedo", Rgb(1), 0, 1);
+    c.transform = node.getTransform("transform");
+    if (c.transform.determinant3() == 0) node.failAt("transform", "is singular");
+    c.phase = PhaseFunction::ofMedium(node);
+    return c;
+}
+
+/// Index (x, y, z) of a .vol file's grid, the centre of cell (x, y, z), in the unit
+/// cube where Mitsuba's gridvolume lays its cells, ((x, y, z) + 1/2) / res, or in
+/// the file's own box when useFileBox (Mitsuba's use_grid_bbox).
+Transform volIndexToLocal(const VolFile& vol, bool useFileBox) {
+    Vec3 lower(0, 0, 0), extent(1, 1, 1);
+    if (useFileBox) lower = vol.boxLower, extent = vol.boxUpper - vol.boxLower;
+    const Vec3 cell(extent.x / float(vol.resolution[0]), extent.y / float(vol.resolution[1]), extent.z / float(vol.resolution[2]));
+    return Transform::translate(lower) * Transform::scale(cell) * Transform::translate(Vec3(0.5f, 0.5f, 0.5f));
+}
+
+/// The .vol file's one channel as densities; a file of more channels or a
+/// negative value is an error at `file`, naming the cell.
+std::unique_ptr<DensityGrid> volDensity(const VolFile& vol, const std::string& path, const SceneNode& node,
+                                        const Transform& indexToWorld) {
+    if (vol.channels != 1)
+        node.failAt("file", path + ": it has " + std::to_string(vol.channels) +
+                                " channels; a density grid has 1 (spbpm does not render colour extinction grids)");
+    const size_t nx = size_t(vol.resolution[0]), ny = size_t(vol.resolution[1]);
+    for (size_t i = 0; i < vol.values.size(); ++i)
+        if (vol.values[i] < 0)
+            node.failAt("file", path + ": cell (" + std::to_string(i % nx) + ", " + std::to_string(i / nx % ny) + ", " +
+                                    std::to_string(i / nx / ny) + ") holds " + std::to_string(vol.values[i]) +
+                                    "; densities must be non-negative");
+    return DensityGrid::ofCells(vol.resolution, vol.values, indexToWorld);
+}
+
+}  // namespace
 
 // Keys of the `vdb` medium:
 // | key       | default   | range         | meaning                                   |
@@ -27,11 +76,7 @@ GridMedium::~GridMedium() = default;
 std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneNode& node) {
     std::string file = node.resolvePath(node.getString("file"));
     std::string gridName = node.getString("grid", "density");
-    Rgb sigmaT = node.getRgbIn("sigma_t", Rgb(1), 0, INFINITY) * float(node.getNumberIn("scale", 1, 0, INFINITY));
-    Rgb albedo = node.getRgbIn("albedo", Rgb(1), 0, 1);
-    Transform transform = node.getTransform("transform");
-    if (transform.determinant3() == 0) node.failAt("transform", "is singular");
-    PhaseFunction phase = PhaseFunction::ofMedium(node);
+    const GridCoefficients c = readGridCoefficients(node);
     node.finish();
     std::unique_ptr<DensityGrid> grid;
     try {
@@ -39,8 +84,37 @@ std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneN
     } catch (const std::runtime_error& e) {
         node.failAt("file", e.what());
     }
-    Transform indexToWorld = transform * grid->indexToWorld();
-    return std::make_unique<GridMedium>(name, std::move(grid), indexToWorld, sigmaT, albedo, phase);
+    Transform indexToWorld = c.transform * grid->indexToWorld();
+    return std::make_unique<GridMedium>(name, std::move(grid), indexToWorld, c.sigmaT, c.albedo, c.phase);
+}
+
+// Keys of the `vol` medium:
+// | key           | default   | range         | meaning                                                       |
+// |---------------|-----------|---------------|---------------------------------------------------------------|
+// | file          | required  |               | the Mitsuba .vol file, of one channel: the density            |
+// | use_grid_bbox | false     |               | the cells fill the file's bounding box, not the unit cube     |
+// | scale         | 1         | [0, inf)      | multiplies the density                                        |
+// | sigma_t       | 1         | [0, inf)      | extinction at density 1, a colour                             |
+// | albedo        | 1         | [0, 1]        | a colour: sigma_s = albedo * sigma_t                          |
+// | phase         | isotropic | isotropic, hg | the phase function, a mapping with a type                     |
+// | transform     | identity  |               | places the unit cube (or the file's box) in the world         |
+std::unique_ptr<Medium> GridMedium::createVol(const std::string& name, const SceneNode& node) {
+    std::string file = node.resolvePath(node.getString("file"));
+    const bool useFileBox = node.getBool("use_grid_bbox", false);
+    const GridCoefficients c = readGridCoefficients(node);
+    node.finish();
+    VolFile vol;
+    try {
+        vol = readVolFile(file);
+    } catch (const std::runtime_error& e) {
+        node.failAt("file", e.what());
+    }
+    const Vec3 extent = vol.boxUpper - vol.boxLower;
+    if (useFileBox && !(extent.x > 0 && extent.y > 0 && extent.z > 0))
+        node.failAt("use_grid_bbox", file + ": the file's bounding box is empty on an axis");
+    std::unique_ptr<DensityGrid> grid = volDensity(vol, file, node, c.transform * volIndexToLocal(vol, useFileBox));
+    const Transform indexToWorld = grid->indexToWorld();
+    return std::make_unique<GridMedium>(name, std::move(grid), indexToWorld, c.sigmaT, c.albedo, c.phase);
 }
 
 MediumCoefficients GridMedium::at(Vec3 p) const {

@@ -1,4 +1,4 @@
-// A heterogeneous medium from an OpenVDB density grid:
+// A heterogeneous medium from a density grid (an OpenVDB grid, or a Mitsuba .vol file's cells):
 //   sigma_t(x) = scale * density(x) * sigma_t,   sigma_s = albedo * sigma_t,
 // with density sampled in the grid's index space (density_grid.h), placed by the
 // grid's own index-to-world transform and then the optional `transform`.
@@ -16,6 +16,9 @@ public:
     ~GridMedium() override;
     /// `{type: vdb, file, grid, scale, sigma_t, albedo, phase, transform}`.
     static std::unique_ptr<Medium> create(const std::string& name, const SceneNode& node);
+    /// `{type: vol, file, use_grid_bbox, scale, sigma_t, albedo, phase, transform}`:
+    /// a Mitsuba .vol grid of cells (DensityGrid::ofCells) in the unit cube.
+    static std::unique_ptr<Medium> createVol(const std::string& name, const SceneNode& node);
 
     MediumCoefficients at(Vec3 p) const override;
     MajorantIterator majorants(Vec3 o, Vec3 d, float tMax) const override { return {majorants_, o, d, tMax}; }

@@ -12,10 +12,11 @@ std::unique_ptr<Medium> createMedium(const std::string& name, const SceneNode& n
     static const Registry<MediumFactory> registry = {
         {"homogeneous", &HomogeneousMedium::create},
         {"vdb", &GridMedium::create},
+        {"vol", &GridMedium::createVol},
     };
     std::string type = node.getString("type");
     MediumFactory factory = findFactory(registry, type);
-    if (!factory) node.failAt("type", "unknown medium type '" + type + "' (homogeneous, vdb)");
+    if (!factory) node.failAt("type", "unknown medium type '" + type + "' (homogeneous, vdb, vol)");
     return factory(name, node);
 }
 

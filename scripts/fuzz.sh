@@ -4,10 +4,11 @@
 #   mitsuba-scene (ASan + UBSan, build-fuzz/), from the project's XML scenes;
 #   mesh-reader   (ASan + UBSan, build-fuzz/), PLY, OBJ and serialized, from the test meshes;
 #   image-reader  (ASan + UBSan, build-fuzz/), PNG, JPEG, EXR and HDR through OpenImageIO, from the test textures;
+#   vol-reader    (ASan + UBSan, build-fuzz/), Mitsuba's .vol grids as `vol` media, from the test grids;
 #   vdb-reader    (UBSan, build-fuzz-vdb/), from scenes/smoke/smoke.vdb.
 # Exits non-zero on the first crash, hang, leak or sanitizer report, leaving the
 # input that caused it in the build folder.
-#   bash scripts/fuzz.sh [SECONDS [TARGET...]]    (default targets: scene-loader, mitsuba-scene, mesh-reader, image-reader)
+#   bash scripts/fuzz.sh [SECONDS [TARGET...]]    (default targets: scene-loader, mitsuba-scene, mesh-reader, image-reader, vol-reader)
 #
 # OpenVDB reads a grid in a child process (DensityGrid::load): on some damaged
 # files OpenVDB 10's own readCompressedValues corrupts the heap; that ends the
@@ -20,7 +21,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-30}"
 shift || true
-if [ "$#" -gt 0 ]; then targets=("$@"); else targets=(scene-loader mitsuba-scene mesh-reader image-reader); fi
+if [ "$#" -gt 0 ]; then targets=("$@"); else targets=(scene-loader mitsuba-scene mesh-reader image-reader vol-reader); fi
 build() {  # FOLDER SANITIZERS TARGET
   CC=clang CXX=clang++ cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPBPM_FUZZ=ON \
     -DSPBPM_FUZZ_SANITIZERS="$2" >/dev/null
@@ -54,11 +55,14 @@ for target in "${targets[@]}"; do
       # buffers. OpenImageIO's own leak is suppressed by name, which needs whole stacks.
       ASAN_OPTIONS=fast_unwind_on_malloc=0 LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan-openimageio.supp" \
         run build-fuzz image-reader 8192 65536 "" tests/scenes/textures/*.png tests/scenes/textures/*.exr ;;
+    vol-reader)
+      build build-fuzz address,undefined spbpm-fuzz-vol-reader
+      run build-fuzz vol-reader 4096 65536 "" tests/scenes/mitsuba/*.vol ;;
     vdb-reader)  # UBSan only: each input forks a reader, and ASan's shadow memory makes a fork slow.
       # OpenVDB's coverage, in the child, is not the fuzzer's to see: keep the
       # whole smoke.vdb and mutate it, rather than shrink it to what covers as much.
       build build-fuzz-vdb undefined spbpm-fuzz-vdb-reader
       run build-fuzz-vdb vdb-reader 0 262144 "-reduce_inputs=0 -len_control=0" scenes/smoke/smoke.vdb ;;
-    *) echo "fuzz.sh: unknown target '$target' (scene-loader, mitsuba-scene, mesh-reader, image-reader, vdb-reader)" >&2; exit 2 ;;
+    *) echo "fuzz.sh: unknown target '$target' (scene-loader, mitsuba-scene, mesh-reader, image-reader, vol-reader, vdb-reader)" >&2; exit 2 ;;
   esac
 done

@@ -213,9 +213,14 @@ TEST_CASE("media: transmittance through a linear-ramp grid matches its closed fo
 
 TEST_CASE("media: the majorant pieces cover the ray in order and bound the extinction", "[media][tracking][vdb]") {
     std::string smoke = std::string(SPBPM_SOURCE_DIR) + "/scenes/smoke/smoke.vdb";
+    std::string plume = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/mitsuba/plume.vol";
     std::unique_ptr<Medium> media[] = {
         rampMedium(3.0f),
         createMedium("smoke", SceneNode::parse("m: {type: vdb, file: " + smoke + ", scale: 8}\n", "/tmp/s.yaml").child("m")),
+        // a .vol grid's cells, clamped to the faces of its box: turned, the box cuts the majorant cells
+        createMedium("plume", SceneNode::parse("m: {type: vol, file: " + plume + ", scale: 5, transform: "
+                                               "[{translate: [-0.7, -0.6, -0.5]}, {rotate: {axis: [1, 1, 0], angle: 30}}, {scale: 1.3}]}\n",
+                                               "/tmp/p.yaml").child("m")),
     };
     for (const auto& m : media) {
         INFO("medium " << m->name());

@@ -337,6 +337,25 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
                Contains("<scale"));
     CHECK_THAT(errorOf("<shape type=\"cube\"/><emitter type=\"projector\"/>"), Contains("does not render the emitter 'projector'"));
     CHECK_THAT(errorOf("<shape type=\"cube\"/><emitter type=\"envmap\"/>"), Contains("<emitter type=\"envmap\">") && Contains("give the map as"));
+    const auto medium = [](const std::string& inside) {
+        return "<shape type=\"cube\"><bsdf type=\"null\"/><medium type=\"heterogeneous\" name=\"interior\">\n" + inside +
+               "</medium></shape>";
+    };
+    CHECK_THAT(errorOf(medium("<float name=\"sigma_t\" value=\"2\"/>")),
+               Contains("scene.xml:9:") && Contains("<medium type=\"heterogeneous\">") &&
+                   Contains("give sigma_t as a <volume type=\"gridvolume\""));
+    const std::string plume = "<volume type=\"gridvolume\" name=\"sigma_t\"><string name=\"filename\" value=\"" +
+                              std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/mitsuba/plume.vol\"/>";
+    CHECK_THAT(errorOf(medium(plume + "</volume><volume type=\"gridvolume\" name=\"albedo\"/>")),
+               Contains("an albedo <volume> is not supported"));
+    CHECK_THAT(errorOf(medium(plume + "<string name=\"filter_type\" value=\"nearest\"/></volume>")),
+               Contains("scene.xml:10:") && Contains("<volume type=\"gridvolume\">") && Contains("filter_type 'nearest' is not supported"));
+    CHECK_THAT(errorOf(medium(plume + "<string name=\"wrap_mode\" value=\"repeat\"/></volume>")),
+               Contains("wrap_mode 'repeat' is not supported"));
+    CHECK_THAT(errorOf(medium("<volume type=\"constvolume\" name=\"sigma_t\"/>")),
+               Contains("does not render the volume 'constvolume' (it reads gridvolume)"));
+    CHECK_THAT(errorOf(medium("<volume type=\"gridvolume\" name=\"sigma_t\">\n<string name=\"filename\" value=\"none.vol\"/></volume>")),
+               Contains("scene.xml:11:") && Contains("none.vol: no such file"));
     CHECK_THAT(errorOfText("<scene><shape type=\"cube\"/></scene>"), Contains("version"));
     CHECK_THAT(errorOfText("<scene version=\"3.0.0\"><shape type=\"cube\"/><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>"
                            "<film type=\"hdrfilm\"><rfilter type=\"lanczos\"/></film></sensor></scene>"),
@@ -564,7 +583,8 @@ TEST_CASE("Mitsuba 3's own renders of the plugin scenes: spbpm's path tracer agr
     // renders what Mitsuba's does (neither sees caustics of point lights).
     // bumpy's glass ball under the light makes rare bright paths: more of them (at 1024, one block came out at 4.2 sigma)
     const std::pair<const char*, int> scenes[] = {{"surfaces", 1024}, {"media", 1024},   {"glossy", 1024}, {"textures", 1024},
-                                                  {"environment", 1024}, {"layered", 1024}, {"bumpy", 2048}};
+                                                  {"environment", 1024}, {"layered", 1024}, {"bumpy", 2048},
+                                                  {"volumes", 1024}};
     for (const auto& [name, iterations] : scenes) {
         INFO(name);
         const std::string source = std::string(SPBPM_SOURCE_DIR);

@@ -11,11 +11,10 @@
 // error, never a crash or an allocation it cannot back.
 #include <zlib.h>
 #include <algorithm>
-#include <bit>
 #include <cstdint>
-#include <cstring>
 #include <fstream>
 #include <iterator>
+#include "core/byte_reader.h"
 #include "geometry/mesh_file.h"
 
 namespace spbpm {
@@ -30,40 +29,13 @@ enum Flags : uint32_t {
     kDoublePrecision = 0x2000,
 };
 
-/// Little-endian values read from a byte range, failing past its end.
-class Reader {
-public:
-    Reader(const std::string& path, const uint8_t* begin, size_t size) : path_(path), at_(begin), end_(begin + size) {}
-    template <typename T>
-    T read() {
-        T value;
-        take(&value, sizeof(T));
-        if constexpr (std::endian::native == std::endian::big && sizeof(T) > 1) {
-            auto* bytes = reinterpret_cast<uint8_t*>(&value);
-            std::reverse(bytes, bytes + sizeof(T));
-        }
-        return value;
-    }
-    /// A real of the file's precision, as a float.
-    float real(bool doublePrecision) { return doublePrecision ? float(read<double>()) : read<float>(); }
-    void skip(uint64_t bytes) {
-        if (bytes > remaining()) truncated();
-        at_ += bytes;
-    }
-    uint64_t remaining() const { return uint64_t(end_ - at_); }
+/// The file's little-endian values, failing past the end as a damaged mesh.
+ByteReader reader(const std::string& path, const uint8_t* begin, size_t size) {
+    return ByteReader(begin, size, "cannot read '" + path + "': the serialized mesh ends early");
+}
 
-private:
-    void take(void* out, size_t n) {
-        if (n > remaining()) truncated();
-        std::memcpy(out, at_, n);
-        at_ += n;
-    }
-    [[noreturn]] void truncated() const { failMeshFile(path_, "the serialized mesh ends early"); }
-
-    std::string path_;
-    const uint8_t* at_;
-    const uint8_t* end_;
-};
+/// A real of the file's precision, as a float.
+float readReal(ByteReader& in, bool doublePrecision) { return doublePrecision ? float(in.read<double>()) : in.read<float>(); }
 
 std::vector<uint8_t> readFile(const std::string& path) {
     requireMeshFile(path);
@@ -75,13 +47,13 @@ std::vector<uint8_t> readFile(const std::string& path) {
 /// Where mesh `index` starts: 0, or its offset from the end-of-file dictionary.
 uint64_t meshOffset(const std::string& path, const std::vector<uint8_t>& file, uint16_t version, int index) {
     if (index == 0) return 0;
-    Reader tail(path, file.data() + file.size() - 4, 4);
+    ByteReader tail = reader(path, file.data() + file.size() - 4, 4);
     const uint32_t count = tail.read<uint32_t>();
     if (uint32_t(index) >= count)
         failMeshFile(path, "shape_index " + std::to_string(index) + " is past its " + std::to_string(count) + " meshes");
     const size_t entry = version == 4 ? 8 : 4, dictionary = size_t(count) * entry + 4;
     if (dictionary > file.size()) failMeshFile(path, "its end-of-file dictionary is damaged");
-    Reader at(path, file.data() + file.size() - dictionary + size_t(index) * entry, entry);
+    ByteReader at = reader(path, file.data() + file.size() - dictionary + size_t(index) * entry, entry);
     const uint64_t offset = version == 4 ? at.read<uint64_t>() : at.read<uint32_t>();
     if (offset + 4 >= file.size()) failMeshFile(path, "mesh " + std::to_string(index) + "'s offset lies past the file's end");
     return offset;
@@ -113,13 +85,13 @@ std::vector<uint8_t> inflateMesh(const std::string& path, const std::vector<uint
 TriangleMesh readSerializedMesh(const std::string& path, int shapeIndex, VertexNormals normals) {
     const std::vector<uint8_t> file = readFile(path);
     if (file.size() < 8) failMeshFile(path, "it is too short for a serialized mesh");
-    Reader header(path, file.data(), 4);
+    ByteReader header = reader(path, file.data(), 4);
     const uint16_t format = header.read<uint16_t>(), version = header.read<uint16_t>();
     if (format != kFormat) failMeshFile(path, "it is not a serialized mesh (no 0x041C header)");
     if (version != 3 && version != 4) failMeshFile(path, "serialized version " + std::to_string(version) + " is not 3 or 4");
     const uint64_t offset = meshOffset(path, file, version, shapeIndex);
     const std::vector<uint8_t> data = inflateMesh(path, file, offset + 4);
-    Reader in(path, data.data(), data.size());
+    ByteReader in = reader(path, data.data(), data.size());
     const uint32_t flags = in.read<uint32_t>();
     if (version == 4)
         while (in.read<char>() != 0) {}  // the mesh's name
@@ -133,14 +105,14 @@ TriangleMesh readSerializedMesh(const std::string& path, int shapeIndex, VertexN
         failMeshFile(path, "it promises more vertices or triangles than it holds");
     TriangleMesh mesh;
     mesh.positions.resize(vertices);
-    for (Vec3& p : mesh.positions) p = {in.real(dp), in.real(dp), in.real(dp)};
+    for (Vec3& p : mesh.positions) p = {readReal(in, dp), readReal(in, dp), readReal(in, dp)};
     if (flags & kHasNormals) {
         mesh.normals.resize(vertices);
-        for (Vec3& n : mesh.normals) n = {in.real(dp), in.real(dp), in.real(dp)};
+        for (Vec3& n : mesh.normals) n = {readReal(in, dp), readReal(in, dp), readReal(in, dp)};
     }
     if (flags & kHasTexcoords) {
         mesh.uvs.resize(vertices);
-        for (Vec2& uv : mesh.uvs) uv = {in.real(dp), in.real(dp)};
+        for (Vec2& uv : mesh.uvs) uv = {readReal(in, dp), readReal(in, dp)};
     }
     in.skip(vertices * real * (flags & kHasColors ? 3 : 0));  // not rendered
     mesh.indices.resize(triangles * 3);

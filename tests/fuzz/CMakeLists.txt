@@ -1,5 +1,5 @@
 # libFuzzer targets (SPBPM_FUZZ=ON, clang only): the scene loader (YAML and
-# Mitsuba XML), the mesh readers, the image reader and the VDB reader. scripts/fuzz.sh configures build-fuzz, builds and runs them.
+# Mitsuba XML), the mesh readers, the image reader, the .vol and the VDB readers. scripts/fuzz.sh configures build-fuzz, builds and runs them.
 add_executable(spbpm-fuzz-scene-loader fuzz_scene_loader.cpp)
 target_link_libraries(spbpm-fuzz-scene-loader PRIVATE spbpm_renderer)
 add_executable(spbpm-fuzz-mitsuba-scene fuzz_scene_loader.cpp)
@@ -9,8 +9,10 @@ add_executable(spbpm-fuzz-mesh-reader fuzz_mesh_reader.cpp)
 target_link_libraries(spbpm-fuzz-mesh-reader PRIVATE spbpm_renderer)
 add_executable(spbpm-fuzz-image-reader fuzz_image_reader.cpp)
 target_link_libraries(spbpm-fuzz-image-reader PRIVATE spbpm_renderer)
+add_executable(spbpm-fuzz-vol-reader fuzz_vol_reader.cpp)
+target_link_libraries(spbpm-fuzz-vol-reader PRIVATE spbpm_media)
 add_executable(spbpm-fuzz-vdb-reader fuzz_vdb_reader.cpp)
 target_link_libraries(spbpm-fuzz-vdb-reader PRIVATE spbpm_media)
-foreach(target spbpm-fuzz-scene-loader spbpm-fuzz-mitsuba-scene spbpm-fuzz-mesh-reader spbpm-fuzz-image-reader spbpm-fuzz-vdb-reader)
+foreach(target spbpm-fuzz-scene-loader spbpm-fuzz-mitsuba-scene spbpm-fuzz-mesh-reader spbpm-fuzz-image-reader spbpm-fuzz-vol-reader spbpm-fuzz-vdb-reader)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -76,7 +76,7 @@ public:
         for (const Child* c : plugin.children("shape")) shape(*c->object);
         for (const Child* c : plugin.children("emitter")) lights_.items.push_back(light(*c->object));
         // objects declared for reference: they join the scene where they are used
-        for (const char* tag : {"bsdf", "medium", "texture"}) plugin.children(tag);
+        for (const char* tag : {"bsdf", "medium", "texture", "volume"}) plugin.children(tag);
         plugin.finish();
         if (!camera_) plugin.fail("the scene has no <sensor>");
         root_.add("camera", std::move(*camera_));
@@ -341,9 +341,20 @@ private:
     std::string medium(const Object& o) {
         if (auto it = names_.find(&o); it != names_.end()) return it->second;
         Plugin p(o);
-        if (p.type() != "homogeneous") unsupported(p, "medium", "homogeneous");
-        SceneValue m = objectMap(p, "homogeneous");
-        m.add("sigma_t", p.colour("sigma_t").value_or(number(1, p.where())));
+        SceneValue m;
+        if (p.type() == "homogeneous") {
+            m = objectMap(p, "homogeneous");
+            m.add("sigma_t", p.colour("sigma_t").value_or(number(1, p.where())));
+        } else if (p.type() == "heterogeneous") {
+            m = objectMap(p, "vol");
+            const Child* grid = p.namedChild("volume", "sigma_t");
+            if (!grid) p.fail("give sigma_t as a <volume type=\"gridvolume\" name=\"sigma_t\"> (a constant one is a homogeneous medium)");
+            gridVolume(*grid->object, m);
+            if (p.namedChild("volume", "albedo")) p.fail("an albedo <volume> is not supported: spbpm's grid media take one albedo");
+            p.boolean("has_spectral_extinction");  // how Mitsuba samples distances: the image is the same
+        } else {
+            unsupported(p, "medium", "homogeneous, heterogeneous");
+        }
         m.add("albedo", p.colour("albedo").value_or(number(0.75, p.where())));
         addIf(m, "scale", p.number("scale"));
         p.boolean("sample_emitters");  // a sampling choice
@@ -352,6 +363,24 @@ private:
         const std::string name = nameFor(o);
         media_.add(name, std::move(m));
         return name;
+    }
+
+    /// Mitsuba's gridvolume: a .vol file's cells in the unit cube its to_world places,
+    /// trilinear and clamped at the edges (the only filter and wrap spbpm reads).
+    static void gridVolume(const Object& o, SceneValue& m) {
+        Plugin p(o);
+        if (p.type() != "gridvolume") unsupported(p, "volume", "gridvolume");
+        m.add("file", requiredFile(p, "grid"));
+        if (auto filter = p.string("filter_type"); filter && *filter != "trilinear")
+            p.fail("filter_type '" + *filter + "' is not supported (spbpm interpolates grids trilinearly)");
+        if (auto wrap = p.string("wrap_mode"); wrap && *wrap != "clamp")
+            p.fail("wrap_mode '" + *wrap + "' is not supported (spbpm clamps grids at their edges)");
+        addBoolean(p, m, "use_grid_bbox", "use_grid_bbox");
+        if (auto toWorld = p.transform("to_world")) m.add("transform", p.computed("to_world", transformValue(*toWorld, {})));
+        p.boolean("raw");    // a single channel is read raw either way
+        p.boolean("accel");  // Dr.Jit's hardware lookups
+        p.number("max_value");  // Mitsuba's majorant: spbpm bounds the grid itself
+        p.finish();
     }
 
     static SceneValue phase(const Object& o) {
