@@ -3,6 +3,8 @@
 # on it, and the renderer on both.
 add_library(spbpm_core STATIC
   core/transform.cpp
+  core/colour_matching.cpp
+  core/blackbody.cpp
   core/scene_node.cpp
   core/scene_value.cpp
 )

@@ -275,6 +275,44 @@ TEST_CASE("Mitsuba XML: spectra at wavelengths become the colours Mitsuba 3's RG
                Contains("wavelength:value pairs"));
 }
 
+TEST_CASE("Mitsuba XML: blackbody light has the colour Mitsuba 3's spectral variant renders", "[mitsuba]") {
+    // bench/references/probe_blackbody.py: Mitsuba's scalar_spectral render of each
+    // blackbody filling a view, per channel with its standard error
+    const nlohmann::json probe = nlohmann::json::parse(
+        test::readText(std::string(SPBPM_SOURCE_DIR) + "/tests/references/mitsuba/blackbody-probe.json"));
+    for (const auto& c : probe.at("cases")) {
+        const std::string kelvin = c.at("spectrum").at("temperature").dump();
+        INFO(kelvin << " K");
+        const std::string spectrum = "<spectrum type=\"blackbody\" name=\"NAME\"><float name=\"temperature\" value=\"" + kelvin + "\"/></spectrum>";
+        auto named = [&](const std::string& name) { return std::string(spectrum).replace(spectrum.find("NAME"), 4, name); };
+        SceneNode root = translated("<shape type=\"rectangle\"><emitter type=\"area\">" + named("radiance") + "</emitter></shape>\n"
+                                    "<emitter type=\"point\">" + named("intensity") + "</emitter>");
+        const Rgb area = root.child("shapes").elements()[0].getRgb("emission");
+        const Rgb point = root.child("lights").elements()[0].getRgb("intensity");
+        CHECK((point.r == area.r && point.g == area.g && point.b == area.b));
+        const double brightest = std::max({double(c["rgb"][0]), double(c["rgb"][1]), double(c["rgb"][2])});
+        for (int k = 0; k < 3; ++k) {
+            const double ours = k == 0 ? area.r : k == 1 ? area.g : area.b, theirs = c["rgb"][k], error = c["standard_error"][k];
+            INFO("channel " << k << ": spbpm " << ours << ", Mitsuba " << theirs << " +- " << error);
+            CHECK(std::abs(ours - theirs) <= 4 * error);
+            CHECK(error <= 1e-3 * brightest);  // the power to see 0.4 % of the colour
+        }
+    }
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"diffuse\">\n<spectrum type=\"blackbody\" name=\"reflectance\">"
+                       "<float name=\"temperature\" value=\"3000\"/></spectrum></bsdf></shape>"),
+               Contains("scene.xml:10:") && Contains("reflectance") && Contains("a blackbody spectrum is light"));
+    CHECK_THAT(errorOf("<emitter type=\"constant\"><spectrum type=\"blackbody\" name=\"radiance\"/></emitter>"),
+               Contains("scene.xml:9:") && Contains("give the blackbody's <float name=\"temperature\">"));
+    CHECK_THAT(errorOf("<emitter type=\"constant\"><spectrum type=\"blackbody\" name=\"radiance\">"
+                       "<float name=\"temperature\" value=\"3000\"/><float name=\"lambda_min\" value=\"400\"/></spectrum></emitter>"),
+               Contains("a blackbody has no parameter 'lambda_min'"));
+    CHECK_THAT(errorOf("<emitter type=\"constant\"><spectrum type=\"blackbody\" name=\"radiance\">"
+                       "<float name=\"temperature\" value=\"-5\"/></spectrum></emitter>"),
+               Contains("the temperature must be positive"));
+    CHECK_THAT(errorOf("<emitter type=\"constant\"><spectrum type=\"d65\" name=\"radiance\"/></emitter>"),
+               Contains("does not read the spectrum plugin 'd65'"));
+}
+
 TEST_CASE("Mitsuba XML: a light's to_world places it as Mitsuba places it", "[mitsuba]") {
     SceneNode lights = translated("<shape type=\"cube\"/>\n"
                                   "<emitter type=\"spot\"><transform name=\"to_world\">"

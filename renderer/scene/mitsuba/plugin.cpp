@@ -1,5 +1,6 @@
 #include "scene/mitsuba/plugin.h"
 #include <cstdio>
+#include "core/blackbody.h"
 
 namespace spbpm::mitsuba {
 namespace {
@@ -127,6 +128,9 @@ std::optional<SceneValue> Plugin::colour(const std::string& name) {
                               "an <rgb>, a <spectrum> or a <float>");
     if (!p) return std::nullopt;
     if (p->type == Parameter::Type::Float) return scalarOf(*p);
+    if (p->blackbody)
+        throw SceneError(p->where.location(), label(name),
+                         "a blackbody spectrum is light: give it as an emitter's radiance, intensity or irradiance (as Mitsuba takes it)");
     if (!p->sampled.wavelengths.empty()) {
         // Mitsuba reads the conductors' indices unbounded, every other colour as a reflectance
         const bool index = name == "eta" || name == "k";
@@ -139,6 +143,7 @@ std::optional<SceneValue> Plugin::emittedColour(const std::string& name) {
     static const float kEqualEnergyInSrgb[3] = {1.20479f, 0.948291f, 0.908916f};
     if (typeOf(name) != Parameter::Type::Spectrum) return colour(name);
     const Parameter* p = find(name, {Parameter::Type::Spectrum}, "a <spectrum>");
+    if (const auto& b = p->blackbody) return tripleValue(blackbodyRgb(b->temperature), p->where, label(name));
     if (!p->sampled.wavelengths.empty()) return tripleValue(spectrumToSrgb(p->sampled, SpectrumRole::Emission), p->where, label(name));
     const Vec3 v = p->components;  // a uniform spectrum: its value thrice
     return tripleValue({v.x * kEqualEnergyInSrgb[0], v.y * kEqualEnergyInSrgb[1], v.z * kEqualEnergyInSrgb[2]}, p->where, label(name));

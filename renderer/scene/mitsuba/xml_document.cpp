@@ -197,7 +197,7 @@ private:
         } else if (tag == "transform") {
             parent.parameters.push_back(readTransform(node, file));
         } else if (tag == "spectrum" && node.attribute("type")) {
-            fail(node, file, "spectrum plugins (such as blackbody) are not supported; give an <rgb> or a <spectrum value=...>");
+            parent.parameters.push_back(readSpectrumPlugin(node, file));
         } else if (kParameterTags.count(tag)) {
             parent.parameters.push_back(readParameter(node, file, kParameterTags.at(tag)));
         } else if (kObjectTags.count(tag)) {
@@ -225,6 +225,33 @@ private:
             byId_[object->id] = object;
         }
         return object;
+    }
+
+    /// <spectrum type="blackbody" name="..."> and its <float>s: the only spectrum
+    /// plugin a scene must write out in full (Mitsuba's others are its <spectrum value>).
+    Parameter readSpectrumPlugin(const pugi::xml_node& node, const SourceFile& file) {
+        const std::string type = attribute(node, file, "type");
+        if (type != "blackbody")
+            fail(node, file, "spbpm does not read the spectrum plugin '" + type + "' (it reads blackbody, and <spectrum value=...>)");
+        Parameter p;
+        p.name = nameOf(node, file);
+        if (p.name.empty()) fail(node, file, "the attribute 'name' is required");
+        p.type = Parameter::Type::Spectrum;
+        p.where = file.at(node.offset_debug());
+        BlackbodySpectrum b;
+        bool hasTemperature = false;
+        for (pugi::xml_node child : node.children()) {
+            if (child.type() != pugi::node_element) continue;
+            if (std::string(child.name()) != "float") fail(child, file, "a blackbody takes one <float>, its temperature");
+            const Parameter f = readParameter(child, file, Parameter::Type::Float);
+            if (f.name != "temperature") fail(child, file, "a blackbody has no parameter '" + f.name + "' (Mitsuba 3's takes a temperature only)");
+            b.temperature = number(child, file, f.text);
+            hasTemperature = true;
+        }
+        if (!hasTemperature) fail(node, file, "give the blackbody's <float name=\"temperature\"> in kelvin");
+        if (!(b.temperature > 0)) fail(node, file, "the temperature must be positive kelvin");
+        p.blackbody = b;
+        return p;
     }
 
     Parameter readParameter(const pugi::xml_node& node, const SourceFile& file, Parameter::Type type) {

@@ -8,6 +8,7 @@
 #pragma once
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 #include "core/scene_value.h"
@@ -20,6 +21,11 @@ namespace spbpm::mitsuba {
 /// `-D name=value` on the command line: they win over the file's <default>s.
 using Defines = std::map<std::string, std::string>;
 
+/// <spectrum type="blackbody">: Planck's law at `temperature` kelvin (core/blackbody.h).
+struct BlackbodySpectrum {
+    double temperature = 0;
+};
+
 /// One typed parameter, <float name="..." value="..."/> and the like.
 struct Parameter {
     enum class Type { Float, Integer, Boolean, String, Rgb, Spectrum, Point, Vector, Transform };
@@ -29,6 +35,7 @@ struct Parameter {
     std::string text;     // float, integer, boolean, string: the value as written (after $ substitution)
     Vec3 components;      // rgb, a uniform spectrum (its value three times), point, vector
     SampledSpectrum sampled;  // a spectrum given at wavelengths (or from a file); empty for a uniform one
+    std::optional<BlackbodySpectrum> blackbody;  // a spectrum of blackbody light
     Transform transform;  // transform
     SourcePosition where;
 };
