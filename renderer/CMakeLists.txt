@@ -34,6 +34,7 @@ add_library(spbpm_renderer STATIC
   textures/bitmap_texture.cpp
   textures/checkerboard_texture.cpp
   materials/diffuse.cpp
+  materials/principled.cpp
   materials/dielectric.cpp
   materials/thin_dielectric.cpp
   materials/conductor.cpp

@@ -8,8 +8,11 @@
 #include <cmath>
 #include <functional>
 #include <optional>
+#include <nlohmann/json.hpp>
+#include "temp_dir.h"
 
 #include "chi_square.h"
+#include "core/scene_error.h"
 #include "core/scene_node.h"
 #include "core/frame.h"
 #include "core/random.h"
@@ -21,6 +24,7 @@
 #include "materials/mask.h"
 #include "materials/microfacet.h"
 #include "materials/normal_map.h"
+#include "materials/principled.h"
 #include "materials/rough_conductor.h"
 #include "materials/rough_dielectric.h"
 #include "materials/rough_plastic.h"
@@ -35,7 +39,7 @@ constexpr size_t kSamples = 1000000;
 // The number of chi-square tests in this file that must accept (keep it current):
 // each runs at the Sidak-corrected level, so that all together reject a correct
 // sampler with probability 0.01.
-constexpr int kChi2Tests = 32;
+constexpr int kChi2Tests = 37;
 const double kAlpha = chi2::sidakAlpha(0.01, kChi2Tests);
 
 Vec3 direction(double cosTheta, double phi) {
@@ -684,4 +688,88 @@ TEST_CASE("bump maps: f |cos| is Mitsuba's, the height's slopes bending the fram
         CHECK(f == Approx(c.f).epsilon(2e-5));
         CHECK(std::abs(f - std::abs(c.light.z) / float(M_PI)) > 0.005f);  // the bend shows
     }
+}
+
+namespace {
+
+/// A principled material of Mitsuba's parameters (given as JSON: numbers, or lists for colours).
+std::unique_ptr<Material> principledOf(const nlohmann::json& parameters, bool oneSided = false) {
+    std::string yaml = "m: {type: principled";
+    for (const auto& [key, value] : parameters.items()) yaml += ", " + key + ": " + value.dump();
+    yaml += std::string(", one_sided: ") + (oneSided ? "true" : "false") + "}\n";
+    return createMaterial(SceneNode::parse(yaml, "/tmp/principled.yaml").child("m"));
+}
+
+}  // namespace
+
+TEST_CASE("principled: f |cos| and the pdf are Mitsuba's, lobe by lobe", "[microfacet]") {
+    // bench/references/probe_principled.py: Mitsuba 3.9.1's principled at random
+    // views above the surface and lights anywhere, for parameter sets that turn on
+    // each lobe (sheen, clearcoat, metallic, tints, anisotropy, flatness, rates)
+    const nlohmann::json probe = nlohmann::json::parse(
+        test::readText(std::string(SPBPM_SOURCE_DIR) + "/tests/references/mitsuba/principled-probe.json"));
+    const SurfaceHit hit = flatHit();
+    for (const auto& set : probe.at("probes")) {
+        INFO(set.at("parameters").dump());
+        const auto material = principledOf(set["parameters"], true);
+        double worstF = 0, worstPdf = 0;
+        for (const auto& pair : set.at("pairs")) {
+            const Vec3 view(pair["view"][0], pair["view"][1], pair["view"][2]), light(pair["light"][0], pair["light"][1], pair["light"][2]);
+            const Rgb f = material->eval(hit, view, light) * std::abs(light.z);
+            const float ours[3] = {f.r, f.g, f.b};
+            for (int c = 0; c < 3; ++c) {
+                const double theirs = pair["eval"][c];
+                worstF = std::max(worstF, std::abs(ours[c] - theirs) / std::max(theirs, 1e-3));
+            }
+            const double pdf = pair["pdf"];
+            worstPdf = std::max(worstPdf, std::abs(material->pdf(hit, view, light) - pdf) / std::max(pdf, 1e-3));
+        }
+        INFO("worst relative differences: f " << worstF << ", pdf " << worstPdf);
+        CHECK(worstF < 1e-4);
+        CHECK(worstPdf < 1e-4);
+    }
+}
+
+TEST_CASE("principled: sample() follows pdf(), weight f |cos| / pdf, for every lobe and both sides", "[microfacet][chi2]") {
+    const SurfaceHit hit = flatHit();
+    const nlohmann::json everything = {{"base_color", {0.8, 0.3, 0.2}}, {"roughness", 0.3}, {"metallic", 0.4}, {"sheen", 0.7},
+                                       {"clearcoat", 0.8},           {"clearcoat_gloss", 0.3}, {"anisotropic", 0.5}};
+    const auto twoSided = principledOf(everything);
+    checkSampling(*twoSided, hit, normalize(Vec3(0.3f, 0.2f, 0.9f)), Transport::Radiance, 81);
+    checkSampling(*twoSided, hit, normalize(Vec3(-0.8f, 0.1f, 0.3f)), Transport::Radiance, 82);
+    checkSampling(*twoSided, hit, normalize(Vec3(0.4f, -0.3f, -0.6f)), Transport::Importance, 83);
+    const auto metal = principledOf({{"base_color", {0.9, 0.6, 0.3}}, {"roughness", 0.6}, {"metallic", 1.0}}, true);
+    checkSampling(*metal, hit, normalize(Vec3(0.5f, 0.5f, 0.7f)), Transport::Radiance, 84);
+    const auto rates = principledOf({{"clearcoat", 1.0}, {"clearcoat_sampling_rate", 4.0}, {"diffuse_reflectance_sampling_rate", 0.2}}, true);
+    checkSampling(*rates, hit, normalize(Vec3(0.1f, 0.6f, 0.6f)), Transport::Radiance, 85);
+    CHECK(!metal->sample(hit, Vec3(0, 0.6f, -0.8f), 0.5f, {0.3f, 0.4f}, Transport::Radiance));  // one-sided: black from the back
+    CHECK(metal->eval(hit, Vec3(0, 0.6f, -0.8f), Vec3(0, -0.6f, -0.8f)).g == 0);
+}
+
+TEST_CASE("principled: white furnace: a white principled keeps at most all the light", "[microfacet][furnace]") {
+    const SurfaceHit hit = flatHit();
+    // its diffuse lobe alone (Burley's retro-reflection adds light at grazing views
+    // with rough surfaces: Mitsuba's keeps it), and the whole material
+    const auto white = principledOf({{"base_color", 1.0}, {"roughness", 0.2}, {"specular", 0.0}});
+    for (Vec3 wo : {normalize(Vec3(0.1f, 0, 1)), normalize(Vec3(1, 0, 1)), normalize(Vec3(1, 0.2f, 0.25f))}) {
+        const Albedo a = albedo(*white, hit, wo, false);
+        INFO("cos " << wo.z << ": " << a.mc << " +- " << a.standardError << ", quadrature " << a.quadrature);
+        CHECK(std::abs(a.mc - a.quadrature) < 4 * a.standardError + 2e-3);
+        CHECK(a.standardError < 2e-3);
+        CHECK(a.mc < 1.0 + 4 * a.standardError);
+    }
+}
+
+TEST_CASE("principled: what spbpm does not render is refused, naming the key", "[microfacet]") {
+    auto errorOf = [](const std::string& keys) {
+        try {
+            createMaterial(SceneNode::parse("m: {type: principled, " + keys + "}\n", "/tmp/p.yaml").child("m"));
+        } catch (const SceneError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    CHECK_THAT(errorOf("spec_trans: 0.5"), Catch::Matchers::Contains("spec_trans") && Catch::Matchers::Contains("not supported"));
+    CHECK_THAT(errorOf("eta: 1.5, specular: 0.5"), Catch::Matchers::Contains("eta: give eta or specular, not both"));
+    CHECK_THAT(errorOf("metallic: 1.5"), Catch::Matchers::Contains("metallic"));
 }

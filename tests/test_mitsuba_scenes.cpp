@@ -330,9 +330,11 @@ TEST_CASE("Mitsuba XML: a light's to_world places it as Mitsuba places it", "[mi
 }
 
 TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, line and element", "[mitsuba]") {
-    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"principled\"/></shape>"),
-               Contains("scene.xml:9:") && Contains("<bsdf type=\"principled\">") &&
-                   Contains("does not render the BSDF 'principled'"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"principledthin\"/></shape>"),
+               Contains("scene.xml:9:") && Contains("<bsdf type=\"principledthin\">") &&
+                   Contains("does not render the BSDF 'principledthin'"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"principled\">\n<float name=\"spec_trans\" value=\"0.4\"/></bsdf></shape>"),
+               Contains("scene.xml:10:") && Contains("spec_trans") && Contains("not supported yet"));
     CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughconductor\"><float name=\"alpha_u\" value=\"0.1\"/>"
                        "<float name=\"alpha\" value=\"0.3\"/></bsdf></shape>"),
                Contains("scene.xml:9:") && Contains("give alpha, or alpha_u and alpha_v, not both"));
@@ -622,7 +624,7 @@ TEST_CASE("Mitsuba 3's own renders of the plugin scenes: spbpm's path tracer agr
     // bumpy's glass ball under the light makes rare bright paths: more of them (at 1024, one block came out at 4.2 sigma)
     const std::pair<const char*, int> scenes[] = {{"surfaces", 1024}, {"media", 1024},   {"glossy", 1024}, {"textures", 1024},
                                                   {"environment", 1024}, {"layered", 1024}, {"bumpy", 2048},
-                                                  {"volumes", 1024}};
+                                                  {"volumes", 1024}, {"principled", 1024}};
     for (const auto& [name, iterations] : scenes) {
         INFO(name);
         const std::string source = std::string(SPBPM_SOURCE_DIR);

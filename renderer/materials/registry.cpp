@@ -8,6 +8,7 @@
 #include "materials/mask.h"
 #include "materials/normal_map.h"
 #include "materials/null_material.h"
+#include "materials/principled.h"
 #include "materials/rough_conductor.h"
 #include "materials/rough_dielectric.h"
 #include "materials/rough_plastic.h"
@@ -37,6 +38,7 @@ std::unique_ptr<Material> createMaterial(const SceneNode& node) {
         {"mask", &Mask::create},
         {"normalmap", &NormalMap::create},
         {"bumpmap", &BumpMap::create},
+        {"principled", &Principled::create},
         {"null", &NullMaterial::create},
     };
     // YAML reads a bare `null` as no value, which here can only mean the null material.

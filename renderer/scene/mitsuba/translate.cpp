@@ -242,14 +242,16 @@ private:
             m.add("height", texture(*heights.front()->object));
             addIf(m, "scale", p.number("scale"));
             perturbed(p, m, twoSided);
+        } else if (p.type() == "principled") {
+            m = principled(p);
         } else if (p.type() == "null") {
             m = objectMap(p, "null");
         } else {
             unsupported(p, "BSDF", "diffuse, dielectric, thindielectric, roughdielectric, conductor, roughconductor, plastic, roughplastic, "
-                                  "blendbsdf, mask, normalmap, bumpmap, twosided, null");
+                                  "principled, blendbsdf, mask, normalmap, bumpmap, twosided, null");
         }
         const bool oneSided = p.type() == "diffuse" || p.type() == "conductor" || p.type() == "roughconductor" || p.type() == "plastic" ||
-                              p.type() == "roughplastic";
+                              p.type() == "roughplastic" || p.type() == "principled";
         if (!twoSided && oneSided) m.add("one_sided", text("true", p.where()));
         p.finish();
         return m;
@@ -326,6 +328,18 @@ private:
             addIf(m, name, p.number(name));
         }
         p.boolean("sample_visible");
+    }
+
+    /// Mitsuba's principled BSDF, its parameters under their own names.
+    SceneValue principled(Plugin& p) {
+        SceneValue m = objectMap(p, "principled");
+        for (const char* name : {"base_color", "roughness", "anisotropic", "metallic", "spec_tint", "sheen", "sheen_tint", "flatness",
+                                 "clearcoat", "clearcoat_gloss", "spec_trans"})
+            addIf(m, name, colourOrTexture(p, name));
+        for (const char* name : {"eta", "specular", "diffuse_reflectance_sampling_rate", "main_specular_sampling_rate",
+                                 "clearcoat_sampling_rate"})
+            addIf(m, name, p.number(name));
+        return m;
     }
 
     /// An index of refraction: a number or one of Mitsuba's names.
