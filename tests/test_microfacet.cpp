@@ -39,7 +39,7 @@ constexpr size_t kSamples = 1000000;
 // The number of chi-square tests in this file that must accept (keep it current):
 // each runs at the Sidak-corrected level, so that all together reject a correct
 // sampler with probability 0.01.
-constexpr int kChi2Tests = 37;
+constexpr int kChi2Tests = 41;
 const double kAlpha = chi2::sidakAlpha(0.01, kChi2Tests);
 
 Vec3 direction(double cosTheta, double phi) {
@@ -712,25 +712,30 @@ TEST_CASE("principled: f |cos| and the pdf are Mitsuba's, lobe by lobe", "[micro
     for (const auto& set : probe.at("probes")) {
         INFO(set.at("parameters").dump());
         const auto material = principledOf(set["parameters"], true);
-        double worstF = 0, worstPdf = 0;
+        double worstF = 0, worstAdjoint = 0, worstPdf = 0;
+        auto difference = [](Rgb ours, const nlohmann::json& theirs) {
+            const float o[3] = {ours.r, ours.g, ours.b};
+            double worst = 0;
+            for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(o[c] - double(theirs[c])) / std::max(double(theirs[c]), 1e-3));
+            return worst;
+        };
         for (const auto& pair : set.at("pairs")) {
             const Vec3 view(pair["view"][0], pair["view"][1], pair["view"][2]), light(pair["light"][0], pair["light"][1], pair["light"][2]);
-            const Rgb f = material->eval(hit, view, light) * std::abs(light.z);
-            const float ours[3] = {f.r, f.g, f.b};
-            for (int c = 0; c < 3; ++c) {
-                const double theirs = pair["eval"][c];
-                worstF = std::max(worstF, std::abs(ours[c] - theirs) / std::max(theirs, 1e-3));
-            }
+            worstF = std::max(worstF, difference(material->eval(hit, view, light) * std::abs(light.z), pair["eval"]));
+            // importance transport's f(light side, next) is radiance's with the two swapped
+            worstAdjoint = std::max(worstAdjoint, difference(material->eval(hit, light, view) * std::abs(light.z), pair["eval_importance"]));
             const double pdf = pair["pdf"];
             worstPdf = std::max(worstPdf, std::abs(material->pdf(hit, view, light) - pdf) / std::max(pdf, 1e-3));
         }
-        INFO("worst relative differences: f " << worstF << ", pdf " << worstPdf);
+        INFO("worst relative differences: f " << worstF << ", importance's f " << worstAdjoint << ", pdf " << worstPdf);
         CHECK(worstF < 1e-4);
+        CHECK(worstAdjoint < 1e-4);
         CHECK(worstPdf < 1e-4);
     }
 }
 
-TEST_CASE("principled: sample() follows pdf(), weight f |cos| / pdf, for every lobe and both sides", "[microfacet][chi2]") {
+TEST_CASE("principled: sample() follows pdf(), weight f |cos| / pdf, for every lobe, both sides and transports",
+          "[microfacet][chi2]") {
     const SurfaceHit hit = flatHit();
     const nlohmann::json everything = {{"base_color", {0.8, 0.3, 0.2}}, {"roughness", 0.3}, {"metallic", 0.4}, {"sheen", 0.7},
                                        {"clearcoat", 0.8},           {"clearcoat_gloss", 0.3}, {"anisotropic", 0.5}};
@@ -742,6 +747,27 @@ TEST_CASE("principled: sample() follows pdf(), weight f |cos| / pdf, for every l
     checkSampling(*metal, hit, normalize(Vec3(0.5f, 0.5f, 0.7f)), Transport::Radiance, 84);
     const auto rates = principledOf({{"clearcoat", 1.0}, {"clearcoat_sampling_rate", 4.0}, {"diffuse_reflectance_sampling_rate", 0.2}}, true);
     checkSampling(*rates, hit, normalize(Vec3(0.1f, 0.6f, 0.6f)), Transport::Radiance, 85);
+    // transmitting: reflection and refraction from either side, for radiance and flux
+    const auto glassy = principledOf({{"base_color", {0.9, 0.8, 0.6}}, {"spec_trans", 0.7}, {"roughness", 0.5}, {"eta", 1.5},
+                                      {"clearcoat", 0.5}, {"sheen", 0.4}}, true);
+    for (auto [wo, seed] : {std::pair{normalize(Vec3(0.3f, 0.2f, 0.9f)), 86}, {normalize(Vec3(-0.5f, 0.4f, -0.6f)), 87}}) {
+        checkSampling(*glassy, hit, wo, Transport::Radiance, uint64_t(seed));
+        checkSampling(*glassy, hit, wo, Transport::Importance, uint64_t(seed) + 10);
+        // a forward ray's weight is f with the directions swapped (the adjoint): |cos_i| / pdf
+        Rng rng{uint64_t(seed)};
+        int badAdjoint = 0, refracted = 0;
+        for (int k = 0; k < 20000; ++k) {
+            const float uLobe = rng.uniform();
+            const Vec2 u{rng.uniform(), rng.uniform()};
+            const auto s = glassy->sample(hit, wo, uLobe, u, Transport::Importance);
+            if (!s) continue;
+            refracted += s->wi.z * wo.z < 0;
+            const Rgb expect = glassy->eval(hit, s->wi, wo) * (std::abs(s->wi.z) / s->pdf);
+            badAdjoint += !(std::abs(expect.g - s->weight.g) <= 2e-3f * std::max(expect.g, 1e-3f));
+        }
+        CHECK(badAdjoint == 0);
+        CHECK(refracted > 1000);
+    }
     CHECK(!metal->sample(hit, Vec3(0, 0.6f, -0.8f), 0.5f, {0.3f, 0.4f}, Transport::Radiance));  // one-sided: black from the back
     CHECK(metal->eval(hit, Vec3(0, 0.6f, -0.8f), Vec3(0, -0.6f, -0.8f)).g == 0);
 }
@@ -760,7 +786,7 @@ TEST_CASE("principled: white furnace: a white principled keeps at most all the l
     }
 }
 
-TEST_CASE("principled: what spbpm does not render is refused, naming the key", "[microfacet]") {
+TEST_CASE("principled: what it cannot be is refused, naming the key", "[microfacet]") {
     auto errorOf = [](const std::string& keys) {
         try {
             createMaterial(SceneNode::parse("m: {type: principled, " + keys + "}\n", "/tmp/p.yaml").child("m"));
@@ -769,7 +795,7 @@ TEST_CASE("principled: what spbpm does not render is refused, naming the key", "
         }
         return std::string("no error");
     };
-    CHECK_THAT(errorOf("spec_trans: 0.5"), Catch::Matchers::Contains("spec_trans") && Catch::Matchers::Contains("not supported"));
+    CHECK_THAT(errorOf("spec_trans: 0.5, one_sided: false"), Catch::Matchers::Contains("one_sided: a principled that transmits"));
     CHECK_THAT(errorOf("eta: 1.5, specular: 0.5"), Catch::Matchers::Contains("eta: give eta or specular, not both"));
     CHECK_THAT(errorOf("metallic: 1.5"), Catch::Matchers::Contains("metallic"));
 }

@@ -333,8 +333,9 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
     CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"principledthin\"/></shape>"),
                Contains("scene.xml:9:") && Contains("<bsdf type=\"principledthin\">") &&
                    Contains("does not render the BSDF 'principledthin'"));
-    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"principled\">\n<float name=\"spec_trans\" value=\"0.4\"/></bsdf></shape>"),
-               Contains("scene.xml:10:") && Contains("spec_trans") && Contains("not supported yet"));
+    CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"twosided\">\n<bsdf type=\"principled\"><float name=\"spec_trans\" value=\"0.4\"/>"
+                       "</bsdf></bsdf></shape>"),
+               Contains("scene.xml:10:") && Contains("<bsdf type=\"principled\">") && Contains("cannot be inside a twosided"));
     CHECK_THAT(errorOf("<shape type=\"cube\"><bsdf type=\"roughconductor\"><float name=\"alpha_u\" value=\"0.1\"/>"
                        "<float name=\"alpha\" value=\"0.3\"/></bsdf></shape>"),
                Contains("scene.xml:9:") && Contains("give alpha, or alpha_u and alpha_v, not both"));

@@ -6,8 +6,10 @@
 
 Each parameter set of CASES is loaded as Mitsuba's principled (scalar_rgb) and
 evaluated at seeded random pairs of directions in its local frame (z the normal,
-x the surface's u): the view wi above the surface, the light wo anywhere. The JSON
-gives, per pair, eval (f times the light's cosine, per channel) and pdf, which
+x the surface's u): the view wi above the surface (anywhere, for one that
+transmits), the light wo anywhere. The JSON gives, per pair, eval (f times the
+light's cosine, per channel, for radiance), eval_importance (the same for
+importance transport, the view then the light's side) and pdf, which
 tests/test_microfacet.cpp compares with spbpm's.
 """
 import argparse
@@ -23,6 +25,9 @@ CASES = [
     {"base_color": [0.2, 0.5, 0.9], "roughness": 0.8, "flatness": 0.7, "eta": 1.8, "sheen": 1.0},
     {"base_color": [0.6, 0.6, 0.2], "roughness": 0.2, "clearcoat": 0.5, "clearcoat_gloss": 0.2,
      "clearcoat_sampling_rate": 3.0, "diffuse_reflectance_sampling_rate": 0.5, "main_specular_sampling_rate": 2.0},
+    {"base_color": [0.9, 0.8, 0.6], "spec_trans": 1.0, "roughness": 0.3, "eta": 1.5},
+    {"base_color": [0.4, 0.7, 0.9], "spec_trans": 0.6, "metallic": 0.2, "roughness": 0.5, "anisotropic": 0.4,
+     "clearcoat": 0.5, "sheen": 0.5, "specular": 0.6},
 ]
 PAIRS = 200
 
@@ -51,16 +56,18 @@ def main():
         ctx = mi.BSDFContext()
         pairs = []
         for k in range(PAIRS):
-            wi = unit(rng, True)
+            wi = unit(rng, "spec_trans" not in case or k % 2 == 0)
             wo = unit(rng, k % 5 != 0)  # one in five anywhere, the others above
             si = mi.SurfaceInteraction3f()
             si.sh_frame = mi.Frame3f(mi.ScalarVector3f(0, 0, 1))
             si.sh_frame.s, si.sh_frame.t = mi.ScalarVector3f(1, 0, 0), mi.ScalarVector3f(0, 1, 0)
             si.wi = mi.ScalarVector3f(wi)
             value = bsdf.eval(ctx, si, mi.ScalarVector3f(wo))
+            importance = bsdf.eval(mi.BSDFContext(mi.TransportMode.Importance), si, mi.ScalarVector3f(wo))
             pdf = bsdf.pdf(ctx, si, mi.ScalarVector3f(wo))
             pairs.append({"view": [float(c) for c in wi], "light": [float(c) for c in wo],
-                          "eval": [float(c) for c in value], "pdf": float(pdf)})
+                          "eval": [float(c) for c in value], "eval_importance": [float(c) for c in importance],
+                          "pdf": float(pdf)})
         probes.append({"parameters": case, "pairs": pairs})
     with open(args.output, "w") as f:
         json.dump({"mitsuba_version": mi.__version__, "variant": "scalar_rgb", "probes": probes}, f, indent=1)

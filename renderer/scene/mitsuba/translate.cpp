@@ -243,7 +243,7 @@ private:
             addIf(m, "scale", p.number("scale"));
             perturbed(p, m, twoSided);
         } else if (p.type() == "principled") {
-            m = principled(p);
+            m = principled(p, twoSided);
         } else if (p.type() == "null") {
             m = objectMap(p, "null");
         } else {
@@ -331,7 +331,9 @@ private:
     }
 
     /// Mitsuba's principled BSDF, its parameters under their own names.
-    SceneValue principled(Plugin& p) {
+    SceneValue principled(Plugin& p, bool twoSided) {
+        if (twoSided && (p.namedChild("texture", "spec_trans") || p.numberValue("spec_trans").value_or(0) != 0))
+            p.fail("a principled that transmits (spec_trans) cannot be inside a twosided (Mitsuba's takes no BSDF that transmits)");
         SceneValue m = objectMap(p, "principled");
         for (const char* name : {"base_color", "roughness", "anisotropic", "metallic", "spec_tint", "sheen", "sheen_tint", "flatness",
                                  "clearcoat", "clearcoat_gloss", "spec_trans"})

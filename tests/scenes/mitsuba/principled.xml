@@ -5,7 +5,8 @@
      its u along the sphere's azimuth); a coated fabric (sheen, sheen_tint,
      clearcoat, spec_tint, specular); a flat subsurface (flatness, eta) with a
      textured base_color and roughness inside a twosided, on a rectangle seen
-     from its back; and a glossy one sampled at other rates. -->
+     from its back; a glossy one sampled at other rates; and a frosted glass
+     (spec_trans 1, eta 1.5) in front. -->
 <scene version="3.0.0">
     <default name="res" value="64"/>
     <integrator type="path"><integer name="max_depth" value="12"/></integrator>
@@ -56,6 +57,16 @@
             <float name="metallic" value="0.3"/>
             <float name="main_specular_sampling_rate" value="3"/>
             <float name="diffuse_reflectance_sampling_rate" value="0.5"/>
+        </bsdf>
+    </shape>
+    <shape type="sphere">
+        <point name="center" x="0.55" y="0.25" z="1.0"/>
+        <float name="radius" value="0.25"/>
+        <bsdf type="principled">
+            <rgb name="base_color" value="0.95, 0.9, 0.8"/>
+            <float name="spec_trans" value="1"/>
+            <float name="roughness" value="0.35"/>
+            <float name="eta" value="1.5"/>
         </bsdf>
     </shape>
     <shape type="rectangle">
