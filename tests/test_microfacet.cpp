@@ -799,3 +799,23 @@ TEST_CASE("principled: what it cannot be is refused, naming the key", "[microfac
     CHECK_THAT(errorOf("eta: 1.5, specular: 0.5"), Catch::Matchers::Contains("eta: give eta or specular, not both"));
     CHECK_THAT(errorOf("metallic: 1.5"), Catch::Matchers::Contains("metallic"));
 }
+
+TEST_CASE("conductors: eta and k may be textures, the Fresnel of the indices at each hit", "[microfacet]") {
+    auto conductor = [](const std::string& keys) {
+        return createMaterial(SceneNode::parse("m: {type: conductor, " + keys + "}\n", "/tmp/conductor.yaml").child("m"));
+    };
+    const auto textured = conductor("eta: {type: checkerboard, color0: [0.2, 0.9, 1.3], color1: [1.5, 0.4, 0.3]}, k: 2.5");
+    const auto first = conductor("eta: [0.2, 0.9, 1.3], k: 2.5"), second = conductor("eta: [1.5, 0.4, 0.3], k: 2.5");
+    const Vec3 wo = normalize(Vec3(0.4f, 0.1f, 0.8f));
+    auto weight = [&](const Material& m, Vec2 uv) {
+        SurfaceHit hit = flatHit();
+        hit.uv = uv;
+        return m.sample(hit, wo, 0.5f, {0.5f, 0.5f}, Transport::Radiance)->weight;
+    };
+    // the checkerboard's two squares, one of each colour
+    const Rgb a = weight(*textured, {0.25f, 0.25f}), b = weight(*textured, {0.75f, 0.25f});
+    const Rgb one = weight(*first, {0.25f, 0.25f}), two = weight(*second, {0.25f, 0.25f});
+    auto same = [](Rgb x, Rgb y) { return x.r == Approx(y.r) && x.g == Approx(y.g) && x.b == Approx(y.b); };
+    CHECK(((same(a, one) && same(b, two)) || (same(a, two) && same(b, one))));
+    CHECK(!same(one, two));
+}

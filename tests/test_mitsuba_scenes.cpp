@@ -393,6 +393,14 @@ TEST_CASE("Mitsuba XML: what spbpm does not render is an error naming the file, 
                Contains("scene.xml:10:") && Contains("<volume type=\"gridvolume\">") && Contains("filter_type 'nearest' is not supported"));
     CHECK_THAT(errorOf(medium(plume + "<string name=\"wrap_mode\" value=\"repeat\"/></volume>")),
                Contains("wrap_mode 'repeat' is not supported"));
+    const std::string smoke = "<volume type=\"gridvolume\" name=\"sigma_t\"><string name=\"filename\" value=\"" +
+                              std::string(SPBPM_SOURCE_DIR) + "/scenes/smoke/smoke.vdb\"/>";
+    CHECK_THAT(errorOf(medium(smoke + "<boolean name=\"use_grid_bbox\" value=\"true\"/></volume>")),
+               Contains("use_grid_bbox is for .vol files"));
+    CHECK_THAT(errorOf(medium(smoke + "<string name=\"wrap_mode\" value=\"clamp\"/></volume>")),
+               Contains("a .vdb grid is zero outside its active voxels"));
+    CHECK_THAT(errorOf(medium(smoke + "<string name=\"grid\" value=\"heat\"/></volume>")),
+               Contains("grid 'heat': the file holds no grid of that name"));
     CHECK_THAT(errorOf(medium("<volume type=\"constvolume\" name=\"sigma_t\"/>")),
                Contains("does not render the volume 'constvolume' (it reads gridvolume)"));
     CHECK_THAT(errorOf(medium("<volume type=\"gridvolume\" name=\"sigma_t\">\n<string name=\"filename\" value=\"none.vol\"/></volume>")),
@@ -441,7 +449,7 @@ TEST_CASE("Mitsuba XML: a bare diffuse, conductor or plastic is black from the b
 }
 
 TEST_CASE("the project's XML scenes render the images of their YAML twins", "[mitsuba]") {
-    for (const char* name : {"cornell-box", "cornell-caustics", "fog-box"}) {
+    for (const char* name : {"cornell-box", "cornell-caustics", "fog-box", "smoke"}) {
         INFO(name);
         const std::string folder = std::string(SPBPM_SOURCE_DIR) + "/scenes/" + name;
         auto xml = Scene::load(folder + "/scene.xml", {{"resx", "48"}, {"resy", "48"}});

@@ -12,7 +12,7 @@ namespace spbpm {
 struct ConductorReflectance {
     RgbTexture reflectance{Rgb(1)};
     bool fresnel = false;  // false: the perfect mirror
-    Rgb eta, k;
+    RgbTexture eta, k;     // each a colour or a texture
 
     /// The keys both conductors take (their tables list them).
     static ConductorReflectance read(const SceneNode& node);

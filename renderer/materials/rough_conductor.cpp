@@ -12,8 +12,8 @@ namespace spbpm {
 // | alpha_v      | 0.1      | [0, 4]        | with alpha_u: the roughness along v                  |
 // | reflectance  | 1        | [0, 1]        | a colour or texture multiplying the reflected light  |
 // | material     | none     | Mitsuba's     | a named conductor (Au, Ag, Cu, Al, ...); none: every microfacet a perfect mirror |
-// | eta          | 0        | [0, 100]      | the real part of the index, a colour; instead of material |
-// | k            | 1        | [0, 100]      | the imaginary part, a colour; with eta               |
+// | eta          | 0        | [0, 100]      | the real part of the index, a colour or texture; instead of material |
+// | k            | 1        | [0, 100]      | the imaginary part, a colour or texture; with eta   |
 // | one_sided    | false    | true, false   | black from the back (as Mitsuba's)                   |
 std::unique_ptr<Material> RoughConductor::create(const SceneNode& node) {
     Roughness roughness = Roughness::read(node);

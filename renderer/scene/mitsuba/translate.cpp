@@ -205,8 +205,8 @@ private:
             m = objectMap(p, p.type());
             if (p.type() == "roughconductor") roughness(p, m);
             if (auto name = p.string("material")) m.add("material", p.computed("material", text(*name, {})));
-            addIf(m, "eta", p.colour("eta"));
-            addIf(m, "k", p.colour("k"));
+            addIf(m, "eta", colourOrTexture(p, "eta"));
+            addIf(m, "k", colourOrTexture(p, "k"));
             addIf(m, "reflectance", colourOrTexture(p, "specular_reflectance"));
         } else if (p.type() == "plastic" || p.type() == "roughplastic") {
             m = objectMap(p, p.type());
@@ -362,10 +362,9 @@ private:
             m = objectMap(p, "homogeneous");
             m.add("sigma_t", p.colour("sigma_t").value_or(number(1, p.where())));
         } else if (p.type() == "heterogeneous") {
-            m = objectMap(p, "vol");
             const Child* grid = p.namedChild("volume", "sigma_t");
             if (!grid) p.fail("give sigma_t as a <volume type=\"gridvolume\" name=\"sigma_t\"> (a constant one is a homogeneous medium)");
-            gridVolume(*grid->object, m);
+            m = gridVolume(p, *grid->object);
             if (p.namedChild("volume", "albedo")) p.fail("an albedo <volume> is not supported: spbpm's grid media take one albedo");
             p.boolean("has_spectral_extinction");  // how Mitsuba samples distances: the image is the same
         } else {
@@ -381,22 +380,33 @@ private:
         return name;
     }
 
-    /// Mitsuba's gridvolume: a .vol file's cells in the unit cube its to_world places,
-    /// trilinear and clamped at the edges (the only filter and wrap spbpm reads).
-    static void gridVolume(const Object& o, SceneValue& m) {
+    /// Mitsuba's gridvolume as the medium's extinction: a .vol file's cells in the
+    /// unit cube its to_world places, trilinear and clamped at the edges (the only
+    /// filter and wrap spbpm reads); or, spbpm's extension, an OpenVDB file (.vdb),
+    /// spbpm's vdb medium, its float grid `grid` placed by its own transform, then to_world.
+    static SceneValue gridVolume(const Plugin& medium, const Object& o) {
         Plugin p(o);
         if (p.type() != "gridvolume") unsupported(p, "volume", "gridvolume");
-        m.add("file", requiredFile(p, "grid"));
-        if (auto filter = p.string("filter_type"); filter && *filter != "trilinear")
+        SceneValue file = requiredFile(p, "grid");
+        const bool vdb = file.text.size() >= 4 && file.text.compare(file.text.size() - 4, 4, ".vdb") == 0;
+        SceneValue m = objectMap(medium, vdb ? "vdb" : "vol");
+        m.add("file", std::move(file));
+        if (auto filter = p.string("filter_type"); filter && (*filter != "trilinear" || vdb))
             p.fail("filter_type '" + *filter + "' is not supported (spbpm interpolates grids trilinearly)");
-        if (auto wrap = p.string("wrap_mode"); wrap && *wrap != "clamp")
-            p.fail("wrap_mode '" + *wrap + "' is not supported (spbpm clamps grids at their edges)");
-        addBoolean(p, m, "use_grid_bbox", "use_grid_bbox");
+        if (auto wrap = p.string("wrap_mode"); wrap && (*wrap != "clamp" || vdb))
+            p.fail("wrap_mode '" + *wrap + "' is not supported (spbpm clamps .vol grids at their edges; a .vdb grid is zero outside its active voxels)");
+        if (vdb) {
+            if (auto name = p.string("grid")) m.add("grid", p.computed("grid", text(*name, {})));
+            if (p.boolean("use_grid_bbox")) p.fail("use_grid_bbox is for .vol files: a .vdb grid is placed by its own transform, then to_world");
+        } else {
+            addBoolean(p, m, "use_grid_bbox", "use_grid_bbox");
+        }
         if (auto toWorld = p.transform("to_world")) m.add("transform", p.computed("to_world", transformValue(*toWorld, {})));
         p.boolean("raw");    // a single channel is read raw either way
         p.boolean("accel");  // Dr.Jit's hardware lookups
         p.number("max_value");  // Mitsuba's majorant: spbpm bounds the grid itself
         p.finish();
+        return m;
     }
 
     static SceneValue phase(const Object& o) {

@@ -5,7 +5,8 @@
      mirror and clamp; raw; to_uv) and checkerboard (its defaults, given colours,
      to_uv), as the reflectances of diffuse, roughplastic, roughconductor,
      conductor and thindielectric and the roughness of roughconductor and
-     roughdielectric and the weight of blendbsdf, nested and referenced, on the texture
+     roughdielectric, the indices eta and k of roughconductor and the weight of
+     blendbsdf, nested and referenced, on the texture
      coordinates of every shape (tests/scenes/make_textures.py writes the files). -->
 <scene version="3.0.0">
     <default name="res" value="64"/>
@@ -133,6 +134,24 @@
             </texture>
             <bsdf type="diffuse"><rgb name="reflectance" value="0.7, 0.35, 0.2"/></bsdf>
             <bsdf type="roughconductor"><string name="material" value="Au"/><float name="alpha" value="0.3"/></bsdf>
+        </bsdf>
+    </shape>
+    <!-- a rough metal of textured indices: eta the float EXR (raw), k a checkerboard
+         (Mitsuba takes its colours as reflectances: at most 1) -->
+    <shape type="sphere">
+        <point name="center" x="-1.0" y="0.2" z="0.85"/>
+        <float name="radius" value="0.2"/>
+        <bsdf type="roughconductor">
+            <float name="alpha" value="0.25"/>
+            <texture type="bitmap" name="eta">
+                <string name="filename" value="../textures/linear.exr"/>
+                <boolean name="raw" value="true"/>
+            </texture>
+            <texture type="checkerboard" name="k">
+                <rgb name="color0" value="0.9, 0.6, 0.3"/>
+                <rgb name="color1" value="0.2, 0.5, 1.0"/>
+                <transform name="to_uv"><scale value="4"/></transform>
+            </texture>
         </bsdf>
     </shape>
     <!-- frosted glass whose roughness is the grey image, raw -->
