@@ -195,6 +195,15 @@ TEST_CASE("Mitsuba XML: each plugin takes Mitsuba's defaults, not spbpm's", "[mi
     CHECK(unfiltered->film.filter.radius() == 1.5);
 }
 
+TEST_CASE("Mitsuba XML: a pinhole's focus distance and shutter times, which change nothing, are read", "[mitsuba]") {
+    // Mitsuba's own Cornell box (its documentation's cbox.xml) gives a perspective
+    // sensor a focus_distance; Mitsuba 3.9.1's perspective takes it and the shutter times
+    const std::string text = "<scene version=\"3.0.0\"><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>"
+                             "<float name=\"focus_distance\" value=\"1000\"/><float name=\"shutter_open\" value=\"0\"/>"
+                             "<float name=\"shutter_close\" value=\"0.5\"/></sensor><shape type=\"cube\"/></scene>";
+    CHECK_NOTHROW(RenderSettings::ofScene(*Scene::fromText(text, kXmlPath)));
+}
+
 TEST_CASE("Mitsuba XML: a Mitsuba 0.x scene's names are upgraded as Mitsuba 3 upgrades them", "[mitsuba]") {
     SceneNode root = parseSceneText(
         "<scene version=\"0.6.0\"><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>"

@@ -124,6 +124,8 @@ private:
         if (auto m = p.transform("to_world")) camera.add("transform", p.computed("to_world", transformValue(*m, {})));
         camera.add("near_clip", p.number("near_clip").value_or(number(0.01, p.where())));
         camera.add("far_clip", p.number("far_clip").value_or(number(10000, p.where())));
+        // a pinhole is in focus everywhere, and nothing in spbpm's scenes moves while the shutter is open
+        for (const char* unseen : {"focus_distance", "shutter_open", "shutter_close"}) p.number(unseen);
         for (const char* offset : {"principal_point_offset_x", "principal_point_offset_y"})
             if (p.numberValue(offset).value_or(0) != 0) p.fail(std::string(offset) + " is not supported");
         for (const Child* c : p.children("medium")) camera.add("medium", text(medium(*c->object), c->where));
