@@ -204,6 +204,17 @@ TEST_CASE("Mitsuba XML: a pinhole's focus distance and shutter times, which chan
     CHECK_NOTHROW(RenderSettings::ofScene(*Scene::fromText(text, kXmlPath)));
 }
 
+TEST_CASE("Mitsuba XML: an area emitter declared on its own and referenced by its shape is that shape's light", "[mitsuba]") {
+    // as in Mitsuba's own Cornell box: Mitsuba 3.9.1 loads one emitter, the shape's
+    SceneNode root = translated("<emitter type=\"area\" id=\"lamp\"><rgb name=\"radiance\" value=\"1, 2, 3\"/></emitter>\n"
+                                "<shape type=\"rectangle\"><ref id=\"lamp\"/></shape>");
+    CHECK(root.child("lights").elements().empty());
+    const Rgb emission = root.child("shapes").elements()[0].getRgb("emission");
+    CHECK((emission.r == 1 && emission.g == 2 && emission.b == 3));
+    CHECK_THAT(errorOf("<emitter type=\"area\"><rgb name=\"radiance\" value=\"1, 2, 3\"/></emitter><shape type=\"cube\"/>"),
+               Contains("an area emitter goes inside the <shape> that emits"));
+}
+
 TEST_CASE("Mitsuba XML: a Mitsuba 0.x scene's names are upgraded as Mitsuba 3 upgrades them", "[mitsuba]") {
     SceneNode root = parseSceneText(
         "<scene version=\"0.6.0\"><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>"

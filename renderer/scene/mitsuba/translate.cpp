@@ -74,7 +74,10 @@ public:
         for (const Child* c : plugin.children("integrator")) integrator(*c->object);
         if (auto sensors = plugin.children("sensor"); !sensors.empty()) sensor(*sensors.front()->object);
         for (const Child* c : plugin.children("shape")) shape(*c->object);
-        for (const Child* c : plugin.children("emitter")) lights_.items.push_back(light(*c->object));
+        // an area emitter declared on its own and referenced by the shape that emits is that shape's light
+        const std::set<const Object*> emitting = shapeEmitters(scene);
+        for (const Child* c : plugin.children("emitter"))
+            if (!emitting.count(c->object.get())) lights_.items.push_back(light(*c->object));
         // objects declared for reference: they join the scene where they are used
         for (const char* tag : {"bsdf", "medium", "texture", "volume"}) plugin.children(tag);
         plugin.finish();
@@ -91,6 +94,16 @@ public:
     }
 
 private:
+    /// The emitters that the scene's shapes hold, nested or referenced.
+    static std::set<const Object*> shapeEmitters(const Object& scene) {
+        std::set<const Object*> emitters;
+        for (const Child& shape : scene.children)
+            if (shape.object && shape.object->tag == "shape")
+                for (const Child& c : shape.object->children)
+                    if (c.object && c.object->tag == "emitter") emitters.insert(c.object.get());
+        return emitters;
+    }
+
     /// Only the path depth is the render's: which estimator renders is spbpm's choice.
     void integrator(const Object& o) {
         Plugin p(o);
