@@ -327,11 +327,9 @@ void Geometry::hitOnTriangles(const Shape& shape, uint32_t prim, float u, float 
     // or a degenerate one) of the barycentric one, u = b1, v = b2
     hit.dpdu = b - a;
     hit.dpdv = c - a;
-    if (m.uvs.empty()) {
-        hit.uv = {u, v};
-    } else {
+    hit.uv = m.uvAt(prim, u, v);
+    if (!m.uvs.empty()) {
         const Vec2 ta = m.uvs[i0], tb = m.uvs[i1], tc = m.uvs[i2];
-        hit.uv = {ta.x * (1 - u - v) + tb.x * u + tc.x * v, ta.y * (1 - u - v) + tb.y * u + tc.y * v};
         const Vec2 duv0{tb.x - ta.x, tb.y - ta.y}, duv1{tc.x - ta.x, tc.y - ta.y};
         const float det = duv0.x * duv1.y - duv0.y * duv1.x;
         if (det != 0) {

@@ -75,10 +75,17 @@ void Shape::prepareSampling() {
     }
 }
 
+Vec2 TriangleMesh::uvAt(size_t triangle, float u, float v) const {
+    if (uvs.empty()) return {u, v};
+    const Vec2 ta = uvs[indices[3 * triangle]], tb = uvs[indices[3 * triangle + 1]], tc = uvs[indices[3 * triangle + 2]];
+    return {ta.x * (1 - u - v) + tb.x * u + tc.x * v, ta.y * (1 - u - v) + tb.y * u + tc.y * v};
+}
+
 SurfacePoint Shape::sampleArea(Vec2 u, float uPrimitive) const {
     if (const auto* s = std::get_if<Sphere>(&geometry)) {
         Vec3 n = sampleUniformSphere(u);
-        return {s->center + n * s->radius, n};
+        const Vec3 p = s->center + n * s->radius;
+        return {p, n, analyticParameters(p).uv};
     }
     const auto& m = std::get<TriangleMesh>(geometry);
     size_t i = triangleAreas_.sample(uPrimitive);
@@ -86,7 +93,9 @@ SurfacePoint Shape::sampleArea(Vec2 u, float uPrimitive) const {
          c = m.positions[m.indices[3 * i + 2]];
     Vec2 bary = sampleUniformTriangle(u);
     Vec3 p = a * bary.x + b * bary.y + c * (1 - bary.x - bary.y);
-    return {p, normalize(cross(b - a, c - a))};
+    // Embree's barycentrics of p: b's weight and c's
+    const Vec2 uv = uvMap == UvMap::Mesh ? m.uvAt(i, bary.y, 1 - bary.x - bary.y) : analyticParameters(p).uv;
+    return {p, normalize(cross(b - a, c - a)), uv};
 }
 
 }  // namespace spbpm

@@ -3,6 +3,7 @@
 // meshes; spheres stay exact.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
@@ -15,6 +16,7 @@ namespace spbpm {
 
 class Material;
 class Medium;
+class Texture;
 class AreaLight;
 class SceneNode;
 
@@ -27,6 +29,9 @@ struct TriangleMesh {
     size_t triangleCount() const { return indices.size() / 3; }
     /// The front becomes the back: the winding reverses and the normals turn.
     void flip();
+    /// The texture coordinates at barycentrics (u, v) of a triangle, the point
+    /// (1 - u - v) a + u b + v c: its vertices' interpolated, or (u, v) without them.
+    Vec2 uvAt(size_t triangle, float u, float v) const;
 };
 
 struct Sphere {
@@ -40,9 +45,10 @@ struct Sphere {
 /// its axis; sphere: (phi / 2 pi, theta / pi)), phi in [0, 2 pi) from object x.
 enum class UvMap { Mesh, Disk, Cylinder, Sphere };
 
-/// A point drawn on a shape's surface, with its front normal.
+/// A point drawn on a shape's surface, with its front normal and texture coordinates.
 struct SurfacePoint {
     Vec3 p, n;
+    Vec2 uv;
 };
 
 struct Shape {
@@ -54,7 +60,8 @@ struct Shape {
     /// Its material is `null`: no surface at all, only a medium boundary. Rays,
     /// shadow rays included, pass through it without a bounce.
     bool isNullSurface = false;
-    Rgb emission;            // radiance leaving the front side (both with twoSided)
+    Rgb emission;            // radiance leaving the front side (both with twoSided); of a texture, its mean
+    std::shared_ptr<const Texture> emissionTexture;  // the radiance over the texture coordinates, or nullptr: emission
     bool twoSided = false;
     const AreaLight* light = nullptr;  // set when emission is non-zero
     // A shape that names a medium on either side is a medium boundary: the front

@@ -24,7 +24,7 @@ std::optional<LightSample> AreaLight::sampleLi(Vec3 ref, Vec2 u, float uPrimitiv
     LightSample ls;
     ls.wi = wi;
     ls.target = s.p + faceForward(s.n, -wi) * shape_.offsetScale();
-    ls.Li = shape_.emission;
+    ls.Li = radiance_.at(s.uv);
     ls.pdf = float(dist2 / (cosLight * shape_.area()));
     ls.distance2 = dist2;
     ls.density = emissionDensity(s.n, -wi);
@@ -47,7 +47,7 @@ std::optional<EmissionSample> AreaLight::sampleEmission(Vec2 uPosition, Vec2 uDi
     Vec3 d = Frame(n).toWorld(local);
     // Phi = Le cos / ((1/A) (cos/pi) p(side)) = Le pi A / p(side)
     float sides = shape_.twoSided ? 2.0f : 1.0f;
-    EmissionSample e{s.p + n * shape_.offsetScale(), d, shape_.emission * float(kPi * shape_.area() * sides), {}};
+    EmissionSample e{s.p + n * shape_.offsetScale(), d, radiance_.at(s.uv) * float(kPi * shape_.area() * sides), {}};
     if (shape_.isMediumBoundary) e.medium = dot(n, s.n) > 0 ? shape_.exterior : shape_.interior;
     e.density = emissionDensity(s.n, d);
     return e;
@@ -61,6 +61,8 @@ EmissionDensity AreaLight::emissionDensity(Vec3 n, Vec3 w) const {
     return {perArea, emits(n, w) ? cosine * kInvPi / sides : 0, perArea, cosine, false};
 }
 
+/// Of a texture, its mean over the texture coordinates stands for its mean over the
+/// area: the power only weighs how often the light is chosen.
 Rgb AreaLight::power() const {
     return shape_.emission * float(kPi * shape_.area() * (shape_.twoSided ? 2 : 1));
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include "materials/diffuse.h"
+#include "textures/texture.h"
 #include "scene/scene.h"
 #include "core/scene_node.h"
 
@@ -75,7 +76,7 @@ void readMediumSides(const SceneNode& node, const MediumTable& media, Shape& sha
 // | key       | default                  | range             | meaning                                            |
 // |-----------|--------------------------|-------------------|----------------------------------------------------|
 // | material  | diffuse, reflectance 0.5 | a material's name | the surface; extension: may be left out            |
-// | emission  | 0                        | [0, inf)          | radiance from the front side; not 0: an area light |
+// | emission  | 0                        | [0, inf)          | radiance from the front side, a colour or texture; not 0: an area light |
 // | two_sided | false                    | true, false       | an emitting shape emits from both sides            |
 // | name      | TYPE at line N           |                   | used only in messages                              |
 // | interior  | vacuum                   | a medium's name   | the medium on the back side                        |
@@ -96,7 +97,9 @@ Shape readShape(const SceneNode& node, const MaterialTable& materials, const Med
         shape.material = it->second;
     }
     shape.isNullSurface = shape.material->isNull();
-    shape.emission = node.getRgbIn("emission", Rgb(0), 0, INFINITY);
+    const RgbTexture emission = readRgbTexture(node.optionalChild("emission"), Rgb(0), {0, INFINITY});
+    shape.emission = emission.mean();
+    shape.emissionTexture = emission.texture();
     if (shape.isEmitter() && shape.isNullSurface)
         node.failAt("emission", "a shape with the null material has no surface to emit from");
     shape.twoSided = node.getBool("two_sided", false);

@@ -34,13 +34,16 @@ public:
     RgbTexture(Rgb constant = Rgb(0)) : constant_(constant) {}  // NOLINT: a colour is a constant texture
     explicit RgbTexture(std::shared_ptr<const Texture> texture) : texture_(std::move(texture)) {}
 
-    Rgb eval(const SurfaceHit& hit) const { return texture_ ? texture_->eval(hit.uv) : constant_; }
+    Rgb eval(const SurfaceHit& hit) const { return at(hit.uv); }
+    Rgb at(Vec2 uv) const { return texture_ ? texture_->eval(uv) : constant_; }
     /// A weight at the hit: the luminance (Mitsuba's eval_1) clamped to [0, 1].
     float fractionAt(const SurfaceHit& hit) const { return std::clamp(luminance(eval(hit)), 0.0f, 1.0f); }
     /// The slopes of its luminance at the hit, over (u, v).
     Vec2 luminanceGradient(const SurfaceHit& hit) const { return texture_ ? texture_->luminanceGradient(hit.uv) : Vec2{}; }
     Rgb mean() const { return texture_ ? texture_->mean() : constant_; }
     bool isConstant() const { return !texture_; }
+    /// The texture, or nullptr for a constant.
+    const std::shared_ptr<const Texture>& texture() const { return texture_; }
     float minimumLuminance() const { return texture_ ? texture_->minimumLuminance() : luminance(constant_); }
 
 private:

@@ -503,11 +503,17 @@ private:
         p.finish();
     }
 
-    static SceneValue areaRadiance(const Object& o) {
+    /// An area emitter's radiance: a colour, or a texture over the shape's uv.
+    SceneValue areaRadiance(const Object& o) {
         Plugin p(o);
         if (p.type() != "area") p.fail("a shape emits through an 'area' emitter");
+        if (const Child* t = namedTexture(p, "radiance")) {
+            SceneValue radiance = texture(*t->object);
+            p.finish();
+            return radiance;
+        }
         auto radiance = p.emittedColour("radiance");
-        if (!radiance) p.fail("give the radiance as <rgb name=\"radiance\">");
+        if (!radiance) p.fail("give the radiance as <rgb name=\"radiance\"> or a <texture name=\"radiance\">");
         p.finish();
         return std::move(*radiance);
     }

@@ -5,8 +5,8 @@
      mirror and clamp; raw; to_uv) and checkerboard (its defaults, given colours,
      to_uv), as the reflectances of diffuse, roughplastic, roughconductor,
      conductor and thindielectric and the roughness of roughconductor and
-     roughdielectric, the indices eta and k of roughconductor and the weight of
-     blendbsdf, nested and referenced, on the texture
+     roughdielectric, the indices eta and k of roughconductor, the weight of
+     blendbsdf and an area emitter's radiance, nested and referenced, on the texture
      coordinates of every shape (tests/scenes/make_textures.py writes the files). -->
 <scene version="3.0.0">
     <default name="res" value="64"/>
@@ -135,6 +135,13 @@
             <bsdf type="diffuse"><rgb name="reflectance" value="0.7, 0.35, 0.2"/></bsdf>
             <bsdf type="roughconductor"><string name="material" value="Au"/><float name="alpha" value="0.3"/></bsdf>
         </bsdf>
+    </shape>
+    <!-- a screen on the back wall that emits the grid image (its radiance a texture) -->
+    <shape type="rectangle">
+        <transform name="to_world"><scale x="0.45" y="0.3"/><translate x="0.95" y="1.25" z="-1.45"/></transform>
+        <emitter type="area">
+            <texture type="bitmap" name="radiance"><string name="filename" value="../textures/grid.png"/></texture>
+        </emitter>
     </shape>
     <!-- a rough metal of textured indices: eta the float EXR (raw), k a checkerboard
          (Mitsuba takes its colours as reflectances: at most 1) -->
