@@ -91,6 +91,26 @@ inline const std::vector<std::pair<std::string, std::string>> kBumpyCornellBox =
     {"name: red-wall,   type: rectangle, material: red", "name: red-wall, type: rectangle, material: bumped-red"},
 };
 
+/// The Cornell box of Mitsuba's principled BSDF: a clearcoated floor, a brushed
+/// metal box, a frosted box that transmits (near-specular: backward paths pass it),
+/// a red wall of sheen and flat subsurface, and a back wall half transmitting.
+inline const std::vector<std::pair<std::string, std::string>> kPrincipledCornellBox = {
+    {"materials:\n", "materials:\n"
+                     "  coated-floor: {type: principled, base_color: 0.75, roughness: 0.6, clearcoat: 0.8, clearcoat_gloss: 0.5}\n"
+                     "  brushed: {type: principled, base_color: [0.9, 0.6, 0.3], metallic: 1, roughness: 0.7, anisotropic: 0.6}\n"
+                     "  frosted: {type: principled, base_color: [0.9, 0.95, 0.9], spec_trans: 1, roughness: 0.4, one_sided: true}\n"
+                     "  velvet: {type: principled, base_color: [0.570068, 0.0430135, 0.0443706], sheen: 1, sheen_tint: 0.5,"
+                     " flatness: 0.6, roughness: 0.8}\n"
+                     "  veiled: {type: principled, base_color: 0.7, spec_trans: 0.5, roughness: 0.6, one_sided: true}\n"},
+    {"name: floor,      type: rectangle, material: white", "name: floor, type: rectangle, material: coated-floor"},
+    {"large-box, type: cube, material: white", "large-box, type: cube, material: brushed"},
+    // standing clear of the floor, as the glossy box's glass (kGlossyCornellBox)
+    {"small-box, type: cube, material: white, transform: \\[\\{translate: \\[0.335, -0.7,",
+     "small-box, type: cube, material: frosted, transform: [{translate: [0.335, -0.69,"},
+    {"name: back,       type: rectangle, material: white", "name: back, type: rectangle, material: veiled"},
+    {"name: red-wall,   type: rectangle, material: red", "name: red-wall, type: rectangle, material: velvet"},
+};
+
 struct Estimate {
     double mean = 0, standardError = 0;
 };

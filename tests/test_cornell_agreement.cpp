@@ -59,3 +59,8 @@ TEST_CASE("spbpm-mis and the path tracer agree on a Cornell box of normal and bu
     // the merge weights of photons whose BSDF is not symmetric
     checkCornellVariantAgrees(test::kBumpyCornellBox, IntegratorType::SpbpmMis);
 }
+
+TEST_CASE("SPBPM and the path tracer agree on a Cornell box of principled materials", "[agreement][principled]") {
+    // photons on every lobe of Mitsuba's principled, backward paths through its near-specular transmission
+    checkCornellVariantAgrees(test::kPrincipledCornellBox);
+}
