@@ -221,20 +221,37 @@ struct Agreement {
 /// radiusScale, e.g. to keep a small test film's world radius that of a full
 /// render) and checks that their means agree within 4 standard errors over the
 /// image and in every block, with `power`.
+inline RenderSettings integratorSettings(const Scene& scene, IntegratorType integrator, double radiusScale = 1,
+                                         TechniqueBudgetKind budget = TechniqueBudgetKind::Fixed) {
+    RenderSettings settings = RenderSettings::ofScene(scene);
+    settings.integrator = integrator;
+    // spbpm-mis's budget chooses for equal time; the counts of iterations of the
+    // tests give the power for the default fixed mix (4 forward rays, every path going on).
+    settings.spbpm.techniqueBudget = budget;
+    settings.spbpm.initialRadiusPixels *= radiusScale;
+    return settings;
+}
+
 inline Agreement checkIntegratorsAgree(const Scene& scene, int ptIterations, int photonIterations, int blockSize,
                                        double radiusScale = 1, Power power = {},
                                        IntegratorType photonIntegrator = IntegratorType::Spbpm,
                                        TechniqueBudgetKind budget = TechniqueBudgetKind::Fixed) {
-    RenderSettings pt = RenderSettings::ofScene(scene), photon = pt;
-    pt.integrator = IntegratorType::PathTracer;
-    photon.integrator = photonIntegrator;
-    // spbpm-mis's budget chooses for equal time; the counts of iterations above
-    // give the power for the default fixed mix (4 forward rays, every path going on).
-    photon.spbpm.techniqueBudget = budget;
-    photon.spbpm.initialRadiusPixels *= radiusScale;
-    Agreement r{renderBlocks(scene, pt, ptIterations, blockSize), renderBlocks(scene, photon, photonIterations, blockSize)};
+    Agreement r{renderBlocks(scene, integratorSettings(scene, IntegratorType::PathTracer), ptIterations, blockSize),
+                renderBlocks(scene, integratorSettings(scene, photonIntegrator, radiusScale, budget), photonIterations, blockSize)};
     checkEstimatesAgree(r.pt, r.spbpm, "pt", std::string(kIntegratorNames.name(photonIntegrator)), power);
     return r;
+}
+
+/// The same for several photon integrators against one path-traced reference.
+inline void checkIntegratorsAgree(const Scene& scene, int ptIterations, int photonIterations, int blockSize,
+                                  double radiusScale, std::initializer_list<IntegratorType> photonIntegrators) {
+    const BlockEstimates pt = renderBlocks(scene, integratorSettings(scene, IntegratorType::PathTracer), ptIterations, blockSize);
+    for (IntegratorType integrator : photonIntegrators) {
+        const std::string name(kIntegratorNames.name(integrator));
+        INFO(name);
+        checkEstimatesAgree(pt, renderBlocks(scene, integratorSettings(scene, integrator, radiusScale), photonIterations, blockSize),
+                            "pt", name);
+    }
 }
 
 }  // namespace spbpm::test
