@@ -819,3 +819,26 @@ TEST_CASE("conductors: eta and k may be textures, the Fresnel of the indices at 
     CHECK(((same(a, one) && same(b, two)) || (same(a, two) && same(b, one))));
     CHECK(!same(one, two));
 }
+
+TEST_CASE("principled: one that transmits with eta 1 or specular 0 (Mitsuba makes it 1.001) lets the light through, finitely", "[microfacet]") {
+    const SurfaceHit hit = flatHit();
+    for (const char* index : {"eta: 1", "specular: 0"}) {
+        INFO(index);
+        const auto clear = createMaterial(
+            SceneNode::parse(std::string("m: {type: principled, base_color: 1, spec_trans: 1, roughness: 0.3, ") + index + "}\n", "/tmp/p.yaml").child("m"));
+        Rng rng(9);
+        int drawn = 0, refracted = 0, finite = 0;
+        for (int k = 0; k < 20000; ++k) {
+            const float uLobe = rng.uniform();
+            const Vec2 u{rng.uniform(), rng.uniform()};
+            const auto s = clear->sample(hit, normalize(Vec3(0.2f, 0.1f, 0.9f)), uLobe, u, Transport::Radiance);
+            if (!s) continue;
+            ++drawn;
+            refracted += s->wi.z < 0;
+            finite += std::isfinite(s->weight.g) && std::isfinite(s->pdf);
+            if (s->wi.z < 0) CHECK(s->weight.g == Approx(1).margin(0.2));  // nearly no bend, nearly all through
+        }
+        CHECK(refracted > 15000);
+        CHECK(finite == drawn);
+    }
+}

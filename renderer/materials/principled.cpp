@@ -41,6 +41,9 @@ Vec3 sampleGtr1(float alpha, Vec2 u) {
     return {std::cos(phi) * sinTheta, std::sin(phi) * sinTheta, cosTheta};
 }
 
+/// A parameter that is 0 everywhere: its lobe is off.
+bool isZero(const RgbTexture& t) { return t.isConstant() && t.mean().r == 0; }
+
 /// Smith's masking of v for the isotropic GGX of roughness alpha (the clearcoat's).
 float smithGgx1(Vec3 v, Vec3 m, float alpha) {
     if (dot(v, m) * v.z <= 0) return 0;
@@ -68,10 +71,10 @@ struct Principled::Lobes {
 
 Principled::Principled(Parameters parameters, float eta, SamplingRates rates, bool oneSided)
     : parameters_(std::move(parameters)), eta_(eta), rates_(rates), oneSided_(oneSided),
-      transmits_(!(parameters_.specTrans.isConstant() && parameters_.specTrans.mean().r == 0)) {
+      transmits_(!isZero(parameters_.specTrans)) {
     // without a diffuse lobe anywhere (all metal, or all transmission) and smooth, a near-specular surface
     const float r = parameters_.roughness.minimumLuminance();
-    const float aspect = parameters_.anisotropic.isConstant() && parameters_.anisotropic.mean().r == 0 ? 1 : std::sqrt(0.1f);
+    const float aspect = isZero(parameters_.anisotropic) ? 1 : std::sqrt(0.1f);
     const bool noDiffuse = parameters_.metallic.minimumLuminance() >= 1 || parameters_.specTrans.minimumLuminance() >= 1;
     keepsPhoton_ = !(noDiffuse && std::max(0.001f, r * r * aspect) < kPhotonRoughness);
 }
@@ -110,18 +113,22 @@ std::unique_ptr<Material> Principled::create(const SceneNode& node) {
                  readRgbTexture(node.optionalChild("clearcoat"), Rgb(0), fraction),
                  readRgbTexture(node.optionalChild("clearcoat_gloss"), Rgb(0), fraction)};
     if (node.has("eta") && node.has("specular")) node.failAt("eta", "give eta or specular, not both");
-    const double specular = node.getNumberIn("specular", 0.5, 0, 10);
-    const double eta = node.has("eta") ? node.getNumberIn("eta", 1.5, 1e-6, 100) : 2 / (1 - std::sqrt(0.08 * specular)) - 1;
+    // As Mitsuba's, one that transmits never has eta 1 (nor specular 0), where
+    // refraction has no half vector: 1.001 (and 1e-3) instead.
+    const bool transmits = !isZero(p.specTrans);
+    double specular = node.getNumberIn("specular", 0.5, 0, 10);
+    if (transmits && specular == 0) specular = 1e-3;
+    double eta = node.has("eta") ? node.getNumberIn("eta", 1.5, 1e-6, 100) : 2 / (1 - std::sqrt(0.08 * specular)) - 1;
+    if (transmits && eta == 1) eta = 1.001;
     SamplingRates rates;
     rates.diffuse = float(node.getNumberIn("diffuse_reflectance_sampling_rate", 1, 0, INFINITY));
     rates.specular = float(node.getNumberIn("main_specular_sampling_rate", 1, 0, INFINITY));
     rates.clearcoat = float(node.getNumberIn("clearcoat_sampling_rate", 1, 0, INFINITY));
     const bool oneSided = node.getBool("one_sided", false);
     node.finish();
-    auto principled = std::make_unique<Principled>(std::move(p), float(eta), rates, oneSided);
-    if (principled->transmits_ && node.has("one_sided") && !oneSided)
+    if (transmits && node.has("one_sided") && !oneSided)
         node.failAt("one_sided", "a principled that transmits (spec_trans) has a front and a back: it cannot be two-sided");
-    return principled;
+    return std::make_unique<Principled>(std::move(p), float(eta), rates, oneSided);
 }
 
 Principled::Lobes Principled::lobesAt(const SurfaceHit& hit) const {
