@@ -206,7 +206,8 @@ Rgb Principled::evalLocal(const Lobes& L, Vec3 o, Vec3 i, Transport mode) const 
     if (dielectric > 0) {
         Rgb fresnel = Rgb(L.transmissionWeight() * dielectric);
         if (h.front) {
-            const float etaIT = h.oh >= 0 ? eta_ : 1 / eta_, r0 = (etaIT - 1) * (etaIT - 1) / ((etaIT + 1) * (etaIT + 1));
+            // on the front o . h > 0 (halfVector): Schlick's R0 of eta itself
+            const float r0 = (eta_ - 1) * (eta_ - 1) / ((eta_ + 1) * (eta_ + 1));
             fresnel = (1 - L.metallic) * (1 - L.specTint) * Rgb(dielectric) + L.metallic * schlickFresnel(L.base, h.oh, eta_) +
                       (1 - L.metallic) * L.specTint * schlickFresnel(L.tint() * r0, h.oh, eta_);
         }
