@@ -3,6 +3,7 @@
 # compile), and only in density_grid.cpp and the smoke generator.
 add_library(spbpm_media STATIC
   phase_function.cpp
+  sparse_grid.cpp
   majorant.cpp
   homogeneous_medium.cpp
   grid_medium.cpp
@@ -17,3 +18,8 @@ target_link_libraries(spbpm_media PUBLIC spbpm_core PRIVATE OpenVDB::openvdb)
 # scenes/smoke/smoke.vdb.
 add_executable(spbpm-make-smoke tools/make_smoke.cpp)
 target_link_libraries(spbpm-make-smoke PRIVATE spbpm_media CLI11::CLI11)
+
+# spbpm-make-sparse OUT.vdb --kind blobs|deck: the sparse volumes of
+# bench/sparse_volumes.py (two distant blobs; a deck of cloud of 1e8 voxels).
+add_executable(spbpm-make-sparse tools/make_sparse.cpp)
+target_link_libraries(spbpm-make-sparse PRIVATE spbpm_media CLI11::CLI11)

@@ -1,10 +1,9 @@
 // DensityGrid: an OpenVDB float grid copied, at load and in a process of its
-// own (see load), into a dense array over its
-// active voxels' bounding box padded by one voxel of zeros on every side. Trilinear
-// interpolation of that array is OpenVDB's box sampler with every inactive voxel
-// read as 0, and it falls to 0 across the padding, so the density is zero outside
-// the active voxels with no per-voxel test in the lookup. The array is never
-// written after load, so lookups are thread-safe.
+// own (see load), into a sparse grid of the bricks its active voxels and tiles
+// touch, every inactive voxel read as 0. Trilinear interpolation of that grid
+// is OpenVDB's box sampler with inactive voxels 0, and it falls to 0 one voxel
+// past the active ones, where the bricks end, with no per-voxel test in the
+// lookup. The grid is never written after load, so lookups are thread-safe.
 #include "media/density_grid.h"
 
 #include <openvdb/io/File.h>
@@ -30,9 +29,6 @@
 
 namespace spbpm {
 namespace {
-
-/// The most voxels the padded dense copy may hold (1 GiB of floats).
-constexpr std::int64_t kMaxDenseVoxels = std::int64_t(1) << 28;
 
 void initializeOpenVdb() {
     static std::once_flag once;
@@ -107,90 +103,59 @@ void checkDensity(float v, const openvdb::Coord& ijk, const std::string& path, c
     throw gridError(path, gridName, reason.str());
 }
 
-/// values[x + dims[0] * (y + dims[1] * z)] is the density at index origin + (x, y, z);
-/// the box is the active bounding box grown by one voxel on every side, and every
-/// entry that is not an active voxel is 0 (so the outermost layer is all 0).
-struct DenseVoxels {
-    IndexCoord origin{};
-    std::array<std::int64_t, 3> dims{};
-    std::vector<float> values;
-    /// The density is read where origin + [from, to) holds the point on every axis, and
-    /// is zero elsewhere; to <= dims - 1, so that both corners i and i + 1 are in the array.
-    std::array<float, 3> from{}, to{};
-
-    /// Reads the whole array but its last layer: an OpenVDB grid's, zero at the padding.
-    void readEverywhere() {
-        for (int a = 0; a < 3; ++a) to[a] = float(dims[a] - 1);
+/// The boxes of the grid's active voxels: each leaf's active bounding box, and
+/// each active tile (a constant over its box), every value checked. Walked in
+/// this thread: the reading process is a fork, where TBB's workers (which
+/// OpenVDB's own counts and bounds would use) do not exist.
+std::vector<SparseGrid::ActiveBox> activeBoxes(const openvdb::FloatGrid& grid, const std::string& path,
+                                               const std::string& gridName, std::uint64_t& activeVoxels) {
+    std::vector<SparseGrid::ActiveBox> boxes;
+    auto corner = [](const openvdb::Coord& c) { return IndexCoord{c.x(), c.y(), c.z()}; };
+    for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
+        if (leaf->isEmpty()) continue;
+        for (auto v = leaf->cbeginValueOn(); v; ++v) checkDensity(*v, v.getCoord(), path, gridName);
+        openvdb::CoordBBox box;
+        leaf->evalActiveBoundingBox(box, /*visitVoxels=*/true);
+        boxes.push_back({corner(box.min()), corner(box.max())});
+        activeVoxels += leaf->onVoxelCount();
     }
-
-    std::int64_t offset(std::int64_t x, std::int64_t y, std::int64_t z) const {
-        return x + dims[0] * (y + dims[1] * z);
+    auto tile = grid.cbeginValueOn();
+    tile.setMaxDepth(openvdb::FloatGrid::ValueOnCIter::LEAF_DEPTH - 1);  // tiles only, not the leaves' voxels
+    for (; tile; ++tile) {
+        openvdb::CoordBBox box;
+        tile.getBoundingBox(box);
+        checkDensity(*tile, box.min(), path, gridName);
+        boxes.push_back({corner(box.min()), corner(box.max()), true, *tile});
+        activeVoxels += box.volume();
     }
+    return boxes;
+}
 
-    /// The dense copy of `grid`'s active voxels over `active`, their bounding box.
-    static std::unique_ptr<DenseVoxels> copy(const openvdb::FloatGrid& grid, const openvdb::CoordBBox& active,
-                                             const std::string& path, const std::string& gridName) {
-        auto impl = std::make_unique<DenseVoxels>();
-        if (active.empty()) return impl;
-        std::int64_t count = 1;
-        bool tooMany = false;
-        for (int a = 0; a < 3; ++a) {
-            impl->origin[a] = active.min()[a] - 1;
-            impl->dims[a] = std::int64_t(active.max()[a]) - active.min()[a] + 3;
-            tooMany |= impl->dims[a] > kMaxDenseVoxels / count;  // (so that the product cannot overflow)
-            if (!tooMany) count *= impl->dims[a];
-        }
-        if (tooMany || count > kMaxDenseVoxels) {
-            std::ostringstream reason;
-            reason << "its active voxels' bounding box, padded by one voxel, spans " << impl->dims[0] << " x "
-                   << impl->dims[1] << " x " << impl->dims[2] << " voxels: more than 2^28, the most spbpm holds";
-            throw gridError(path, gridName, reason.str());
-        }
-        impl->values.assign(std::size_t(count), 0.0f);
-        const openvdb::Coord origin(impl->origin[0], impl->origin[1], impl->origin[2]);
-        // Active voxels and active tiles alike: each covers the voxels of its bounding box.
-        for (auto it = grid.cbeginValueOn(); it; ++it) {
-            openvdb::CoordBBox box;
-            it.getBoundingBox(box);
-            const float v = *it;
-            checkDensity(v, box.min(), path, gridName);
-            const openvdb::Coord lo = box.min() - origin, hi = box.max() - origin;
-            for (int z = lo.z(); z <= hi.z(); ++z)
-                for (int y = lo.y(); y <= hi.y(); ++y)
-                    for (int x = lo.x(); x <= hi.x(); ++x) impl->values[std::size_t(impl->offset(x, y, z))] = v;
-        }
-        return impl;
+/// The sparse copy of the grid's active voxels (inactive ones read 0).
+SparseGrid sparseCopy(const openvdb::FloatGrid& grid, const std::vector<SparseGrid::ActiveBox>& boxes,
+                      const std::string& path, const std::string& gridName) {
+    auto access = grid.getConstAccessor();
+    auto fill = [&](IndexCoord lower, float* values) {
+        for (int z = 0; z < SparseGrid::kBrickStride; ++z)
+            for (int y = 0; y < SparseGrid::kBrickStride; ++y)
+                for (int x = 0; x < SparseGrid::kBrickStride; ++x, ++values) {
+                    float v = 0;
+                    *values = access.probeValue(openvdb::Coord(lower[0] + x, lower[1] + y, lower[2] + z), v) ? v : 0.0f;
+                }
+    };
+    try {
+        return SparseGrid::build(boxes, fill);
+    } catch (const std::length_error& e) {
+        throw gridError(path, gridName, e.what());
     }
-};
+}
 
-}  // namespace
-
-struct DensityGrid::Impl : DenseVoxels {};
-
-DensityGrid::DensityGrid(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-DensityGrid::~DensityGrid() = default;
-
-namespace {
-
-/// What the reading process sends after 'G': the grid's frame, then its dense values.
+/// What the reading process sends after 'G', before the sparse grid.
 struct GridHeader {
     Transform::Matrix indexToWorld;
-    IndexCoord origin, lower, upper;
-    std::int64_t dims[3];
+    IndexCoord lower, upper;
+    std::uint64_t activeVoxels;
 };
-
-/// The bounding box of the active voxels and tiles, walked in this thread:
-/// the reading process is a fork, where TBB's workers (which OpenVDB's
-/// evalActiveVoxelBoundingBox would use) do not exist.
-openvdb::CoordBBox activeBoundingBox(const openvdb::FloatGrid& grid) {
-    openvdb::CoordBBox all;
-    for (auto it = grid.cbeginValueOn(); it; ++it) {
-        openvdb::CoordBBox box;
-        it.getBoundingBox(box);
-        all.expand(box);
-    }
-    return all;
-}
 
 void writeAll(int fd, const void* data, std::size_t size) {
     const char* p = static_cast<const char*>(data);
@@ -228,18 +193,17 @@ std::size_t readAll(int fd, void* data, std::size_t size) {
         if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, STDERR_FILENO);
     try {
         openvdb::FloatGrid::Ptr grid = readFloatGrid(path, gridName);
-        GridHeader h{indexToWorldOf(*grid, path, gridName).matrix(), {}, {0, 0, 0}, {-1, -1, -1}, {}};
-        const openvdb::CoordBBox active = activeBoundingBox(*grid);
-        const auto impl = DenseVoxels::copy(*grid, active, path, gridName);
-        if (!active.empty()) {
-            h.lower = {active.min().x(), active.min().y(), active.min().z()};
-            h.upper = {active.max().x(), active.max().y(), active.max().z()};
-        }
-        h.origin = impl->origin;
-        for (int a = 0; a < 3; ++a) h.dims[a] = impl->dims[a];
+        GridHeader h{indexToWorldOf(*grid, path, gridName).matrix(), {0, 0, 0}, {-1, -1, -1}, 0};
+        const std::vector<SparseGrid::ActiveBox> boxes = activeBoxes(*grid, path, gridName, h.activeVoxels);
+        if (!boxes.empty()) h.lower = boxes[0].lower, h.upper = boxes[0].upper;
+        for (const SparseGrid::ActiveBox& box : boxes)
+            for (int a = 0; a < 3; ++a)
+                h.lower[a] = std::min(h.lower[a], box.lower[a]), h.upper[a] = std::max(h.upper[a], box.upper[a]);
+        const SparseGrid voxels = sparseCopy(*grid, boxes, path, gridName);
+        grid.reset();
         writeAll(fd, "G", 1);
         writeAll(fd, &h, sizeof h);
-        writeAll(fd, impl->values.data(), impl->values.size() * sizeof(float));
+        voxels.write([&](const void* data, std::size_t size) { writeAll(fd, data, size); });
         ::_exit(0);
     } catch (const std::exception& e) {
         std::string message = e.what();  // every error names the file
@@ -273,17 +237,15 @@ std::unique_ptr<DensityGrid> DensityGrid::load(const std::string& path, const st
     ::close(fds[1]);
     char kind = 0;
     GridHeader h{};
-    auto impl = std::make_unique<Impl>();
+    std::unique_ptr<DensityGrid> result(new DensityGrid());
     std::string message;
     bool complete = false;
     if (readAll(fds[0], &kind, 1) == 1 && kind == 'G' && readAll(fds[0], &h, sizeof h) == sizeof h) {
-        impl->origin = h.origin;
-        std::size_t count = 1;
-        for (int a = 0; a < 3; ++a) count *= std::size_t(impl->dims[a] = h.dims[a]);
-        impl->values.resize(count);  // 0 for a grid with no active voxel (its dims are 0)
-        const std::size_t bytes = impl->values.size() * sizeof(float);
-        complete = readAll(fds[0], impl->values.data(), bytes) == bytes;
-        impl->readEverywhere();
+        try {
+            result->voxels_ = SparseGrid::read([&](void* data, std::size_t size) { return readAll(fds[0], data, size); });
+            complete = true;
+        } catch (const std::runtime_error&) {  // the reader died while sending: told below
+        }
     } else if (kind == 'E') {
         char chunk[4096];
         for (std::size_t n; (n = readAll(fds[0], chunk, sizeof chunk)) > 0;) message.append(chunk, n);
@@ -299,79 +261,41 @@ std::unique_ptr<DensityGrid> DensityGrid::load(const std::string& path, const st
                             (WIFSIGNALED(status) ? std::string("crashed (") + strsignal(WTERMSIG(status)) + ")"
                                                  : "failed (status " + std::to_string(WEXITSTATUS(status)) + ")") +
                             " on it (corrupt?)");
-    std::unique_ptr<DensityGrid> result(new DensityGrid(std::move(impl)));
     result->indexToWorld_ = Transform(h.indexToWorld);
     result->lower_ = h.lower;
     result->upper_ = h.upper;
+    result->activeVoxels_ = h.activeVoxels;
     return result;
 }
 
-/// The padding holds copies of the edge cells, so that interpolation holds
-/// their values out to the box's faces, where the read range ends.
+/// The cells and, around them, a layer of copies of the edge cells, so that
+/// interpolation holds their values out to the box's faces, where the read box ends.
 std::unique_ptr<DensityGrid> DensityGrid::ofCells(IndexCoord res, const std::vector<float>& values,
                                                   const Transform& indexToWorld) {
-    auto impl = std::make_unique<Impl>();
-    std::size_t count = 1;
-    for (int a = 0; a < 3; ++a) {
+    for (int a = 0; a < 3; ++a)
         if (res[a] <= 0) throw std::invalid_argument("a grid of cells needs at least one cell on each axis");
-        impl->origin[a] = -1;
-        impl->dims[a] = res[a] + 2;
-        impl->from[a] = 0.5f;
-        impl->to[a] = float(res[a]) + 0.5f;
-        count *= std::size_t(impl->dims[a]);
-    }
     if (values.size() != std::size_t(res[0]) * std::size_t(res[1]) * std::size_t(res[2]))
         throw std::invalid_argument("the values do not fill the grid of cells");
-    impl->values.resize(count);
-    auto clamped = [&](std::int64_t i, int a) { return std::clamp<std::int64_t>(i - 1, 0, res[a] - 1); };
-    for (std::int64_t z = 0; z < impl->dims[2]; ++z)
-        for (std::int64_t y = 0; y < impl->dims[1]; ++y)
-            for (std::int64_t x = 0; x < impl->dims[0]; ++x)
-                impl->values[std::size_t(impl->offset(x, y, z))] =
-                    values[std::size_t(clamped(x, 0) + res[0] * (clamped(y, 1) + res[1] * clamped(z, 2)))];
-    std::unique_ptr<DensityGrid> grid(new DensityGrid(std::move(impl)));
-    grid->indexToWorld_ = indexToWorld;
-    grid->lower_ = {0, 0, 0};
-    grid->upper_ = {res[0] - 1, res[1] - 1, res[2] - 1};
-    return grid;
-}
-
-/// With i = floor(x) and f = x - i on each axis,
-/// density = sum over the 8 corners c in {0,1}^3 of v[i + c] * prod_a (c_a ? f_a : 1 - f_a).
-float DensityGrid::density(Vec3 indexPoint) const {
-    const Impl& g = *impl_;
-    float x = indexPoint.x - float(g.origin[0]);
-    float y = indexPoint.y - float(g.origin[1]);
-    float z = indexPoint.z - float(g.origin[2]);
-    // Outside the read range the density is 0 (written so that NaN also fails).
-    if (!(x >= g.from[0] && y >= g.from[1] && z >= g.from[2] && x < g.to[0] && y < g.to[1] && z < g.to[2])) return 0;
-    std::int64_t i = std::int64_t(x), j = std::int64_t(y), k = std::int64_t(z);
-    float fx = x - float(i), fy = y - float(j), fz = z - float(k);
-    const float* v = g.values.data() + g.offset(i, j, k);
-    const std::int64_t sy = g.dims[0], sz = g.dims[0] * g.dims[1];
-    auto lerp = [](float a, float b, float t) { return a + t * (b - a); };
-    float v00 = lerp(v[0], v[1], fx), v10 = lerp(v[sy], v[sy + 1], fx);
-    float v01 = lerp(v[sz], v[sz + 1], fx), v11 = lerp(v[sz + sy], v[sz + sy + 1], fx);
-    return lerp(lerp(v00, v10, fy), lerp(v01, v11, fy), fz);
-}
-
-/// Inactive voxels hold 0 in the dense copy and active ones are >= 0, so the largest
-/// entry over the box is the largest active value, or 0 where none is active.
-float DensityGrid::maxValue(IndexCoord lo, IndexCoord hi) const {
-    const Impl& g = *impl_;
-    std::array<std::int64_t, 3> from{}, to{};
-    for (int a = 0; a < 3; ++a) {
-        from[a] = std::max<std::int64_t>(lo[a], lower_[a]) - g.origin[a];
-        to[a] = std::min<std::int64_t>(hi[a], upper_[a]) - g.origin[a];
-        if (from[a] > to[a]) return 0;
+    auto clamped = [&](int i, int a) { return std::size_t(std::clamp(i, 0, res[a] - 1)); };
+    auto fill = [&](IndexCoord lower, float* out) {
+        for (int z = 0; z < SparseGrid::kBrickStride; ++z)
+            for (int y = 0; y < SparseGrid::kBrickStride; ++y)
+                for (int x = 0; x < SparseGrid::kBrickStride; ++x)
+                    *out++ = values[clamped(lower[0] + x, 0) +
+                                    std::size_t(res[0]) * (clamped(lower[1] + y, 1) + std::size_t(res[1]) * clamped(lower[2] + z, 2))];
+    };
+    std::unique_ptr<DensityGrid> grid(new DensityGrid());
+    try {
+        grid->voxels_ = SparseGrid::build({{{-1, -1, -1}, {res[0], res[1], res[2]}}}, fill);
+    } catch (const std::length_error& e) {
+        throw std::invalid_argument(std::string("a grid of cells: ") + e.what());
     }
-    float result = 0;
-    for (std::int64_t z = from[2]; z <= to[2]; ++z)
-        for (std::int64_t y = from[1]; y <= to[1]; ++y) {
-            const float* row = g.values.data() + g.offset(0, y, z);
-            result = std::max(result, *std::max_element(row + from[0], row + to[0] + 1));
-        }
-    return result;
+    grid->readLower_ = Vec3(-0.5f, -0.5f, -0.5f);
+    grid->readUpper_ = Vec3(float(res[0]) - 0.5f, float(res[1]) - 0.5f, float(res[2]) - 0.5f);
+    grid->indexToWorld_ = indexToWorld;
+    grid->upper_ = {res[0] - 1, res[1] - 1, res[2] - 1};
+    grid->activeVoxels_ = values.size();
+    return grid;
 }
 
 void writeDensityGrid(const std::string& path, const std::string& gridName, IndexCoord origin, IndexCoord dims,
@@ -379,6 +303,18 @@ void writeDensityGrid(const std::string& path, const std::string& gridName, Inde
     if (dims[0] < 0 || dims[1] < 0 || dims[2] < 0 ||
         values.size() != std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]))
         throw std::invalid_argument(path + ": the values do not fill the given dimensions");
+    writeSparseDensityGrid(path, gridName, [&](const VoxelSetter& set) {
+        std::size_t n = 0;
+        for (int z = 0; z < dims[2]; ++z)
+            for (int y = 0; y < dims[1]; ++y)
+                for (int x = 0; x < dims[0]; ++x, ++n)
+                    if (values[n] != 0 || keepZeros) set({origin[0] + x, origin[1] + y, origin[2] + z}, values[n]);
+    }, voxelSize, translation);
+}
+
+std::uint64_t writeSparseDensityGrid(const std::string& path, const std::string& gridName,
+                                     const std::function<void(const VoxelSetter&)>& generate, double voxelSize,
+                                     Vec3 translation) {
     if (!(voxelSize > 0 && std::isfinite(voxelSize)))
         throw std::invalid_argument(path + ": the voxel size must be positive");
     initializeOpenVdb();
@@ -390,12 +326,7 @@ void writeDensityGrid(const std::string& path, const std::string& gridName, Inde
     xform->postTranslate(openvdb::Vec3d(translation.x, translation.y, translation.z));
     grid->setTransform(xform);
     auto access = grid->getAccessor();
-    std::size_t n = 0;
-    for (int z = 0; z < dims[2]; ++z)
-        for (int y = 0; y < dims[1]; ++y)
-            for (int x = 0; x < dims[0]; ++x, ++n)
-                if (values[n] != 0 || keepZeros)
-                    access.setValue(openvdb::Coord(origin[0] + x, origin[1] + y, origin[2] + z), values[n]);
+    generate([&](IndexCoord v, float value) { access.setValue(openvdb::Coord(v[0], v[1], v[2]), value); });
     // Constant blocks of 8^3 become tiles: the same grid, a smaller file.
     openvdb::tools::prune(grid->tree());
     try {
@@ -405,6 +336,7 @@ void writeDensityGrid(const std::string& path, const std::string& gridName, Inde
     } catch (const openvdb::Exception& e) {
         throw std::runtime_error(path + ": cannot write the grid '" + gridName + "': " + e.what());
     }
+    return grid->activeVoxelCount();
 }
 
 }  // namespace spbpm

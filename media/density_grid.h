@@ -1,26 +1,29 @@
 // A scalar density grid read from an OpenVDB file, sampled as the scene format
 // says: trilinear in index space with voxel centres at integer index coordinates
 // (OpenVDB's box sampler), and zero outside the grid's active voxels; or a grid
-// of cells from a Mitsuba .vol file (ofCells). OpenVDB's headers stay in
-// density_grid.cpp; this header is all the rest of spbpm sees.
+// of cells from a Mitsuba .vol file (ofCells). Either is held as a sparse grid
+// (media/sparse_grid.h), its memory in proportion to the active voxels.
+// OpenVDB's headers stay in density_grid.cpp; this header is all the rest of
+// spbpm sees.
 #pragma once
-#include <array>
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 #include "core/transform.h"
 #include "core/vector.h"
+#include "media/sparse_grid.h"
 
 namespace spbpm {
-
-using IndexCoord = std::array<int, 3>;
 
 class DensityGrid {
 public:
     /// Reads the float grid `gridName` of an OpenVDB file. Throws std::runtime_error
     /// with a message "PATH: grid 'NAME': reason" when the file cannot be read, holds
-    /// no float grid of that name, has a non-affine transform, or holds a negative,
-    /// NaN or infinite value (the message names the voxel's index coordinate).
+    /// no float grid of that name, has a non-affine transform, holds a negative,
+    /// NaN or infinite value (the message names the voxel's index coordinate), or
+    /// spans more than a sparse grid holds.
     static std::unique_ptr<DensityGrid> load(const std::string& path, const std::string& gridName);
     /// A grid of cells, as Mitsuba's gridvolume samples one: values[x + res[0] * (y +
     /// res[1] * z)] is cell (x, y, z), centred at index (x, y, z); trilinear between
@@ -29,26 +32,37 @@ public:
     /// Every cell is active. The values must be finite and non-negative.
     static std::unique_ptr<DensityGrid> ofCells(IndexCoord res, const std::vector<float>& values,
                                                 const Transform& indexToWorld);
-    ~DensityGrid();
     DensityGrid(const DensityGrid&) = delete;
     DensityGrid& operator=(const DensityGrid&) = delete;
 
     /// Trilinear density at a point in index space; thread-safe.
-    float density(Vec3 indexPoint) const;
+    float density(Vec3 indexPoint) const {
+        const Vec3& p = indexPoint;  // (written so that NaN fails too)
+        if (!(p.x >= readLower_.x && p.y >= readLower_.y && p.z >= readLower_.z && p.x < readUpper_.x &&
+              p.y < readUpper_.y && p.z < readUpper_.z))
+            return 0;
+        return voxels_.interpolate(p);
+    }
     /// The grid's own index-to-world map (an affine transform).
     const Transform& indexToWorld() const { return indexToWorld_; }
     /// Inclusive index bounds of the active voxels (lower > upper when none is active).
     IndexCoord activeLower() const { return lower_; }
     IndexCoord activeUpper() const { return upper_; }
-    /// The largest active value in the inclusive index box [lo, hi] (0 where none).
-    float maxValue(IndexCoord lo, IndexCoord hi) const;
+    /// How many voxels are active (those of active tiles included).
+    std::uint64_t activeVoxels() const { return activeVoxels_; }
+    /// The voxels, and the box of index space where they are read (the density is
+    /// zero outside it: everywhere for an OpenVDB grid, the faces of a grid of cells).
+    const SparseGrid& voxels() const { return voxels_; }
+    Vec3 readLower() const { return readLower_; }
+    Vec3 readUpper() const { return readUpper_; }
 
 private:
-    struct Impl;
-    explicit DensityGrid(std::unique_ptr<Impl> impl);
-    std::unique_ptr<Impl> impl_;
+    DensityGrid() = default;
+    SparseGrid voxels_;
+    Vec3 readLower_{-INFINITY, -INFINITY, -INFINITY}, readUpper_{INFINITY, INFINITY, INFINITY};
     Transform indexToWorld_;
-    IndexCoord lower_{}, upper_{};
+    IndexCoord lower_{0, 0, 0}, upper_{-1, -1, -1};
+    std::uint64_t activeVoxels_ = 0;
 };
 
 /// Writes a float grid to an OpenVDB file, every given voxel active, for the smoke
@@ -58,5 +72,15 @@ private:
 /// world `translation`.
 void writeDensityGrid(const std::string& path, const std::string& gridName, IndexCoord origin, IndexCoord dims,
                       const std::vector<float>& values, double voxelSize, Vec3 translation, bool keepZeros = false);
+
+/// Sets voxel v active with a value.
+using VoxelSetter = std::function<void(IndexCoord v, float value)>;
+/// Writes a float grid of the voxels that `generate` sets (through the setter it
+/// is given; every other voxel inactive), constant blocks of 8^3 as tiles, for
+/// grids too large to pass as a dense block. voxelSize and translation as for
+/// writeDensityGrid. Returns the number of active voxels.
+std::uint64_t writeSparseDensityGrid(const std::string& path, const std::string& gridName,
+                                     const std::function<void(const VoxelSetter&)>& generate, double voxelSize,
+                                     Vec3 translation);
 
 }  // namespace spbpm

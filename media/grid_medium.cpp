@@ -1,4 +1,5 @@
 #include "media/grid_medium.h"
+#include <cmath>
 #include <stdexcept>
 #include "media/tracking.h"
 #include "media/vol_file.h"
@@ -9,9 +10,9 @@ namespace spbpm {
 GridMedium::GridMedium(std::string name, std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld, Rgb sigmaT,
                        Rgb albedo, PhaseFunction phase)
     : Medium(std::move(name), phase, sigmaT.r == sigmaT.g && sigmaT.g == sigmaT.b), grid_(std::move(grid)),
-      worldToIndex_(indexToWorld.inverse()), sigmaT_(sigmaT), sigmaS_(sigmaT * albedo) {
-    buildMajorants();
-}
+      worldToIndex_(indexToWorld.inverse()), sigmaT_(sigmaT), sigmaS_(sigmaT * albedo),
+      majorants_(grid_->voxels(), worldToIndex_, grid_->readLower(), grid_->readUpper(), sigmaT.maxValue(),
+                 float(std::cbrt(std::abs(indexToWorld.determinant3())))) {}
 
 GridMedium::~GridMedium() = default;
 
@@ -124,41 +125,6 @@ MediumCoefficients GridMedium::at(Vec3 p) const {
 
 Rgb GridMedium::transmittance(Vec3 o, Vec3 d, float tMax, Rng& rng) const {
     return ratioTrackingTransmittance(*this, o, d, tMax, rng);
-}
-
-/// Majorant cell c covers index coordinates [L + c B, L + (c + 1) B) with
-/// L = activeLower - 1; trilinear interpolation there reads voxels up to
-/// L + (c + 1) B, so the cell's bound is the maximum over that inclusive box.
-/// Density is zero outside (activeLower - 1, activeUpper + 1).
-///
-/// B is as small as the cell budget allows: a cell's bound holds over its
-/// whole box, so a ray through the empty part of a cell that a dense wisp
-/// touches takes (bound x length) null collisions. With 8-voxel cells, a sheet
-/// of extinction 1e4 one voxel thick made the empty box around it 50 times
-/// slower to render (bench/medium_cliff.cpp); a finer cell costs one DDA step.
-void GridMedium::buildMajorants() {
-    IndexCoord lo = grid_->activeLower(), hi = grid_->activeUpper();
-    if (lo[0] > hi[0]) return;  // no active voxel: an empty medium
-    auto resolution = [&](int B) {
-        std::array<int, 3> res;
-        for (int a = 0; a < 3; ++a) res[a] = (hi[a] + 1 - (lo[a] - 1) + B - 1) / B;
-        return res;
-    };
-    int B = 1;
-    for (std::array<int, 3> r = resolution(B); int64_t(r[0]) * r[1] * r[2] > kMaxMajorantCells; r = resolution(B)) B *= 2;
-    const std::array<int, 3> res = resolution(B);
-    std::vector<float> mu(size_t(res[0]) * res[1] * res[2]);
-    float sigmaMax = sigmaT_.maxValue();
-    size_t i = 0;
-    for (int z = 0; z < res[2]; ++z)
-        for (int y = 0; y < res[1]; ++y)
-            for (int x = 0; x < res[0]; ++x) {
-                IndexCoord c0{lo[0] - 1 + x * B, lo[1] - 1 + y * B, lo[2] - 1 + z * B};
-                IndexCoord c1{c0[0] + B, c0[1] + B, c0[2] + B};
-                mu[i++] = grid_->maxValue(c0, c1) * sigmaMax;
-            }
-    Vec3 lower(float(lo[0] - 1), float(lo[1] - 1), float(lo[2] - 1));
-    majorants_ = MajorantGrid(worldToIndex_, lower, float(B), res, std::move(mu));
 }
 
 }  // namespace spbpm

@@ -24,17 +24,11 @@ public:
     MajorantIterator majorants(Vec3 o, Vec3 d, float tMax) const override { return {majorants_, o, d, tMax}; }
     Rgb transmittance(Vec3 o, Vec3 d, float tMax, Rng& rng) const override;
 
-    /// The most majorant cells a grid gets (16 MiB of bounds): its cells are
-    /// the finest power-of-two number of voxels on a side within this many.
-    static constexpr int64_t kMaxMajorantCells = int64_t(1) << 22;
-
 private:
-    void buildMajorants();
-
     std::unique_ptr<DensityGrid> grid_;
     Transform worldToIndex_;
     Rgb sigmaT_, sigmaS_;
-    MajorantGrid majorants_;
+    MajorantTree majorants_;
 };
 
 }  // namespace spbpm

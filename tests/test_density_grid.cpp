@@ -150,8 +150,54 @@ TEST_CASE("density grid: constant blocks (stored as active tiles) are active", "
     CHECK(grid->activeUpper() == IndexCoord{23, 15, -1});
     CHECK(grid->density(Vec3(15.5f, 7.5f, -8.5f)) == Approx(0.5));
     CHECK(grid->density(Vec3(23.5f, 7, -8)) == Approx(0.25));
-    CHECK(grid->maxValue({0, 0, 0}, {100, 100, 100}) == 0);
-    CHECK(grid->maxValue({0, 0, -20}, {8, 0, -16}) == Approx(0.5));
+    CHECK(grid->activeVoxels() == 16 * 16 * 16);
+    CHECK(grid->voxels().voxel({8, 0, -16}) == 0.5f);
+    CHECK(grid->voxels().voxel({7, 0, -16}) == 0);
+    // 32^3 of them touch 5^3 bricks (with their aprons): the 3^3 inside
+    // hold 0.5 only and share one copy.
+    const std::string larger = dir.file("larger.vdb");
+    writeDensityGrid(larger, "density", {8, 0, -16}, {32, 32, 32}, block({32, 32, 32}, [](int, int, int) { return 0.5; }),
+                     0.1, Vec3(0, 0, 0));
+    auto shared = DensityGrid::load(larger, "density");
+    CHECK(shared->activeVoxels() == 32 * 32 * 32);
+    CHECK(shared->voxels().brickCount() == 125 - 27 + 1);
+    CHECK(shared->density(Vec3(20.3f, 11.1f, -2.7f)) == Approx(0.5));
+}
+
+TEST_CASE("density grid: two blobs 1002 voxels apart are held in the memory of their voxels", "[density_grid]") {
+    // A dense copy of their box would be 1002^3 floats (4 GB).
+    TempDir dir;
+    const std::string path = dir.file("blobs.vdb");
+    auto ball = [](IndexCoord v, int corner) {
+        double r2 = 0;
+        for (int a = 0; a < 3; ++a) r2 += (v[a] - corner - 15.5) * (v[a] - corner - 15.5);
+        return float(std::max(0.0, 1 - r2 / (16.0 * 16.0)));
+    };
+    const std::uint64_t written = writeSparseDensityGrid(path, "density", [&](const VoxelSetter& set) {
+        for (int corner : {0, 970})
+            for (int z = corner; z < corner + 32; ++z)
+                for (int y = corner; y < corner + 32; ++y)
+                    for (int x = corner; x < corner + 32; ++x) set({x, y, z}, ball({x, y, z}, corner));
+    }, 0.002, Vec3(0, 0, 0));
+    CHECK(written == 2 * 32 * 32 * 32);
+    auto grid = DensityGrid::load(path, "density");
+    CHECK(grid->activeVoxels() == written);
+    CHECK(grid->activeUpper() == IndexCoord{1001, 1001, 1001});
+    // Each blob touches 5^3 bricks in at most 8 nodes of 4096 slots.
+    CHECK(grid->voxels().bytes() < 2 * (125 * 729 + 8 * 4096) * 4 + 1000 * 4 + 1024);
+    for (int corner : {0, 970})
+        for (Vec3 p : {Vec3(15.5f, 15.5f, 15.5f), Vec3(3.25f, 20.5f, 9.75f)}) {
+            const Vec3 q = p + Vec3(float(corner));
+            const int i = int(q.x), j = int(q.y), k = int(q.z);
+            const float fx = q.x - float(i), fy = q.y - float(j), fz = q.z - float(k);
+            double expected = 0;
+            for (int c = 0; c < 8; ++c) {
+                const int dx = c & 1, dy = c >> 1 & 1, dz = c >> 2;
+                expected += ball({i + dx, j + dy, k + dz}, corner) * (dx ? fx : 1 - fx) * (dy ? fy : 1 - fy) * (dz ? fz : 1 - fz);
+            }
+            CHECK(grid->density(q) == Approx(expected).margin(1e-6));
+        }
+    CHECK(grid->density(Vec3(500, 500, 500)) == 0);
 }
 
 TEST_CASE("density grid: index-to-world is the voxel size and translation", "[density_grid]") {
@@ -173,18 +219,16 @@ TEST_CASE("density grid: index-to-world is the voxel size and translation", "[de
     CHECK(back.z == Approx(2));
 }
 
-TEST_CASE("density grid: maxValue over inclusive index boxes", "[density_grid]") {
+TEST_CASE("density grid: the voxels' values, and their count", "[density_grid]") {
     TempDir dir;
-    auto grid = writeAndLoadRamp(dir);  // largest at the upper corner (5, 0, 8)
-    CHECK(grid->maxValue({2, -3, 5}, {5, 0, 8}) == Approx(ramp(5, 0, 8)));
-    CHECK(grid->maxValue({2, -3, 5}, {2, -3, 5}) == Approx(ramp(2, -3, 5)));
-    CHECK(grid->maxValue({3, -2, 6}, {4, -1, 6}) == Approx(ramp(4, -1, 6)));
-    // Boxes reaching past the active voxels are clamped to them.
-    CHECK(grid->maxValue({-100, -100, -100}, {3, -3, 5}) == Approx(ramp(3, -3, 5)));
-    CHECK(grid->maxValue({-100, -100, -100}, {100, 100, 100}) == Approx(ramp(5, 0, 8)));
-    // Boxes holding no active voxel.
-    CHECK(grid->maxValue({6, -3, 5}, {10, 0, 8}) == 0);
-    CHECK(grid->maxValue({5, 0, 8}, {4, 0, 8}) == 0);
+    auto grid = writeAndLoadRamp(dir);
+    CHECK(grid->activeVoxels() == 64);
+    for (int z = 4; z < 10; ++z)
+        for (int y = -4; y < 2; ++y)
+            for (int x = 1; x < 7; ++x) {
+                const bool active = x >= 2 && x <= 5 && y >= -3 && y <= 0 && z >= 5 && z <= 8;
+                CHECK(grid->voxels().voxel({x, y, z}) == Approx(active ? ramp(x, y, z) : 0));
+            }
 }
 
 TEST_CASE("density grid: NaN, infinite and negative voxels are refused, naming the voxel", "[density_grid]") {
@@ -255,14 +299,18 @@ TEST_CASE("density grid: unreadable files and missing grids are refused with cle
 
     // Found by the fuzzer: a corrupt tile whose box spans 4e9 voxels a side,
     // whose voxel count overflowed 64 bits and was refused with no file named.
-    // (Under the sanitizers, UBSan stops OpenVDB's reader first, on the
-    // invalid bool the file holds: another refusal, naming the file too.)
+    // (Its value is negative: that refuses it now, naming the file. Under the
+    // sanitizers, UBSan stops OpenVDB's reader first, on the invalid bool the
+    // file holds: another refusal, naming the file too.)
     const std::string box = std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/corrupt-huge-box.vdb";
-    const std::string boxError = loadErrorOf(box);
-    CHECK_THAT(boxError, Contains(box + ": grid 'density': "));
-#if !SPBPM_UNDER_ASAN
-    CHECK_THAT(boxError, Contains("its active voxels' bounding box") && Contains("more than 2^28, the most spbpm holds"));
-#endif
+    CHECK_THAT(loadErrorOf(box), Contains(box + ": grid 'density': "));
+    // Two voxels further apart than the sparse grid's index reaches.
+    const std::string apart = dir.file("apart.vdb");
+    std::vector<float> two(70000, 0.0f);
+    two.front() = two.back() = 0.5f;
+    writeDensityGrid(apart, "density", {-5, 0, 0}, {70000, 1, 1}, two, 0.1, Vec3(0, 0, 0));
+    CHECK_THAT(loadErrorOf(apart), Contains(apart + ": grid 'density': its active voxels span 70000 x 1 x 1 voxels: "
+                                                     "more than 65536 on a side, the most spbpm holds"));
 
     std::string wrongName = loadErrorOf(valid, "smoke");
     CHECK_THAT(wrongName, Contains(valid + ": grid 'smoke': the file holds no grid of that name"));
@@ -275,7 +323,10 @@ TEST_CASE("density grid: the checked-in smoke of scenes/smoke loads", "[density_
     auto grid = DensityGrid::load(path, "density");
     IndexCoord lo = grid->activeLower(), hi = grid->activeUpper();
     for (int a = 0; a < 3; ++a) REQUIRE(lo[a] <= hi[a]);
-    const float largest = grid->maxValue(lo, hi);
+    float largest = 0;
+    for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+            for (int x = lo[0]; x <= hi[0]; ++x) largest = std::max(largest, grid->voxels().voxel({x, y, z}));
     CHECK(largest > 0);
     CHECK(largest <= 1);
     // Sampled between the voxels over the whole active box, the density stays in [0, 1].

@@ -340,8 +340,10 @@ TEST_CASE("media: SPBPM and the volumetric path tracer agree on the OpenVDB smok
 TEST_CASE("media: spbpm-mis and the volumetric path tracer agree on the fog box and the smoke", "[media][agreement][mis]") {
     auto fog = test::loadProjectScene("scenes/fog-box/scene.yaml", 48);
     test::checkIntegratorsAgree(*fog, 700, 350, 16, 48.0 / 256.0, {}, IntegratorType::SpbpmMis);
+    // 260 iterations of spbpm-mis: with 200 the image's power bound was missed by
+    // 0.8 % in one run (0.00128 for 0.00127) and met in others.
     auto smoke = test::loadProjectScene("scenes/smoke/scene.yaml", 32);
-    test::checkIntegratorsAgree(*smoke, 400, 200, 16, 32.0 / 256.0, {}, IntegratorType::SpbpmMis);
+    test::checkIntegratorsAgree(*smoke, 400, 260, 16, 32.0 / 256.0, {}, IntegratorType::SpbpmMis);
 }
 
 TEST_CASE("media: touching and nested boundaries switch media where they should", "[media][boundaries]") {
@@ -377,7 +379,12 @@ shapes:
 
 TEST_CASE("media: SPBPM and the path tracer agree with the camera and a light inside chromatic fog",
           "[media][agreement]") {
-    // Chromatic extinction exercises spectral tracking in every estimator.
+    // Chromatic extinction exercises spectral tracking in every estimator. The
+    // point light sits in a bubble of vacuum in the fog: with fog right up to it,
+    // the path tracer's light sampling from collisions at distance r weighs 1/r^2,
+    // whose variance diverges, so 2000 iterations ran 9 % low in the light's
+    // block with a standard error that could not tell (every build, on a quiet
+    // machine: the comparison's semisync noise decided whether it passed).
     auto scene = Scene::fromText(R"(
 camera: {fov: 60, medium: fog, look_at: {origin: [0, 0.2, 1.5], target: [0, -0.5, 0], up: [0, 1, 0]}}
 film: {width: 24, height: 24}
@@ -385,6 +392,7 @@ materials: {bounds: {type: null}, grey: {type: diffuse, reflectance: 0.7}}
 media: {fog: {type: homogeneous, sigma_t: [0.3, 0.6, 1.2], albedo: [0.9, 0.8, 0.7], phase: {type: hg, g: 0.4}}}
 shapes:
   - {type: cube, material: bounds, interior: fog, transform: [{scale: 2}]}
+  - {type: sphere, center: [0.3, 0.4, 0], radius: 0.1, material: bounds, exterior: fog}
   - {type: rectangle, material: grey, transform: [{translate: [0, -1, 0]}, {rotate: {axis: [1, 0, 0], angle: -90}}]}
 lights:
   - {type: point, position: [0.3, 0.4, 0], intensity: 2}

@@ -22,6 +22,9 @@
 #include <vector>
 
 #include "media/density_grid.h"
+#include "media/tools/noise.h"
+
+using namespace spbpm::noise;
 
 namespace {
 
@@ -29,66 +32,11 @@ constexpr double kVoxelSize = 0.02;
 constexpr spbpm::IndexCoord kDims = {71, 41, 71};
 constexpr std::array<double, 3> kBoxLower = {-0.7, -0.15, -0.7};
 
-struct P3 {
-    double x, y, z;
-};
-P3 operator+(P3 a, P3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-P3 operator*(double s, P3 a) { return {s * a.x, s * a.y, s * a.z}; }
-
-/// A 64-bit finaliser (splitmix64): every input bit affects every output bit.
-std::uint64_t mix(std::uint64_t h) {
-    h += 0x9e3779b97f4a7c15ull;
-    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
-    h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
-    return h ^ (h >> 31);
-}
-
-std::uint64_t hashLattice(std::int64_t i, std::int64_t j, std::int64_t k, std::uint64_t seed) {
-    return mix(mix(mix(mix(seed) ^ std::uint64_t(i)) ^ std::uint64_t(j)) ^ std::uint64_t(k));
-}
-
-/// Perlin's gradient noise: at each lattice point one of the 12 cube-edge gradients,
-/// blended with the quintic fade 6t^5 - 15t^4 + 10t^3. Zero at lattice points, in about [-1, 1].
-double gradientNoise(P3 p, std::uint64_t seed) {
-    static constexpr int kGradients[12][3] = {{1, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {-1, -1, 0}, {1, 0, 1}, {-1, 0, 1},
-                                              {1, 0, -1}, {-1, 0, -1}, {0, 1, 1}, {0, -1, 1}, {0, 1, -1}, {0, -1, -1}};
-    const double fi = std::floor(p.x), fj = std::floor(p.y), fk = std::floor(p.z);
-    const double f[3] = {p.x - fi, p.y - fj, p.z - fk};
-    auto fade = [](double t) { return t * t * t * (t * (t * 6 - 15) + 10); };
-    double result = 0;
-    for (int c = 0; c < 8; ++c) {
-        const int corner[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
-        const int* g = kGradients[hashLattice(std::int64_t(fi) + corner[0], std::int64_t(fj) + corner[1],
-                                              std::int64_t(fk) + corner[2], seed) % 12];
-        double weight = 1, dotGrad = 0;
-        for (int a = 0; a < 3; ++a) {
-            const double d = f[a] - corner[a];
-            dotGrad += g[a] * d;
-            weight *= corner[a] ? fade(f[a]) : 1 - fade(f[a]);
-        }
-        result += weight * dotGrad;
-    }
-    return result;
-}
-
-/// Fractal Brownian motion: sum over octaves o of 2^-o noise(2^o p), divided by the
-/// sum of the weights.
-double fbm(P3 p, std::uint64_t seed, int octaves = 5) {
-    double sum = 0, weight = 1, weights = 0;
-    for (int o = 0; o < octaves; ++o, weight *= 0.5, p = 2.0 * p) {
-        sum += weight * gradientNoise(p, seed + std::uint64_t(o));
-        weights += weight;
-    }
-    return sum / weights;
-}
-
 struct Puff {
     P3 centre;
     double radius;
 };
 
-/// A uniform double in [0, 1) from a counter.
-double uniform(std::uint64_t seed, std::uint64_t n) { return double(mix(seed ^ mix(n)) >> 11) * 0x1.0p-53; }
 
 /// A central puff and a ring of smaller ones around it, placed by the seed: centres
 /// within (0.35, 0.1, 0.35) of (0, 0.25, 0), radii in [0.18, 0.28], all inside the box.

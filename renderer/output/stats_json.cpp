@@ -1,4 +1,6 @@
 #include "output/stats_json.h"
+
+#include <sys/resource.h>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -42,6 +44,13 @@ EffectsRecord effectsRecordFrom(const nlohmann::json& j) {
 /// (read back by kMapSharingOrderNames.find, which finds no "none").
 std::string mapSharingName(const ParallelLayout& layout) {
     return layout.mapSharing ? std::string(kMapSharingOrderNames.name(*layout.mapSharing)) : "none";
+}
+
+/// The process's largest resident memory so far, in MiB (getrusage; a grid
+/// reader's process is its own).
+double peakResidentMiB() {
+    rusage usage{};
+    return getrusage(RUSAGE_SELF, &usage) == 0 ? double(usage.ru_maxrss) / 1024 : 0.0;
 }
 
 }  // namespace
@@ -130,6 +139,7 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
                         {"volume_deposits", s.time.volumeDeposits}, {"image_forming", s.time.imageForming},
                         {"waiting", s.time.waiting}}},
         {"history", history},
+        {"peak_memory_mib", peakResidentMiB()},
     };
     if (s.budget.size() == 2) {  // spbpm-mis: what the technique budget ran first and last
         auto mix = [](const TechniqueMix& t) {
