@@ -61,10 +61,9 @@ openvdb::GridPtrVecPtr readGrids(const std::string& path, const std::string& gri
     }
 }
 
-openvdb::FloatGrid::Ptr readFloatGrid(const std::string& path, const std::string& gridName) {
-    openvdb::GridPtrVecPtr grids = readGrids(path, gridName);
+openvdb::FloatGrid::Ptr floatGridOf(const openvdb::GridPtrVec& grids, const std::string& path, const std::string& gridName) {
     std::string namesPresent;
-    for (const openvdb::GridBase::Ptr& base : *grids) {
+    for (const openvdb::GridBase::Ptr& base : grids) {
         if (base->getName() != gridName) {
             namesPresent += (namesPresent.empty() ? "'" : ", '") + base->getName() + "'";
             continue;
@@ -94,13 +93,14 @@ Transform indexToWorldOf(const openvdb::FloatGrid& grid, const std::string& path
     }
 }
 
-/// A value that may not stand in a density grid: throws naming the voxel.
-void checkDensity(float v, const openvdb::Coord& ijk, const std::string& path, const std::string& gridName) {
-    if (std::isfinite(v) && v >= 0) return;
+/// A value that may not stand in the grid `request` names: throws naming the voxel.
+void checkValue(float v, const openvdb::Coord& ijk, const std::string& path, const DensityGrid::Request& request) {
+    if (std::isfinite(v) && v >= 0 && v <= request.largest) return;
     std::ostringstream reason;
-    reason << "voxel (" << ijk.x() << ", " << ijk.y() << ", " << ijk.z() << ") holds " << v
-           << "; densities must be finite and non-negative";
-    throw gridError(path, gridName, reason.str());
+    reason << "voxel (" << ijk.x() << ", " << ijk.y() << ", " << ijk.z() << ") holds " << v << "; " << request.values;
+    if (std::isinf(request.largest)) reason << " must be finite and non-negative";
+    else reason << " must lie in [0, " << request.largest << "]";
+    throw gridError(path, request.name, reason.str());
 }
 
 /// The boxes of the grid's active voxels: each leaf's active bounding box, and
@@ -108,12 +108,12 @@ void checkDensity(float v, const openvdb::Coord& ijk, const std::string& path, c
 /// this thread: the reading process is a fork, where TBB's workers (which
 /// OpenVDB's own counts and bounds would use) do not exist.
 std::vector<SparseGrid::ActiveBox> activeBoxes(const openvdb::FloatGrid& grid, const std::string& path,
-                                               const std::string& gridName, std::uint64_t& activeVoxels) {
+                                               const DensityGrid::Request& request, std::uint64_t& activeVoxels) {
     std::vector<SparseGrid::ActiveBox> boxes;
     auto corner = [](const openvdb::Coord& c) { return IndexCoord{c.x(), c.y(), c.z()}; };
     for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
         if (leaf->isEmpty()) continue;
-        for (auto v = leaf->cbeginValueOn(); v; ++v) checkDensity(*v, v.getCoord(), path, gridName);
+        for (auto v = leaf->cbeginValueOn(); v; ++v) checkValue(*v, v.getCoord(), path, request);
         openvdb::CoordBBox box;
         leaf->evalActiveBoundingBox(box, /*visitVoxels=*/true);
         boxes.push_back({corner(box.min()), corner(box.max())});
@@ -124,7 +124,7 @@ std::vector<SparseGrid::ActiveBox> activeBoxes(const openvdb::FloatGrid& grid, c
     for (; tile; ++tile) {
         openvdb::CoordBBox box;
         tile.getBoundingBox(box);
-        checkDensity(*tile, box.min(), path, gridName);
+        checkValue(*tile, box.min(), path, request);
         boxes.push_back({corner(box.min()), corner(box.max()), true, *tile});
         activeVoxels += box.volume();
     }
@@ -181,33 +181,38 @@ std::size_t readAll(int fd, void* data, std::size_t size) {
     return got;
 }
 
-/// The reading process: reads and checks the grid, sends 'G', the header and
-/// the values, or 'E' and the error, and exits. A fatal signal (OpenVDB 10
+/// Sends one grid: 'G', the header and the sparse grid.
+void sendGrid(int fd, const openvdb::FloatGrid::Ptr& grid, const std::string& path, const DensityGrid::Request& request) {
+    GridHeader h{indexToWorldOf(*grid, path, request.name).matrix(), {0, 0, 0}, {-1, -1, -1}, 0};
+    const std::vector<SparseGrid::ActiveBox> boxes = activeBoxes(*grid, path, request, h.activeVoxels);
+    if (!boxes.empty()) h.lower = boxes[0].lower, h.upper = boxes[0].upper;
+    for (const SparseGrid::ActiveBox& box : boxes)
+        for (int a = 0; a < 3; ++a)
+            h.lower[a] = std::min(h.lower[a], box.lower[a]), h.upper[a] = std::max(h.upper[a], box.upper[a]);
+    const SparseGrid voxels = sparseCopy(*grid, boxes, path, request.name);
+    writeAll(fd, "G", 1);
+    writeAll(fd, &h, sizeof h);
+    voxels.write([&](const void* data, std::size_t size) { writeAll(fd, data, size); });
+}
+
+/// The reading process: reads the file, then checks and sends each requested
+/// grid in turn, or 'E' and the error, and exits. A fatal signal (OpenVDB 10
 /// corrupts its heap on some damaged files) kills it plainly, for the parent to tell.
-[[noreturn]] void readInChild(int fd, const std::string& path, const std::string& gridName) {
+[[noreturn]] void readInChild(int fd, const std::string& path, const std::vector<DensityGrid::Request>& requests) {
     for (int sig : {SIGSEGV, SIGABRT, SIGBUS, SIGILL, SIGFPE}) std::signal(sig, SIG_DFL);
     // glibc's last words on a corrupt heap ("free(): invalid next size") are
     // not the user's concern: the parent's error says what happened.
     // (SPBPM_DEBUG_GRID_READER=1 keeps them, and a sanitizer's report.)
     if (!std::getenv("SPBPM_DEBUG_GRID_READER"))
         if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, STDERR_FILENO);
+    const std::string& first = requests.front().name;  // the grid a whole file's error is told of
     try {
-        openvdb::FloatGrid::Ptr grid = readFloatGrid(path, gridName);
-        GridHeader h{indexToWorldOf(*grid, path, gridName).matrix(), {0, 0, 0}, {-1, -1, -1}, 0};
-        const std::vector<SparseGrid::ActiveBox> boxes = activeBoxes(*grid, path, gridName, h.activeVoxels);
-        if (!boxes.empty()) h.lower = boxes[0].lower, h.upper = boxes[0].upper;
-        for (const SparseGrid::ActiveBox& box : boxes)
-            for (int a = 0; a < 3; ++a)
-                h.lower[a] = std::min(h.lower[a], box.lower[a]), h.upper[a] = std::max(h.upper[a], box.upper[a]);
-        const SparseGrid voxels = sparseCopy(*grid, boxes, path, gridName);
-        grid.reset();
-        writeAll(fd, "G", 1);
-        writeAll(fd, &h, sizeof h);
-        voxels.write([&](const void* data, std::size_t size) { writeAll(fd, data, size); });
+        openvdb::GridPtrVecPtr grids = readGrids(path, first);
+        for (const DensityGrid::Request& request : requests) sendGrid(fd, floatGridOf(*grids, path, request.name), path, request);
         ::_exit(0);
     } catch (const std::exception& e) {
         std::string message = e.what();  // every error names the file
-        if (message.rfind(path + ": ", 0) != 0) message = gridError(path, gridName, "cannot read the file: " + message).what();
+        if (message.rfind(path + ": ", 0) != 0) message = gridError(path, first, "cannot read the file: " + message).what();
         writeAll(fd, "E", 1);
         writeAll(fd, message.data(), message.size());
         ::_exit(0);
@@ -216,37 +221,50 @@ std::size_t readAll(int fd, void* data, std::size_t size) {
 
 }  // namespace
 
-/// The grid is read in a child process: a damaged file that makes OpenVDB's
+std::unique_ptr<DensityGrid> DensityGrid::load(const std::string& path, const std::string& gridName) {
+    return std::move(loadAll(path, {{gridName}}).front());
+}
+
+/// The grids are read in a child process: a damaged file that makes OpenVDB's
 /// reader crash, or corrupt the heap, ends that process only, and the load
 /// fails with an error naming the file, as for any other bad file.
-std::unique_ptr<DensityGrid> DensityGrid::load(const std::string& path, const std::string& gridName) {
+std::vector<std::unique_ptr<DensityGrid>> DensityGrid::loadAll(const std::string& path, const std::vector<Request>& requests) {
+    if (requests.empty()) return {};
+    const std::string& first = requests.front().name;
     initializeOpenVdb();
     int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) throw gridError(path, gridName, std::string("cannot read the file: ") + std::strerror(errno));
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw gridError(path, first, std::string("cannot read the file: ") + std::strerror(errno));
     std::fflush(nullptr);
     const pid_t child = ::fork();
     if (child < 0) {
         ::close(fds[0]);
         ::close(fds[1]);
-        throw gridError(path, gridName, std::string("cannot read the file: ") + std::strerror(errno));
+        throw gridError(path, first, std::string("cannot read the file: ") + std::strerror(errno));
     }
     if (child == 0) {
         ::close(fds[0]);
-        readInChild(fds[1], path, gridName);
+        readInChild(fds[1], path, requests);
     }
     ::close(fds[1]);
+    std::vector<std::unique_ptr<DensityGrid>> grids;
     char kind = 0;
-    GridHeader h{};
-    std::unique_ptr<DensityGrid> result(new DensityGrid());
     std::string message;
-    bool complete = false;
-    if (readAll(fds[0], &kind, 1) == 1 && kind == 'G' && readAll(fds[0], &h, sizeof h) == sizeof h) {
+    while (grids.size() < requests.size()) {
+        GridHeader h{};
+        if (readAll(fds[0], &kind, 1) != 1 || kind != 'G' || readAll(fds[0], &h, sizeof h) != sizeof h) break;
+        std::unique_ptr<DensityGrid> grid(new DensityGrid());
         try {
-            result->voxels_ = SparseGrid::read([&](void* data, std::size_t size) { return readAll(fds[0], data, size); });
-            complete = true;
+            grid->voxels_ = SparseGrid::read([&](void* data, std::size_t size) { return readAll(fds[0], data, size); });
         } catch (const std::runtime_error&) {  // the reader died while sending: told below
+            break;
         }
-    } else if (kind == 'E') {
+        grid->indexToWorld_ = Transform(h.indexToWorld);
+        grid->lower_ = h.lower;
+        grid->upper_ = h.upper;
+        grid->activeVoxels_ = h.activeVoxels;
+        grids.push_back(std::move(grid));
+    }
+    if (kind == 'E') {
         char chunk[4096];
         for (std::size_t n; (n = readAll(fds[0], chunk, sizeof chunk)) > 0;) message.append(chunk, n);
     }
@@ -255,17 +273,13 @@ std::unique_ptr<DensityGrid> DensityGrid::load(const std::string& path, const st
     while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
     }
     if (kind == 'E') throw std::runtime_error(message);
-    if (!complete || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        throw gridError(path, gridName,
+    if (grids.size() < requests.size() || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        throw gridError(path, requests[grids.size() < requests.size() ? grids.size() : 0].name,
                         "cannot read the file: OpenVDB's reader " +
                             (WIFSIGNALED(status) ? std::string("crashed (") + strsignal(WTERMSIG(status)) + ")"
                                                  : "failed (status " + std::to_string(WEXITSTATUS(status)) + ")") +
                             " on it (corrupt?)");
-    result->indexToWorld_ = Transform(h.indexToWorld);
-    result->lower_ = h.lower;
-    result->upper_ = h.upper;
-    result->activeVoxels_ = h.activeVoxels;
-    return result;
+    return grids;
 }
 
 /// The cells and, around them, a layer of copies of the edge cells, so that
@@ -303,40 +317,45 @@ void writeDensityGrid(const std::string& path, const std::string& gridName, Inde
     if (dims[0] < 0 || dims[1] < 0 || dims[2] < 0 ||
         values.size() != std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]))
         throw std::invalid_argument(path + ": the values do not fill the given dimensions");
-    writeSparseDensityGrid(path, gridName, [&](const VoxelSetter& set) {
+    writeSparseDensityGrids(path, {{gridName, [&](const VoxelSetter& set) {
         std::size_t n = 0;
         for (int z = 0; z < dims[2]; ++z)
             for (int y = 0; y < dims[1]; ++y)
                 for (int x = 0; x < dims[0]; ++x, ++n)
                     if (values[n] != 0 || keepZeros) set({origin[0] + x, origin[1] + y, origin[2] + z}, values[n]);
-    }, voxelSize, translation);
+    }}}, voxelSize, translation);
 }
 
-std::uint64_t writeSparseDensityGrid(const std::string& path, const std::string& gridName,
-                                     const std::function<void(const VoxelSetter&)>& generate, double voxelSize,
-                                     Vec3 translation) {
+std::vector<std::uint64_t> writeSparseDensityGrids(const std::string& path, const std::vector<GridToWrite>& grids,
+                                                   double voxelSize, Vec3 translation) {
     if (!(voxelSize > 0 && std::isfinite(voxelSize)))
         throw std::invalid_argument(path + ": the voxel size must be positive");
     initializeOpenVdb();
-    auto grid = openvdb::FloatGrid::create(/*background=*/0.0f);
-    grid->setName(gridName);
-    grid->setGridClass(openvdb::GRID_FOG_VOLUME);
     // World = voxelSize * index + translation.
     openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(voxelSize);
     xform->postTranslate(openvdb::Vec3d(translation.x, translation.y, translation.z));
-    grid->setTransform(xform);
-    auto access = grid->getAccessor();
-    generate([&](IndexCoord v, float value) { access.setValue(openvdb::Coord(v[0], v[1], v[2]), value); });
-    // Constant blocks of 8^3 become tiles: the same grid, a smaller file.
-    openvdb::tools::prune(grid->tree());
+    openvdb::GridCPtrVec written;
+    std::vector<std::uint64_t> counts;
+    for (const GridToWrite& g : grids) {
+        auto grid = openvdb::FloatGrid::create(/*background=*/0.0f);
+        grid->setName(g.name);
+        grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+        grid->setTransform(xform);
+        auto access = grid->getAccessor();
+        g.generate([&](IndexCoord v, float value) { access.setValue(openvdb::Coord(v[0], v[1], v[2]), value); });
+        // Constant blocks of 8^3 become tiles: the same grid, a smaller file.
+        openvdb::tools::prune(grid->tree());
+        counts.push_back(grid->activeVoxelCount());
+        written.push_back(grid);
+    }
     try {
         openvdb::io::File file(path);
-        file.write(openvdb::GridCPtrVec{grid});
+        file.write(written);
         file.close();
     } catch (const openvdb::Exception& e) {
-        throw std::runtime_error(path + ": cannot write the grid '" + gridName + "': " + e.what());
+        throw std::runtime_error(path + ": cannot write the grids: " + e.what());
     }
-    return grid->activeVoxelCount();
+    return counts;
 }
 
 }  // namespace spbpm

@@ -25,6 +25,16 @@ public:
     /// NaN or infinite value (the message names the voxel's index coordinate), or
     /// spans more than a sparse grid holds.
     static std::unique_ptr<DensityGrid> load(const std::string& path, const std::string& gridName);
+    /// One float grid to read from a file, and the values its voxels may hold:
+    /// finite, in [0, largest] (the message calls them `values`).
+    struct Request {
+        std::string name;
+        float largest = INFINITY;
+        std::string values = "densities";
+    };
+    /// The grids of `requests` from one OpenVDB file, read once, in order; throws
+    /// as load does, naming the grid at fault.
+    static std::vector<std::unique_ptr<DensityGrid>> loadAll(const std::string& path, const std::vector<Request>& requests);
     /// A grid of cells, as Mitsuba's gridvolume samples one: values[x + res[0] * (y +
     /// res[1] * z)] is cell (x, y, z), centred at index (x, y, z); trilinear between
     /// the centres, the edge cells' values held out to the faces of the grid's box
@@ -75,12 +85,17 @@ void writeDensityGrid(const std::string& path, const std::string& gridName, Inde
 
 /// Sets voxel v active with a value.
 using VoxelSetter = std::function<void(IndexCoord v, float value)>;
-/// Writes a float grid of the voxels that `generate` sets (through the setter it
-/// is given; every other voxel inactive), constant blocks of 8^3 as tiles, for
-/// grids too large to pass as a dense block. voxelSize and translation as for
-/// writeDensityGrid. Returns the number of active voxels.
-std::uint64_t writeSparseDensityGrid(const std::string& path, const std::string& gridName,
-                                     const std::function<void(const VoxelSetter&)>& generate, double voxelSize,
-                                     Vec3 translation);
+/// A float grid to write: its name, and what sets its voxels.
+struct GridToWrite {
+    std::string name;
+    std::function<void(const VoxelSetter&)> generate;
+};
+/// Writes float grids to one OpenVDB file, each of the voxels that its `generate`
+/// sets (through the setter it is given; every other voxel inactive), constant
+/// blocks of 8^3 as tiles, for grids too large to pass as a dense block.
+/// voxelSize and translation as for writeDensityGrid, the same for every grid.
+/// Returns the number of active voxels of each.
+std::vector<std::uint64_t> writeSparseDensityGrids(const std::string& path, const std::vector<GridToWrite>& grids,
+                                                   double voxelSize, Vec3 translation);
 
 }  // namespace spbpm

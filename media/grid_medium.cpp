@@ -14,6 +14,13 @@ GridMedium::GridMedium(std::string name, std::unique_ptr<DensityGrid> grid, cons
       majorants_(grid_->voxels(), worldToIndex_, grid_->readLower(), grid_->readUpper(), sigmaT.maxValue(),
                  float(std::cbrt(std::abs(indexToWorld.determinant3())))) {}
 
+GridMedium::GridMedium(std::string name, std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld, Rgb sigmaT,
+                       Rgb albedo, PhaseFunction phase, std::unique_ptr<DensityGrid> albedoGrid, const Transform& albedoToWorld)
+    : GridMedium(std::move(name), std::move(grid), indexToWorld, sigmaT, albedo, phase) {
+    albedoGrid_ = std::move(albedoGrid);
+    worldToAlbedoIndex_ = albedoToWorld.inverse();
+}
+
 GridMedium::~GridMedium() = default;
 
 namespace {
@@ -65,28 +72,37 @@ std::unique_ptr<DensityGrid> volDensity(const VolFile& vol, const std::string& p
 }  // namespace
 
 // Keys of the `vdb` medium:
-// | key       | default   | range         | meaning                                   |
-// |-----------|-----------|---------------|-------------------------------------------|
-// | file      | required  |               | the OpenVDB file                          |
-// | grid      | density   |               | the name of the float grid in it          |
-// | scale     | 1         | [0, inf)      | multiplies the density                    |
-// | sigma_t   | 1         | [0, inf)      | extinction at density 1, a colour         |
-// | albedo    | 1         | [0, 1]        | a colour: sigma_s = albedo * sigma_t      |
-// | phase     | isotropic | isotropic, hg | the phase function, a mapping with a type |
-// | transform | identity  |               | applied after the grid's own transform    |
+// | key         | default   | range         | meaning                                                       |
+// |-------------|-----------|---------------|---------------------------------------------------------------|
+// | file        | required  |               | the OpenVDB file                                              |
+// | grid        | density   |               | the name of the float grid in it                              |
+// | albedo_grid | none      |               | a float grid of the file, values in [0, 1], that multiplies albedo |
+// | scale       | 1         | [0, inf)      | multiplies the density                                        |
+// | sigma_t     | 1         | [0, inf)      | extinction at density 1, a colour                             |
+// | albedo      | 1         | [0, 1]        | a colour: sigma_s = albedo * sigma_t (times albedo_grid's value) |
+// | phase       | isotropic | isotropic, hg | the phase function, a mapping with a type                     |
+// | transform   | identity  |               | applied after the grid's own transform (and the albedo grid's) |
 std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneNode& node) {
     std::string file = node.resolvePath(node.getString("file"));
     std::string gridName = node.getString("grid", "density");
+    const std::string albedoName = node.getString("albedo_grid", "");
     const GridCoefficients c = readGridCoefficients(node);
     node.finish();
-    std::unique_ptr<DensityGrid> grid;
+    std::vector<DensityGrid::Request> requests = {{gridName}};
+    if (!albedoName.empty()) requests.push_back({albedoName, 1, "albedos"});
+    std::vector<std::unique_ptr<DensityGrid>> grids;
     try {
-        grid = DensityGrid::load(file, gridName);
+        grids = DensityGrid::loadAll(file, requests);
     } catch (const std::runtime_error& e) {
-        node.failAt("file", e.what());
+        // (A fault of the albedo grid's own, such as a missing grid or a value above 1, is told at its key.)
+        const bool albedoAtFault = !albedoName.empty() && std::string(e.what()).find("grid '" + albedoName + "': ") != std::string::npos;
+        node.failAt(albedoAtFault ? "albedo_grid" : "file", e.what());
     }
-    Transform indexToWorld = c.transform * grid->indexToWorld();
-    return std::make_unique<GridMedium>(name, std::move(grid), indexToWorld, c.sigmaT, c.albedo, c.phase);
+    const Transform indexToWorld = c.transform * grids[0]->indexToWorld();
+    if (albedoName.empty()) return std::make_unique<GridMedium>(name, std::move(grids[0]), indexToWorld, c.sigmaT, c.albedo, c.phase);
+    const Transform albedoToWorld = c.transform * grids[1]->indexToWorld();
+    return std::make_unique<GridMedium>(name, std::move(grids[0]), indexToWorld, c.sigmaT, c.albedo, c.phase,
+                                        std::move(grids[1]), albedoToWorld);
 }
 
 // Keys of the `vol` medium:
@@ -119,8 +135,9 @@ std::unique_ptr<Medium> GridMedium::createVol(const std::string& name, const Sce
 }
 
 MediumCoefficients GridMedium::at(Vec3 p) const {
-    float density = grid_->density(worldToIndex_.point(p));
-    return {sigmaT_ * density, sigmaS_ * density};
+    const float density = grid_->density(worldToIndex_.point(p));
+    const float a = albedoGrid_ ? albedoGrid_->density(worldToAlbedoIndex_.point(p)) : 1.0f;
+    return {sigmaT_ * density, sigmaS_ * (density * a)};
 }
 
 Rgb GridMedium::transmittance(Vec3 o, Vec3 d, float tMax, Rng& rng) const {

@@ -1,5 +1,6 @@
 // A heterogeneous medium from a density grid (an OpenVDB grid, or a Mitsuba .vol file's cells):
-//   sigma_t(x) = scale * density(x) * sigma_t,   sigma_s = albedo * sigma_t,
+//   sigma_t(x) = scale * density(x) * sigma_t,   sigma_s(x) = albedo * a(x) * sigma_t(x),
+// a(x) an OpenVDB file's optional albedo grid (else 1),
 // with density sampled in the grid's index space (density_grid.h), placed by the
 // grid's own index-to-world transform and then the optional `transform`.
 #pragma once
@@ -13,8 +14,11 @@ public:
     /// indexToWorld: the whole placement (the optional transform times the grid's own).
     GridMedium(std::string name, std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld, Rgb sigmaT,
                Rgb albedo, PhaseFunction phase);
+    /// With an albedo grid, placed by its own index-to-world map after the same `transform`.
+    GridMedium(std::string name, std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld, Rgb sigmaT,
+               Rgb albedo, PhaseFunction phase, std::unique_ptr<DensityGrid> albedoGrid, const Transform& albedoToWorld);
     ~GridMedium() override;
-    /// `{type: vdb, file, grid, scale, sigma_t, albedo, phase, transform}`.
+    /// `{type: vdb, file, grid, albedo_grid, scale, sigma_t, albedo, phase, transform}`.
     static std::unique_ptr<Medium> create(const std::string& name, const SceneNode& node);
     /// `{type: vol, file, use_grid_bbox, scale, sigma_t, albedo, phase, transform}`:
     /// a Mitsuba .vol grid of cells (DensityGrid::ofCells) in the unit cube.
@@ -29,6 +33,8 @@ private:
     Transform worldToIndex_;
     Rgb sigmaT_, sigmaS_;
     MajorantTree majorants_;
+    std::unique_ptr<DensityGrid> albedoGrid_;  // or nullptr: a(x) = 1
+    Transform worldToAlbedoIndex_;
 };
 
 }  // namespace spbpm

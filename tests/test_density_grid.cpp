@@ -173,12 +173,12 @@ TEST_CASE("density grid: two blobs 1002 voxels apart are held in the memory of t
         for (int a = 0; a < 3; ++a) r2 += (v[a] - corner - 15.5) * (v[a] - corner - 15.5);
         return float(std::max(0.0, 1 - r2 / (16.0 * 16.0)));
     };
-    const std::uint64_t written = writeSparseDensityGrid(path, "density", [&](const VoxelSetter& set) {
+    const std::uint64_t written = writeSparseDensityGrids(path, {{"density", [&](const VoxelSetter& set) {
         for (int corner : {0, 970})
             for (int z = corner; z < corner + 32; ++z)
                 for (int y = corner; y < corner + 32; ++y)
                     for (int x = corner; x < corner + 32; ++x) set({x, y, z}, ball({x, y, z}, corner));
-    }, 0.002, Vec3(0, 0, 0));
+    }}}, 0.002, Vec3(0, 0, 0)).front();
     CHECK(written == 2 * 32 * 32 * 32);
     auto grid = DensityGrid::load(path, "density");
     CHECK(grid->activeVoxels() == written);
@@ -198,6 +198,34 @@ TEST_CASE("density grid: two blobs 1002 voxels apart are held in the memory of t
             CHECK(grid->density(q) == Approx(expected).margin(1e-6));
         }
     CHECK(grid->density(Vec3(500, 500, 500)) == 0);
+}
+
+TEST_CASE("density grid: several grids of one file, read in one pass, each checked against its range", "[density_grid]") {
+    TempDir dir;
+    const std::string path = dir.file("two.vdb");
+    auto ramp4 = [](double scale) {
+        return [scale](const VoxelSetter& set) {
+            for (int z = 0; z < 4; ++z)
+                for (int y = 0; y < 4; ++y)
+                    for (int x = 0; x < 4; ++x) set({x, y, z}, float(scale * (1 + x + 2 * y + 3 * z)));
+        };
+    };
+    const auto counts = writeSparseDensityGrids(path, {{"density", ramp4(1)}, {"albedo", ramp4(1.0 / 19)}}, 0.1, Vec3(0, 0, 0));
+    CHECK(counts == std::vector<std::uint64_t>{64, 64});
+    auto grids = DensityGrid::loadAll(path, {{"density"}, {"albedo", 1, "albedos"}});
+    REQUIRE(grids.size() == 2);
+    CHECK(grids[0]->density(Vec3(1.5f, 2, 0.25f)) == Approx(1 + 1.5 + 4 + 0.75));
+    CHECK(grids[1]->density(Vec3(3, 3, 3)) == Approx(1));
+    CHECK(grids[1]->density(Vec3(1.5f, 2, 0.25f)) == Approx((1 + 1.5 + 4 + 0.75) / 19));
+    // The density as an albedo holds 19 at its upper corner: refused, naming the grid and voxel.
+    try {
+        DensityGrid::loadAll(path, {{"albedo", 1, "albedos"}, {"density", 1, "albedos"}});
+        FAIL("no error");
+    } catch (const std::runtime_error& e) {
+        CHECK_THAT(e.what(), Contains(path + ": grid 'density': voxel (") && Contains("albedos must lie in [0, 1]"));
+    }
+    CHECK_THROWS_WITH(DensityGrid::loadAll(path, {{"density"}, {"temperature"}}),
+                      Contains(path + ": grid 'temperature': the file holds no grid of that name (its grids: 'density', 'albedo')"));
 }
 
 TEST_CASE("density grid: index-to-world is the voxel size and translation", "[density_grid]") {

@@ -8,6 +8,7 @@
 #include "chi_square.h"
 #include "core/frame.h"
 #include "core/warp.h"
+#include "media/density_grid.h"
 #include "media/grid_medium.h"
 #include "media/homogeneous_medium.h"
 #include "integrators/common/media_tracing.h"
@@ -209,6 +210,50 @@ TEST_CASE("media: transmittance through a linear-ramp grid matches its closed fo
     INFO("T " << T << ", ratio " << ratio.mean << " +- " << ratio.standardError << ", delta " << delta.mean);
     CHECK(test::sigmas(ratio, T) < 4);
     CHECK(test::sigmas(delta, T) < 4);
+}
+
+TEST_CASE("media: an albedo grid multiplies the albedo where the density is, and its errors name its key", "[media][vdb]") {
+    const std::string path = (std::filesystem::temp_directory_path() / "spbpm-test-albedo-grid.vdb").string();
+    // The density 0.1 x over a 21 x 11 x 11 block of voxels, alone in one file and
+    // beside an albedo grid 1 - x / 40 over the same voxels in another.
+    auto over = [](auto f) {
+        return [=](const VoxelSetter& set) {
+            for (int k = 0; k < 11; ++k)
+                for (int j = 0; j < 11; ++j)
+                    for (int i = 0; i < 21; ++i) set({i, j, k}, float(f(i)));
+        };
+    };
+    auto density = [](double x) { return 0.1 * x; };
+    writeSparseDensityGrids(path, {{"density", over(density)}}, 0.05, Vec3(0));
+    const std::string albedoPath = path + ".albedo.vdb";
+    writeSparseDensityGrids(albedoPath, {{"density", over(density)}, {"a", over([](double x) { return 1 - x / 40; })}}, 0.05, Vec3(0));
+    auto medium = [](const std::string& yaml) { return createMedium("m", SceneNode::parse(yaml, "/tmp/m.yaml").child("m")); };
+    auto plain = medium("m: {type: vdb, file: " + path + ", sigma_t: [2, 3, 4], albedo: [0.9, 0.5, 0.2]}\n");
+    auto graded = medium("m: {type: vdb, file: " + albedoPath + ", albedo_grid: a, sigma_t: [2, 3, 4], albedo: [0.9, 0.5, 0.2]}\n");
+    Rng rng(8);
+    for (int n = 0; n < 500; ++n) {
+        const Vec3 p(1.1f * rng.uniform() - 0.05f, 0.6f * rng.uniform() - 0.05f, 0.6f * rng.uniform() - 0.05f);
+        const MediumCoefficients a = plain->at(p), b = graded->at(p);
+        REQUIRE(a.sigmaT.r == b.sigmaT.r);
+        REQUIRE(a.sigmaT.b == b.sigmaT.b);
+        // Inside the voxels' box the albedo grid is linear in x: trilinear reproduces it.
+        const float x = p.x / 0.05f;
+        const bool inside = x >= 0 && x <= 20 && p.y >= 0 && p.y <= 0.5f && p.z >= 0 && p.z <= 0.5f;
+        if (inside) {
+            REQUIRE(b.sigmaS.r == Approx(a.sigmaS.r * (1 - x / 40)).epsilon(1e-4));
+            REQUIRE(b.sigmaS.b == Approx(a.sigmaS.b * (1 - x / 40)).epsilon(1e-4));
+        }
+        REQUIRE(b.sigmaS.g <= a.sigmaS.g * (1 + 1e-5f));
+    }
+    try {
+        medium("m: {type: vdb, file: " + path + ", albedo_grid: a}\n");
+        FAIL("no error");
+    } catch (const SceneError& e) {
+        CHECK_THAT(e.what(), Catch::Matchers::Contains("albedo_grid") &&
+                                 Catch::Matchers::Contains("grid 'a': the file holds no grid of that name"));
+    }
+    std::filesystem::remove(path);
+    std::filesystem::remove(albedoPath);
 }
 
 TEST_CASE("media: the majorant pieces cover the ray in order and bound the extinction", "[media][tracking][vdb]") {

@@ -66,10 +66,10 @@ int main(int argc, char** argv) {
         const bool blobs = kind == "blobs";
         const double voxel = blobs ? 0.002 : 1.0 / 512;
         const Vec3 lower = blobs ? Vec3(-1.001f) : Vec3(-2 + 0.5f / 512, -0.25f + 0.5f / 512, -1 + 0.5f / 512);
-        const std::uint64_t active = writeSparseDensityGrid(out, "density", [&](const VoxelSetter& set) {
+        const std::uint64_t active = writeSparseDensityGrids(out, {{"density", [&](const VoxelSetter& set) {
             if (blobs) twoBlobs(set);
             else cloudDeck(set, seed);
-        }, voxel, lower);
+        }}}, voxel, lower).front();
         std::printf("%s: %llu active voxels\n", out.c_str(), static_cast<unsigned long long>(active));
     } catch (const std::exception& e) {
         std::fprintf(stderr, "spbpm-make-sparse: %s\n", e.what());
