@@ -323,20 +323,19 @@ void writeDensityGrid(const std::string& path, const std::string& gridName, Inde
             for (int y = 0; y < dims[1]; ++y)
                 for (int x = 0; x < dims[0]; ++x, ++n)
                     if (values[n] != 0 || keepZeros) set({origin[0] + x, origin[1] + y, origin[2] + z}, values[n]);
-    }}}, voxelSize, translation);
+    }, voxelSize, translation}});
 }
 
-std::vector<std::uint64_t> writeSparseDensityGrids(const std::string& path, const std::vector<GridToWrite>& grids,
-                                                   double voxelSize, Vec3 translation) {
-    if (!(voxelSize > 0 && std::isfinite(voxelSize)))
-        throw std::invalid_argument(path + ": the voxel size must be positive");
+std::vector<std::uint64_t> writeSparseDensityGrids(const std::string& path, const std::vector<GridToWrite>& grids) {
     initializeOpenVdb();
-    // World = voxelSize * index + translation.
-    openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(voxelSize);
-    xform->postTranslate(openvdb::Vec3d(translation.x, translation.y, translation.z));
     openvdb::GridCPtrVec written;
     std::vector<std::uint64_t> counts;
     for (const GridToWrite& g : grids) {
+        if (!(g.voxelSize > 0 && std::isfinite(g.voxelSize)))
+            throw std::invalid_argument(path + ": the voxel size must be positive");
+        // World = voxelSize * index + translation.
+        openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(g.voxelSize);
+        xform->postTranslate(openvdb::Vec3d(g.translation.x, g.translation.y, g.translation.z));
         auto grid = openvdb::FloatGrid::create(/*background=*/0.0f);
         grid->setName(g.name);
         grid->setGridClass(openvdb::GRID_FOG_VOLUME);

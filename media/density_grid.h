@@ -85,17 +85,18 @@ void writeDensityGrid(const std::string& path, const std::string& gridName, Inde
 
 /// Sets voxel v active with a value.
 using VoxelSetter = std::function<void(IndexCoord v, float value)>;
-/// A float grid to write: its name, and what sets its voxels.
+/// A float grid to write: its name, what sets its voxels, and its placement
+/// (voxelSize and translation as for writeDensityGrid).
 struct GridToWrite {
     std::string name;
     std::function<void(const VoxelSetter&)> generate;
+    double voxelSize;
+    Vec3 translation;
 };
 /// Writes float grids to one OpenVDB file, each of the voxels that its `generate`
 /// sets (through the setter it is given; every other voxel inactive), constant
 /// blocks of 8^3 as tiles, for grids too large to pass as a dense block.
-/// voxelSize and translation as for writeDensityGrid, the same for every grid.
 /// Returns the number of active voxels of each.
-std::vector<std::uint64_t> writeSparseDensityGrids(const std::string& path, const std::vector<GridToWrite>& grids,
-                                                   double voxelSize, Vec3 translation);
+std::vector<std::uint64_t> writeSparseDensityGrids(const std::string& path, const std::vector<GridToWrite>& grids);
 
 }  // namespace spbpm

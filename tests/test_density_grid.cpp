@@ -178,7 +178,7 @@ TEST_CASE("density grid: two blobs 1002 voxels apart are held in the memory of t
             for (int z = corner; z < corner + 32; ++z)
                 for (int y = corner; y < corner + 32; ++y)
                     for (int x = corner; x < corner + 32; ++x) set({x, y, z}, ball({x, y, z}, corner));
-    }}}, 0.002, Vec3(0, 0, 0)).front();
+    }, 0.002, Vec3(0, 0, 0)}}).front();
     CHECK(written == 2 * 32 * 32 * 32);
     auto grid = DensityGrid::load(path, "density");
     CHECK(grid->activeVoxels() == written);
@@ -210,7 +210,7 @@ TEST_CASE("density grid: several grids of one file, read in one pass, each check
                     for (int x = 0; x < 4; ++x) set({x, y, z}, float(scale * (1 + x + 2 * y + 3 * z)));
         };
     };
-    const auto counts = writeSparseDensityGrids(path, {{"density", ramp4(1)}, {"albedo", ramp4(1.0 / 19)}}, 0.1, Vec3(0, 0, 0));
+    const auto counts = writeSparseDensityGrids(path, {{"density", ramp4(1), 0.1, Vec3(0)}, {"albedo", ramp4(1.0 / 19), 0.1, Vec3(0)}});
     CHECK(counts == std::vector<std::uint64_t>{64, 64});
     auto grids = DensityGrid::loadAll(path, {{"density"}, {"albedo", 1, "albedos"}});
     REQUIRE(grids.size() == 2);

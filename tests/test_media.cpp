@@ -214,19 +214,21 @@ TEST_CASE("media: transmittance through a linear-ramp grid matches its closed fo
 
 TEST_CASE("media: an albedo grid multiplies the albedo where the density is, and its errors name its key", "[media][vdb]") {
     const std::string path = (std::filesystem::temp_directory_path() / "spbpm-test-albedo-grid.vdb").string();
-    // The density 0.1 x over a 21 x 11 x 11 block of voxels, alone in one file and
-    // beside an albedo grid 1 - x / 40 over the same voxels in another.
-    auto over = [](auto f) {
+    // The density 0.1 x over a 21 x 11 x 11 block of voxels of 0.05, alone in one file
+    // and, in another, beside an albedo grid 0.9 - x / 40 placed by its own transform:
+    // voxels of 0.025 from -0.025, a block of 44 x 24 x 24 over the same box.
+    auto over = [](IndexCoord n, double step, double from, auto f) {
         return [=](const VoxelSetter& set) {
-            for (int k = 0; k < 11; ++k)
-                for (int j = 0; j < 11; ++j)
-                    for (int i = 0; i < 21; ++i) set({i, j, k}, float(f(i)));
+            for (int k = 0; k < n[2]; ++k)
+                for (int j = 0; j < n[1]; ++j)
+                    for (int i = 0; i < n[0]; ++i) set({i, j, k}, float(f((from + step * i) / 0.05)));
         };
     };
-    auto density = [](double x) { return 0.1 * x; };
-    writeSparseDensityGrids(path, {{"density", over(density)}}, 0.05, Vec3(0));
+    const auto density = over({21, 11, 11}, 0.05, 0, [](double x) { return 0.1 * x; });
+    writeSparseDensityGrids(path, {{"density", density, 0.05, Vec3(0)}});
     const std::string albedoPath = path + ".albedo.vdb";
-    writeSparseDensityGrids(albedoPath, {{"density", over(density)}, {"a", over([](double x) { return 1 - x / 40; })}}, 0.05, Vec3(0));
+    writeSparseDensityGrids(albedoPath, {{"density", density, 0.05, Vec3(0)},
+                                         {"a", over({44, 24, 24}, 0.025, -0.025, [](double x) { return 0.9 - x / 40; }), 0.025, Vec3(-0.025f)}});
     auto medium = [](const std::string& yaml) { return createMedium("m", SceneNode::parse(yaml, "/tmp/m.yaml").child("m")); };
     auto plain = medium("m: {type: vdb, file: " + path + ", sigma_t: [2, 3, 4], albedo: [0.9, 0.5, 0.2]}\n");
     auto graded = medium("m: {type: vdb, file: " + albedoPath + ", albedo_grid: a, sigma_t: [2, 3, 4], albedo: [0.9, 0.5, 0.2]}\n");
@@ -240,8 +242,8 @@ TEST_CASE("media: an albedo grid multiplies the albedo where the density is, and
         const float x = p.x / 0.05f;
         const bool inside = x >= 0 && x <= 20 && p.y >= 0 && p.y <= 0.5f && p.z >= 0 && p.z <= 0.5f;
         if (inside) {
-            REQUIRE(b.sigmaS.r == Approx(a.sigmaS.r * (1 - x / 40)).epsilon(1e-4));
-            REQUIRE(b.sigmaS.b == Approx(a.sigmaS.b * (1 - x / 40)).epsilon(1e-4));
+            REQUIRE(b.sigmaS.r == Approx(a.sigmaS.r * (0.9 - x / 40)).epsilon(1e-4));
+            REQUIRE(b.sigmaS.b == Approx(a.sigmaS.b * (0.9 - x / 40)).epsilon(1e-4));
         }
         REQUIRE(b.sigmaS.g <= a.sigmaS.g * (1 + 1e-5f));
     }

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
         const std::uint64_t active = writeSparseDensityGrids(out, {{"density", [&](const VoxelSetter& set) {
             if (blobs) twoBlobs(set);
             else cloudDeck(set, seed);
-        }}}, voxel, lower).front();
+        }, voxel, lower}}).front();
         std::printf("%s: %llu active voxels\n", out.c_str(), static_cast<unsigned long long>(active));
     } catch (const std::exception& e) {
         std::fprintf(stderr, "spbpm-make-sparse: %s\n", e.what());
