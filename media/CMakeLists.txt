@@ -1,6 +1,6 @@
 # Participating media: phase functions, homogeneous and OpenVDB media, majorants
 # and tracking. The only module that includes OpenVDB (its headers are slow to
-# compile), and only in density_grid.cpp and the smoke generator.
+# compile), and only in density_grid.cpp and the lookup bench (tools/grid_lookup_bench.cpp).
 add_library(spbpm_media STATIC
   phase_function.cpp
   sparse_grid.cpp
@@ -23,3 +23,8 @@ target_link_libraries(spbpm-make-smoke PRIVATE spbpm_media CLI11::CLI11)
 # bench/sparse_volumes.py (two distant blobs; a deck of cloud of 1e8 voxels).
 add_executable(spbpm-make-sparse tools/make_sparse.cpp)
 target_link_libraries(spbpm-make-sparse PRIVATE spbpm_media CLI11::CLI11)
+
+# spbpm-bench-grid-lookup FILE.vdb...: spbpm's sparse grid against OpenVDB's own
+# tree and accessor, ns per lookup (a bench; here since it includes OpenVDB).
+add_executable(spbpm-bench-grid-lookup tools/grid_lookup_bench.cpp)
+target_link_libraries(spbpm-bench-grid-lookup PRIVATE spbpm_media CLI11::CLI11 OpenVDB::openvdb)
