@@ -212,6 +212,52 @@ TEST_CASE("media: transmittance through a linear-ramp grid matches its closed fo
     CHECK(test::sigmas(delta, T) < 4);
 }
 
+TEST_CASE("media: through a sparse grid, ratio and delta tracking match the quadrature of its extinction", "[media][tracking][vdb]") {
+    // A ball of thin noisy density and, 700 voxels on (empty nodes between them), a
+    // sheet one voxel thick so dense that its bricks are refined to voxel cells
+    // (its bound exceeds their mean by 60 a unit, 4.8 null collisions a crossing):
+    // along rays through both, tracking must see exactly the optical depth that a
+    // fine quadrature of sigma_t(x) sums, whatever the walk skips or refines.
+    const std::string path = (std::filesystem::temp_directory_path() / "spbpm-test-sparse-tracking.vdb").string();
+    Rng noise(9);
+    std::vector<float> jitter(4096);
+    for (float& j : jitter) j = 0.5f + noise.uniform();
+    writeSparseDensityGrids(path, {{"density", [&](const VoxelSetter& set) {
+        for (int z = -12; z <= 12; ++z)
+            for (int y = -12; y <= 12; ++y) {
+                for (int x = -12; x <= 12; ++x)
+                    if (x * x + y * y + z * z <= 144) set({x, y, z}, 3.0f * jitter[size_t((x + 12) * 625 + (y + 12) * 25 + z + 12) % 4096]);
+                set({700, y, z}, 40.0f * jitter[size_t((y + 12) * 25 + z + 12)]);
+            }
+    }, 0.01, Vec3(0)}});
+    auto medium = createMedium("m", SceneNode::parse("m: {type: vdb, file: " + path + ", sigma_t: 2}\n", "/tmp/m.yaml").child("m"));
+    Rng rng(10);
+    for (int ray = 0; ray < 6; ++ray) {
+        // From beside the first ball, through it and on through the second.
+        const Vec3 o(-0.2f, 0.06f * (rng.uniform() - 0.5f), 0.06f * (rng.uniform() - 0.5f));
+        const Vec3 target(7.0f, 0.06f * (rng.uniform() - 0.5f), 0.06f * (rng.uniform() - 0.5f));
+        const float tMax = length(target - o) + 0.2f;
+        const Vec3 d = (target - o) / length(target - o);
+        double tau = 0;
+        const int steps = 400000;  // 1/50 of a voxel
+        for (int k = 0; k < steps; ++k) tau += medium->at(o + d * ((k + 0.5f) * tMax / steps)).sigmaT.r * (tMax / steps);
+        const double T = std::exp(-tau);
+        const int n = 40000;
+        auto ratio = meanOf(n, [&] { return double(medium->transmittance(o, d, tMax, rng).r); });
+        auto delta = meanOf(n, [&] {
+            Rgb beta(1);
+            return sampleFreeFlight(*medium, o, d, tMax, rng, beta, [](float, float, Rgb) {}).collided ? 0.0 : 1.0;
+        });
+        INFO("ray " << ray << ": tau " << tau << ", T " << T << ", ratio " << ratio.mean << " +- " << ratio.standardError
+                    << ", delta " << delta.mean << " +- " << delta.standardError);
+        REQUIRE(tau > 0.5);  // both balls are crossed
+        CHECK(test::sigmas(ratio, T) < 4);
+        CHECK(test::sigmas(delta, T) < 4);
+        CHECK(ratio.standardError < 0.01 * T + 1e-3);
+    }
+    std::filesystem::remove(path);
+}
+
 TEST_CASE("media: an albedo grid multiplies the albedo where the density is, and its errors name its key", "[media][vdb]") {
     const std::string path = (std::filesystem::temp_directory_path() / "spbpm-test-albedo-grid.vdb").string();
     // The density 0.1 x over a 21 x 11 x 11 block of voxels of 0.05, alone in one file
