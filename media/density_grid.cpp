@@ -219,6 +219,25 @@ void sendGrid(int fd, const openvdb::FloatGrid::Ptr& grid, const std::string& pa
     }
 }
 
+/// The reading process and the parent's end of its pipe, closed and waited for
+/// on every way out of loadAll (a reader left writing to a pipe no one reads
+/// would block for ever).
+struct ReadingProcess {
+    pid_t pid;
+    int fd;
+    /// Closes the pipe (a reader still writing then fails and exits) and returns its wait status.
+    int finish() {
+        if (fd >= 0) ::close(fd), fd = -1;
+        int status = 0;
+        if (pid > 0)
+            while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+            }
+        pid = -1;
+        return status;
+    }
+    ~ReadingProcess() { finish(); }
+};
+
 }  // namespace
 
 std::unique_ptr<DensityGrid> DensityGrid::load(const std::string& path, const std::string& gridName) {
@@ -246,19 +265,22 @@ std::vector<std::unique_ptr<DensityGrid>> DensityGrid::loadAll(const std::string
         readInChild(fds[1], path, requests);
     }
     ::close(fds[1]);
+    ReadingProcess reader{child, fds[0]};
     std::vector<std::unique_ptr<DensityGrid>> grids;
     char kind = 0;
     std::string message;
     while (grids.size() < requests.size()) {
         GridHeader h{};
-        if (readAll(fds[0], &kind, 1) != 1 || kind != 'G' || readAll(fds[0], &h, sizeof h) != sizeof h) break;
+        if (readAll(reader.fd, &kind, 1) != 1 || kind != 'G' || readAll(reader.fd, &h, sizeof h) != sizeof h) break;
         std::unique_ptr<DensityGrid> grid(new DensityGrid());
         try {
-            grid->voxels_ = SparseGrid::read([&](void* data, std::size_t size) { return readAll(fds[0], data, size); });
-        } catch (const std::runtime_error&) {  // the reader died while sending: told below
+            grid->voxels_ = SparseGrid::read([&](void* data, std::size_t size) { return readAll(reader.fd, data, size); });
+            grid->indexToWorld_ = Transform(h.indexToWorld);
+        } catch (const std::bad_alloc&) {
+            throw gridError(path, requests[grids.size()].name, "cannot read the file: there is not the memory to hold the grid");
+        } catch (const std::exception&) {  // the reader died while sending, or sent nonsense: told below
             break;
         }
-        grid->indexToWorld_ = Transform(h.indexToWorld);
         grid->lower_ = h.lower;
         grid->upper_ = h.upper;
         grid->activeVoxels_ = h.activeVoxels;
@@ -266,12 +288,9 @@ std::vector<std::unique_ptr<DensityGrid>> DensityGrid::loadAll(const std::string
     }
     if (kind == 'E') {
         char chunk[4096];
-        for (std::size_t n; (n = readAll(fds[0], chunk, sizeof chunk)) > 0;) message.append(chunk, n);
+        for (std::size_t n; (n = readAll(reader.fd, chunk, sizeof chunk)) > 0;) message.append(chunk, n);
     }
-    ::close(fds[0]);
-    int status = 0;
-    while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-    }
+    const int status = reader.finish();
     if (kind == 'E') throw std::runtime_error(message);
     if (grids.size() < requests.size() || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
         throw gridError(path, requests[grids.size() < requests.size() ? grids.size() : 0].name,

@@ -1,5 +1,6 @@
 #include "media/majorant.h"
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 
 namespace spbpm {
@@ -77,7 +78,14 @@ MajorantIterator::MajorantIterator(const MajorantTree& tree, Vec3 o, Vec3 d, flo
     const Vec3 lower = tree.readLower() - originF, upper = tree.readUpper() - originF;
     float t0 = 0, t1 = tMax;
     for (int a = 0; a < 3; ++a) {
-        const float lo = std::max(lower[a], 0.0f), hi = std::min(upper[a], float(nodes[a] * SparseGrid::kNodeVoxels));
+        float lo = std::max(lower[a], 0.0f), hi = std::min(upper[a], float(nodes[a] * SparseGrid::kNodeVoxels));
+        if (!(lo < hi)) t1 = -1;  // an empty box: no piece
+        // Widened by a few ulps: o_ is relative to the origin, the density reads
+        // absolute index coordinates, and their roundings differ at the box's
+        // faces. (The bounds hold past them: a grid of cells holds its edge
+        // values one voxel beyond its faces, and clamping keeps the cells in range.)
+        const float pad = 8 * FLT_EPSILON * std::max({1.0f, std::abs(lo), std::abs(hi)});
+        lo -= pad, hi += pad;
         dirStep_[a] = d_[a] > 0 ? 1 : d_[a] < 0 ? -1 : 0;
         if (d_[a] == 0) {
             if (!(o_[a] >= lo && o_[a] < hi)) t1 = -1;  // parallel and outside

@@ -80,8 +80,8 @@ SparseGrid SparseGrid::build(const std::vector<ActiveBox>& boxes, const BrickFil
             voxelHi[a] = std::max<std::int64_t>(voxelHi[a], box.upper[a]);
             count = std::min(count * std::min(b1 - b0 + 1, kMaxBricks + 1), kMaxBricks + 1);  // (at most 2^48 before min)
         }
-        touched += count;
-        if (touched > kMaxBricks) throw tooLarge("its active voxels and tiles touch more than 2^24 bricks of 8^3 voxels");
+        touched += count;  // bricks shared by neighbouring boxes count for each: up to 8 for a leaf's
+        if (touched > 8 * kMaxBricks) throw tooLarge("its active voxels and tiles touch more than 2^24 bricks of 8^3 voxels");
     }
     IndexCoord nodeLo{}, nodeCounts{};
     std::int64_t nodes = 1;
@@ -98,6 +98,9 @@ SparseGrid SparseGrid::build(const std::vector<ActiveBox>& boxes, const BrickFil
              << voxelHi[2] - voxelLo[2] + 1 << " voxels: more than 65536 on a side";
         throw tooLarge(what.str());
     }
+    for (int a = 0; a < 3; ++a)  // the index's box, and every voxel a fill reads, in int
+        if (std::int64_t(nodeLo[a]) * kNodeVoxels < INT_MIN || (std::int64_t(nodeLo[a]) + nodeCounts[a]) * kNodeVoxels > INT_MAX)
+            throw tooLarge("its active voxels lie more than 2^31 - 2^8 voxels from index (0, 0, 0)");
     grid.setLayout({nodeLo[0] * kNodeVoxels, nodeLo[1] * kNodeVoxels, nodeLo[2] * kNodeVoxels}, nodeCounts);
 
     std::vector<std::uint64_t> keys;
@@ -119,10 +122,12 @@ SparseGrid SparseGrid::build(const std::vector<ActiveBox>& boxes, const BrickFil
                 }
     }
     std::sort(keys.begin(), keys.end());  // a brick's untagged key, if any, first
+    std::int64_t distinct = 0;
+    for (std::size_t k = 0; k < keys.size(); ++k) distinct += k == 0 || keys[k] >> kTagBits != keys[k - 1] >> kTagBits;
+    if (distinct > kMaxBricks) throw tooLarge("its active voxels and tiles touch more than 2^24 bricks of 8^3 voxels");
 
     std::vector<float> values(kBrickValues);
     std::unordered_map<std::uint32_t, std::int32_t> constantBricks;  // a value's bits -> its brick
-    grid.values_.reserve(keys.size() * kBrickValues);  // (pages never touched cost nothing)
     for (std::size_t k = 0; k < keys.size(); ++k) {
         if (k > 0 && keys[k] >> kTagBits == keys[k - 1] >> kTagBits) continue;
         const IndexCoord b = brickOfKey(keys[k]);
@@ -151,6 +156,8 @@ SparseGrid SparseGrid::build(const std::vector<ActiveBox>& boxes, const BrickFil
         }
         grid.brickOf_[std::size_t(node) * kNodeSlots + std::size_t(slotOf(b[0] * kBrickSide, b[1] * kBrickSide, b[2] * kBrickSide))] = brick;
     }
+    grid.values_.shrink_to_fit();
+    grid.brickOf_.shrink_to_fit();
     return grid;
 }
 
@@ -187,7 +194,8 @@ SparseGrid SparseGrid::read(const std::function<std::size_t(void*, std::size_t)>
         throw std::runtime_error("the grid's stream ends too soon");
     std::int64_t nodes = 1;
     for (int a = 0; a < 3; ++a) {
-        if (counts[a] < 0 || std::int64_t(counts[a]) * kNodeVoxels > kMaxSideVoxels + 2 * kNodeVoxels)
+        if (counts[a] < 0 || std::int64_t(counts[a]) * kNodeVoxels > kMaxSideVoxels + 2 * kNodeVoxels ||
+            std::int64_t(origin[a]) + std::int64_t(counts[a]) * kNodeVoxels > INT_MAX)
             throw std::runtime_error("the grid's stream is damaged");
         nodes *= counts[a];
     }

@@ -33,7 +33,7 @@ public:
     /// The most voxels the bounding box may span on an axis, and the most nodes
     /// its index may hold (64 MiB of it).
     static constexpr std::int64_t kMaxSideVoxels = std::int64_t(1) << 16, kMaxIndexNodes = std::int64_t(1) << 24;
-    /// The most bricks the active boxes may touch (8.6e9 voxels).
+    /// The most bricks the active boxes may touch (8.6e9 voxels), each counted once.
     static constexpr std::int64_t kMaxBricks = std::int64_t(1) << 24;
 
     /// An inclusive box of voxels that holds non-zero values (a leaf's active

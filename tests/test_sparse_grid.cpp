@@ -6,6 +6,7 @@
 // non-zero stretch of a ray and skip what is empty.
 #include <catch2/catch.hpp>
 
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -123,9 +124,23 @@ TEST_CASE("sparse grid: boxes it cannot index are refused, saying why", "[sparse
     auto zero = [](IndexCoord, float* out) { std::memset(out, 0, SparseGrid::kBrickValues * sizeof(float)); };
     const std::vector<SparseGrid::ActiveBox> apart = {{{0, 0, 0}, {0, 0, 0}}, {{70000, 5, 5}, {70000, 5, 5}}};
     CHECK_THROWS_WITH(SparseGrid::build(apart, zero), Contains("span 70001 x 6 x 6 voxels: more than 65536 on a side, the most spbpm holds"));
+    // Bricks that many boxes touch count once: 2.2e6 one-voxel boxes at one voxel
+    // touch the same 8 bricks (17.6e6 times, more than 2^24).
+    const std::vector<SparseGrid::ActiveBox> same(2200000, SparseGrid::ActiveBox{{8, 8, 8}, {8, 8, 8}, true, 1.0f});
+    const SparseGrid one = SparseGrid::build(same, [](IndexCoord lower, float* out) {
+        for (int z = 0; z < 9; ++z)
+            for (int y = 0; y < 9; ++y)
+                for (int x = 0; x < 9; ++x) *out++ = lower[0] + x == 8 && lower[1] + y == 8 && lower[2] + z == 8 ? 1.0f : 0.0f;
+    });
+    CHECK(one.brickCount() == 8);
+    CHECK(one.voxel({8, 8, 8}) == 1.0f);
     // A tile of 4096^3 voxels (an OpenVDB root tile) touches 513^3 bricks.
     const std::vector<SparseGrid::ActiveBox> huge = {{{0, 0, 0}, {4095, 4095, 4095}, true, 1.0f}};
     CHECK_THROWS_WITH(SparseGrid::build(huge, zero), Contains("touch more than 2^24 bricks of 8^3 voxels, the most spbpm holds"));
+    // Voxels at the ends of OpenVDB's coordinates: the index's box would leave int.
+    const std::vector<SparseGrid::ActiveBox> far = {{{INT_MIN, 0, 0}, {INT_MIN, 0, 0}}}, farUp = {{{0, INT_MAX, 0}, {0, INT_MAX, 0}}};
+    CHECK_THROWS_WITH(SparseGrid::build(far, zero), Contains("voxels from index (0, 0, 0), the most spbpm holds"));
+    CHECK_THROWS_WITH(SparseGrid::build(farUp, zero), Contains("voxels from index (0, 0, 0), the most spbpm holds"));
 }
 
 TEST_CASE("sparse grid: the stream between processes round-trips and refuses damage", "[sparse_grid]") {
