@@ -36,6 +36,36 @@ std::length_error tooLarge(const std::string& what) {
     return std::length_error(what + ", the most spbpm holds");
 }
 
+/// The bricks' values as the build makes them, in chunks that never move,
+/// gathered into one array at the end a chunk at a time: the build's peak is the
+/// grid and a chunk, not the one and a half grids of a growing vector's last move.
+class BrickStore {
+public:
+    std::int32_t add(const std::vector<float>& values) {
+        if (chunks_.empty() || chunks_.back().size() == kChunkBricks * SparseGrid::kBrickValues) {
+            chunks_.emplace_back();
+            chunks_.back().reserve(kChunkBricks * SparseGrid::kBrickValues);
+        }
+        chunks_.back().insert(chunks_.back().end(), values.begin(), values.end());
+        return count_++;
+    }
+    std::int32_t count() const { return count_; }
+    std::vector<float> gather() {
+        std::vector<float> all;
+        all.reserve(std::size_t(count_) * SparseGrid::kBrickValues);
+        for (std::vector<float>& chunk : chunks_) {
+            all.insert(all.end(), chunk.begin(), chunk.end());
+            std::vector<float>().swap(chunk);
+        }
+        return all;
+    }
+
+private:
+    static constexpr std::size_t kChunkBricks = 4096;  // 12 MB
+    std::vector<std::vector<float>> chunks_;
+    std::int32_t count_ = 0;
+};
+
 template <typename T>
 void writeVector(const std::function<void(const void*, std::size_t)>& out, const std::vector<T>& v) {
     const std::uint64_t n = v.size();
@@ -127,6 +157,7 @@ SparseGrid SparseGrid::build(const std::vector<ActiveBox>& boxes, const BrickFil
     if (distinct > kMaxBricks) throw tooLarge("its active voxels and tiles touch more than 2^24 bricks of 8^3 voxels");
 
     std::vector<float> values(kBrickValues);
+    BrickStore store;
     std::unordered_map<std::uint32_t, std::int32_t> constantBricks;  // a value's bits -> its brick
     for (std::size_t k = 0; k < keys.size(); ++k) {
         if (k > 0 && keys[k] >> kTagBits == keys[k - 1] >> kTagBits) continue;
@@ -139,13 +170,13 @@ SparseGrid SparseGrid::build(const std::vector<ActiveBox>& boxes, const BrickFil
             std::fill(values.begin(), values.end(), boxes[tag - 1].value);
         const bool constant = std::all_of(values.begin(), values.end(), [&](float v) { return v == values[0]; });
         if (constant && values[0] == 0) continue;
-        std::int32_t brick = std::int32_t(grid.brickCount());
+        std::int32_t brick = store.count();
         if (constant) {
             auto [it, added] = constantBricks.try_emplace(std::bit_cast<std::uint32_t>(values[0]), brick);
             brick = it->second;
-            if (added) grid.values_.insert(grid.values_.end(), values.begin(), values.end());
+            if (added) store.add(values);
         } else {
-            grid.values_.insert(grid.values_.end(), values.begin(), values.end());
+            store.add(values);
         }
         std::int32_t& node = grid.nodeOf_[std::size_t(b[0] >> kNodeLog2) +
                                           std::size_t(nodeCounts[0]) * (std::size_t(b[1] >> kNodeLog2) +
@@ -156,7 +187,7 @@ SparseGrid SparseGrid::build(const std::vector<ActiveBox>& boxes, const BrickFil
         }
         grid.brickOf_[std::size_t(node) * kNodeSlots + std::size_t(slotOf(b[0] * kBrickSide, b[1] * kBrickSide, b[2] * kBrickSide))] = brick;
     }
-    grid.values_.shrink_to_fit();
+    grid.values_ = store.gather();
     grid.brickOf_.shrink_to_fit();
     return grid;
 }
