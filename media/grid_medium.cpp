@@ -127,8 +127,10 @@ std::unique_ptr<Medium> GridMedium::createVol(const std::string& name, const Sce
         node.failAt("file", e.what());
     }
     const Vec3 extent = vol.boxUpper - vol.boxLower;
-    if (useFileBox && !(extent.x > 0 && extent.y > 0 && extent.z > 0))
-        node.failAt("use_grid_bbox", file + ": the file's bounding box is empty on an axis");
+    // (A cell, the box over the cells, must not round to 0: a denormal box did, found by the fuzzer.)
+    const IndexCoord& r = vol.resolution;
+    if (useFileBox && !(extent.x / float(r[0]) > 0 && extent.y / float(r[1]) > 0 && extent.z / float(r[2]) > 0))
+        node.failAt("use_grid_bbox", file + ": the file's bounding box is empty on an axis, or too small for its cells");
     std::unique_ptr<DensityGrid> grid = volDensity(vol, file, node, c.transform * volIndexToLocal(vol, useFileBox));
     const Transform indexToWorld = grid->indexToWorld();
     return std::make_unique<GridMedium>(name, std::move(grid), indexToWorld, c.sigmaT, c.albedo, c.phase);

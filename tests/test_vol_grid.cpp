@@ -159,4 +159,11 @@ TEST_CASE("vol grids: damaged files and grids that are no density are refused, n
     const std::string flat = volError("file: " + dir.file("flat.vol") + ", use_grid_bbox: true");
     CHECK_THAT(flat, Contains("use_grid_bbox: "));
     CHECK_THAT(flat, Contains("bounding box is empty"));
+    // Found by the fuzzer: a box 1.4e-45 deep over 3 cells, whose cells rounded to
+    // 0 and made a singular transform that no one caught.
+    const float denormalBox[6] = {-1, -0.5f, 0, 1, 0.5f, 1.4e-45f};
+    test::writeText(dir.file("denormal.vol"), volBytes("VOL", 3, 1, {2, 2, 3}, 1, denormalBox, std::vector<float>(12, 1.0f)));
+    const std::string denormal = volError("file: " + dir.file("denormal.vol") + ", use_grid_bbox: true");
+    CHECK_THAT(denormal, Contains("use_grid_bbox: ") && Contains("too small for its cells"));
+
 }
