@@ -31,6 +31,6 @@ bash scripts/fuzz.sh 30
 # tests/sanitizers/ubsan.supp: library headers' own UB.
 cmake --build build-fuzz -j"$(nproc)" --target spbpm_tests
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$PWD/tests/sanitizers/ubsan.supp" \
-  build-fuzz/tests/spbpm_tests "[checkpoint],[queue],[mitsuba]~[agreement],[photonmap],[output],[density_grid],[split],[media]~[hard]~[robustness]~[exact]~[agreement],[sampling]"
+  build-fuzz/tests/spbpm_tests "[checkpoint],[queue],[mitsuba]~[agreement],[photonmap],[output],[density_grid],[sparse_grid],[split],[media]~[hard]~[robustness]~[exact]~[agreement],[sampling]"
 
 bash tests/slurm/test_slurm.sh build/renderer/spbpm
