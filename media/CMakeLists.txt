@@ -10,6 +10,8 @@ add_library(spbpm_media STATIC
   registry.cpp
   density_grid.cpp
   vol_file.cpp
+  emitter_sampler.cpp
+  volume_emission.cpp
 )
 target_include_directories(spbpm_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(spbpm_media PUBLIC spbpm_core PRIVATE OpenVDB::openvdb)

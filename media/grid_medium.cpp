@@ -14,11 +14,15 @@ GridMedium::GridMedium(std::string name, std::unique_ptr<DensityGrid> grid, cons
       majorants_(grid_->voxels(), worldToIndex_, grid_->readLower(), grid_->readUpper(), sigmaT.maxValue(),
                  float(std::cbrt(std::abs(indexToWorld.determinant3())))) {}
 
-GridMedium::GridMedium(std::string name, std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld, Rgb sigmaT,
-                       Rgb albedo, PhaseFunction phase, std::unique_ptr<DensityGrid> albedoGrid, const Transform& albedoToWorld)
-    : GridMedium(std::move(name), std::move(grid), indexToWorld, sigmaT, albedo, phase) {
+void GridMedium::setAlbedoGrid(std::unique_ptr<DensityGrid> albedoGrid, const Transform& albedoToWorld) {
     albedoGrid_ = std::move(albedoGrid);
     worldToAlbedoIndex_ = albedoToWorld.inverse();
+}
+
+void GridMedium::setEmission(std::unique_ptr<VolumeEmission> emission) {
+    emission_ = std::move(emission);
+    emitters_ = emission_->sampler();
+    emits_ = true;
 }
 
 GridMedium::~GridMedium() = default;
@@ -81,28 +85,64 @@ std::unique_ptr<DensityGrid> volDensity(const VolFile& vol, const std::string& p
 // | sigma_t     | 1         | [0, inf)      | extinction at density 1, a colour                             |
 // | albedo      | 1         | [0, 1]        | a colour: sigma_s = albedo * sigma_t (times albedo_grid's value) |
 // | phase       | isotropic | isotropic, hg | the phase function, a mapping with a type                     |
-// | transform   | identity  |               | applied after the grid's own transform (and the albedo grid's) |
+// | transform   | identity  |               | applied after the grid's own transform (and the other grids') |
+// | emission_grid | none    |               | a float grid of the file: Le = emission_scale * value * emission; emits sigma_a Le |
+// | emission    | 1         | [0, inf)      | the colour of emission_grid's light                           |
+// | temperature_grid | none |               | a float grid of the file: Le = emission_scale * B(temperature_scale * value + temperature_offset) |
+// | temperature_scale | 1   | [0, inf)      | kelvin per unit of temperature_grid                           |
+// | temperature_offset | 0  |               | kelvin added after the scale                                  |
+// | emission_scale | 1      | [0, inf)      | multiplies Le                                                 |
 std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneNode& node) {
     std::string file = node.resolvePath(node.getString("file"));
     std::string gridName = node.getString("grid", "density");
-    const std::string albedoName = node.getString("albedo_grid", "");
+    // The file's other grids, each named at its own key.
+    struct Named {
+        const char* key;
+        std::string grid;
+        DensityGrid::Request request;
+    };
+    std::vector<Named> others = {{"albedo_grid", node.getString("albedo_grid", ""), {"", 1, "albedos"}},
+                                 {"emission_grid", node.getString("emission_grid", ""), {"", INFINITY, "emission values"}},
+                                 {"temperature_grid", node.getString("temperature_grid", ""), {"", INFINITY, "temperatures"}}};
+    const Named &albedo = others[0], &emission = others[1], &temperature = others[2];
+    if (!emission.grid.empty() && !temperature.grid.empty())
+        node.failAt("temperature_grid", "give either emission_grid or temperature_grid");
     const GridCoefficients c = readGridCoefficients(node);
+    const Rgb colour = node.getRgbIn("emission", Rgb(1), 0, INFINITY);
+    const float kelvinScale = float(node.getNumberIn("temperature_scale", 1, 0, INFINITY));
+    const float kelvinOffset = float(node.getNumberIn("temperature_offset", 0, -INFINITY, INFINITY));
+    const float emissionScale = float(node.getNumberIn("emission_scale", 1, 0, INFINITY));
     node.finish();
     std::vector<DensityGrid::Request> requests = {{gridName}};
-    if (!albedoName.empty()) requests.push_back({albedoName, 1, "albedos"});
+    for (Named& o : others)
+        if (!o.grid.empty()) requests.push_back({o.grid, o.request.largest, o.request.values});
     std::vector<std::unique_ptr<DensityGrid>> grids;
     try {
         grids = DensityGrid::loadAll(file, requests);
     } catch (const std::runtime_error& e) {
-        // (A fault of the albedo grid's own, such as a missing grid or a value above 1, is told at its key.)
-        const bool albedoAtFault = !albedoName.empty() && std::string(e.what()).find("grid '" + albedoName + "': ") != std::string::npos;
-        node.failAt(albedoAtFault ? "albedo_grid" : "file", e.what());
+        // (A fault of another grid's own, such as a missing grid or an albedo above 1, is told at its key.)
+        const char* key = "file";
+        for (const Named& o : others)
+            if (!o.grid.empty() && std::string(e.what()).find("grid '" + o.grid + "': ") != std::string::npos) key = o.key;
+        node.failAt(key, e.what());
     }
     const Transform indexToWorld = c.transform * grids[0]->indexToWorld();
-    if (albedoName.empty()) return std::make_unique<GridMedium>(name, std::move(grids[0]), indexToWorld, c.sigmaT, c.albedo, c.phase);
-    const Transform albedoToWorld = c.transform * grids[1]->indexToWorld();
-    return std::make_unique<GridMedium>(name, std::move(grids[0]), indexToWorld, c.sigmaT, c.albedo, c.phase,
-                                        std::move(grids[1]), albedoToWorld);
+    auto medium = std::make_unique<GridMedium>(name, std::move(grids[0]), indexToWorld, c.sigmaT, c.albedo, c.phase);
+    size_t next = 1;
+    if (!albedo.grid.empty()) {
+        const Transform albedoToWorld = c.transform * grids[next]->indexToWorld();
+        medium->setAlbedoGrid(std::move(grids[next++]), albedoToWorld);
+    }
+    if (!emission.grid.empty() || !temperature.grid.empty()) {
+        if (c.albedo.r == 1 && c.albedo.g == 1 && c.albedo.b == 1 && albedo.grid.empty())
+            node.failAt(emission.grid.empty() ? "temperature_grid" : "emission_grid",
+                        "a medium emits sigma_a Le, and this one absorbs nothing (give it an albedo below 1)");
+        const Transform toWorld = c.transform * grids[next]->indexToWorld();
+        medium->setEmission(emission.grid.empty()
+                                ? VolumeEmission::ofTemperatureGrid(std::move(grids[next]), toWorld, kelvinScale, kelvinOffset, emissionScale)
+                                : VolumeEmission::ofEmissionGrid(std::move(grids[next]), toWorld, colour, emissionScale));
+    }
+    return medium;
 }
 
 // Keys of the `vol` medium:
@@ -139,7 +179,9 @@ std::unique_ptr<Medium> GridMedium::createVol(const std::string& name, const Sce
 MediumCoefficients GridMedium::at(Vec3 p) const {
     const float density = grid_->density(worldToIndex_.point(p));
     const float a = albedoGrid_ ? albedoGrid_->density(worldToAlbedoIndex_.point(p)) : 1.0f;
-    return {sigmaT_ * density, sigmaS_ * (density * a)};
+    MediumCoefficients c{sigmaT_ * density, sigmaS_ * (density * a), {}};
+    if (emission_ && density > 0) c.emission = (c.sigmaT - c.sigmaS) * emission_->Le(p);
+    return c;
 }
 
 Rgb GridMedium::transmittance(Vec3 o, Vec3 d, float tMax, Rng& rng) const {

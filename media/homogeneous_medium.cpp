@@ -1,11 +1,33 @@
 #include "media/homogeneous_medium.h"
 #include <cmath>
+#include "core/blackbody.h"
 #include "core/scene_node.h"
 
 namespace spbpm {
 
 HomogeneousMedium::HomogeneousMedium(std::string name, MediumCoefficients c, PhaseFunction phase)
-    : Medium(std::move(name), phase, c.sigmaT.r == c.sigmaT.g && c.sigmaT.g == c.sigmaT.b), c_(c) {}
+    : Medium(std::move(name), phase, c.sigmaT.r == c.sigmaT.g && c.sigmaT.g == c.sigmaT.b), c_(c) {
+    emits_ = !c.emission.isBlack();
+}
+
+namespace {
+
+/// Le from `emission` or `temperature`, times emission_scale.
+Rgb emittedRadiance(const SceneNode& node) {
+    if (node.has("temperature") && node.has("emission")) node.failAt("temperature", "give either emission or temperature");
+    const float scale = float(node.getNumberIn("emission_scale", 1, 0, INFINITY));
+    if (node.has("temperature")) {
+        const Vec3 b = blackbodyRgb(node.getNumberIn("temperature", 0, 0x1p-126, INFINITY));
+        return Rgb(b.x, b.y, b.z) * scale;
+    }
+    return node.getRgbIn("emission", Rgb(0), 0, INFINITY) * scale;
+}
+
+}  // namespace
+
+void HomogeneousMedium::setEmitterBoxes(const std::vector<Bounds3>& boxes) {
+    if (emits_) emitters_ = EmitterSampler::ofBoxes(boxes);
+}
 
 // Keys of the `homogeneous` medium:
 // | key     | default   | range         | meaning                                   |
@@ -16,6 +38,9 @@ HomogeneousMedium::HomogeneousMedium(std::string name, MediumCoefficients c, Pha
 // | sigma_s | 0         | [0, inf)      | scattering, a colour; instead of albedo   |
 // | scale   | 1         | [0, inf)      | multiplies sigma_t and sigma_s            |
 // | phase   | isotropic | isotropic, hg | the phase function, a mapping with a type |
+// | emission | 0        | [0, inf)      | emitted radiance Le, a colour: the medium emits sigma_a Le |
+// | temperature | none  | (0, inf)      | kelvin: Le is blackbody light instead of `emission` |
+// | emission_scale | 1  | [0, inf)      | multiplies Le                             |
 std::unique_ptr<Medium> HomogeneousMedium::create(const std::string& name, const SceneNode& node) {
     MediumCoefficients c;
     if (node.has("sigma_t") || node.has("albedo")) {
@@ -35,7 +60,14 @@ std::unique_ptr<Medium> HomogeneousMedium::create(const std::string& name, const
     c.sigmaS *= scale;
     if (!c.sigmaT.isFinite()) node.fail("the extinction overflows");
     PhaseFunction phase = PhaseFunction::ofMedium(node);
+    const Rgb Le = emittedRadiance(node);
     node.finish();
+    if (!Le.isBlack()) {
+        c.emission = (c.sigmaT - c.sigmaS) * Le;
+        if (c.emission.isBlack())
+            node.failAt(node.has("temperature") ? "temperature" : "emission",
+                        "a medium emits sigma_a Le, and this one absorbs nothing (give it sigma_a, or an albedo below 1)");
+    }
     return std::make_unique<HomogeneousMedium>(name, c, phase);
 }
 

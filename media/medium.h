@@ -1,12 +1,15 @@
 // A participating medium: extinction and scattering coefficients over space, a
 // phase function, and the majorants that tracking needs. sigma_s = albedo sigma_t
 // everywhere; sigma_t may differ between channels (chromatic extinction), which
-// tracking handles with spectral-tracking weights (see tracking.h).
+// tracking handles with spectral-tracking weights (see tracking.h). A medium may
+// emit (volume_emission.h): the source sigma_a Le is then in its coefficients, and
+// an EmitterSampler draws the points where it emits.
 #pragma once
 #include <memory>
 #include <string>
 #include "core/random.h"
 #include "core/rgb.h"
+#include "media/emitter_sampler.h"
 #include "media/majorant.h"
 #include "media/phase_function.h"
 
@@ -16,6 +19,7 @@ class SceneNode;
 
 struct MediumCoefficients {
     Rgb sigmaT, sigmaS;
+    Rgb emission;  // sigma_a Le: the radiance emitted per unit length (0 in a medium that does not emit)
 };
 
 class Medium {
@@ -36,6 +40,17 @@ public:
     const PhaseFunction& phase() const { return phase_; }
     /// sigma_t is the same in every channel: tracking needs no spectral weights.
     bool greyExtinction() const { return greyExtinction_; }
+    /// Whether the medium emits light (at() then fills emission).
+    bool emits() const { return emits_; }
+    /// Draws the points where it may emit (emits() only; empty until the medium
+    /// knows where it lies: a homogeneous one learns its boundary shapes' boxes).
+    const EmitterSampler& emitters() const { return emitters_; }
+    /// A homogeneous medium that emits: where it may (the boxes of the shapes it fills).
+    virtual void setEmitterBoxes(const std::vector<Bounds3>&) {}
+
+protected:
+    bool emits_ = false;
+    EmitterSampler emitters_;
 
 private:
     std::string name_;

@@ -73,6 +73,13 @@ public:
     }
     /// The value of voxel v (0 where it is in no brick).
     float voxel(IndexCoord v) const;
+    /// The brick whose cells hold index point p (what interpolate(p) reads), or kAbsent.
+    std::int32_t brickIdAt(Vec3 p) const {
+        const float x = p.x - float(origin_[0]), y = p.y - float(origin_[1]), z = p.z - float(origin_[2]);
+        if (!(x >= 0 && y >= 0 && z >= 0 && x < extent_[0] && y < extent_[1] && z < extent_[2])) return kAbsent;
+        const int i = int(x), j = int(y), k = int(z);
+        return brickAt(nodeAt({i >> 7, j >> 7, k >> 7}), slotOf(i, j, k));
+    }
 
     // The index, for walks over it (media/majorant). Node and slot coordinates
     // count from the index's origin, the first voxel of node (0, 0, 0).

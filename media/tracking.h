@@ -14,6 +14,13 @@
 //
 // Transmittance: ratio tracking (Cramer 1978; Novak et al. 2014): T = prod over
 // tentative collisions of sigma_n(x) / mu, with Russian roulette once T is small.
+//
+// Emission (the collision estimator, as pbrt-v4's volumetric path tracer): both
+// walks can call a function at every tentative collision with the weight held
+// just before it (beta, or the running T). Tentative collisions come at rate mu,
+// and that weight's expectation at distance t is T(t) in every channel, so
+//   E[ sum over tentative collisions of weight * sigma_a Le / mu ] = integral of T sigma_a Le dt,
+// the emission the ray gathers.
 #pragma once
 #include "core/random.h"
 #include "media/medium.h"
@@ -26,13 +33,7 @@ struct FreeFlight {
     MediumCoefficients at;  // the coefficients there
 };
 
-/// Samples the first real collision along o + t d (d unit) before tMax, updating
-/// beta with the spectral-tracking weights. onPiece(t0, t1, beta) is called for
-/// each stretch of the flight over which beta is constant, in order, the last one
-/// ending at the collision (or at tMax), before beta takes the collision's weight.
-/// On a collision beta does not yet include the albedo: scattering there
-/// multiplies by sigma_s / sigma_t (see albedo()).
-/// Calls f(t, mu, sigmaN) at each tentative collision along o + t d (drawn at rate
+/// Calls f(t, mu, coefficients, sigmaN) at each tentative collision along o + t d (drawn at rate
 /// mu on each majorant piece, sigmaN = mu - sigma_t there) until f returns false.
 /// Returns false when f stopped the walk, true when it reached tMax.
 template <typename F>
@@ -58,12 +59,15 @@ bool forEachTentativeCollision(const Medium& medium, Vec3 o, Vec3 d, float tMax,
 /// each stretch of the flight over which beta is constant, in order, the last one
 /// ending at the collision (or at tMax), before beta takes the collision's weight.
 /// On a collision beta does not yet include the albedo: scattering there
-/// multiplies by sigma_s / sigma_t (see albedo()).
-template <typename OnPiece>
-FreeFlight sampleFreeFlight(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng, Rgb& beta, OnPiece&& onPiece) {
+/// multiplies by sigma_s / sigma_t (see albedo()). onTentative(t, mu, c, beta)
+/// sees every tentative collision, real or null, before its weight.
+template <typename OnPiece, typename OnTentative>
+FreeFlight sampleFreeFlight(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng, Rgb& beta, OnPiece&& onPiece,
+                            OnTentative&& onTentative) {
     FreeFlight flight;
     float start = 0;  // where the current constant-beta stretch began
     bool passed = forEachTentativeCollision(medium, o, d, tMax, rng, [&](float t, float mu, const MediumCoefficients& c, Rgb sigmaN) {
+        onTentative(t, mu, c, beta);
         float pReal;
         if (medium.greyExtinction()) {
             pReal = c.sigmaT.r / mu;
@@ -88,16 +92,24 @@ FreeFlight sampleFreeFlight(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rn
     return flight;
 }
 
+template <typename OnPiece>
+FreeFlight sampleFreeFlight(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng, Rgb& beta, OnPiece&& onPiece) {
+    return sampleFreeFlight(medium, o, d, tMax, rng, beta, onPiece, [](float, float, const MediumCoefficients&, Rgb) {});
+}
+
 /// sigma_s / sigma_t per channel (0 where sigma_t is 0).
 inline Rgb albedo(const MediumCoefficients& c) {
     auto ratio = [](float s, float t) { return t > 0 ? s / t : 0.0f; };
     return {ratio(c.sigmaS.r, c.sigmaT.r), ratio(c.sigmaS.g, c.sigmaT.g), ratio(c.sigmaS.b, c.sigmaT.b)};
 }
 
-/// Ratio tracking: an unbiased estimate of the transmittance over [0, tMax).
-inline Rgb ratioTrackingTransmittance(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng) {
+/// Ratio tracking: an unbiased estimate of the transmittance over [0, tMax);
+/// onTentative(t, mu, c, T) sees every tentative collision with T before it.
+template <typename OnTentative>
+Rgb ratioTrackingTransmittance(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng, OnTentative&& onTentative) {
     Rgb T(1);
-    bool passed = forEachTentativeCollision(medium, o, d, tMax, rng, [&](float, float mu, const MediumCoefficients&, Rgb sigmaN) {
+    bool passed = forEachTentativeCollision(medium, o, d, tMax, rng, [&](float t, float mu, const MediumCoefficients& c, Rgb sigmaN) {
+        onTentative(t, mu, c, T);
         T *= sigmaN * (1 / mu);
         float m = T.maxValue();
         if (m >= 0.1f) return true;
@@ -107,6 +119,10 @@ inline Rgb ratioTrackingTransmittance(const Medium& medium, Vec3 o, Vec3 d, floa
         return true;
     });
     return passed ? T : Rgb(0);
+}
+
+inline Rgb ratioTrackingTransmittance(const Medium& medium, Vec3 o, Vec3 d, float tMax, Rng& rng) {
+    return ratioTrackingTransmittance(medium, o, d, tMax, rng, [](float, float, const MediumCoefficients&, Rgb) {});
 }
 
 }  // namespace spbpm

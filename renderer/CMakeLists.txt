@@ -56,6 +56,7 @@ add_library(spbpm_renderer STATIC
   lights/infinite_lights.cpp
   lights/environment_map.cpp
   lights/light_sampler.cpp
+  lights/medium_light.cpp
   lights/registry.cpp
   integrators/common/direct_light.cpp
   integrators/common/media_tracing.cpp

@@ -30,6 +30,7 @@ add_executable(spbpm_tests
   test_density_grid.cpp
   test_vol_grid.cpp
   test_sparse_grid.cpp
+  test_emitting_media.cpp
   test_parallel.cpp
   test_accuracy.cpp
   test_cost_curve.cpp

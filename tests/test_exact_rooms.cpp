@@ -8,12 +8,17 @@
 // L-shaped room's re-entrant edge, a sphere resting on the floor, fog that fills
 // the room (its boundary the walls), floats in it, lies on the floor, or comes
 // from an OpenVDB grid, with g from -0.9 to 0.9; the camera inside; the path
-// tracer and SPBPM with each parallel method. Each run bounds the image mean
+// tracer and SPBPM with each parallel method. Media that absorb and emit
+// sigma_a Le with Le = 2 keep the answer too (they are in equilibrium with it):
+// a homogeneous block, and an OpenVDB grid whose density varies while its
+// emission grid holds Le = 2 wherever there is density. Each run bounds the image mean
 // and every 16 x 16 block to 4 standard errors, and the standard errors
 // themselves, so that a bias of 1 % over the image and of 3 % in a block fails (surfaces'
 // blocks have standard errors near 0.15 %: there a 0.6 % bias fails).
 #include <catch2/catch.hpp>
+#include "media/density_grid.h"
 #include "render_check.h"
+#include "temp_dir.h"
 
 using namespace spbpm;
 
@@ -33,14 +38,19 @@ struct RoomRun {
 constexpr auto PT = IntegratorType::PathTracer, SPBPM = IntegratorType::Spbpm, MIS = IntegratorType::SpbpmMis;
 constexpr auto Sync = ParallelMethod::Sync, Async = ParallelMethod::Async, SemiSync = ParallelMethod::SemiSync;
 
+void checkRoom(const RoomRun& run, const Scene& scene);
+
 void checkRoom(const RoomRun& run) {
-    auto scene = test::loadProjectScene(std::string("tests/scenes/rooms/") + run.room + ".yaml", 32);
-    RenderSettings s = RenderSettings::ofScene(*scene);
+    checkRoom(run, *test::loadProjectScene(std::string("tests/scenes/rooms/") + run.room + ".yaml", 32));
+}
+
+void checkRoom(const RoomRun& run, const Scene& scene) {
+    RenderSettings s = RenderSettings::ofScene(scene);
     s.integrator = run.integrator;
     s.spbpm.method = run.method;
     s.threads = run.threads;
     s.spbpm.phaseClip = run.phaseClip;
-    auto result = test::renderBlocks(*scene, s, run.iterations, 16, {}, std::nullopt, run.perEstimate);
+    auto result = test::renderBlocks(scene, s, run.iterations, 16, {}, std::nullopt, run.perEstimate);
     INFO(run.room << ", " << kIntegratorNames.name(run.integrator) << ", " << kParallelMethodNames.name(run.method)
                   << " on " << run.threads << " threads, phase clip " << run.phaseClip << ": mean " << result.whole.mean << " +- "
                   << result.whole.standardError);
@@ -106,4 +116,40 @@ TEST_CASE("exact rooms: spbpm-mis, surfaces and albedo-1 media, every method", "
              RoomRun{"vdb-fog", MIS, Async, 2, 256, 8},
          })
         checkRoom(run);
+}
+
+TEST_CASE("exact rooms: media that absorb and emit in equilibrium, every integrator", "[exact][media][emission]") {
+    for (const RoomRun& run : {
+             RoomRun{"glowing-fog", PT, Sync, 2, 256, 1},
+             RoomRun{"glowing-fog", SPBPM, SemiSync, 2, 512, 8},
+             RoomRun{"glowing-fog", MIS, Sync, 2, 256, 1},
+         })
+        checkRoom(run);
+
+    // The grid: a density that varies over voxels [0, 20)^3 (voxel size 0.05),
+    // its emission grid 1 over one voxel more on every side, so that Le = 2 *
+    // 1 wherever trilinear interpolation gives the density a value.
+    test::TempDir dir;
+    const std::string path = dir.file("glow.vdb");
+    writeSparseDensityGrids(path, {{"density", [](const VoxelSetter& set) {
+                                        for (int z = 0; z < 20; ++z)
+                                            for (int y = 0; y < 20; ++y)
+                                                for (int x = 0; x < 20; ++x) set({x, y, z}, 0.5f + 0.5f * std::sin(0.7f * float(x + 2 * y)) * std::cos(0.5f * float(z)));
+                                    }, 0.05, Vec3(-0.5f)},
+                                   {"e", [](const VoxelSetter& set) {
+                                        for (int z = -1; z <= 20; ++z)
+                                            for (int y = -1; y <= 20; ++y)
+                                                for (int x = -1; x <= 20; ++x) set({x, y, z}, 1.0f);
+                                    }, 0.05, Vec3(-0.5f)}});
+    const std::string room = test::readText(std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/rooms/glowing-fog.yaml");
+    const std::string grid = std::regex_replace(room, std::regex("\\{type: homogeneous[^}]*\\}\\}"),
+                                                "{type: vdb, file: " + path + ", sigma_t: 6, albedo: 0.5, emission_grid: e, emission: 2, phase: {type: hg, g: -0.3}}");
+    REQUIRE(grid != room);
+    auto scene = Scene::fromText(grid, std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/rooms/glowing-grid.yaml");
+    for (const RoomRun& run : {
+             RoomRun{"glowing-grid", PT, Sync, 2, 256, 1},
+             RoomRun{"glowing-grid", SPBPM, Async, 2, 512, 8},
+             RoomRun{"glowing-grid", MIS, SemiSync, 2, 256, 8},
+         })
+        checkRoom(run, *scene);
 }

@@ -126,7 +126,7 @@ TEST_CASE("media: tracking through a homogeneous slab matches exp(-sigma_t d)", 
     const int n = 400000;
     Vec3 o(0, 0, 0), dir(0, 0, 1);
     SECTION("grey: delta tracking passes with probability T, collisions are exponential") {
-        HomogeneousMedium m("slab", {Rgb(1.3f), Rgb(1.0f)}, PhaseFunction());
+        HomogeneousMedium m("slab", {Rgb(1.3f), Rgb(1.0f), {}}, PhaseFunction());
         Rng rng(1);
         double collided = 0, tSum = 0;
         auto passed = meanOf(n, [&] {
@@ -148,7 +148,7 @@ TEST_CASE("media: tracking through a homogeneous slab matches exp(-sigma_t d)", 
     }
     SECTION("chromatic: spectral tracking keeps every channel unbiased") {
         Rgb sigma(0.5f, 1.3f, 3.0f);
-        HomogeneousMedium m("slab", {sigma, sigma * 0.7f}, PhaseFunction());
+        HomogeneousMedium m("slab", {sigma, sigma * 0.7f, {}}, PhaseFunction());
         Rng rng(2);
         auto passed = channelMeans(n, [&] {
             Rgb beta(1);

@@ -1,6 +1,6 @@
-// spbpm-make-sparse OUT.vdb --kind blobs|deck [--seed N]: writes a sparse
+// spbpm-make-sparse OUT.vdb --kind blobs|deck|fireball [--seed N]: writes a sparse
 // OpenVDB float grid named `density`, the volumes that production files are:
-// a few active voxels in a large box.
+// a few active voxels in a large box (and for the fireball, a temperature grid).
 //
 //   blobs: two 32^3 cubes of density 1, 1002 voxels apart corner to corner
 //          (65,536 active voxels, all tiles, in a box of 1002^3), voxel size
@@ -9,6 +9,11 @@
 //          is 4 x 0.5 x 2, centred on the origin), its thickness over each
 //          column fractal noise, its density highest mid-layer: about 1.1e8
 //          active voxels where the box holds 5.4e8.
+//   fireball: an explosion-like ball of soot, 64^3 voxels of size 1/64 centred
+//          on the origin (radius about 0.42), its density
+//          2 clamp(1 - r / R(x), 0, 1)^0.5, R = 0.42 (1 + 0.3 fbm), and a grid
+//          `temperature` in kelvin, 2400 clamp(1 - r / (0.85 R), 0, 1)^0.3 (1 + 0.15 fbm'):
+//          a glowing core inside a darker shell.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -52,17 +57,53 @@ void cloudDeck(const VoxelSetter& set, std::uint64_t seed) {
         }
 }
 
+constexpr int kFireballSide = 64;
+
+/// The fireball's radius at voxel v, its radial distance r, and a noise that breaks up its core.
+struct FireballPoint {
+    double r, radius, core;
+};
+
+FireballPoint fireballPoint(IndexCoord v, std::uint64_t seed) {
+    const double h = (kFireballSide - 1) / 2.0;
+    const P3 p = {(v[0] - h) / kFireballSide, (v[1] - h) / kFireballSide, (v[2] - h) / kFireballSide};
+    const double r = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+    return {r, 0.42 * (1 + 0.3 * fbm(4.0 * p, seed, 4)), fbm(7.0 * p, seed + 20, 3)};
+}
+
+/// Sets the density (temperature: false) or the temperature of the fireball's voxels.
+void fireball(const VoxelSetter& set, std::uint64_t seed, bool temperature) {
+    for (int z = 0; z < kFireballSide; ++z)
+        for (int y = 0; y < kFireballSide; ++y)
+            for (int x = 0; x < kFireballSide; ++x) {
+                const FireballPoint f = fireballPoint({x, y, z}, seed);
+                const double shell = std::clamp(1 - f.r / f.radius, 0.0, 1.0);
+                const double core = std::clamp(1 - f.r / (0.85 * f.radius), 0.0, 1.0);
+                const double value = temperature ? 2400 * std::pow(core, 0.3) * (1 + 0.15 * f.core) : 2 * std::sqrt(shell);
+                if (value > 0) set({x, y, z}, float(value));
+            }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"Writes a sparse OpenVDB float grid named 'density': two distant blobs, or a deck of cloud."};
+    CLI::App app{"Writes a sparse OpenVDB float grid named 'density': two distant blobs, a deck of cloud, or a fireball (with 'temperature')."};
     std::string out, kind;
     std::uint64_t seed = 1;
     app.add_option("out", out, "the .vdb file to write")->required();
-    app.add_option("--kind", kind, "blobs | deck")->required()->check(CLI::IsMember({"blobs", "deck"}));
-    app.add_option("--seed", seed, "the deck's noise seed (default 1)");
+    app.add_option("--kind", kind, "blobs | deck | fireball")->required()->check(CLI::IsMember({"blobs", "deck", "fireball"}));
+    app.add_option("--seed", seed, "the deck's or fireball's noise seed (default 1)");
     CLI11_PARSE(app, argc, argv);
     try {
+        if (kind == "fireball") {
+            const double voxel = 1.0 / kFireballSide;
+            const Vec3 lower(float(-0.5 + 0.5 * voxel));
+            const auto active = writeSparseDensityGrids(out, {{"density", [&](const VoxelSetter& set) { fireball(set, seed, false); }, voxel, lower},
+                                                              {"temperature", [&](const VoxelSetter& set) { fireball(set, seed, true); }, voxel, lower}});
+            std::printf("%s: %llu active density voxels, %llu temperature voxels\n", out.c_str(),
+                        static_cast<unsigned long long>(active[0]), static_cast<unsigned long long>(active[1]));
+            return 0;
+        }
         const bool blobs = kind == "blobs";
         const double voxel = blobs ? 0.002 : 1.0 / 512;
         const Vec3 lower = blobs ? Vec3(-1.001f) : Vec3(-2 + 0.5f / 512, -0.25f + 0.5f / 512, -1 + 0.5f / 512);

@@ -68,6 +68,8 @@ public:
     /// A point from which this light's forward rays leave (for area lights, just
     /// in front of the surface), to find the medium they start in.
     virtual Vec3 referencePoint() const = 0;
+    /// The medium whose emission this light is (lights/medium_light.h), or nullptr.
+    virtual const Medium* emittingMedium() const { return nullptr; }
 
     /// The medium forward rays start in, found from referencePoint once the scene is built.
     const Medium* medium = nullptr;

@@ -11,6 +11,7 @@
 #include "lights/area_light.h"
 #include "lights/infinite_lights.h"
 #include "lights/light_sampler.h"
+#include "lights/medium_light.h"
 #include "materials/material.h"
 #include "media/medium.h"
 #include "core/random.h"
@@ -71,10 +72,21 @@ public:
     const Medium* mediumAt(Vec3 p) const;
     /// The medium a forward ray from `light` starts in: the sample's own (an
     /// emitter that is a boundary), else the light's, located again for this
-    /// ray where the light's medium varies.
-    const Medium* emissionMedium(const Light& light, const EmissionSample& e) const {
+    /// ray where the light's medium varies. None: the sample emits nothing (a
+    /// point of an emitting medium's grid outside the shapes that it fills).
+    std::optional<const Medium*> emissionMedium(const Light& light, const EmissionSample& e) const {
+        if (const Medium* emitting = light.emittingMedium()) {
+            if (mediumAt(e.o) != emitting) return std::nullopt;
+            return emitting;
+        }
         if (e.medium) return *e.medium;
         return light.mediumVaries ? mediumAt(e.o) : light.medium;
+    }
+    /// The light of an emitting medium (nullptr for one that emits nothing).
+    const MediumLight* lightOf(const Medium* medium) const {
+        for (const auto& [m, light] : mediumLights_)
+            if (m == medium) return light;
+        return nullptr;
     }
     /// The medium a ray is in after leaving `hit` in `direction` from `current`: a
     /// medium boundary switches to the side the ray enters, any other surface keeps
@@ -85,6 +97,8 @@ public:
     }
 
 private:
+    std::vector<std::pair<const Medium*, const MediumLight*>> mediumLights_;
+
     Scene() = default;
     const Medium* mediumBeyondBoundary(const SurfaceHit& hit, Vec3 direction) const;
     static std::unique_ptr<Scene> build(const SceneNode& root);

@@ -114,6 +114,28 @@ Shape readShape(const SceneNode& node, const MaterialTable& materials, const Med
     return shape;
 }
 
+/// An emitting medium must fill shapes (be their interior) and nothing else, so
+/// that the points drawn where it emits can be told inside it or not; a
+/// homogeneous one draws them in those shapes' boxes.
+void placeEmittingMedia(const SceneNode& section, Scene& scene) {
+    for (const auto& [name, node] : section.entries()) {
+        Medium* medium = nullptr;
+        for (auto& m : scene.media)
+            if (m->name() == name) medium = m.get();
+        if (!medium || !medium->emits()) continue;
+        if (scene.cameraMedium == medium)
+            node.fail("an emitting medium must fill shapes (be their interior), and this one is the camera's medium");
+        std::vector<Bounds3> boxes;
+        for (const Shape& shape : scene.shapes) {
+            if (shape.exterior == medium)
+                node.fail("an emitting medium must fill shapes (be their interior), and this one is the exterior of a shape");
+            if (shape.interior == medium) boxes.push_back(shape.bounds());
+        }
+        if (boxes.empty()) node.fail("an emitting medium must fill shapes (be their interior), and no shape names it");
+        medium->setEmitterBoxes(boxes);
+    }
+}
+
 }  // namespace
 
 std::unique_ptr<Scene> Scene::load(const std::string& path, const SceneDefines& defines) {
@@ -148,6 +170,8 @@ std::unique_ptr<Scene> Scene::build(const SceneNode& root) {
     for (const SceneNode& node : shapes.elements()) scene->shapes.push_back(readShape(node, materials, media, fallback));
     if (scene->shapes.empty()) shapes.fail("a scene needs at least one shape");
 
+    if (auto section = root.optionalChild("media")) placeEmittingMedia(*section, *scene);
+
     if (auto section = root.optionalChild("lights")) {
         for (const SceneNode& node : section->elements()) {
             std::string type = typeOf(node);
@@ -173,6 +197,12 @@ void Scene::finalize() {
         for (const auto& [boundary, extent] : boundaries)
             light->mediumVaries |= boundary != &shape && mayMeetBoundary(extent, bounds, kCoincidence * shape.offsetScale());
         shape.light = light.get();
+        lights.push_back(std::move(light));
+    }
+    for (auto& medium : media) {
+        if (!medium->emits() || medium->emitters().empty()) continue;
+        auto light = std::make_unique<MediumLight>(*medium);
+        mediumLights_.emplace_back(medium.get(), light.get());
         lights.push_back(std::move(light));
     }
     geometry = std::make_unique<Geometry>(shapes);

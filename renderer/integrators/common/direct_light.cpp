@@ -16,7 +16,7 @@ Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rn
     if (f.isBlack()) return Rgb(0);
     Vec3 origin = v.origin(ls->wi);
     Ray shadow = ls->infinite ? Ray{origin, ls->wi, INFINITY} : Ray{origin, ls->target - origin, 1.0f};
-    Rgb T = shadowTransmittance(scene, shadow, v.mediumToward(scene, ls->wi), rng, rays);
+    Rgb T = shadowTransmittance(scene, shadow, v.mediumToward(scene, ls->wi), rng, rays, light->emittingMedium());
     if (T.isBlack()) return Rgb(0);
     float pdfLight = pick * ls->pdf;
     float weight;
@@ -33,7 +33,9 @@ Rgb directLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng
     Rgb L = sampleDirectLight(scene, v, wo, rng, rays);
     if (auto s = v.sample(wo, rng, Transport::Radiance)) {
         Rgb T(1);
-        auto next = traceTransmittance(scene, Ray{v.origin(s->wi), s->wi}, v.mediumToward(scene, s->wi), rng, T, rays);
+        EmissionAlongRay emitted{v.position(), s->pdf, s->specular, nullptr, {}};
+        auto next = traceTransmittance(scene, Ray{v.origin(s->wi), s->wi}, v.mediumToward(scene, s->wi), rng, T, rays, &emitted);
+        L += s->weight * emitted.L;
         if (!T.isBlack()) L += s->weight * T * emissionSeen(scene, v.position(), s->wi, next ? &*next : nullptr, s->pdf, s->specular);
     }
     return L;
@@ -75,6 +77,23 @@ Rgb emissionSeen(const Scene& scene, Vec3 from, Vec3 direction, const SurfaceHit
     const float pick = scene.lightSampler.probability(light);
     return Le * emissionWeight(bsdfPdf, predecessorSpecular, pick, pick * light->pdfLi(from, *hit),
                                light->emissionDensity(hit->ng, -direction), mis);
+}
+
+float mediumEmissionWeight(const Scene& scene, const Medium& medium, Vec3 x, const MediumCoefficients& c,
+                           const EmissionAlongRay& ray) {
+    const bool merges = ray.mis && ray.mis->lightSampleMerges();  // x lies two vertices beyond the photon
+    if (ray.unweighted && !merges) return 1;
+    const MediumLight* light = scene.lightOf(&medium);
+    if (!light) return 1;
+    const float pick = scene.lightSampler.probability(light);
+    const float d2 = lengthSquared(x - ray.from);
+    const EmissionDensity density = light->densityAt(x, c);
+    BackwardPathMis atX;  // the path's half, arrived at x
+    if (merges) {
+        atX = *ray.mis;
+        atX.arrive(std::sqrt(double(d2)), density.cosine, false);
+    }
+    return emissionWeight(ray.directionPdf, ray.unweighted, pick, pick * light->pdfLi(x, c, d2), density, merges ? &atX : nullptr);
 }
 
 }  // namespace spbpm

@@ -22,7 +22,8 @@ Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rn
                       const BackwardPathMis* mis = nullptr);
 
 /// Both halves: the light-sampling half, and one BSDF- or phase-sampled ray
-/// whose emission found (through the media) takes the other MIS weight.
+/// whose emission found (through the media, and that of emitting media along
+/// it) takes the other MIS weight.
 Rgb directLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng, uint64_t& rays);
 
 /// The BSDF-sampling half at the end of a sampled direction: the emission found
@@ -32,5 +33,12 @@ Rgb directLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rng& rng
 /// Beyond a photon that merges (mis), the weight counts the merge too.
 Rgb emissionSeen(const Scene& scene, Vec3 from, Vec3 direction, const SurfaceHit* hit, float bsdfPdf,
                  bool predecessorSpecular, const BackwardPathMis* mis = nullptr);
+
+struct EmissionAlongRay;
+
+/// The same weight for the emission of a medium gathered at point x (with
+/// coefficients c) of a ray (media_tracing.h), against light sampling x.
+float mediumEmissionWeight(const Scene& scene, const Medium& medium, Vec3 x, const MediumCoefficients& c,
+                           const EmissionAlongRay& ray);
 
 }  // namespace spbpm

@@ -10,6 +10,9 @@
 // traceTransmittance: the first scattering surface along a ray and the
 // transmittance of the media up to it (exact in homogeneous media, ratio tracking
 // in grids), for shadow rays and the emission found by BSDF or phase sampling.
+//
+// Both can gather the light that emitting media give along the ray
+// (EmissionAlongRay), at the tentative collisions of their tracking.
 #pragma once
 #include <optional>
 #include <type_traits>
@@ -43,11 +46,29 @@ struct MediumPiece {
     Rgb beta;
 };
 
+class BackwardPathMis;
+
+/// The light emitting media give along one ray of a path, gathered at the
+/// tracking's tentative collisions (media/tracking.h), each weighted by MIS
+/// against the light sampling of the same point at the ray's start
+/// (lights/medium_light.h gives both densities).
+struct EmissionAlongRay {
+    Vec3 from;                 // the vertex the ray leaves
+    float directionPdf = 0;    // the density of the ray's direction there
+    bool unweighted = true;    // that vertex sampled no light (the camera, a delta lobe): full weight
+    const BackwardPathMis* mis = nullptr;  // spbpm-mis beyond its photon: the weight counts merges
+    Rgb L;                     // the light gathered, times the weight the walk carried
+
+    /// At a tentative collision x at rate mu in `medium`, with the walk's weight
+    /// beta before it: adds beta sigma_a Le(x) / mu, weighted.
+    void gather(const Scene& scene, const Medium& medium, Vec3 x, const MediumCoefficients& c, Rgb beta, float mu);
+};
+
 /// The walk through media of nextScattering, kept out of line so that scenes
 /// without media run a tight surface loop.
 template <typename OnPiece>
 [[gnu::noinline]] Scattering walkMedia(const Scene& scene, Ray ray, const Medium*& medium, Rng& rng, Rgb& beta,
-                                       uint64_t& rays, OnPiece& onPiece) {
+                                       uint64_t& rays, OnPiece& onPiece, EmissionAlongRay* emission) {
     Scattering s;
     float travelled = 0;
     for (int crossing = 0; crossing <= kMaxNullCrossings; ++crossing) {
@@ -55,9 +76,14 @@ template <typename OnPiece>
         ++rays;
         float tHit = closest ? closest->t : INFINITY;
         if (medium) {
-            FreeFlight flight = sampleFreeFlight(*medium, ray.o, ray.d, tHit, rng, beta, [&](float t0, float t1, Rgb b) {
-                onPiece(MediumPiece{ray.o + ray.d * t0, ray.d, t1 - t0, b});
-            });
+            const Medium& m = *medium;
+            const bool gather = emission && m.emits();
+            FreeFlight flight = sampleFreeFlight(
+                m, ray.o, ray.d, tHit, rng, beta,
+                [&](float t0, float t1, Rgb b) { onPiece(MediumPiece{ray.o + ray.d * t0, ray.d, t1 - t0, b}); },
+                [&](float t, float mu, const MediumCoefficients& c, Rgb b) {
+                    if (gather && !c.emission.isBlack()) emission->gather(scene, m, ray.o + ray.d * t, c, b, mu);
+                });
             if (flight.collided) {
                 beta *= albedo(flight.at);
                 s.kind = Scattering::Kind::Medium;
@@ -86,17 +112,18 @@ template <typename OnPiece>
 
 /// Walks ray (unit direction) from medium `medium`, which is updated at every
 /// boundary crossed. beta takes the tracking weights and, at a medium collision,
-/// the albedo there. onPiece(MediumPiece) sees each stretch travelled in a medium.
+/// the albedo there. onPiece(MediumPiece) sees each stretch travelled in a medium;
+/// emission, where given, gathers the light of emitting media on the way.
 template <typename OnPiece>
 Scattering nextScattering(const Scene& scene, const Ray& ray, const Medium*& medium, Rng& rng, Rgb& beta,
-                          uint64_t& rays, OnPiece&& onPiece) {
+                          uint64_t& rays, OnPiece&& onPiece, EmissionAlongRay* emission = nullptr) {
     if (scene.hasMedia()) {
         // Copies go to the out-of-line walk: were the caller's own variables to
         // escape into it, the compiler would keep them in memory on every path.
         const Medium* m = medium;
         Rng r = rng;
         Rgb b = beta;
-        Scattering s = walkMedia(scene, ray, m, r, b, rays, onPiece);
+        Scattering s = walkMedia(scene, ray, m, r, b, rays, onPiece, emission);
         medium = m;
         rng = r;
         beta = b;
@@ -111,16 +138,23 @@ Scattering nextScattering(const Scene& scene, const Ray& ray, const Medium*& med
 }
 
 inline Scattering nextScattering(const Scene& scene, const Ray& ray, const Medium*& medium, Rng& rng, Rgb& beta,
-                                 uint64_t& rays) {
-    return nextScattering(scene, ray, medium, rng, beta, rays, [](const MediumPiece&) {});
+                                 uint64_t& rays, EmissionAlongRay* emission = nullptr) {
+    return nextScattering(scene, ray, medium, rng, beta, rays, [](const MediumPiece&) {}, emission);
 }
 
 /// The first non-null surface on ray (any direction length; t in its units) before
 /// ray.tMax, multiplying T by the transmittance of the media crossed up to it.
+/// emission, where given, gathers the light of emitting media on the way (with
+/// the running transmittance as its weight); endMedium, where given, is set to
+/// the medium at the ray's end when no surface is hit.
 std::optional<SurfaceHit> traceTransmittance(const Scene& scene, const Ray& ray, const Medium* medium, Rng& rng, Rgb& T,
-                                             uint64_t& rays);
+                                             uint64_t& rays, EmissionAlongRay* emission = nullptr,
+                                             const Medium** endMedium = nullptr);
 
-/// The transmittance between a point and a light sample: 0 when a surface blocks it.
-Rgb shadowTransmittance(const Scene& scene, const Ray& ray, const Medium* medium, Rng& rng, uint64_t& rays);
+/// The transmittance between a point and a light sample: 0 when a surface blocks
+/// it, or when the sample is a point of an emitting medium (emitting) and the
+/// ray ends outside that medium.
+Rgb shadowTransmittance(const Scene& scene, const Ray& ray, const Medium* medium, Rng& rng, uint64_t& rays,
+                        const Medium* emitting = nullptr);
 
 }  // namespace spbpm

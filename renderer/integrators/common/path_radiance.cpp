@@ -73,7 +73,14 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
     for (int segments = start.segments; segments <= trace.maxDepth; ++segments) {
         // Delta tracking: reaching a surface (or escaping) through a medium happens
         // with the probability of the transmittance, so no T factor appears here.
-        Scattering event = nextScattering(scene, ray, medium, rng, beta, counts.backwardRays);
+        // The emission of media on the way (what the ray's start counted itself aside).
+        const bool gathers = segments > start.segments || start.emissionAtFirstHit;
+        EmissionAlongRay emitted{from, bsdfPdf, specular, mis.active() ? &mis : nullptr, {}};
+        Scattering event = nextScattering(scene, ray, medium, rng, beta, counts.backwardRays, gathers ? &emitted : nullptr);
+        if (!emitted.L.isBlack() && effects.has(path.ofEmission())) {
+            L[path.ofEmission()] += emitted.L;
+            if (mis.lightSampleMerges()) pastPhoton += emitted.L;
+        }
         pathLength += double(event.distance);
         ScatteringVertex vertex;
         if (event.kind == Scattering::Kind::Medium) {
@@ -82,7 +89,7 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
         } else {
             const SurfaceHit* hit = event.surface();
             mis.arrive(event.distance, hit ? std::abs(dot(ray.d, hit->ng)) : 1.0f, !hit);
-            if (segments > start.segments || start.emissionAtFirstHit)
+            if (gathers)
                 add(path.ofEmission(), emissionSeen(scene, from, ray.d, hit, bsdfPdf, specular, &mis), mis.emissionMerges());
             if (!hit) break;
             vertex = ScatteringVertex::onSurface(*hit, medium);

@@ -92,7 +92,11 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
     end.kind = PathEnd::Kind::None;
     end.traced = {};
     for (int segments = 1; segments <= trace_.maxDepth; ++segments) {
-        Scattering event = nextScattering(scene_, ray, medium, rng, beta, counts.backwardRays);
+        // Emission on the chain, of the media it crosses and of what it hits, is
+        // direct light, weighted against the chain's light sampling.
+        EmissionAlongRay emitted{ray.o, chainPdf, chainSpecular, nullptr, {}};
+        Scattering event = nextScattering(scene_, ray, medium, rng, beta, counts.backwardRays, direct ? &emitted : nullptr);
+        L[LightComponent::Direct] += emitted.L;
         pathLength += double(event.distance);
         Vec3 wo = -ray.d;
         if (event.kind == Scattering::Kind::Medium) {
@@ -119,8 +123,7 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
         const SurfaceHit* hit = event.surface();
         // Everything before the first vertex that keeps a photon is a chain of
         // passing vertices from the camera: specular ones, sampled by their lobes
-        // alone, and near-specular ones, which also sample the lights. Emission
-        // seen on the chain takes its MIS weight against that light sampling.
+        // alone, and near-specular ones, which also sample the lights.
         if (direct) L[LightComponent::Direct] += beta * emissionSeen(scene_, ray.o, ray.d, hit, chainPdf, chainSpecular);
         if (!hit || segments == trace_.maxDepth) break;
         ScatteringVertex vertex = ScatteringVertex::onSurface(*hit, medium);

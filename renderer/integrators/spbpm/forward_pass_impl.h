@@ -21,9 +21,11 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
     auto [light, pick] = scene_.lightSampler.sample(uLight);
     auto e = light->sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, uLight);
     if (!e) return;
+    const std::optional<const Medium*> start = scene_.emissionMedium(*light, *e);
+    if (!start) return;
     Rgb flux = e->flux / pick;  // Phi_0 = Le |cos| / (P(light) p(y_0) p(w_0))
     Ray ray{e->o, e->d};
-    const Medium* medium = scene_.emissionMedium(*light, *e);
+    const Medium* medium = *start;
     const Effects effects = trace_.effects;
     const bool volume = effects.has(LightComponent::Volume);
     int scatterings = 0;

@@ -1,0 +1,53 @@
+// The radiance Le(p) that a medium emits; the radiative transfer equation's
+// source term is sigma_a(p) Le(p) (emission and absorption in equilibrium, as
+// Kirchhoff's law has it: a thick medium at temperature T glows at B(T)):
+//   dL/ds = -sigma_t L + sigma_s (phase-weighted in-scattering) + sigma_a Le.
+// Le comes from a colour (homogeneous media), or from a grid of the medium's
+// file, trilinear in its index space:
+//   emission grid:     Le(p) = emission_scale * e(p) * colour
+//   temperature grid:  Le(p) = emission_scale * B(temperature_scale * T(p) + temperature_offset),
+// B the linear sRGB of blackbody light (core/blackbody.h), 0 at or below 0 K.
+// B is tabulated at kTemperatureSteps kelvins up to the grid's hottest, linear
+// between them (within 1e-4 of Planck's law).
+#pragma once
+#include <memory>
+#include <vector>
+#include "core/rgb.h"
+#include "core/transform.h"
+#include "media/density_grid.h"
+#include "media/emitter_sampler.h"
+
+namespace spbpm {
+
+class VolumeEmission {
+public:
+    static constexpr int kTemperatureSteps = 4096;
+
+    /// Le = emission_scale * e(p) * colour.
+    static std::unique_ptr<VolumeEmission> ofEmissionGrid(std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld,
+                                                          Rgb colour, float emissionScale);
+    /// Le = emission_scale * B(temperature_scale * T + temperature_offset).
+    static std::unique_ptr<VolumeEmission> ofTemperatureGrid(std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld,
+                                                             float temperatureScale, float temperatureOffset,
+                                                             float emissionScale);
+
+    /// Le at world point p.
+    Rgb Le(Vec3 p) const { return radiance(grid_->density(worldToIndex_.point(p))); }
+    /// Draws points over the grid's bricks by their radiance's luminance.
+    EmitterSampler sampler() const;
+
+private:
+    VolumeEmission(std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld);
+    /// Le of a grid value.
+    Rgb radiance(float value) const;
+
+    std::unique_ptr<DensityGrid> grid_;
+    Transform indexToWorld_, worldToIndex_;
+    bool temperature_ = false;         // the grid holds temperatures, not emission
+    Rgb colour_;                       // emission grid: emission_scale * colour
+    float kelvinScale_ = 0, kelvinOffset_ = 0;
+    std::vector<Rgb> blackbody_;       // temperature grid: emission_scale * B at kelvin i * kelvinStep_
+    float kelvinStep_ = 1;
+};
+
+}  // namespace spbpm
