@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """bench/sparse_volumes.py: memory and time of production-size sparse OpenVDB volumes.
 
-    python3 bench/sparse_volumes.py [--build build] [--work DIR] [--iterations N]
+    python3 bench/sparse_volumes.py [--build build] [--work DIR] [--iterations N] [--kinds blobs,deck]
 
 Writes, with spbpm-make-sparse, two volumes: two 32^3 blobs 1002 voxels apart
 (65,536 active voxels in a box of 1002^3), and a deck of cloud of about 1.25e8
@@ -67,6 +67,7 @@ def main():
     parser.add_argument("--build", default="build", help="the build folder (default: build)")
     parser.add_argument("--work", help="where the volumes and renders go (default: a temporary folder)")
     parser.add_argument("--iterations", type=int, default=4, help="iterations of each render (default 4)")
+    parser.add_argument("--kinds", default="blobs,deck", help="the volumes to render (default: blobs,deck)")
     args = parser.parse_args()
     spbpm = os.path.join(args.build, "renderer", "spbpm")
     make = os.path.join(args.build, "media", "spbpm-make-sparse")
@@ -81,6 +82,8 @@ def main():
     print(f"{'volume':<14} {'active voxels':>14} {'file MiB':>9} {'load s':>7} {'s/iter':>7} "
           f"{'process MiB':>12} {'whole MiB':>10} {'bytes/voxel':>12}")
     for name, kind, scale, sigma_t in VOLUMES:
+        if kind not in args.kinds.split(","):
+            continue
         vdb = os.path.join(work, kind + ".vdb")
         made = subprocess.run([make, vdb, "--kind", kind], capture_output=True, text=True, check=True)
         active = int(re.search(r"(\d+) active voxels", made.stdout).group(1))

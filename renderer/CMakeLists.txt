@@ -97,7 +97,17 @@ target_include_directories(spbpm_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(spbpm_renderer PUBLIC SPBPM_CONFIG_DIR="${SPBPM_CONFIG_DIR}")
 target_link_libraries(spbpm_renderer
   PUBLIC spbpm_core spbpm_media embree TBB::tbb Threads::Threads
-  PRIVATE tinyobjloader::tinyobjloader pugixml::pugixml PkgConfig::OIIO ZLIB::ZLIB OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json)
+  PRIVATE tinyobjloader::tinyobjloader pugixml::pugixml ZLIB::ZLIB OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json
+  ${CMAKE_DL_LIBS})
+
+# OpenImageIO in a module of its own, loaded when a scene first reads an image
+# (textures/image_module.h): linked in, its libraries cost every process 130 MB.
+add_library(spbpm_image_module MODULE textures/image_module.cpp)
+target_include_directories(spbpm_image_module PRIVATE $<TARGET_PROPERTY:spbpm_core,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(spbpm_image_module PRIVATE PkgConfig::OIIO)
+add_dependencies(spbpm_renderer spbpm_image_module)
+set_source_files_properties(textures/image_file.cpp PROPERTIES
+  COMPILE_DEFINITIONS "SPBPM_IMAGE_MODULE=\"$<TARGET_FILE:spbpm_image_module>\"")
 
 # The command also runs batches: spbpm_jobs (in jobs/) builds on this library.
 add_executable(spbpm app/main.cpp)

@@ -19,7 +19,13 @@ EffectAnalysis analyzeEffects(const Scene& scene) {
         if (possible) a.possible.add(c);
         a.reason[size_t(c)] = lit || c == LightComponent::Direct ? std::move(why) : "no light";
     };
-    set(LightComponent::Direct, lit, lit ? count(scene.lights.size(), "light") : "no light");
+    size_t emittingMedia = 0;
+    for (const auto& light : scene.lights) emittingMedia += light->emittingMedium() ? 1 : 0;
+    const std::string lights = count(scene.lights.size(), "light") +
+                               (emittingMedia == 0   ? ""
+                                : emittingMedia == 1 ? ", an emitting medium"
+                                                     : ", " + std::to_string(emittingMedia) + " of them emitting media");
+    set(LightComponent::Direct, lit, lit ? lights : "no light");
     set(LightComponent::Indirect, lit && diffuse > 0,
         diffuse > 0 ? count(size_t(diffuse), "non-specular surface") : "no non-specular surface");
     set(LightComponent::Caustics, lit && specular > 0 && diffuse > 0,

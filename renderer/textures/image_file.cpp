@@ -1,13 +1,15 @@
 #include "textures/image_file.h"
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include "core/scene_node.h"
+#include "textures/image_module.h"
 
 namespace spbpm {
 namespace {
@@ -19,6 +21,21 @@ namespace {
 /// The sRGB transfer function's inverse (IEC 61966-2-1).
 float srgbToLinear(float v) {
     return v <= 0.04045f ? v / 12.92f : float(std::pow((double(v) + 0.055) / 1.055, 2.4));
+}
+
+/// The module's entry point, loaded once (image_module.h): from $SPBPM_IMAGE_MODULE
+/// where set, else where the build put it.
+ReadImageEntry readImageEntry() {
+    static const ReadImageEntry entry = [] {
+        const char* override = std::getenv("SPBPM_IMAGE_MODULE");
+        const std::string module = override && *override ? override : SPBPM_IMAGE_MODULE;
+        void* handle = dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
+        if (!handle) throw std::runtime_error("cannot load the image reader " + module + ": " + dlerror());
+        auto symbol = reinterpret_cast<ReadImageEntry>(dlsym(handle, kReadImageEntry));
+        if (!symbol) throw std::runtime_error("the image reader " + module + " has no " + kReadImageEntry);
+        return symbol;
+    }();
+    return entry;
 }
 
 /// The decoded images by (file, raw), while any holds them.
@@ -74,25 +91,16 @@ float minimumLuminanceOf(const RgbImage& image) {
 RgbImage readRgbImage(const std::string& path, bool raw) {
     std::error_code error;
     if (!std::filesystem::is_regular_file(path, error)) fail(path, "no such file");
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) fail(path, OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) fail(path, "it holds no pixels");
-    const size_t count = size_t(spec.width) * size_t(spec.height);
-    if (count > kMaxImageTexels) fail(path, "it has more than 2^27 pixels");
+    DecodedImage decoded;
+    std::string reason;
+    if (!readImageEntry()(path.c_str(), kMaxImageTexels, &decoded, &reason)) fail(path, reason);
     RgbImage image;
-    image.width = spec.width;
-    image.height = spec.height;
-    image.texels.resize(count);
-    // R, G and B straight into the texels (Rgb is three floats); grey into its first
-    // channel, then spread.
-    static_assert(sizeof(Rgb) == 3 * sizeof(float));
-    const bool colour = spec.nchannels >= 3;
-    const OIIO::stride_t texel = sizeof(Rgb);
-    if (!in->read_image(0, 0, 0, colour ? 3 : 1, OIIO::TypeDesc::FLOAT, image.texels.data(), texel)) fail(path, in->geterror());
-    const bool decode = !raw && !spec.format.is_floating_point();
+    image.width = decoded.width;
+    image.height = decoded.height;
+    image.texels = std::move(decoded.texels);
+    const bool decode = !raw && !decoded.floatingPoint;
     for (Rgb& c : image.texels) {
-        if (!colour) c = Rgb(c.r);
+        if (!decoded.colour) c = Rgb(c.r);
         if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b)) fail(path, "a pixel is not a finite number");
         if (decode) c = Rgb(srgbToLinear(c.r), srgbToLinear(c.g), srgbToLinear(c.b));
     }
