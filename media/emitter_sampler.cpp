@@ -62,10 +62,9 @@ EmitterSampler EmitterSampler::ofBoxes(const std::vector<Bounds3>& boxes) {
     return s;
 }
 
-EmitterPoint EmitterSampler::sample(Vec2 u, float uPiece) const {
+EmitterPoint EmitterSampler::sample(Vec3 f, float uPiece) const {
     const std::size_t i = choice_.sample(uPiece);
     const Piece& piece = pieces_[i];
-    const Vec3 f(u.x, u.y, uPiece);
     if (piece.brick < 0) {
         const Bounds3& box = boxes_[i];
         const Vec3 d = box.diagonal();
@@ -73,7 +72,7 @@ EmitterPoint EmitterSampler::sample(Vec2 u, float uPiece) const {
         return {p, pdf(p)};
     }
     const Vec3 p = indexToWorld_.point(piece.lower + f * float(SparseGrid::kBrickSide));
-    return {p, brickDensity_[std::size_t(piece.brick)]};
+    return {p, pdf(p)};  // (the brick's density, unless p rounded into a neighbour)
 }
 
 float EmitterSampler::pdf(Vec3 p) const {

@@ -43,9 +43,8 @@ public:
     static EmitterSampler ofBoxes(const std::vector<Bounds3>& boxes);
 
     bool empty() const { return pieces_.empty(); }
-    /// A point: uPiece chooses the piece (and is reused for the third
-    /// coordinate inside it), u the other two.
-    EmitterPoint sample(Vec2 u, float uPiece) const;
+    /// A point: uPiece chooses the piece, u places it inside.
+    EmitterPoint sample(Vec3 u, float uPiece) const;
     /// The density per unit volume with which sample() draws world point p.
     float pdf(Vec3 p) const;
 

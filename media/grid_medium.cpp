@@ -108,6 +108,11 @@ std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneN
     if (!emission.grid.empty() && !temperature.grid.empty())
         node.failAt("temperature_grid", "give either emission_grid or temperature_grid");
     const GridCoefficients c = readGridCoefficients(node);
+    // Each emission key needs the grid it applies to.
+    for (const auto& [key, grid] : {std::pair{"emission", &emission}, {"temperature_scale", &temperature}, {"temperature_offset", &temperature}})
+        if (node.has(key) && grid->grid.empty()) node.failAt(key, std::string("applies to ") + grid->key + ", which is not given");
+    if (node.has("emission_scale") && emission.grid.empty() && temperature.grid.empty())
+        node.failAt("emission_scale", "applies to emission_grid or temperature_grid, and neither is given");
     const Rgb colour = node.getRgbIn("emission", Rgb(1), 0, INFINITY);
     const float kelvinScale = float(node.getNumberIn("temperature_scale", 1, 0, INFINITY));
     const float kelvinOffset = float(node.getNumberIn("temperature_offset", 0, -INFINITY, INFINITY));
@@ -138,9 +143,11 @@ std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneN
             node.failAt(emission.grid.empty() ? "temperature_grid" : "emission_grid",
                         "a medium emits sigma_a Le, and this one absorbs nothing (give it an albedo below 1)");
         const Transform toWorld = c.transform * grids[next]->indexToWorld();
-        medium->setEmission(emission.grid.empty()
-                                ? VolumeEmission::ofTemperatureGrid(std::move(grids[next]), toWorld, kelvinScale, kelvinOffset, emissionScale)
-                                : VolumeEmission::ofEmissionGrid(std::move(grids[next]), toWorld, colour, emissionScale));
+        auto Le = emission.grid.empty()
+                      ? VolumeEmission::ofTemperatureGrid(std::move(grids[next]), toWorld, kelvinScale, kelvinOffset, emissionScale)
+                      : VolumeEmission::ofEmissionGrid(std::move(grids[next]), toWorld, colour, emissionScale);
+        if (!Le->finite()) node.failAt("emission_scale", "the emitted radiance overflows");
+        medium->setEmission(std::move(Le));
     }
     return medium;
 }

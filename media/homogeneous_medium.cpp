@@ -64,6 +64,7 @@ std::unique_ptr<Medium> HomogeneousMedium::create(const std::string& name, const
     node.finish();
     if (!Le.isBlack()) {
         c.emission = (c.sigmaT - c.sigmaS) * Le;
+        if (!Le.isFinite() || !c.emission.isFinite()) node.fail("the emission overflows");
         if (c.emission.isBlack())
             node.failAt(node.has("temperature") ? "temperature" : "emission",
                         "a medium emits sigma_a Le, and this one absorbs nothing (give it sigma_a, or an albedo below 1)");

@@ -44,6 +44,7 @@ std::unique_ptr<VolumeEmission> VolumeEmission::ofTemperatureGrid(std::unique_pt
         const Vec3 b = blackbodyRgb(double(i) * e->kelvinStep_);
         e->blackbody_[std::size_t(i)] = Rgb(b.x, b.y, b.z) * emissionScale;
     }
+    e->glowsAtZero_ = temperatureOffset > 0;
     return e;
 }
 
@@ -56,6 +57,13 @@ Rgb VolumeEmission::radiance(float value) const {
     const Rgb& a = blackbody_[std::size_t(i)];
     const Rgb& b = blackbody_[std::size_t(i) + 1];
     return a + (b - a) * f;
+}
+
+bool VolumeEmission::finite() const {
+    if (!temperature_) return (colour_ * largestValue(grid_->voxels())).isFinite();
+    for (const Rgb& b : blackbody_)
+        if (!b.isFinite()) return false;
+    return true;
 }
 
 EmitterSampler VolumeEmission::sampler() const {

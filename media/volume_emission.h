@@ -6,7 +6,9 @@
 // file, trilinear in its index space:
 //   emission grid:     Le(p) = emission_scale * e(p) * colour
 //   temperature grid:  Le(p) = emission_scale * B(temperature_scale * T(p) + temperature_offset),
-// B the linear sRGB of blackbody light (core/blackbody.h), 0 at or below 0 K.
+// B the linear sRGB of blackbody light (core/blackbody.h), 0 at or below 0 K;
+// and Le = 0 beyond one voxel of the grid's active ones (as the density is 0
+// there), so that the bricks an EmitterSampler draws from hold all its light.
 // B is tabulated at kTemperatureSteps kelvins up to the grid's hottest, linear
 // between them (within 1e-4 of Planck's law).
 #pragma once
@@ -31,8 +33,15 @@ public:
                                                              float temperatureScale, float temperatureOffset,
                                                              float emissionScale);
 
-    /// Le at world point p.
-    Rgb Le(Vec3 p) const { return radiance(grid_->density(worldToIndex_.point(p))); }
+    /// Le at world point p: 0 outside the grid's bricks (where no voxel within one is
+    /// active), even where temperature_offset would make 0 K glow.
+    Rgb Le(Vec3 p) const {
+        const Vec3 q = worldToIndex_.point(p);
+        if (glowsAtZero_ && grid_->voxels().brickIdAt(q) == SparseGrid::kAbsent) return Rgb(0);
+        return radiance(grid_->density(q));
+    }
+    /// Whether Le is finite everywhere (a scale may overflow it).
+    bool finite() const;
     /// Draws points over the grid's bricks by their radiance's luminance.
     EmitterSampler sampler() const;
 
@@ -44,6 +53,7 @@ private:
     std::unique_ptr<DensityGrid> grid_;
     Transform indexToWorld_, worldToIndex_;
     bool temperature_ = false;         // the grid holds temperatures, not emission
+    bool glowsAtZero_ = false;         // a value of 0 has Le > 0 (a positive temperature_offset)
     Rgb colour_;                       // emission grid: emission_scale * colour
     float kelvinScale_ = 0, kelvinOffset_ = 0;
     std::vector<Rgb> blackbody_;       // temperature grid: emission_scale * B at kelvin i * kelvinStep_

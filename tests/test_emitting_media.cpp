@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/glowing_ball.h"
 #include "chi_square.h"
 #include "core/blackbody.h"
 #include "core/scene_error.h"
@@ -100,20 +101,20 @@ TEST_CASE("emitting media: light sampling draws points with the density it repor
     REQUIRE(grid->emits());
     const EmitterSampler& emitters = grid->emitters();
     REQUIRE_FALSE(emitters.empty());
-    auto sample = [&](Rng& rng) { return emitters.sample({rng.uniform(), rng.uniform()}, rng.uniform()).p; };
+    auto sample = [&](Rng& rng) { return emitters.sample({rng.uniform(), rng.uniform(), rng.uniform()}, rng.uniform()).p; };
     REQUIRE_CHI2(testPoints(Vec3(-0.1f), Vec3(1.3f), 14, 400000, sample, [&](Vec3 p) { return emitters.pdf(p); }));
     // Every point that emits can be drawn; each drawn point reports the density pdf() gives it.
     Rng rng(5);
     for (int k = 0; k < 20000; ++k) {
         const Vec3 p(1.4f * rng.uniform() - 0.1f, 1.4f * rng.uniform() - 0.1f, 1.4f * rng.uniform() - 0.1f);
         if (!grid->at(p).emission.isBlack()) REQUIRE(emitters.pdf(p) > 0);
-        const EmitterPoint x = emitters.sample({rng.uniform(), rng.uniform()}, rng.uniform());
+        const EmitterPoint x = emitters.sample({rng.uniform(), rng.uniform(), rng.uniform()}, rng.uniform());
         REQUIRE(x.pdf == Approx(emitters.pdf(x.p)));
     }
 
     SECTION("over boxes (a homogeneous medium's boundary shapes), overlaps adding") {
         EmitterSampler boxes = EmitterSampler::ofBoxes({{Vec3(0, 0, 0), Vec3(1, 0.5f, 0.5f)}, {Vec3(0.5f, 0.25f, 0), Vec3(1, 1, 1)}});
-        auto drawn = [&](Rng& r) { return boxes.sample({r.uniform(), r.uniform()}, r.uniform()).p; };
+        auto drawn = [&](Rng& r) { return boxes.sample({r.uniform(), r.uniform(), r.uniform()}, r.uniform()).p; };
         REQUIRE_CHI2(testPoints(Vec3(-0.1f), Vec3(1.1f), 12, 300000, drawn, [&](Vec3 p) { return boxes.pdf(p); }));
     }
 }
@@ -145,29 +146,31 @@ TEST_CASE("emitting media: a temperature grid glows at Planck's blackbody radian
     }
 }
 
+TEST_CASE("emitting media: a positive temperature offset glows only within the temperature grid's bricks", "[media][emission]") {
+    // 0 K plus 500 K glows: where the density reaches beyond the temperature grid,
+    // the light stops at the grid's bricks, so that light sampling covers it all.
+    test::TempDir dir;
+    const std::string path = dir.file("warm.vdb");
+    writeSparseDensityGrids(path, {{"density", [](const VoxelSetter& set) {
+                                        for (int z = 0; z < 40; ++z)
+                                            for (int y = 0; y < 8; ++y)
+                                                for (int x = 0; x < 8; ++x) set({x, y, z}, 1.0f);
+                                    }, 0.1, Vec3(0)},
+                                   {"t", [](const VoxelSetter& set) { set({2, 2, 2}, 1000.0f); }, 0.1, Vec3(0)}});
+    auto m = mediumOf("m: {type: vdb, file: " + path + ", albedo: 0.5, temperature_grid: t, temperature_offset: 500}\n");
+    CHECK_FALSE(m->at(Vec3(0.1f, 0.1f, 0.1f)).emission.isBlack());  // 0 K + 500 inside the brick
+    CHECK(m->at(Vec3(0.4f, 0.4f, 3.0f)).emission.isBlack());       // density, but no temperature brick
+    Rng rng(9);
+    for (int k = 0; k < 20000; ++k) {
+        const Vec3 p(0.8f * rng.uniform(), 0.8f * rng.uniform(), 4 * rng.uniform());
+        if (!m->at(p).emission.isBlack()) REQUIRE(m->emitters().pdf(p) > 0);
+    }
+}
+
 TEST_CASE("emitting media: a glowing ball matches its closed form, for every integrator", "[media][emission][exact]") {
-    // A ball of radius 1 absorbing sigma_a = 1.5 and emitting Le: a ray whose
-    // chord through it is l sees Le (1 - exp(-sigma_a l)).
-    const Rgb Le(1, 0.6f, 0.3f);
-    const std::string yaml =
-        "camera: {fov: 30, look_at: {origin: [0, 0, 4], target: [0, 0, 0], up: [0, 1, 0]}}\n"
-        "film: {width: 32, height: 32}\n"
-        "materials: {nothing: {type: null}}\n"
-        "media: {glow: {type: homogeneous, sigma_a: 1.5, sigma_s: 0, emission: [1, 0.6, 0.3]}}\n"
-        "shapes: [{name: ball, type: sphere, material: nothing, interior: glow}]\n";
-    auto scene = Scene::fromText(yaml, "/tmp/ball.yaml");
-    const int size = 32, block = 16, sub = 16;
-    std::vector<double> exact((size / block) * (size / block), 0);
-    for (int y = 0; y < size; ++y)
-        for (int x = 0; x < size; ++x)
-            for (int s = 0; s < sub * sub; ++s) {
-                const Ray r = scene->camera.generateRay(float(x) + (float(s % sub) + 0.5f) / sub, float(y) + (float(s / sub) + 0.5f) / sub);
-                const Vec3 d = normalize(r.d);
-                const double b = dot(r.o, d), disc = b * b - (dot(r.o, r.o) - 1);
-                const double chord = disc > 0 ? 2 * std::sqrt(disc) : 0;
-                exact[size_t((y / block) * (size / block) + x / block)] +=
-                    double(luminance(Le)) * (1 - std::exp(-1.5 * chord)) / (sub * sub * block * block);
-            }
+    auto scene = Scene::fromText(glowing_ball::sceneText(32), "/tmp/ball.yaml");
+    const int block = 16;
+    const std::vector<double> exact = glowing_ball::exactBlocks(*scene, block);
     for (IntegratorType integrator : {IntegratorType::PathTracer, IntegratorType::Spbpm, IntegratorType::SpbpmMis}) {
         INFO(kIntegratorNames.name(integrator));
         RenderSettings s = RenderSettings::ofScene(*scene);
@@ -176,7 +179,7 @@ TEST_CASE("emitting media: a glowing ball matches its closed form, for every int
         for (size_t b = 0; b < exact.size(); ++b) {
             INFO("block " << b << ": " << r.blocks[b].mean << " +- " << r.blocks[b].standardError << ", exact " << exact[b]);
             CHECK(test::sigmas(r.blocks[b], exact[b]) < 4);
-            CHECK(r.blocks[b].standardError <= 0.005 * std::max(exact[b], 0.2));  // a 2 % bias is 4 standard errors
+            CHECK(r.blocks[b].standardError <= 0.005 * exact[b]);  // a 2 % bias is 4 standard errors
         }
     }
 }
@@ -200,7 +203,7 @@ TEST_CASE("emitting media: the integrators agree on a scattering glow over a flo
 
 TEST_CASE("emitting media: the integrators agree on the fireball lighting a room", "[media][emission][agreement][vdb]") {
     auto scene = test::loadProjectScene("scenes/fireball/scene.yaml", 32);
-    test::checkIntegratorsAgree(*scene, 768, 448, 16, 32.0 / 256.0, {IntegratorType::Spbpm, IntegratorType::SpbpmMis});
+    test::checkIntegratorsAgree(*scene, 1024, 512, 16, 32.0 / 256.0, {IntegratorType::Spbpm, IntegratorType::SpbpmMis});
 }
 
 TEST_CASE("emitting media: what cannot emit is an error naming its key", "[media][emission][errors]") {
@@ -232,4 +235,11 @@ TEST_CASE("emitting media: what cannot emit is an error naming its key", "[media
     failsWith(camera + ball + "media: {glow: {type: vdb, file: " + path + ", emission_grid: e}}\n", "absorbs nothing");
     failsWith(camera + ball + "media: {glow: {type: vdb, file: " + path + ", albedo: 0.5, emission_grid: e, temperature_grid: e}}\n",
               "give either emission_grid or temperature_grid");
+    failsWith(camera + ball + "media: {glow: {type: vdb, file: " + path + ", albedo: 0.5, emission: 2}}\n",
+              "emission: applies to emission_grid, which is not given");
+    failsWith(camera + ball + "media: {glow: {type: vdb, file: " + path + ", albedo: 0.5, emission_grid: e, temperature_offset: 10}}\n",
+              "temperature_offset: applies to temperature_grid, which is not given");
+    failsWith(camera + ball + "media: {glow: {type: vdb, file: " + path + ", albedo: 0.5, emission_grid: e, emission_scale: 1e38, emission: 1e38}}\n",
+              "the emitted radiance overflows");
+    failsWith(camera + ball + "media: {glow: {type: homogeneous, sigma_a: 1e30, emission: 1e30}}\n", "the emission overflows");
 }

@@ -99,7 +99,7 @@ shapes:
         const int n = 2000000;
         double sum = 0, sum2 = 0;
         for (int k = 0; k < n; ++k) {
-            const auto ls = light.sampleLi(x, {rng.uniform(), rng.uniform()}, rng.uniform());
+            const auto ls = light.sampleLi(x, {rng.uniform(), rng.uniform()}, {rng.uniform(), 0.5f});
             const double e = ls ? double(ls->Li.g) * std::max(0.0f, dot(up, ls->wi)) / ls->pdf : 0;
             sum += e;
             sum2 += e * e;
@@ -122,7 +122,7 @@ shapes:
     const int n = 400000;
     double flux[4] = {0, 0, 0, 0}, quadrature[4] = {0, 0, 0, 0};
     for (int k = 0; k < n; ++k) {
-        const auto e = light.sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, rng.uniform());
+        const auto e = light.sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, {rng.uniform(), 0.5f});
         if (e) flux[quarter(e->o)] += e->flux.g / double(n);
     }
     const int grid = 400;

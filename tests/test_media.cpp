@@ -553,7 +553,7 @@ TEST_CASE("media: an emitter that bounds a medium emits into the medium of the s
     Rng rng(3);
     int inward = 0, outward = 0;
     for (int i = 0; i < 4000; ++i) {
-        auto e = walls.sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, rng.uniform());
+        auto e = walls.sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, {rng.uniform(), 0.5f});
         if (!e) continue;
         REQUIRE(e->medium.has_value());
         // The cube is [-1, 1]^3: o lies just off a face, whose axis is o's largest
@@ -711,7 +711,7 @@ TEST_CASE("media: forward rays from an emitter partly under fog start in the med
     Rng rng(6);
     int inFog = 0, total = 0;
     for (int i = 0; i < 4000; ++i) {
-        auto e = floor.sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, rng.uniform());
+        auto e = floor.sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, {rng.uniform(), 0.5f});
         if (!e) continue;
         ++total;
         const bool under = std::abs(e->o.x) < 1 && std::abs(e->o.y) < 1 && e->o.z > -1;

@@ -783,7 +783,7 @@ TEST_CASE("sampling: area light: sampleLi's pdf equals pdfLi and its directions 
         size_t badPdf = 0, badTarget = 0, badLi = 0, noHit = 0;
         auto sample = [&](Rng& rng) -> std::optional<Vec3> {
             Vec2 u = u2(rng);
-            auto ls = light.sampleLi(c.ref, u, rng.uniform());
+            auto ls = light.sampleLi(c.ref, u, {rng.uniform(), 0.5f});
             if (!ls) return std::nullopt;
             auto h = intersect(c.shape, c.ref, ls->wi);
             if (!h) { ++noHit; return ls->wi; }
@@ -818,7 +818,7 @@ TEST_CASE("sampling: area light: a one-sided light seen from behind gives nothin
     AreaLight light(shape);
     Rng rng(37);
     int got = 0;
-    for (int k = 0; k < 10000; ++k) got += bool(light.sampleLi(Vec3(0.1f, 0.2f, -1), u2(rng), rng.uniform()));
+    for (int k = 0; k < 10000; ++k) got += bool(light.sampleLi(Vec3(0.1f, 0.2f, -1), u2(rng), {rng.uniform(), 0.5f}));
     CHECK(got == 0);
     SurfaceHit h = makeHit(Vec3(0, 0, 0), Vec3(0, 0, 1), Vec3(0, 0, 1));
     CHECK(light.Le(h, Vec3(0, 0, -1)).isBlack());
@@ -846,7 +846,7 @@ TEST_CASE("sampling: area light: sampleEmission starts on the surface, cosine ab
                 chi2::Grid{0, 1, 0, 1, 25, 25}, kSamples,
                 [&](Rng& rng) -> std::optional<Point2> {
                     Vec2 up = u2(rng), ud = u2(rng);
-                    auto e = light.sampleEmission(up, ud, rng.uniform());
+                    auto e = light.sampleEmission(up, ud, {rng.uniform(), 0.5f});
                     if (!e) return std::nullopt;
                     if (!near(e->flux, flux, 1e-5)) ++badFlux;
                     Vec3 rel = e->o - origin;
@@ -869,7 +869,7 @@ TEST_CASE("sampling: area light: sampleEmission starts on the surface, cosine ab
                 kSamples, Frame(front), -1,
                 [&](Rng& rng) -> std::optional<Vec3> {
                     Vec2 up = u2(rng), ud = u2(rng);
-                    auto e = light.sampleEmission(up, ud, rng.uniform());
+                    auto e = light.sampleEmission(up, ud, {rng.uniform(), 0.5f});
                     if (!e) return std::nullopt;
                     return e->d;
                 },
@@ -890,7 +890,7 @@ TEST_CASE("sampling: area light: sampleEmission starts on the surface, cosine ab
         float off = shape.offsetScale();
         auto emit = [&](Rng& rng) {
             Vec2 up = u2(rng), ud = u2(rng);
-            return light.sampleEmission(up, ud, rng.uniform());
+            return light.sampleEmission(up, ud, {rng.uniform(), 0.5f});
         };
         REQUIRE_CHI2(chi2::testDirections(
             kSamples, Frame(Vec3(0, 0, 1)), -1,
@@ -930,7 +930,7 @@ TEST_CASE("sampling: point light: emission uniform on the sphere with flux I 4 p
         kSamples, Frame(normalize(Vec3(0.2f, 0.9f, -0.1f))), -1,
         [&](Rng& rng) -> std::optional<Vec3> {
             Vec2 up = u2(rng), ud = u2(rng);
-            auto e = light.sampleEmission(up, ud, rng.uniform());
+            auto e = light.sampleEmission(up, ud, {rng.uniform(), 0.5f});
             if (!e) return std::nullopt;
             if (!near(e->flux, flux, 1e-5) || !near(e->o, pos, 0)) ++bad;
             return e->d;
@@ -939,7 +939,7 @@ TEST_CASE("sampling: point light: emission uniform on the sphere with flux I 4 p
     CHECK(bad == 0);
     CHECK(near(light.power(), flux, 1e-6));
     Vec3 ref(0, 0, 0);
-    auto ls = light.sampleLi(ref, {0.3f, 0.3f}, 0.5f);
+    auto ls = light.sampleLi(ref, {0.3f, 0.3f}, {0.5f, 0.5f});
     REQUIRE(ls);
     CHECK(near(ls->wi, normalize(pos - ref), 1e-6f));
     CHECK(near(ls->Li, I / lengthSquared(pos - ref), 1e-6));
@@ -982,7 +982,7 @@ TEST_CASE("sampling: spot light: emission uniform in the cutoff cone, linear fal
             kSamples, f, std::cos(c) - 0.05 * (1 - std::cos(c)),
             [&](Rng& rng) -> std::optional<Vec3> {
                 Vec2 up = u2(rng), ud = u2(rng);
-                auto e = light.sampleEmission(up, ud, rng.uniform());
+                auto e = light.sampleEmission(up, ud, {rng.uniform(), 0.5f});
                 ++n;
                 if (!e) return std::nullopt;
                 Rgb expect = I * float(expectedFalloff(e->d) / conePdf);
@@ -1003,7 +1003,7 @@ TEST_CASE("sampling: spot light: emission uniform in the cutoff cone, linear fal
         // sampleLi: intensity towards ref times the falloff, over d^2
         for (double theta : {0.5 * b, 0.5 * (b + c), 1.2 * c}) {
             Vec3 ref = pos + atAngle(f, theta, 1.1) * 2.5f;
-            auto ls = light.sampleLi(ref, {0.5f, 0.5f}, 0.5f);
+            auto ls = light.sampleLi(ref, {0.5f, 0.5f}, {0.5f, 0.5f});
             double fo = expectedFalloff(normalize(ref - pos));
             if (fo == 0) {
                 CHECK(!ls);
@@ -1049,7 +1049,7 @@ TEST_CASE("sampling: directional light: origins on the disk behind the scene, fl
         kUnitDisk, kSamples,
         [&](Rng& rng) -> std::optional<Point2> {
             Vec2 up = u2(rng), ud = u2(rng);
-            auto e = light.sampleEmission(up, ud, rng.uniform());
+            auto e = light.sampleEmission(up, ud, {rng.uniform(), 0.5f});
             if (!e) return std::nullopt;
             if (!near(e->d, dir, 1e-6f) || !near(e->flux, flux, 1e-5)) ++bad;
             return diskCoordinates(sphere, e->o, e->d, off);
@@ -1058,7 +1058,7 @@ TEST_CASE("sampling: directional light: origins on the disk behind the scene, fl
     CHECK(off == 0);
     CHECK(bad == 0);
     CHECK(near(light.power(), flux, 1e-5));
-    auto ls = light.sampleLi(Vec3(0, 0, 0), {0.2f, 0.7f}, 0.1f);
+    auto ls = light.sampleLi(Vec3(0, 0, 0), {0.2f, 0.7f}, {0.1f, 0.5f});
     REQUIRE(ls);
     CHECK(near(ls->wi, -dir, 1e-6f));
     CHECK(near(ls->Li, E, 1e-7));
@@ -1074,7 +1074,7 @@ TEST_CASE("sampling: constant environment: uniform directions, disk origins, flu
     size_t off = 0, bad = 0;
     auto emit = [&](Rng& rng) {
         Vec2 up = u2(rng), ud = u2(rng);
-        return env.sampleEmission(up, ud, rng.uniform());
+        return env.sampleEmission(up, ud, {rng.uniform(), 0.5f});
     };
     REQUIRE_CHI2(chi2::testDirections(
         kSamples, Frame(normalize(Vec3(1, 1, 1))), -1,
@@ -1104,7 +1104,7 @@ TEST_CASE("sampling: constant environment: uniform directions, disk origins, flu
         kSamples, Frame(Vec3(0, 0, 1)), -1,
         [&](Rng& rng) -> std::optional<Vec3> {
             Vec2 u = u2(rng);
-            auto ls = env.sampleLi(ref, u, rng.uniform());
+            auto ls = env.sampleLi(ref, u, {rng.uniform(), 0.5f});
             if (!ls) return std::nullopt;
             if (!near(ls->pdf, ConstantEnvironment::pdfLi(), 1e-6) || !near(ls->Li, L, 0) || !ls->infinite || ls->delta)
                 ++badLi;
@@ -1140,7 +1140,7 @@ TEST_CASE("sampling: environment map: directions follow pdfDirection, wherever i
     REQUIRE_CHI2(chi2::testDirections(
         kSamples, Frame(normalize(Vec3(0.2f, 0.7f, -0.3f))), -1,
         [&](Rng& rng) -> std::optional<Vec3> {
-            auto ls = env.sampleLi(ref, u2(rng), rng.uniform());
+            auto ls = env.sampleLi(ref, u2(rng), {rng.uniform(), 0.5f});
             if (!ls) return std::nullopt;
             if (!near(ls->pdf, env.pdfDirection(ls->wi), 2e-3 * ls->pdf) || !near(ls->Li, env.Le(ls->wi), 1e-6) ||
                 !ls->infinite || ls->delta)
@@ -1166,7 +1166,7 @@ TEST_CASE("sampling: environment map: directions follow pdfDirection, wherever i
     double sum = 0, sum2 = 0;
     const int emitted = 400000;
     for (int k = 0; k < emitted; ++k) {
-        auto e = env.sampleEmission(u2(rng), u2(rng), rng.uniform());
+        auto e = env.sampleEmission(u2(rng), u2(rng), {rng.uniform(), 0.5f});
         const double flux = e ? e->flux.g : 0;
         sum += flux;
         sum2 += flux * flux;

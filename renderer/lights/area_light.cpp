@@ -13,8 +13,8 @@ float AreaLight::pdfLi(Vec3 ref, const SurfaceHit& onLight) const {
     return float(lengthSquared(d) / (cosLight * shape_.area()));
 }
 
-std::optional<LightSample> AreaLight::sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const {
-    SurfacePoint s = shape_.sampleArea(u, uPrimitive);
+std::optional<LightSample> AreaLight::sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const {
+    SurfacePoint s = shape_.sampleArea(u, uPrimitive.x);
     Vec3 d = s.p - ref;
     float dist2 = lengthSquared(d);
     if (dist2 == 0) return std::nullopt;
@@ -31,8 +31,8 @@ std::optional<LightSample> AreaLight::sampleLi(Vec3 ref, Vec2 u, float uPrimitiv
     return ls;
 }
 
-std::optional<EmissionSample> AreaLight::sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const {
-    SurfacePoint s = shape_.sampleArea(uPosition, uPrimitive);
+std::optional<EmissionSample> AreaLight::sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2 uPrimitive) const {
+    SurfacePoint s = shape_.sampleArea(uPosition, uPrimitive.x);
     Vec3 n = s.n;
     if (shape_.twoSided) {  // pick a side with probability 1/2, reusing the direction sample
         if (uDirection.x < 0.5f) {

@@ -19,8 +19,8 @@ public:
     /// The solid-angle density with which sampleLi picks the point `onLight` from ref.
     float pdfLi(Vec3 ref, const SurfaceHit& onLight) const;
 
-    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const override;
-    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
+    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const override;
+    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2 uPrimitive) const override;
     EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override;
     Vec3 referencePoint() const override;

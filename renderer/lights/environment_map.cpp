@@ -95,14 +95,14 @@ Vec3 EnvironmentMap::sampleDirection(Vec2 u, float& pdf) const {
     return normalize(toWorld_.vector(local));
 }
 
-std::optional<LightSample> EnvironmentMap::sampleLi(Vec3 ref, Vec2 u, float) const {
+std::optional<LightSample> EnvironmentMap::sampleLi(Vec3 ref, Vec2 u, Vec2) const {
     float pdf;
     const Vec3 wi = sampleDirection(u, pdf);
     if (!(pdf > 0)) return std::nullopt;
     return towardsInfinity(*this, ref, wi, Le(wi), pdf, false);
 }
 
-std::optional<EmissionSample> EnvironmentMap::sampleEmission(Vec2 uPosition, Vec2 uDirection, float) const {
+std::optional<EmissionSample> EnvironmentMap::sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2) const {
     float pdf;
     const Vec3 towardsLight = sampleDirection(uDirection, pdf);
     if (!(pdf > 0)) return std::nullopt;

@@ -24,8 +24,8 @@ public:
 
     Rgb Le(Vec3 d) const override;
     float pdfDirection(Vec3 d) const override;
-    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const override;
-    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
+    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const override;
+    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2 uPrimitive) const override;
     EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override { return radiantIntensity_ * diskArea(sphere_); }
 

@@ -38,11 +38,11 @@ std::unique_ptr<Light> DirectionalLight::create(const SceneNode& node) {
     return light;
 }
 
-std::optional<LightSample> DirectionalLight::sampleLi(Vec3 ref, Vec2, float) const {
+std::optional<LightSample> DirectionalLight::sampleLi(Vec3 ref, Vec2, Vec2) const {
     return towardsInfinity(*this, ref, -direction_, irradiance_, 1, true);
 }
 
-std::optional<EmissionSample> DirectionalLight::sampleEmission(Vec2 uPosition, Vec2, float) const {
+std::optional<EmissionSample> DirectionalLight::sampleEmission(Vec2 uPosition, Vec2, Vec2) const {
     return EmissionSample{originOnDisk(sphere_, direction_, uPosition), direction_, irradiance_ * diskArea(sphere_), {},
                           emissionDensity({}, direction_)};
 }
@@ -62,11 +62,11 @@ std::unique_ptr<Light> ConstantEnvironment::create(const SceneNode& node) {
     return light;
 }
 
-std::optional<LightSample> ConstantEnvironment::sampleLi(Vec3 ref, Vec2 u, float) const {
+std::optional<LightSample> ConstantEnvironment::sampleLi(Vec3 ref, Vec2 u, Vec2) const {
     return towardsInfinity(*this, ref, sampleUniformSphere(u), radiance_, pdfLi(), false);
 }
 
-std::optional<EmissionSample> ConstantEnvironment::sampleEmission(Vec2 uPosition, Vec2 uDirection, float) const {
+std::optional<EmissionSample> ConstantEnvironment::sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2) const {
     Vec3 d = sampleUniformSphere(uDirection);
     // Phi = L / (p(w) p(y)) = L 4 pi pi R^2
     return EmissionSample{originOnDisk(sphere_, d, uPosition), d, radiance_ * (diskArea(sphere_) / uniformSpherePdf()), {},

@@ -39,8 +39,8 @@ public:
     DirectionalLight(Vec3 direction, Rgb irradiance) : direction_(normalize(direction)), irradiance_(irradiance) {}
     static std::unique_ptr<Light> create(const SceneNode& node);
 
-    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const override;
-    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
+    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const override;
+    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2 uPrimitive) const override;
     EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override;
 
@@ -59,8 +59,8 @@ public:
     /// Directions are drawn uniformly on the sphere.
     static float pdfLi() { return 1 / (4 * 3.14159265358979323846f); }
 
-    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const override;
-    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
+    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const override;
+    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2 uPrimitive) const override;
     EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override;
 

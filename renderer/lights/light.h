@@ -53,11 +53,13 @@ struct SceneSphere {
     float radius = 1;
 };
 
+/// uPrimitive: .x chooses the light's part (a mesh's triangle, a grid's brick),
+/// .y is a point's third coordinate where it lies in a volume (an emitting medium).
 class Light {
 public:
     virtual ~Light() = default;
-    virtual std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const = 0;
-    virtual std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const = 0;
+    virtual std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const = 0;
+    virtual std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2 uPrimitive) const = 0;
     /// The densities of forward rays and light sampling for the point (area
     /// lights: with normal n facing w) or direction that emits along w.
     virtual EmissionDensity emissionDensity(Vec3 n, Vec3 w) const = 0;

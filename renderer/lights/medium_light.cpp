@@ -24,9 +24,9 @@ MediumLight::MediumLight(const Medium& medium) : medium_(medium) {
     double sum[3] = {0, 0, 0};
     const EmitterSampler& emitters = medium.emitters();
     if (emitters.empty()) return;
-    reference_ = emitters.sample({0.5f, 0.5f}, 0.5f).p;
+    reference_ = emitters.sample(Vec3(0.5f), 0.5f).p;
     for (int i = 0; i < kPowerSamples; ++i) {
-        const EmitterPoint x = emitters.sample({rng.uniform(), rng.uniform()}, rng.uniform());
+        const EmitterPoint x = emitters.sample({rng.uniform(), rng.uniform(), rng.uniform()}, rng.uniform());
         if (!(x.pdf > 0)) continue;
         const Rgb e = medium.at(x.p).emission;
         sum[0] += double(e.r) / x.pdf, sum[1] += double(e.g) / x.pdf, sum[2] += double(e.b) / x.pdf;
@@ -44,8 +44,8 @@ float MediumLight::pdfLi(Vec3 x, const MediumCoefficients& c, float d2) const {
     return sigma > 0 ? medium_.emitters().pdf(x) * d2 / sigma : 0.0f;
 }
 
-std::optional<LightSample> MediumLight::sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const {
-    const EmitterPoint x = medium_.emitters().sample(u, uPrimitive);
+std::optional<LightSample> MediumLight::sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const {
+    const EmitterPoint x = medium_.emitters().sample({u.x, u.y, uPrimitive.y}, uPrimitive.x);
     const MediumCoefficients c = medium_.at(x.p);
     const float sigma = collisionScale(c), d2 = lengthSquared(x.p - ref);
     if (c.emission.isBlack() || !(x.pdf > 0) || !(sigma > 0) || !(d2 > 0)) return std::nullopt;
@@ -59,8 +59,8 @@ std::optional<LightSample> MediumLight::sampleLi(Vec3 ref, Vec2 u, float uPrimit
     return ls;
 }
 
-std::optional<EmissionSample> MediumLight::sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const {
-    const EmitterPoint x = medium_.emitters().sample(uPosition, uPrimitive);
+std::optional<EmissionSample> MediumLight::sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2 uPrimitive) const {
+    const EmitterPoint x = medium_.emitters().sample({uPosition.x, uPosition.y, uPrimitive.y}, uPrimitive.x);
     const MediumCoefficients c = medium_.at(x.p);
     if (c.emission.isBlack() || !(x.pdf > 0)) return std::nullopt;
     EmissionSample e;

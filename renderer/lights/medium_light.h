@@ -31,8 +31,8 @@ public:
     /// Light sampling's density of x from a point at squared distance d2, as sampleLi gives it.
     float pdfLi(Vec3 x, const MediumCoefficients& c, float d2) const;
 
-    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const override;
-    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
+    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const override;
+    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2 uPrimitive) const override;
     /// (No point of a medium has a normal: densityAt gives its densities.)
     EmissionDensity emissionDensity(Vec3, Vec3) const override { return {}; }
     Rgb power() const override { return power_; }

@@ -35,11 +35,11 @@ std::unique_ptr<Light> PointLight::create(const SceneNode& node) {
     return light;
 }
 
-std::optional<LightSample> PointLight::sampleLi(Vec3 ref, Vec2, float) const {
+std::optional<LightSample> PointLight::sampleLi(Vec3 ref, Vec2, Vec2) const {
     return fromPoint(*this, position_, ref, intensity_);
 }
 
-std::optional<EmissionSample> PointLight::sampleEmission(Vec2, Vec2 uDirection, float) const {
+std::optional<EmissionSample> PointLight::sampleEmission(Vec2, Vec2 uDirection, Vec2) const {
     return EmissionSample{position_, sampleUniformSphere(uDirection), intensity_ / uniformSpherePdf(), {},
                           emissionDensity({}, {})};
 }
@@ -80,11 +80,11 @@ float SpotLight::falloff(Vec3 w) const {
     return (cutoff_ - std::acos(cosTheta)) / (cutoff_ - beamWidth_);
 }
 
-std::optional<LightSample> SpotLight::sampleLi(Vec3 ref, Vec2, float) const {
+std::optional<LightSample> SpotLight::sampleLi(Vec3 ref, Vec2, Vec2) const {
     return fromPoint(*this, position_, ref, intensity_ * falloff(normalize(ref - position_)));
 }
 
-std::optional<EmissionSample> SpotLight::sampleEmission(Vec2, Vec2 uDirection, float) const {
+std::optional<EmissionSample> SpotLight::sampleEmission(Vec2, Vec2 uDirection, Vec2) const {
     Vec3 d = frame_.toWorld(sampleUniformCone(uDirection, cosCutoff_));
     float f = falloff(d);
     if (f == 0) return std::nullopt;

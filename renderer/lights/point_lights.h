@@ -10,8 +10,8 @@ public:
     PointLight(Vec3 position, Rgb intensity) : position_(position), intensity_(intensity) {}
     static std::unique_ptr<Light> create(const SceneNode& node);
 
-    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const override;
-    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
+    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const override;
+    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2 uPrimitive) const override;
     EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override;
     Vec3 referencePoint() const override { return position_; }
@@ -28,8 +28,8 @@ public:
     SpotLight(Vec3 position, Vec3 target, Rgb intensity, float cutoffDegrees, float beamWidthDegrees);
     static std::unique_ptr<Light> create(const SceneNode& node);
 
-    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, float uPrimitive) const override;
-    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, float uPrimitive) const override;
+    std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const override;
+    std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2 uPrimitive) const override;
     EmissionDensity emissionDensity(Vec3 n, Vec3 w) const override;
     Rgb power() const override;
     Vec3 referencePoint() const override { return position_; }

@@ -10,7 +10,9 @@ Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rn
     if (scene.lightSampler.empty()) return Rgb(0);
     float uLight = rng.uniform();
     auto [light, pick] = scene.lightSampler.sample(uLight);
-    auto ls = light->sampleLi(v.position(), {rng.uniform(), rng.uniform()}, uLight);
+    // (A volume's point takes a third coordinate; other lights keep their random streams.)
+    const Vec2 u = {rng.uniform(), rng.uniform()};
+    auto ls = light->sampleLi(v.position(), u, {uLight, light->emittingMedium() ? rng.uniform() : 0.5f});
     if (!ls || ls->pdf <= 0) return Rgb(0);
     Rgb f = v.f(wo, ls->wi);
     if (f.isBlack()) return Rgb(0);

@@ -75,9 +75,10 @@ ComponentRgb pathRadiance(const Scene& scene, const TraceSettings& trace, const 
         // with the probability of the transmittance, so no T factor appears here.
         // The emission of media on the way (what the ray's start counted itself aside).
         const bool gathers = segments > start.segments || start.emissionAtFirstHit;
+        const bool gathersMedia = gathers && effects.has(path.ofEmission());
         EmissionAlongRay emitted{from, bsdfPdf, specular, mis.active() ? &mis : nullptr, {}};
-        Scattering event = nextScattering(scene, ray, medium, rng, beta, counts.backwardRays, gathers ? &emitted : nullptr);
-        if (!emitted.L.isBlack() && effects.has(path.ofEmission())) {
+        Scattering event = nextScattering(scene, ray, medium, rng, beta, counts.backwardRays, gathersMedia ? &emitted : nullptr);
+        if (!emitted.L.isBlack()) {
             L[path.ofEmission()] += emitted.L;
             if (mis.lightSampleMerges()) pastPhoton += emitted.L;
         }

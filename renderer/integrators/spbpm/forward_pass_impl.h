@@ -19,7 +19,9 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
     Rng rng = rngFor(trace_.seed, index, kForwardStreamBase + (uint64_t(group) << kForwardStreamGroupShift) + rayIndex);
     float uLight = rng.uniform();
     auto [light, pick] = scene_.lightSampler.sample(uLight);
-    auto e = light->sampleEmission({rng.uniform(), rng.uniform()}, {rng.uniform(), rng.uniform()}, uLight);
+    const Vec2 uPosition = {rng.uniform(), rng.uniform()}, uDirection = {rng.uniform(), rng.uniform()};
+    // (A volume's point takes a third coordinate; other lights keep their random streams.)
+    auto e = light->sampleEmission(uPosition, uDirection, {uLight, light->emittingMedium() ? rng.uniform() : 0.5f});
     if (!e) return;
     const std::optional<const Medium*> start = scene_.emissionMedium(*light, *e);
     if (!start) return;
