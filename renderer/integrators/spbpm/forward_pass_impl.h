@@ -19,7 +19,9 @@ void ForwardPass::trace(int64_t index, int group, uint64_t rayIndex, RayCounts& 
     Rng rng = rngFor(trace_.seed, index, kForwardStreamBase + (uint64_t(group) << kForwardStreamGroupShift) + rayIndex);
     float uLight = rng.uniform();
     auto [light, pick] = scene_.lightSampler.sample(uLight);
-    const Vec2 uPosition = {rng.uniform(), rng.uniform()}, uDirection = {rng.uniform(), rng.uniform()};
+    // The direction's numbers first: the order GCC gave the arguments this call
+    // had before, which keeps the random streams (and the images) of older builds.
+    const Vec2 uDirection = {rng.uniform(), rng.uniform()}, uPosition = {rng.uniform(), rng.uniform()};
     // (A volume's point takes a third coordinate; other lights keep their random streams.)
     auto e = light->sampleEmission(uPosition, uDirection, {uLight, light->emittingMedium() ? rng.uniform() : 0.5f});
     if (!e) return;
