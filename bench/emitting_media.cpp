@@ -8,7 +8,9 @@
 //    the largest |z| over blocks of 16 x 16 pixels (z = error / standard error),
 //    the largest block standard error relative to the block (4 of them is the
 //    bias the check could miss), and seconds per iteration.
-// 2. The fireball lighting a room (scenes/fireball/scene.yaml, where no other
+// 2. The closed room of emitting walls with a block of glowing fog in it
+//    (tests/scenes/rooms/glowing-fog.yaml), where every pixel is 2: the same figures.
+// 3. The fireball lighting a room (scenes/fireball/scene.yaml, where no other
 //    renderer reads the grids, so the path tracer at M iterations is the
 //    reference): SPBPM and spbpm-mis against it, the same figures, the
 //    standard error of each difference relative to its block.
@@ -86,6 +88,12 @@ int main(int argc, char** argv) {
     for (size_t b = 0; b < exact.size(); ++b) exactImage += exact[b] / double(exact.size());  // blocks of equal size
     std::printf("glowing ball, %d x %d, %d iterations, against its closed form:\n", size, size, iterations);
     for (const auto& i : integrators) report(i.name, render(*ball, i.type, iterations, 1), exactBlocks, {exactImage, 0});
+
+    auto room = Scene::load(std::string(SPBPM_SOURCE_DIR) + "/tests/scenes/rooms/glowing-fog.yaml");
+    const Run probe = render(*room, IntegratorType::PathTracer, 2, 1);
+    const std::vector<Estimate> two(probe.blocks.blocks.size(), Estimate{2, 0});
+    std::printf("glowing room (tests/scenes/rooms/glowing-fog.yaml, 32 x 32), %d iterations, against its exact 2:\n", iterations);
+    for (const auto& i : integrators) report(i.name, render(*room, i.type, iterations, 1), two, {2, 0});
 
     const std::string fireballPath = std::string(SPBPM_SOURCE_DIR) + "/scenes/fireball/scene.yaml";
     std::ifstream file(fireballPath);
