@@ -26,6 +26,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include "core/rgb.h"
 
 namespace spbpm {
 namespace {
@@ -61,16 +62,11 @@ openvdb::GridPtrVecPtr readGrids(const std::string& path, const std::string& gri
     }
 }
 
-openvdb::FloatGrid::Ptr floatGridOf(const openvdb::GridPtrVec& grids, const std::string& path, const std::string& gridName) {
+openvdb::GridBase::Ptr gridOf(const openvdb::GridPtrVec& grids, const std::string& path, const std::string& gridName) {
     std::string namesPresent;
     for (const openvdb::GridBase::Ptr& base : grids) {
-        if (base->getName() != gridName) {
-            namesPresent += (namesPresent.empty() ? "'" : ", '") + base->getName() + "'";
-            continue;
-        }
-        auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
-        if (!grid) throw gridError(path, gridName, "it holds " + base->valueType() + " values, not float");
-        return grid;
+        if (base->getName() == gridName) return base;
+        namesPresent += (namesPresent.empty() ? "'" : ", '") + base->getName() + "'";
     }
     throw gridError(path, gridName,
                     "the file holds no grid of that name (its grids: " + (namesPresent.empty() ? "none" : namesPresent) + ")");
@@ -78,7 +74,7 @@ openvdb::FloatGrid::Ptr floatGridOf(const openvdb::GridPtrVec& grids, const std:
 
 /// OpenVDB applies its 4x4 matrices to row vectors (p' = p M, translation in the last
 /// row); spbpm::Transform applies its own to column vectors (p' = M p). So M = transpose.
-Transform indexToWorldOf(const openvdb::FloatGrid& grid, const std::string& path, const std::string& gridName) {
+Transform indexToWorldOf(const openvdb::GridBase& grid, const std::string& path, const std::string& gridName) {
     const openvdb::math::Transform& xform = grid.transform();
     if (!xform.isLinear())
         throw gridError(path, gridName, "its index-to-world transform (" + xform.mapType() + ") is not affine");
@@ -104,43 +100,45 @@ void checkValue(float v, const openvdb::Coord& ijk, const std::string& path, con
 }
 
 /// The boxes of the grid's active voxels: each leaf's active bounding box, and
-/// each active tile (a constant over its box), every value checked. Walked in
-/// this thread: the reading process is a fork, where TBB's workers (which
+/// each active tile (a constant over its box), every value(voxel) checked. Walked
+/// in this thread: the reading process is a fork, where TBB's workers (which
 /// OpenVDB's own counts and bounds would use) do not exist.
-std::vector<SparseGrid::ActiveBox> activeBoxes(const openvdb::FloatGrid& grid, const std::string& path,
-                                               const DensityGrid::Request& request, std::uint64_t& activeVoxels) {
+template <typename GridT, typename Value>
+std::vector<SparseGrid::ActiveBox> activeBoxes(const GridT& grid, const std::string& path, const DensityGrid::Request& request,
+                                               std::uint64_t& activeVoxels, Value value) {
     std::vector<SparseGrid::ActiveBox> boxes;
     auto corner = [](const openvdb::Coord& c) { return IndexCoord{c.x(), c.y(), c.z()}; };
     for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
         if (leaf->isEmpty()) continue;
-        for (auto v = leaf->cbeginValueOn(); v; ++v) checkValue(*v, v.getCoord(), path, request);
+        for (auto v = leaf->cbeginValueOn(); v; ++v) checkValue(value(*v), v.getCoord(), path, request);
         openvdb::CoordBBox box;
         leaf->evalActiveBoundingBox(box, /*visitVoxels=*/true);
         boxes.push_back({corner(box.min()), corner(box.max())});
         activeVoxels += leaf->onVoxelCount();
     }
     auto tile = grid.cbeginValueOn();
-    tile.setMaxDepth(openvdb::FloatGrid::ValueOnCIter::LEAF_DEPTH - 1);  // tiles only, not the leaves' voxels
+    tile.setMaxDepth(GridT::ValueOnCIter::LEAF_DEPTH - 1);  // tiles only, not the leaves' voxels
     for (; tile; ++tile) {
         openvdb::CoordBBox box;
         tile.getBoundingBox(box);
-        checkValue(*tile, box.min(), path, request);
-        boxes.push_back({corner(box.min()), corner(box.max()), true, *tile});
+        checkValue(value(*tile), box.min(), path, request);
+        boxes.push_back({corner(box.min()), corner(box.max()), true, value(*tile)});
         activeVoxels += box.volume();
     }
     return boxes;
 }
 
-/// The sparse copy of the grid's active voxels (inactive ones read 0).
-SparseGrid sparseCopy(const openvdb::FloatGrid& grid, const std::vector<SparseGrid::ActiveBox>& boxes,
-                      const std::string& path, const std::string& gridName) {
+/// The sparse copy of value(voxel) over the grid's active voxels (inactive ones read 0).
+template <typename GridT, typename Value>
+SparseGrid sparseCopy(const GridT& grid, const std::vector<SparseGrid::ActiveBox>& boxes, const std::string& path,
+                      const std::string& gridName, Value value) {
     auto access = grid.getConstAccessor();
     auto fill = [&](IndexCoord lower, float* values) {
         for (int z = 0; z < SparseGrid::kBrickStride; ++z)
             for (int y = 0; y < SparseGrid::kBrickStride; ++y)
                 for (int x = 0; x < SparseGrid::kBrickStride; ++x, ++values) {
-                    float v = 0;
-                    *values = access.probeValue(openvdb::Coord(lower[0] + x, lower[1] + y, lower[2] + z), v) ? v : 0.0f;
+                    typename GridT::ValueType v{};
+                    *values = access.probeValue(openvdb::Coord(lower[0] + x, lower[1] + y, lower[2] + z), v) ? value(v) : 0.0f;
                 }
     };
     try {
@@ -155,6 +153,7 @@ struct GridHeader {
     Transform::Matrix indexToWorld;
     IndexCoord lower, upper;
     std::uint64_t activeVoxels;
+    std::int32_t channel;  // DensityGrid::channel()
 };
 
 void writeAll(int fd, const void* data, std::size_t size) {
@@ -181,18 +180,34 @@ std::size_t readAll(int fd, void* data, std::size_t size) {
     return got;
 }
 
-/// Sends one grid: 'G', the header and the sparse grid.
-void sendGrid(int fd, const openvdb::FloatGrid::Ptr& grid, const std::string& path, const DensityGrid::Request& request) {
-    GridHeader h{indexToWorldOf(*grid, path, request.name).matrix(), {0, 0, 0}, {-1, -1, -1}, 0};
-    const std::vector<SparseGrid::ActiveBox> boxes = activeBoxes(*grid, path, request, h.activeVoxels);
+/// Sends one grid of value(voxel): 'G', the header and the sparse grid.
+template <typename GridT, typename Value>
+void sendGrid(int fd, const GridT& grid, const std::string& path, const DensityGrid::Request& request, int channel, Value value) {
+    GridHeader h{indexToWorldOf(grid, path, request.name).matrix(), {0, 0, 0}, {-1, -1, -1}, 0, channel};
+    const std::vector<SparseGrid::ActiveBox> boxes = activeBoxes(grid, path, request, h.activeVoxels, value);
     if (!boxes.empty()) h.lower = boxes[0].lower, h.upper = boxes[0].upper;
     for (const SparseGrid::ActiveBox& box : boxes)
         for (int a = 0; a < 3; ++a)
             h.lower[a] = std::min(h.lower[a], box.lower[a]), h.upper[a] = std::max(h.upper[a], box.upper[a]);
-    const SparseGrid voxels = sparseCopy(*grid, boxes, path, request.name);
+    const SparseGrid voxels = sparseCopy(grid, boxes, path, request.name, value);
     writeAll(fd, "G", 1);
     writeAll(fd, &h, sizeof h);
     voxels.write([&](const void* data, std::size_t size) { writeAll(fd, data, size); });
+}
+
+/// Sends the grid a request names: a float grid, or a vec3 one's components
+/// and their luminance where the request takes colours.
+void sendRequested(int fd, const openvdb::GridPtrVec& grids, const std::string& path, const DensityGrid::Request& request) {
+    const openvdb::GridBase::Ptr base = gridOf(grids, path, request.name);
+    if (auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base))
+        return sendGrid(fd, *grid, path, request, DensityGrid::kScalar, [](float v) { return v; });
+    auto colour = openvdb::gridPtrCast<openvdb::Vec3SGrid>(base);
+    if (!colour || !request.colour)
+        throw gridError(path, request.name, "it holds " + base->valueType() + " values, not float" + (request.colour ? " or vec3s" : ""));
+    for (int c = 0; c < 3; ++c) sendGrid(fd, *colour, path, request, c, [c](const openvdb::Vec3s& v) { return v[c]; });
+    sendGrid(fd, *colour, path, request, DensityGrid::kLuminance, [](const openvdb::Vec3s& v) {
+        return float(luminance(double(v[0]), double(v[1]), double(v[2])));
+    });
 }
 
 /// The reading process: reads the file, then checks and sends each requested
@@ -208,7 +223,7 @@ void sendGrid(int fd, const openvdb::FloatGrid::Ptr& grid, const std::string& pa
     const std::string& first = requests.front().name;  // the grid a whole file's error is told of
     try {
         openvdb::GridPtrVecPtr grids = readGrids(path, first);
-        for (const DensityGrid::Request& request : requests) sendGrid(fd, floatGridOf(*grids, path, request.name), path, request);
+        for (const DensityGrid::Request& request : requests) sendRequested(fd, *grids, path, request);
         ::_exit(0);
     } catch (const std::exception& e) {
         std::string message = e.what();  // every error names the file
@@ -269,22 +284,29 @@ std::vector<std::unique_ptr<DensityGrid>> DensityGrid::loadAll(const std::string
     std::vector<std::unique_ptr<DensityGrid>> grids;
     char kind = 0;
     std::string message;
-    while (grids.size() < requests.size()) {
+    std::size_t answered = 0;  // the requests whose grids (or all of whose channels) have come
+    while (answered < requests.size()) {
         GridHeader h{};
         if (readAll(reader.fd, &kind, 1) != 1 || kind != 'G' || readAll(reader.fd, &h, sizeof h) != sizeof h) break;
+        // A float grid, or a colour request's channels 0, 1, 2 and kLuminance in turn; anything else is nonsense, told below.
+        const bool first = grids.empty() || grids.back()->channel_ == kScalar || grids.back()->channel_ == kLuminance;
+        const int expected = first ? (h.channel == kScalar ? kScalar : 0) : grids.back()->channel_ + 1;
+        if (h.channel != expected || (h.channel != kScalar && !requests[answered].colour)) break;
         std::unique_ptr<DensityGrid> grid(new DensityGrid());
         try {
             grid->voxels_ = SparseGrid::read([&](void* data, std::size_t size) { return readAll(reader.fd, data, size); });
             grid->indexToWorld_ = Transform(h.indexToWorld);
         } catch (const std::bad_alloc&) {
-            throw gridError(path, requests[grids.size()].name, "cannot read the file: there is not the memory to hold the grid");
+            throw gridError(path, requests[answered].name, "cannot read the file: there is not the memory to hold the grid");
         } catch (const std::exception&) {  // the reader died while sending, or sent nonsense: told below
             break;
         }
         grid->lower_ = h.lower;
         grid->upper_ = h.upper;
         grid->activeVoxels_ = h.activeVoxels;
+        grid->channel_ = h.channel;
         grids.push_back(std::move(grid));
+        if (h.channel == kScalar || h.channel == kLuminance) ++answered;
     }
     if (kind == 'E') {
         char chunk[4096];
@@ -292,8 +314,8 @@ std::vector<std::unique_ptr<DensityGrid>> DensityGrid::loadAll(const std::string
     }
     const int status = reader.finish();
     if (kind == 'E') throw std::runtime_error(message);
-    if (grids.size() < requests.size() || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        throw gridError(path, requests[grids.size() < requests.size() ? grids.size() : 0].name,
+    if (answered < requests.size() || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        throw gridError(path, requests[answered < requests.size() ? answered : 0].name,
                         "cannot read the file: OpenVDB's reader " +
                             (WIFSIGNALED(status) ? std::string("crashed (") + strsignal(WTERMSIG(status)) + ")"
                                                  : "failed (status " + std::to_string(WEXITSTATUS(status)) + ")") +
@@ -355,16 +377,26 @@ std::vector<std::uint64_t> writeSparseDensityGrids(const std::string& path, cons
         // World = voxelSize * index + translation.
         openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(g.voxelSize);
         xform->postTranslate(openvdb::Vec3d(g.translation.x, g.translation.y, g.translation.z));
+        // Constant blocks of 8^3 become tiles: the same grid, a smaller file.
+        auto add = [&](auto grid) {
+            grid->setName(g.name);
+            grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+            grid->setTransform(xform);
+            openvdb::tools::prune(grid->tree());
+            counts.push_back(grid->activeVoxelCount());
+            written.push_back(grid);
+        };
+        if (g.generateColour) {
+            auto grid = openvdb::Vec3SGrid::create(openvdb::Vec3s(0));
+            auto access = grid->getAccessor();
+            g.generateColour([&](IndexCoord v, Vec3 c) { access.setValue(openvdb::Coord(v[0], v[1], v[2]), openvdb::Vec3s(c.x, c.y, c.z)); });
+            add(grid);
+            continue;
+        }
         auto grid = openvdb::FloatGrid::create(/*background=*/0.0f);
-        grid->setName(g.name);
-        grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-        grid->setTransform(xform);
         auto access = grid->getAccessor();
         g.generate([&](IndexCoord v, float value) { access.setValue(openvdb::Coord(v[0], v[1], v[2]), value); });
-        // Constant blocks of 8^3 become tiles: the same grid, a smaller file.
-        openvdb::tools::prune(grid->tree());
-        counts.push_back(grid->activeVoxelCount());
-        written.push_back(grid);
+        add(grid);
     }
     try {
         openvdb::io::File file(path);

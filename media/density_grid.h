@@ -26,14 +26,21 @@ public:
     /// spans more than a sparse grid holds.
     static std::unique_ptr<DensityGrid> load(const std::string& path, const std::string& gridName);
     /// One float grid to read from a file, and the values its voxels may hold:
-    /// finite, in [0, largest] (the message calls them `values`).
+    /// finite, in [0, largest] (the message calls them `values`). With colour, a
+    /// grid of vec3s values is read too, each component held as a grid.
     struct Request {
         std::string name;
         float largest = INFINITY;
         std::string values = "densities";
+        bool colour = false;
     };
-    /// The grids of `requests` from one OpenVDB file, read once, in order; throws
-    /// as load does, naming the grid at fault.
+    /// What a grid read holds: a float grid's values (kScalar), one component of
+    /// a vec3 grid (0, 1, 2), or their Rec.709 luminance (kLuminance).
+    static constexpr int kScalar = -1, kLuminance = 3;
+    int channel() const { return channel_; }
+    /// The grids of `requests` from one OpenVDB file, read once, in order: one
+    /// for each float grid, and for a vec3 grid (colour requests only) its
+    /// channels 0, 1, 2 and kLuminance; throws as load does, naming the grid at fault.
     static std::vector<std::unique_ptr<DensityGrid>> loadAll(const std::string& path, const std::vector<Request>& requests);
     /// A grid of cells, as Mitsuba's gridvolume samples one: values[x + res[0] * (y +
     /// res[1] * z)] is cell (x, y, z), centred at index (x, y, z); trilinear between
@@ -73,6 +80,7 @@ private:
     Transform indexToWorld_;
     IndexCoord lower_{0, 0, 0}, upper_{-1, -1, -1};
     std::uint64_t activeVoxels_ = 0;
+    int channel_ = kScalar;
 };
 
 /// Writes a float grid to an OpenVDB file, every given voxel active, for the smoke
@@ -85,13 +93,17 @@ void writeDensityGrid(const std::string& path, const std::string& gridName, Inde
 
 /// Sets voxel v active with a value.
 using VoxelSetter = std::function<void(IndexCoord v, float value)>;
+/// Sets voxel v of a vec3 grid active with a value.
+using ColourVoxelSetter = std::function<void(IndexCoord v, Vec3 value)>;
 /// A float grid to write: its name, what sets its voxels, and its placement
-/// (voxelSize and translation as for writeDensityGrid).
+/// (voxelSize and translation as for writeDensityGrid); or, with generateColour,
+/// a vec3 grid that it sets.
 struct GridToWrite {
     std::string name;
     std::function<void(const VoxelSetter&)> generate;
     double voxelSize;
     Vec3 translation;
+    std::function<void(const ColourVoxelSetter&)> generateColour = {};
 };
 /// Writes float grids to one OpenVDB file, each of the voxels that its `generate`
 /// sets (through the setter it is given; every other voxel inactive), constant

@@ -86,7 +86,7 @@ std::unique_ptr<DensityGrid> volDensity(const VolFile& vol, const std::string& p
 // | albedo      | 1         | [0, 1]        | a colour: sigma_s = albedo * sigma_t (times albedo_grid's value) |
 // | phase       | isotropic | isotropic, hg | the phase function, a mapping with a type                     |
 // | transform   | identity  |               | applied after the grid's own transform (and the other grids') |
-// | emission_grid | none    |               | a float grid of the file: Le = emission_scale * value * emission; emits sigma_a Le |
+// | emission_grid | none    |               | a float or vec3 grid of the file: Le = emission_scale * value * emission; emits sigma_a Le |
 // | emission    | 1         | [0, inf)      | the colour of emission_grid's light                           |
 // | temperature_grid | none |               | a float grid of the file: Le = emission_scale * B(temperature_scale * value + temperature_offset) |
 // | temperature_scale | 1   | [0, inf)      | kelvin per unit of temperature_grid                           |
@@ -102,7 +102,7 @@ std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneN
         DensityGrid::Request request;
     };
     std::vector<Named> others = {{"albedo_grid", node.getString("albedo_grid", ""), {"", 1, "albedos"}},
-                                 {"emission_grid", node.getString("emission_grid", ""), {"", INFINITY, "emission values"}},
+                                 {"emission_grid", node.getString("emission_grid", ""), {"", INFINITY, "emission values", true}},
                                  {"temperature_grid", node.getString("temperature_grid", ""), {"", INFINITY, "temperatures"}}};
     const Named &albedo = others[0], &emission = others[1], &temperature = others[2];
     if (!emission.grid.empty() && !temperature.grid.empty())
@@ -120,7 +120,7 @@ std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneN
     node.finish();
     std::vector<DensityGrid::Request> requests = {{gridName}};
     for (Named& o : others)
-        if (!o.grid.empty()) requests.push_back({o.grid, o.request.largest, o.request.values});
+        if (!o.grid.empty()) requests.push_back({o.grid, o.request.largest, o.request.values, o.request.colour});
     std::vector<std::unique_ptr<DensityGrid>> grids;
     try {
         grids = DensityGrid::loadAll(file, requests);
@@ -143,9 +143,12 @@ std::unique_ptr<Medium> GridMedium::create(const std::string& name, const SceneN
             node.failAt(emission.grid.empty() ? "temperature_grid" : "emission_grid",
                         "a medium emits sigma_a Le, and this one absorbs nothing (give it an albedo below 1)");
         const Transform toWorld = c.transform * grids[next]->indexToWorld();
+        // A float grid is one, a vec3 one its channels r, g, b and their luminance (DensityGrid::loadAll).
+        std::vector<std::unique_ptr<DensityGrid>> channels;
+        for (size_t i = next; i < grids.size(); ++i) channels.push_back(std::move(grids[i]));
         auto Le = emission.grid.empty()
-                      ? VolumeEmission::ofTemperatureGrid(std::move(grids[next]), toWorld, kelvinScale, kelvinOffset, emissionScale)
-                      : VolumeEmission::ofEmissionGrid(std::move(grids[next]), toWorld, colour, emissionScale);
+                      ? VolumeEmission::ofTemperatureGrid(std::move(channels.front()), toWorld, kelvinScale, kelvinOffset, emissionScale)
+                      : VolumeEmission::ofEmissionGrid(std::move(channels), toWorld, colour, emissionScale);
         if (!Le->finite()) node.failAt("emission_scale", "the emitted radiance overflows");
         medium->setEmission(std::move(Le));
     }

@@ -8,9 +8,11 @@ namespace spbpm {
 VolumeEmission::VolumeEmission(std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld)
     : grid_(std::move(grid)), indexToWorld_(indexToWorld), worldToIndex_(indexToWorld.inverse()) {}
 
-std::unique_ptr<VolumeEmission> VolumeEmission::ofEmissionGrid(std::unique_ptr<DensityGrid> grid, const Transform& indexToWorld,
-                                                               Rgb colour, float emissionScale) {
-    std::unique_ptr<VolumeEmission> e(new VolumeEmission(std::move(grid), indexToWorld));
+std::unique_ptr<VolumeEmission> VolumeEmission::ofEmissionGrid(std::vector<std::unique_ptr<DensityGrid>> grids,
+                                                               const Transform& indexToWorld, Rgb colour, float emissionScale) {
+    std::unique_ptr<VolumeEmission> e(new VolumeEmission(std::move(grids.back()), indexToWorld));
+    if (grids.size() == 4)
+        for (int c = 0; c < 3; ++c) e->rgb_[size_t(c)] = std::move(grids[size_t(c)]);
     e->colour_ = colour * emissionScale;
     return e;
 }
@@ -49,7 +51,7 @@ std::unique_ptr<VolumeEmission> VolumeEmission::ofTemperatureGrid(std::unique_pt
 }
 
 Rgb VolumeEmission::radiance(float value) const {
-    if (!temperature_) return colour_ * value;
+    if (!temperature_) return colour_ * value;  // (of a colour grid: an upper bound's stand-in, its luminance times the colour)
     if (blackbody_.empty()) return Rgb(0);
     const float x = (kelvinScale_ * value + kelvinOffset_) / kelvinStep_;
     if (!(x > 0)) return Rgb(0);
@@ -60,6 +62,10 @@ Rgb VolumeEmission::radiance(float value) const {
 }
 
 bool VolumeEmission::finite() const {
+    if (rgb_[0]) {
+        const Rgb largest(largestValue(rgb_[0]->voxels()), largestValue(rgb_[1]->voxels()), largestValue(rgb_[2]->voxels()));
+        return (colour_ * largest).isFinite();
+    }
     if (!temperature_) return (colour_ * largestValue(grid_->voxels())).isFinite();
     for (const Rgb& b : blackbody_)
         if (!b.isFinite()) return false;

@@ -167,6 +167,48 @@ TEST_CASE("emitting media: a positive temperature offset glows only within the t
     }
 }
 
+TEST_CASE("emitting media: a vec3 emission grid glows in its own colours, times emission", "[media][emission][vdb]") {
+    test::TempDir dir;
+    const std::string path = dir.file("rgb.vdb");
+    // Red at x < 6, blue at x >= 10, green in a block of its own; density everywhere.
+    writeSparseDensityGrids(path, {{"density", [](const VoxelSetter& set) {
+                                        for (int z = 0; z < 16; ++z)
+                                            for (int y = 0; y < 16; ++y)
+                                                for (int x = 0; x < 16; ++x) set({x, y, z}, 1.0f);
+                                    }, 0.1, Vec3(0)},
+                                   {"e", {}, 0.1, Vec3(0), [](const ColourVoxelSetter& set) {
+                                        for (int z = 0; z < 16; ++z)
+                                            for (int y = 0; y < 16; ++y)
+                                                for (int x = 0; x < 16; ++x) {
+                                                    if (x < 6) set({x, y, z}, Vec3(2, 0, 0));
+                                                    else if (x >= 10) set({x, y, z}, Vec3(0, 0, 3));
+                                                }
+                                        set({8, 12, 12}, Vec3(0, 5, 0));
+                                    }}});
+    auto m = mediumOf("m: {type: vdb, file: " + path + ", sigma_t: 2, albedo: 0.5, emission_grid: e, emission: [1, 1, 0.5], emission_scale: 2}\n");
+    // sigma_a = 1: emission = 2 * (1, 1, 0.5) * e.
+    const Rgb red = m->at(Vec3(0.2f, 0.5f, 0.5f)).emission, blue = m->at(Vec3(1.2f, 0.5f, 0.5f)).emission;
+    const Rgb green = m->at(Vec3(0.8f, 1.2f, 1.2f)).emission;
+    CHECK(red.r == Approx(4));
+    CHECK(red.g == 0);
+    CHECK(blue.b == Approx(3));
+    CHECK(blue.r == 0);
+    CHECK(green.g == Approx(10));
+    CHECK(m->at(Vec3(0.8f, 0.3f, 0.3f)).emission.isBlack());  // the gap between red and blue
+    Rng rng(4);
+    for (int k = 0; k < 20000; ++k) {
+        const Vec3 p(1.7f * rng.uniform(), 1.7f * rng.uniform(), 1.7f * rng.uniform());
+        if (!m->at(p).emission.isBlack()) REQUIRE(m->emitters().pdf(p) > 0);
+    }
+    // A vec3 grid where only a float one makes sense is an error at its key.
+    try {
+        mediumOf("m: {type: vdb, file: " + path + ", grid: e}\n");
+        FAIL("no error");
+    } catch (const SceneError& e) {
+        CHECK_THAT(e.what(), Contains("file") && Contains("vec3s values, not float"));
+    }
+}
+
 TEST_CASE("emitting media: a glowing ball matches its closed form, for every integrator", "[media][emission][exact]") {
     auto scene = Scene::fromText(glowing_ball::sceneText(32), "/tmp/ball.yaml");
     const int block = 16;
