@@ -2,7 +2,7 @@
 # without its lamp, lit only by an explosion-like ball of hot soot. The ball is
 # fireball.vdb, made by `spbpm-make-sparse scenes/fireball/fireball.vdb --kind
 # fireball` (media/tools/make_sparse.cpp): a density grid of soot and a
-# temperature grid in kelvin (a core up to about 2300 K), 64^3 voxels filling
+# temperature grid in kelvin (a core up to about 2700 K), 64^3 voxels filling
 # [-0.5, 0.5]^3. The medium emits sigma_a Le, Le the blackbody radiance of the
 # temperature (docs/scene-format.md, media): the glowing core lights the walls
 # through the soot around it, and its light scatters in the soot.
