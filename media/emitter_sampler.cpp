@@ -1,4 +1,5 @@
 #include "media/emitter_sampler.h"
+#include <algorithm>
 #include <cmath>
 
 namespace spbpm {
@@ -71,8 +72,13 @@ EmitterPoint EmitterSampler::sample(Vec3 f, float uPiece) const {
         const Vec3 p = box.lower + Vec3(d.x * f.x, d.y * f.y, d.z * f.z);
         return {p, pdf(p)};
     }
-    const Vec3 p = indexToWorld_.point(piece.lower + f * float(SparseGrid::kBrickSide));
-    return {p, pdf(p)};  // (the brick's density, unless p rounded into a neighbour)
+    // Inside the brick's cells [lower, lower + 8) on each axis, where lower + f 8
+    // may round up to the face.
+    const Vec3 q = piece.lower + f * float(SparseGrid::kBrickSide), upper = piece.lower + Vec3(float(SparseGrid::kBrickSide));
+    const Vec3 inside(std::min(q.x, std::nextafter(upper.x, 0.0f)), std::min(q.y, std::nextafter(upper.y, 0.0f)),
+                      std::min(q.z, std::nextafter(upper.z, 0.0f)));
+    const Vec3 p = indexToWorld_.point(inside);
+    return {p, pdf(p)};  // (the brick's density, unless p rounded into a neighbour: 0 there declines it)
 }
 
 float EmitterSampler::pdf(Vec3 p) const {

@@ -54,7 +54,7 @@ void writeEmittingGrids(const std::string& path) {
                                     }, 0.05, Vec3(0)}});
 }
 
-/// Pearson's test of points drawn in a box of bins against the density reported.
+/// Pearson's test of points drawn in a box of bins (sample(rng) -> EmitterPoint) against the density reported.
 template <typename Sample, typename Pdf>
 chi2::Result testPoints(Vec3 lower, Vec3 upper, int bins, size_t n, Sample&& sample, Pdf&& pdf) {
     const Vec3 size = upper - lower;
@@ -66,8 +66,11 @@ chi2::Result testPoints(Vec3 lower, Vec3 upper, int bins, size_t n, Sample&& sam
     const size_t cells = size_t(bins * bins * bins);
     std::vector<double> observed(cells + 1, 0), expected(cells + 1, 0);
     Rng rng(3, 1);
+    // A point drawn with density 0 (rounded across a face onto an absent brick) is declined,
+    // as light sampling declines it: it counts with those outside.
     for (size_t k = 0; k < n; ++k) {
-        const int b = binOf(sample(rng));
+        const EmitterPoint x = sample(rng);
+        const int b = x.pdf > 0 ? binOf(x.p) : -1;
         observed[b < 0 ? cells : size_t(b)] += 1;
     }
     // Each bin's mass by 6^3 jittered points.
@@ -101,7 +104,7 @@ TEST_CASE("emitting media: light sampling draws points with the density it repor
     REQUIRE(grid->emits());
     const EmitterSampler& emitters = grid->emitters();
     REQUIRE_FALSE(emitters.empty());
-    auto sample = [&](Rng& rng) { return emitters.sample({rng.uniform(), rng.uniform(), rng.uniform()}, rng.uniform()).p; };
+    auto sample = [&](Rng& rng) { return emitters.sample({rng.uniform(), rng.uniform(), rng.uniform()}, rng.uniform()); };
     REQUIRE_CHI2(testPoints(Vec3(-0.1f), Vec3(1.3f), 14, 400000, sample, [&](Vec3 p) { return emitters.pdf(p); }));
     // Every point that emits can be drawn; each drawn point reports the density pdf() gives it.
     Rng rng(5);
@@ -114,7 +117,7 @@ TEST_CASE("emitting media: light sampling draws points with the density it repor
 
     SECTION("over boxes (a homogeneous medium's boundary shapes), overlaps adding") {
         EmitterSampler boxes = EmitterSampler::ofBoxes({{Vec3(0, 0, 0), Vec3(1, 0.5f, 0.5f)}, {Vec3(0.5f, 0.25f, 0), Vec3(1, 1, 1)}});
-        auto drawn = [&](Rng& r) { return boxes.sample({r.uniform(), r.uniform(), r.uniform()}, r.uniform()).p; };
+        auto drawn = [&](Rng& r) { return boxes.sample({r.uniform(), r.uniform(), r.uniform()}, r.uniform()); };
         REQUIRE_CHI2(testPoints(Vec3(-0.1f), Vec3(1.1f), 12, 300000, drawn, [&](Vec3 p) { return boxes.pdf(p); }));
     }
 }
