@@ -77,8 +77,8 @@ EmitterPoint EmitterSampler::sample(Vec3 f, float uPiece) const {
     const Vec3 q = piece.lower + f * float(SparseGrid::kBrickSide), upper = piece.lower + Vec3(float(SparseGrid::kBrickSide));
     const Vec3 inside(std::min(q.x, std::nextafter(upper.x, 0.0f)), std::min(q.y, std::nextafter(upper.y, 0.0f)),
                       std::min(q.z, std::nextafter(upper.z, 0.0f)));
-    const Vec3 p = indexToWorld_.point(inside);
-    return {p, pdf(p)};  // (the brick's density, unless p rounded into a neighbour: 0 there declines it)
+    // The density it was drawn with: pdf(p) may read a neighbour where p rounds across a face.
+    return {indexToWorld_.point(inside), brickDensity_[std::size_t(piece.brick)]};
 }
 
 float EmitterSampler::pdf(Vec3 p) const {
