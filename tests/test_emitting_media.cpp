@@ -58,10 +58,16 @@ void writeEmittingGrids(const std::string& path) {
 template <typename Sample, typename Pdf>
 chi2::Result testPoints(Vec3 lower, Vec3 upper, int bins, size_t n, Sample&& sample, Pdf&& pdf) {
     const Vec3 size = upper - lower;
+    // In double: in float a point just inside a bin's face can round into the next bin.
     auto binOf = [&](Vec3 p) -> int {
-        const Vec3 f((p.x - lower.x) / size.x, (p.y - lower.y) / size.y, (p.z - lower.z) / size.z);
-        if (!(f.x >= 0 && f.y >= 0 && f.z >= 0 && f.x < 1 && f.y < 1 && f.z < 1)) return -1;
-        return int(f.x * bins) + bins * (int(f.y * bins) + bins * int(f.z * bins));
+        int index[3];
+        for (int a = 0; a < 3; ++a) {
+            auto axis = [a](Vec3 v) { return double(a == 0 ? v.x : a == 1 ? v.y : v.z); };
+            const double f = (axis(p) - axis(lower)) / axis(size);
+            if (!(f >= 0 && f < 1)) return -1;
+            index[a] = std::min(bins - 1, int(f * bins));
+        }
+        return index[0] + bins * (index[1] + bins * index[2]);
     };
     const size_t cells = size_t(bins * bins * bins);
     std::vector<double> observed(cells + 1, 0), expected(cells + 1, 0);
