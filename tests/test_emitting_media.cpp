@@ -62,8 +62,7 @@ chi2::Result testPoints(Vec3 lower, Vec3 upper, int bins, size_t n, Sample&& sam
     auto binOf = [&](Vec3 p) -> int {
         int index[3];
         for (int a = 0; a < 3; ++a) {
-            auto axis = [a](Vec3 v) { return double(a == 0 ? v.x : a == 1 ? v.y : v.z); };
-            const double f = (axis(p) - axis(lower)) / axis(size);
+            const double f = (double(p[a]) - double(lower[a])) / double(size[a]);
             if (!(f >= 0 && f < 1)) return -1;
             index[a] = std::min(bins - 1, int(f * bins));
         }
