@@ -33,14 +33,15 @@ std::unique_ptr<Medium> mediumOf(const std::string& yaml) {
     return createMedium("m", SceneNode::parse(yaml, "/tmp/m.yaml").child("m"));
 }
 
-/// A density of 1 over voxels [0, 24)^3 (voxel size 0.05) and an emission grid
+/// A density of 1 over voxels [0, 24)^3 (voxel size 1/16, so that the bricks'
+/// faces are binary fractions) and an emission grid
 /// `e` of two blobs of different brightness and a constant block, beside zeros.
 void writeEmittingGrids(const std::string& path) {
     writeSparseDensityGrids(path, {{"density", [](const VoxelSetter& set) {
                                         for (int z = 0; z < 24; ++z)
                                             for (int y = 0; y < 24; ++y)
                                                 for (int x = 0; x < 24; ++x) set({x, y, z}, 1.0f);
-                                    }, 0.05, Vec3(0)},
+                                    }, 0.0625, Vec3(0)},
                                    {"e", [](const VoxelSetter& set) {
                                         for (int z = 0; z < 24; ++z)
                                             for (int y = 0; y < 24; ++y)
@@ -51,20 +52,22 @@ void writeEmittingGrids(const std::string& path) {
                                                     if (x >= 16 && y < 8 && z >= 16) v = 0.5f;  // a constant block
                                                     if (v > 0) set({x, y, z}, v);
                                                 }
-                                    }, 0.05, Vec3(0)}});
+                                    }, 0.0625, Vec3(0)}});
 }
 
-/// Pearson's test of points drawn in a box of bins (sample(rng) -> EmitterPoint) against the density reported.
+/// Pearson's test of points drawn (sample(rng) -> EmitterPoint) in bins of side
+/// `width` from `lower`, against the density reported. lower and width are binary
+/// fractions, and so are the faces of what is sampled, so that a bin's faces are
+/// exactly where they fall and a point on a face is in the bin above it.
 template <typename Sample, typename Pdf>
-chi2::Result testPoints(Vec3 lower, Vec3 upper, int bins, size_t n, Sample&& sample, Pdf&& pdf) {
-    const Vec3 size = upper - lower;
-    // In double: in float a point just inside a bin's face can round into the next bin.
+chi2::Result testPoints(Vec3 lower, float width, int bins, size_t n, Sample&& sample, Pdf&& pdf) {
+    const Vec3 size = Vec3(width * float(bins));
     auto binOf = [&](Vec3 p) -> int {
         int index[3];
         for (int a = 0; a < 3; ++a) {
-            const double f = (double(p[a]) - double(lower[a])) / double(size[a]);
-            if (!(f >= 0 && f < 1)) return -1;
-            index[a] = std::min(bins - 1, int(f * bins));
+            const double i = std::floor((double(p[a]) - double(lower[a])) / double(width));
+            if (!(i >= 0 && i < bins)) return -1;
+            index[a] = int(i);
         }
         return index[0] + bins * (index[1] + bins * index[2]);
     };
@@ -110,13 +113,13 @@ TEST_CASE("emitting media: light sampling draws points with the density it repor
     const EmitterSampler& emitters = grid->emitters();
     REQUIRE_FALSE(emitters.empty());
     auto sample = [&](Rng& rng) { return emitters.sample({rng.uniform(), rng.uniform(), rng.uniform()}, rng.uniform()); };
-    REQUIRE_CHI2(testPoints(Vec3(-0.1f), Vec3(1.3f), 14, 400000, sample, [&](Vec3 p) { return emitters.pdf(p); }));
+    REQUIRE_CHI2(testPoints(Vec3(-0.125f), 0.125f, 14, 400000, sample, [&](Vec3 p) { return emitters.pdf(p); }));
     // Every point that emits can be drawn; each drawn point reports the density pdf() gives it,
     // but where it rounds across a brick's face (some in a million points).
     Rng rng(5);
     int mismatched = 0;
     for (int k = 0; k < 20000; ++k) {
-        const Vec3 p(1.4f * rng.uniform() - 0.1f, 1.4f * rng.uniform() - 0.1f, 1.4f * rng.uniform() - 0.1f);
+        const Vec3 p(1.7f * rng.uniform() - 0.1f, 1.7f * rng.uniform() - 0.1f, 1.7f * rng.uniform() - 0.1f);
         if (!grid->at(p).emission.isBlack()) REQUIRE(emitters.pdf(p) > 0);
         const EmitterPoint x = emitters.sample({rng.uniform(), rng.uniform(), rng.uniform()}, rng.uniform());
         REQUIRE(x.pdf > 0);
@@ -127,7 +130,7 @@ TEST_CASE("emitting media: light sampling draws points with the density it repor
     SECTION("over boxes (a homogeneous medium's boundary shapes), overlaps adding") {
         EmitterSampler boxes = EmitterSampler::ofBoxes({{Vec3(0, 0, 0), Vec3(1, 0.5f, 0.5f)}, {Vec3(0.5f, 0.25f, 0), Vec3(1, 1, 1)}});
         auto drawn = [&](Rng& r) { return boxes.sample({r.uniform(), r.uniform(), r.uniform()}, r.uniform()); };
-        REQUIRE_CHI2(testPoints(Vec3(-0.1f), Vec3(1.1f), 12, 300000, drawn, [&](Vec3 p) { return boxes.pdf(p); }));
+        REQUIRE_CHI2(testPoints(Vec3(-0.125f), 0.125f, 10, 300000, drawn, [&](Vec3 p) { return boxes.pdf(p); }));
     }
 }
 
