@@ -59,7 +59,7 @@ EmitterSampler EmitterSampler::ofBoxes(const std::vector<Bounds3>& boxes) {
     }
     s.choice_ = Distribution1D(volumes);
     // Each box drawn with probability V_i / V, uniformly inside: density 1 / V in each.
-    s.boxDensity_.assign(s.boxes_.size(), float(1 / s.choice_.total()));
+    s.boxDensity_ = float(1 / s.choice_.total());
     return s;
 }
 
@@ -87,11 +87,9 @@ float EmitterSampler::pdf(Vec3 p) const {
         return brick == SparseGrid::kAbsent ? 0.0f : brickDensity_[std::size_t(brick)];
     }
     float density = 0;
-    for (std::size_t i = 0; i < boxes_.size(); ++i) {
-        const Bounds3& b = boxes_[i];
+    for (const Bounds3& b : boxes_)
         if (p.x >= b.lower.x && p.y >= b.lower.y && p.z >= b.lower.z && p.x < b.upper.x && p.y < b.upper.y && p.z < b.upper.z)
-            density += boxDensity_[i];
-    }
+            density += boxDensity_;
     return density;
 }
 

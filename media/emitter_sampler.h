@@ -59,7 +59,7 @@ private:
     Transform indexToWorld_, worldToIndex_;
     std::vector<float> brickDensity_;   // grid: brick -> density per unit world volume inside it
     std::vector<Bounds3> boxes_;        // world boxes
-    std::vector<float> boxDensity_;     // world boxes: density inside each
+    float boxDensity_ = 0;              // world boxes: the density inside each, 1 / their total volume
 };
 
 }  // namespace spbpm

@@ -39,11 +39,6 @@ EmissionDensity MediumLight::densityAt(Vec3 x, const MediumCoefficients& c) cons
     return densities(medium_.emitters().pdf(x), c);
 }
 
-float MediumLight::pdfLi(Vec3 x, const MediumCoefficients& c, float d2) const {
-    const float sigma = collisionScale(c);
-    return sigma > 0 ? medium_.emitters().pdf(x) * d2 / sigma : 0.0f;
-}
-
 std::optional<LightSample> MediumLight::sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const {
     const EmitterPoint x = medium_.emitters().sample({u.x, u.y, uPrimitive.y}, uPrimitive.x);
     const MediumCoefficients c = medium_.at(x.p);

@@ -28,8 +28,9 @@ public:
 
     /// The densities of the techniques at an emitting point x with coefficients c.
     EmissionDensity densityAt(Vec3 x, const MediumCoefficients& c) const;
-    /// Light sampling's density of x from a point at squared distance d2, as sampleLi gives it.
-    float pdfLi(Vec3 x, const MediumCoefficients& c, float d2) const;
+    /// Light sampling's density of a point with densities `at` (densityAt) from a
+    /// point at squared distance d2, as sampleLi gives it.
+    static float pdfLi(const EmissionDensity& at, float d2) { return at.cosine > 0 ? at.lightSampling * d2 / at.cosine : 0.0f; }
 
     std::optional<LightSample> sampleLi(Vec3 ref, Vec2 u, Vec2 uPrimitive) const override;
     std::optional<EmissionSample> sampleEmission(Vec2 uPosition, Vec2 uDirection, Vec2 uPrimitive) const override;

@@ -95,7 +95,7 @@ float mediumEmissionWeight(const Scene& scene, const Medium& medium, Vec3 x, con
         atX = *ray.mis;
         atX.arrive(std::sqrt(double(d2)), density.cosine, false);
     }
-    return emissionWeight(ray.directionPdf, ray.unweighted, pick, pick * light->pdfLi(x, c, d2), density, merges ? &atX : nullptr);
+    return emissionWeight(ray.directionPdf, ray.unweighted, pick, pick * MediumLight::pdfLi(density, d2), density, merges ? &atX : nullptr);
 }
 
 }  // namespace spbpm
