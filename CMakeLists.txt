@@ -9,8 +9,17 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# The Python module links the renderer's static libraries into a shared one.
+# GCC otherwise lets every global function of position-independent code be
+# interposed, and inlines none across it (clang assumes this already).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 set(SPBPM_SANITIZE "" CACHE STRING "Build with a sanitizer: address (ASan+UBSan) or thread")
 option(SPBPM_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(SPBPM_PYTHON "Build the Python module (renderer/python; not in a sanitizer or fuzzing build)" ON)
 set(SPBPM_FUZZ_SANITIZERS "address,undefined" CACHE STRING "The sanitizers of a fuzzing build")
 
 # Every dependency is a Debian 12 package (scripts/install-deps.sh).
@@ -34,6 +43,15 @@ pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 # OpenImageIO's CMake config on Debian 12 names its command-line tools, which
 # its -dev package does not install: take it through pkg-config too.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+set(SPBPM_BUILD_PYTHON OFF)
+if(SPBPM_PYTHON AND NOT SPBPM_SANITIZE AND NOT SPBPM_FUZZ)
+  set(SPBPM_BUILD_PYTHON ON)
+  # pybind11 through CMake's FindPython: the interpreter found (scripts/build.sh
+  # names Debian's) builds the module and runs its tests.
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # A sanitizer's report needs file and line in its stacks, which line tables
@@ -60,6 +78,9 @@ add_subdirectory(renderer)
 add_subdirectory(media)
 add_subdirectory(jobs)
 add_subdirectory(bench)
+if(SPBPM_BUILD_PYTHON)
+  add_subdirectory(renderer/python)
+endif()
 
 include(CTest)
 if(SPBPM_FUZZ)

@@ -241,10 +241,7 @@ std::string seconds(double s) {
     return buf;
 }
 
-std::string timeLeftText(const JobSummary& s) {
-    const TimeLeft left = s.timeLeft();
-    return (left.fromCostModel ? "~" : "<= ") + seconds(left.seconds);
-}
+std::string timeLeftText(const TimeLeft& left) { return (left.fromCostModel ? "~" : "<= ") + seconds(left.seconds); }
 
 /// The dry run: the order, the settings that decide each job's length, a
 /// prediction, and whether each scene loads.
@@ -262,7 +259,7 @@ int printPlan(const Queue& queue) {
             note = "\n    will fail: " + std::string(e.what());
             ++broken;
         }
-        const std::string predicted = s.upToDate() ? "done" : timeLeftText(s);
+        const std::string predicted = s.upToDate() ? "done" : timeLeftText(s.timeLeft());
         if (!s.upToDate()) total += s.timeLeft().seconds;
         std::printf("%-3d %-20s %8d %9s %10s %-12s  %s%s\n", ++i, s.job->name.c_str(), s.job->priority,
                     s.settings.accuracy ? percentText(*s.settings.accuracy).c_str() : "-", seconds(s.settings.timeLimit).c_str(),
@@ -289,35 +286,57 @@ int runBatch(const std::string& queueFile, const BatchOptions& options) {
     return status;
 }
 
-int printBatchStatus(const std::string& queueFile, const BatchOptions& options) {
+BatchStatus batchStatus(const std::string& queueFile, const BatchOptions& options) {
     const Queue queue = loadQueue(queueFile, options);
     const Journal journal = Journal::open(journalPath(queue));
+    BatchStatus status;
+    status.backend = queue.backend;
     const bool slurm = queue.backend == "slurm";
-    const bool running = slurm || batchRunning(queue);  // on Slurm, the tasks speak for themselves
+    status.running = slurm || batchRunning(queue);  // on Slurm, the tasks speak for themselves
     std::map<std::string, std::string> slurmStates;
     try {
         if (slurm) slurmStates = slurmView(queue, journal);
-    } catch (const std::exception& e) {  // the journal's view is still worth printing
-        std::printf("Slurm's view is not available: %s\n", e.what());
+    } catch (const std::exception& e) {  // the journal's view is still worth showing
+        status.slurmUnavailable = e.what();
     }
-    if (!slurm)
-        std::printf("%s\n", running ? "a batch is running on this queue's output folder" : "no batch is running on this queue's output folder");
-    std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", "job", "state", "error", "target", "time used", "time left",
-                slurm ? "slurm; note" : "note");
     for (const JobSummary& s : summarize(queue, journal)) {
         const JobRecord& r = s.record;
-        const double error = s.stats ? s.stats->estimatedError : INFINITY;
-        const std::string used = s.stats ? seconds(s.stats->seconds) : "-";
-        std::string note = r.state == JobState::Failed ? r.reason : r.state == JobState::Done ? r.stopReason : "";
-        if (r.state == JobState::Done && !s.upToDate()) note = "queue entry changed: renders again";
-        if (r.state == JobState::Running && !running) note = "stopped without a word (killed?): resumes on the next run";
+        JobStatusRow& row = status.jobs.emplace_back();
+        row.job = s.job->name;
+        row.state = toString(r.state);
+        row.error = s.stats ? s.stats->estimatedError : INFINITY;
+        row.target = s.settings.accuracy;
+        if (s.stats) row.secondsUsed = s.stats->seconds;
+        if (!s.upToDate() && r.state != JobState::Failed) {
+            const TimeLeft left = s.timeLeft();
+            row.secondsLeft = left.seconds;
+            row.leftFromCostModel = left.fromCostModel;
+        }
+        row.note = r.state == JobState::Failed ? r.reason : r.state == JobState::Done ? r.stopReason : "";
+        if (r.state == JobState::Done && !s.upToDate()) row.note = "queue entry changed: renders again";
+        if (r.state == JobState::Running && !status.running) row.note = "stopped without a word (killed?): resumes on the next run";
         if (slurm) {
             const auto it = slurmStates.find(s.job->name);
-            note = (it == slurmStates.end() ? std::string("-") : it->second) + (note.empty() ? "" : "; " + note);
+            row.note = (it == slurmStates.end() ? std::string("-") : it->second) + (row.note.empty() ? "" : "; " + row.note);
         }
-        std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", s.job->name.c_str(), toString(r.state), percentText(error).c_str(),
-                    s.settings.accuracy ? percentText(*s.settings.accuracy).c_str() : "-", used.c_str(),
-                    s.upToDate() || r.state == JobState::Failed ? "-" : timeLeftText(s).c_str(), note.c_str());
+        row.output = s.files.exr;
+    }
+    return status;
+}
+
+int printBatchStatus(const std::string& queueFile, const BatchOptions& options) {
+    const BatchStatus status = batchStatus(queueFile, options);
+    const bool slurm = status.backend == "slurm";
+    if (!status.slurmUnavailable.empty()) std::printf("Slurm's view is not available: %s\n", status.slurmUnavailable.c_str());
+    if (!slurm)
+        std::printf("%s\n", status.running ? "a batch is running on this queue's output folder" : "no batch is running on this queue's output folder");
+    std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", "job", "state", "error", "target", "time used", "time left",
+                slurm ? "slurm; note" : "note");
+    for (const JobStatusRow& row : status.jobs) {
+        const std::string left = row.secondsLeft ? timeLeftText({*row.secondsLeft, row.leftFromCostModel}) : "-";
+        std::printf("%-20s %-12s %9s %9s %10s %12s  %s\n", row.job.c_str(), row.state.c_str(), percentText(row.error).c_str(),
+                    row.target ? percentText(*row.target).c_str() : "-", row.secondsUsed ? seconds(*row.secondsUsed).c_str() : "-",
+                    left.c_str(), row.note.c_str());
     }
     return 0;
 }

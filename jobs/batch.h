@@ -1,7 +1,9 @@
 // `spbpm batch`: runs a queue of scenes one after another, each to its target,
 // unattended; `spbpm batch status` tells how far a queue has got.
 #pragma once
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace spbpm {
 
@@ -18,6 +20,28 @@ struct BatchOptions {
     std::string outputDir;  // instead of the queue's output_dir, when not empty
     std::string backend;    // instead of the queue's backend (local | slurm), when not empty
 };
+
+/// One job's row of `spbpm batch status`.
+struct JobStatusRow {
+    std::string job, state;              // state: pending, running, interrupted, done or failed
+    double error = 0;                    // the estimated error reached (infinite: none yet)
+    std::optional<double> target;        // the accuracy asked for
+    std::optional<double> secondsUsed;   // rendering so far (none: not started)
+    std::optional<double> secondsLeft;   // predicted (none: done, up to date, or failed)
+    bool leftFromCostModel = false;      // secondsLeft fitted to the job's history; else its time limit's rest
+    std::string note;                    // why it failed or stopped, or Slurm's state of it
+    std::string output;                  // its EXR
+};
+
+/// What `spbpm batch status` shows of a queue.
+struct BatchStatus {
+    std::string backend;            // local or slurm
+    bool running = false;           // a batch runs on the queue's output folder (on Slurm: always said)
+    std::string slurmUnavailable;   // why Slurm's view is missing, or empty
+    std::vector<JobStatusRow> jobs; // in the order they run
+};
+
+BatchStatus batchStatus(const std::string& queueFile, const BatchOptions& options);
 
 /// Runs the queue here (local), or submits it to Slurm and returns (slurm).
 int runBatch(const std::string& queueFile, const BatchOptions& options);

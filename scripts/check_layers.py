@@ -33,7 +33,7 @@ LAYERS = [
     ["renderer/integrators"],                # the registry, the render settings, the progressive loop
     ["renderer/output"],                     # EXR, PNG, JSON, checkpoints, the cost curve
     ["jobs"],                                # the batch runner and the Slurm backend
-    ["renderer/app", "bench", "media/tools"],  # the commands
+    ["renderer/app", "renderer/python", "bench", "media/tools"],  # the commands (and the Python module)
 ]
 
 # Include roots: "core/x.h" is renderer/core/x.h, "media/x.h" media/x.h, "jobs/x.h" jobs/x.h.

@@ -61,6 +61,19 @@ add_executable(spbpm_parallel_tests EXCLUDE_FROM_ALL test_parallel.cpp)
 target_link_libraries(spbpm_parallel_tests PRIVATE spbpm_test_main spbpm_renderer Catch2::Catch2)
 target_compile_definitions(spbpm_parallel_tests PRIVATE SPBPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The Python module's tests (pytest), a ctest test per file, importing the
+# package from this build folder.
+if(SPBPM_BUILD_PYTHON)
+  file(GLOB SPBPM_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test ${SPBPM_PYTHON_TESTS})
+    get_filename_component(name ${test} NAME_WE)
+    add_test(NAME python_${name} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_${name} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SPBPM_TEST_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  endforeach()
+endif()
+
 # The short regression queue, from a clean folder (so that every ctest renders
 # afresh), checked against the Mitsuba references: exit status 5 on a regression.
 set(SPBPM_REGRESSION_DIR "${CMAKE_BINARY_DIR}/regression-quick")

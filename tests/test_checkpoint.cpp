@@ -2,6 +2,7 @@
 // checkpoint is refused, and a render resumed from one is the render that was
 // never stopped.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <fstream>
 #include "integrators/render_loop.h"
 #include "output/checkpoint.h"
@@ -117,4 +118,42 @@ TEST_CASE("A render resumed from a checkpoint is the render that was never stopp
     CHECK(rest.counts.forwardRays == straight.counts.forwardRays);
     CHECK(rest.seconds >= part.seconds);
     CHECK(rest.history.front().seconds == part.history.front().seconds);  // the history goes on
+}
+
+TEST_CASE("A render run in several goes is the render of all its iterations in one", "[checkpoint]") {
+    ShortRender r;
+    FilmAccumulator whole = r.film();
+    const RenderStats straight = r.render(whole, 70);
+
+    FilmAccumulator film = r.film();
+    ProgressiveRender render(*r.scene, r.settings, film);
+    CHECK(std::isinf(render.stats().estimatedError));  // none before an iteration
+    for (int64_t until : {1, 5, 64, 70}) {
+        const RenderStats& s = render.run(StoppingRule{INFINITY, until, std::nullopt});
+        CHECK(s.stopReason == "iterations");
+        CHECK(s.iterations == until);
+        CHECK(s.history.back().iterations == until);
+    }
+    CHECK(samePixels(film.image(), whole.image()));
+    CHECK(render.stats().estimatedError == straight.estimatedError);
+    CHECK(render.stats().counts.forwardRays == straight.counts.forwardRays);
+
+    // A stop asked for before a phase renders none, and adds no history point.
+    const size_t points = render.stats().history.size();
+    RenderHooks stop;
+    stop.interrupted = [] { return true; };
+    const RenderStats& stopped = render.run(StoppingRule{INFINITY, 1000, std::nullopt}, stop);
+    CHECK(stopped.stopReason == "interrupted");
+    CHECK(stopped.iterations == 70);
+    CHECK(stopped.history.size() == points);
+
+    // Asked for by the progress callback, it is seen before the next phase.
+    RenderHooks callback;
+    bool asked = false;
+    int64_t askedAt = 0;
+    callback.progress = [&](const RenderStats& s) { asked = true, askedAt = s.iterations; };
+    callback.interrupted = [&] { return asked; };
+    const RenderStats& after = render.run(StoppingRule{1e9, std::nullopt, std::nullopt}, callback);
+    CHECK(after.stopReason == "interrupted");
+    CHECK(after.iterations == askedAt);
 }

@@ -14,7 +14,12 @@ struct SourceLocation {
 class SceneError : public std::runtime_error {
 public:
     SceneError(const SourceLocation& where, const std::string& key, const std::string& reason)
-        : std::runtime_error(format(where, key, reason)) {}
+        : std::runtime_error(format(where, key, reason)), where_(where), key_(key), reason_(reason) {}
+
+    /// Its parts, for callers that show them apart (the Python module's exception).
+    const SourceLocation& where() const { return where_; }
+    const std::string& key() const { return key_; }
+    const std::string& reason() const { return reason_; }
 
 private:
     static std::string format(const SourceLocation& where, const std::string& key, const std::string& reason) {
@@ -24,6 +29,9 @@ private:
         if (!key.empty()) s += key + ": ";
         return s + reason;
     }
+
+    SourceLocation where_;
+    std::string key_, reason_;
 };
 
 }  // namespace spbpm

@@ -10,7 +10,8 @@
 
 namespace spbpm {
 
-/// The integrator settings.integrator names, on `threads` threads.
+/// The integrator settings.integrator names, on `threads` threads. It holds
+/// on to scene and settings: both must outlive it.
 std::unique_ptr<Integrator> makeIntegrator(const Scene& scene, const RenderSettings& settings, int threads);
 
 /// An empty film for the scene, whose error estimate models the bias of the

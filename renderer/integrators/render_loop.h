@@ -2,6 +2,7 @@
 // time limit, the iteration count or the accuracy target is reached.
 #pragma once
 #include <functional>
+#include <memory>
 #include "film/film_accumulator.h"
 #include "integrators/common/render_stats.h"
 #include "integrators/registry.h"
@@ -16,8 +17,8 @@ using ProgressCallback = std::function<void(const RenderStats&)>;
 /// What a caller may watch and steer while a render runs; every member is optional.
 struct RenderHooks {
     ProgressCallback progress;
-    /// Polled after every phase (about a second): true stops the render, with
-    /// stop reason "interrupted" (a signal asked the render to stop).
+    /// Polled before every phase (about a second): true stops the render, with
+    /// stop reason "interrupted" (a signal, or the caller, asked it to stop).
     std::function<bool()> interrupted;
     /// Polled after every phase: true stops the render with stop reason
     /// "accuracy", the target being met by this render's film with others (the
@@ -30,11 +31,46 @@ struct RenderHooks {
     const FloatImage* reference = nullptr;
 };
 
-/// Renders scene with settings into film; returns what happened. To resume a
-/// render, pass the film and the stats of a checkpoint: the render goes on from
-/// film.iterations() (each iteration's random numbers and radius depend on its
-/// index only, so the resumed image is the one an uninterrupted run makes), and
-/// the time limit counts the seconds already spent.
+/// When a run of a render stops: at the first of these it reaches.
+struct StoppingRule {
+    double timeLimit = 600;              // seconds, counting every run of the render (infinite: none)
+    std::optional<int64_t> iterations;   // the film's iterations
+    std::optional<double> accuracy;      // the estimated error
+    static StoppingRule of(const TraceSettings& settings) {
+        return {settings.timeLimit, settings.iterations, settings.accuracy};
+    }
+};
+
+/// A render that may run in several goes: its integrator is made once (SPBPM's
+/// pilots run then, and their time is the render's), then each run() renders
+/// phases into the film until its stopping rule. Runs add up as one render
+/// would: each iteration's random numbers and radius depend on its index only.
+class ProgressiveRender {
+public:
+    /// To resume a render, pass the film and the stats of a checkpoint: it goes
+    /// on from film.iterations(), and the time limit counts the seconds already spent.
+    ProgressiveRender(const Scene& scene, const RenderSettings& settings, FilmAccumulator& film, RenderStats resumed = {});
+    ~ProgressiveRender();
+    ProgressiveRender(const ProgressiveRender&) = delete;
+    ProgressiveRender& operator=(const ProgressiveRender&) = delete;
+
+    /// Renders until `stop` or a hook ends the run; returns the stats so far,
+    /// with the run's stop reason and a last history point.
+    const RenderStats& run(const StoppingRule& stop, const RenderHooks& hooks = {});
+    const RenderStats& stats() const { return stats_; }
+
+private:
+    FilmAccumulator& film_;
+    const int threads_;
+    RenderSettings effective_;  // the settings, less the effects the scene cannot produce: the integrator holds them
+    std::unique_ptr<Integrator> integrator_;
+    RenderStats stats_;
+    double secondsPerIteration_ = 0;  // measured by the last phase (0 before the first)
+    double pilotSeconds_ = 0;         // making the integrator took, until the first run counts it
+};
+
+/// Renders scene with settings into film, in one run to the settings' limits;
+/// returns what happened (resumed: as for ProgressiveRender).
 RenderStats renderProgressively(const Scene& scene, const RenderSettings& settings, FilmAccumulator& film,
                                 const RenderHooks& hooks = {}, RenderStats resumed = {});
 

@@ -95,4 +95,21 @@ FloatImage readExr(const std::string& path, const std::string& layer) {
     }
 }
 
+ExrChannels readExrChannels(const std::string& path) {
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imath::Box2i window = file.header().dataWindow();
+        ExrChannels exr{window.max.x - window.min.x + 1, window.max.y - window.min.y + 1, {}};
+        for (auto c = file.header().channels().begin(); c != file.header().channels().end(); ++c)
+            exr.channels.push_back({c.name(), std::vector<float>(size_t(exr.width) * exr.height)});
+        Imf::FrameBuffer frame;
+        for (NamedChannel& c : exr.channels) frame.insert(c.name, Imf::Slice::Make(Imf::FLOAT, c.values.data(), window));
+        file.setFrameBuffer(frame);
+        file.readPixels(window.min.y, window.max.y);
+        return exr;
+    } catch (const std::exception& e) {
+        throw std::runtime_error("cannot read EXR '" + path + "': " + e.what());
+    }
+}
+
 }  // namespace spbpm

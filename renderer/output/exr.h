@@ -19,4 +19,12 @@ void writeExr(const std::string& path, const FloatImage& beauty,
 /// unreadable or corrupt file or one without all three channels.
 FloatImage readExr(const std::string& path, const std::string& layer = "");
 
+/// Every channel of an EXR, converted to float, in the file's (alphabetical) order.
+struct ExrChannels {
+    int width = 0, height = 0;
+    std::vector<NamedChannel> channels;
+};
+/// Throws as readExr does.
+ExrChannels readExrChannels(const std::string& path);
+
 }  // namespace spbpm
