@@ -33,6 +33,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of a render's files (output/provenance.h)
 find_package(Threads REQUIRED)
 # FindOpenVDB ships in OpenVDB's own folder on Debian (and needs Boost.Iostreams).
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)

@@ -12,6 +12,7 @@
 #include "core/timer.h"
 #include "output/checkpoint.h"
 #include "output/progress_line.h"
+#include "output/provenance.h"
 #include "output/stats_json.h"
 #include "output/atomic_file.h"
 #include "jobs/journal.h"
@@ -159,6 +160,7 @@ std::function<bool()> targetTestTogether(const Queue& queue, const Job& job, con
 /// Everything the job's process does; returns its exit status.
 int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const ParentChannel& parent, int terminal,
               const IterationSlice& slice) {
+    const std::string started = utcNow();
     std::unique_ptr<Scene> scene;
     RenderSettings whole, settings;
     try {
@@ -170,6 +172,8 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
     }
     settings.slice = slice;
     if (settings.iterations) settings.iterations = slice.share(*settings.iterations);
+    // The files hashed as they were loaded (a split job's merge has its own).
+    const Provenance provenance = slice.whole() ? provenanceOf(*scene, job.scene, job.defines, settings, started) : Provenance{};
     parent.send("time_limit", std::to_string(settings.timeLimit));
     try {
         logLine("%s", describeEffects(analyzeEffects(*scene), settings.effects).c_str());
@@ -211,7 +215,7 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
             logLine("finished %s (%s)", slice.text().c_str(), stats.stopReason.c_str());
             return kExitFinished;
         }
-        writeRenderOutputs(files.exr, film, stats, job.scene, job.outputs);
+        writeRenderOutputs(files.exr, film, stats, provenance, job.outputs);
         logLine("finished (%s); wrote %s", stats.stopReason.c_str(), files.json.c_str());
         return kExitFinished;
     } catch (const std::exception& e) {

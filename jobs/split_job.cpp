@@ -60,6 +60,7 @@ CombinedTasks combineTasks(const Queue& queue, const Job& job, const Scene& scen
 }
 
 RenderStats mergeSplitJob(const Queue& queue, const Job& job) {
+    const std::string started = utcNow();  // the merge's (each task's process has its own)
     const auto scene = Scene::load(job.scene, job.defines);
     const RenderSettings settings = job.settingsOver(RenderSettings::ofScene(*scene));
     CombinedTasks all = combineTasks(queue, job, *scene, settings);
@@ -73,7 +74,7 @@ RenderStats mergeSplitJob(const Queue& queue, const Job& job) {
     stats.stopReason = mergedStopReason(settings, stats);
     stats.history.push_back({stats.seconds, stats.iterations, stats.counts.forwardRays, stats.counts.backwardPaths,
                              stats.estimatedError});
-    writeRenderOutputs(JobFiles(queue, job).exr, all.film, stats, job.scene, job.outputs);
+    writeRenderOutputs(JobFiles(queue, job).exr, all.film, stats, provenanceOf(*scene, job.scene, job.defines, settings, started), job.outputs);
     return stats;
 }
 

@@ -1,13 +1,21 @@
 # spbpm_core: the vocabulary every module shares (vectors, colours, transforms,
 # random numbers, and the validating scene-file node). The media module builds
 # on it, and the renderer on both.
+set(SPBPM_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(spbpm_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION} -DOUTPUT=${SPBPM_BUILD_INFO}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/core/build_info.cmake
+  BYPRODUCTS ${SPBPM_BUILD_INFO}
+  COMMENT "spbpm's version and commit")
 add_library(spbpm_core STATIC
   core/transform.cpp
   core/colour_matching.cpp
   core/blackbody.cpp
   core/scene_node.cpp
   core/scene_value.cpp
+  ${SPBPM_BUILD_INFO}
 )
+add_dependencies(spbpm_core spbpm_build_info)
 target_include_directories(spbpm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spbpm_core PUBLIC yaml-cpp)
 
@@ -91,6 +99,7 @@ add_library(spbpm_renderer STATIC
   output/exr.cpp
   output/png.cpp
   output/progress_line.cpp
+  output/provenance.cpp
   output/stats_json.cpp
 )
 target_include_directories(spbpm_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -98,6 +107,7 @@ target_compile_definitions(spbpm_renderer PUBLIC SPBPM_CONFIG_DIR="${SPBPM_CONFI
 target_link_libraries(spbpm_renderer
   PUBLIC spbpm_core spbpm_media embree TBB::tbb Threads::Threads
   PRIVATE tinyobjloader::tinyobjloader pugixml::pugixml ZLIB::ZLIB OpenEXR::OpenEXR PNG::PNG PkgConfig::OCIO nlohmann_json::nlohmann_json
+          OpenSSL::Crypto
   ${CMAKE_DL_LIBS})
 
 # OpenImageIO in a module of its own, loaded when a scene first reads an image

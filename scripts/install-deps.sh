@@ -16,7 +16,7 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libopencolorio-dev \
   libyaml-cpp-dev catch2 \
   libtinyobjloader-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev \
-  libpng-dev libpugixml-dev zlib1g-dev libopenimageio-dev \
+  libpng-dev libpugixml-dev zlib1g-dev libopenimageio-dev libssl-dev \
   pybind11-dev python3-dev python3-numpy >/dev/null
 if [ "${1:-}" = "--test" ]; then
   $SUDO apt-get install -y -qq --no-install-recommends python3 python3-pytest python3-matplotlib \

@@ -124,7 +124,9 @@ TEST_CASE("effects: the EXR's layers sum to its image, and what a scene cannot p
     // (written apart, from the film's components), and no layer for volume light.
     test::TempDir dir;
     const std::string path = dir.file("out.exr");
-    writeRenderOutputs(path, film, stats, "scene.yaml", OutputSet{true, false});
+    Provenance provenance;
+    provenance.scene = "scene.yaml";
+    writeRenderOutputs(path, film, stats, provenance, OutputSet{true, false});
     const FloatImage image = readExr(path);
     FloatImage sum(image.width, image.height);
     for (const char* layer : {"direct", "indirect", "caustics"}) {

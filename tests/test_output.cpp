@@ -11,6 +11,7 @@
 #include <png.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -23,6 +24,7 @@
 #include "film/accuracy.h"
 #include "output/atomic_file.h"
 #include "output/exr.h"
+#include "output/provenance.h"
 #include "temp_dir.h"
 #include "output/png.h"
 
@@ -94,6 +96,48 @@ TEST_CASE("EXR round trip keeps the beauty and extra channels exactly", "[output
     file.setFrameBuffer(frame);
     file.readPixels(0, 1);
     CHECK(values == error.values);
+}
+
+TEST_CASE("EXR header attributes and every channel read back as written", "[output][exr]") {
+    TempDir dir;
+    const std::string path = dir.file("out.exr");
+    FloatImage beauty(2, 1);
+    beauty.at(1, 0) = {1, 2, 3};
+    ExrMetadata metadata;
+    metadata.strings = {{"spbpm:commandLine", "spbpm render 'a b.yaml'"}, {"spbpm:settings", "{\"seed\": 1}"}};
+    metadata.floats = {{"spbpm:seconds", 12.5f}};
+    writeExr(path, beauty, {{"error.Y", {0.25f, 0.5f}}}, metadata);
+
+    const ExrMetadata back = readExrMetadata(path);
+    for (const auto& attribute : metadata.strings)
+        CHECK(std::find(back.strings.begin(), back.strings.end(), attribute) != back.strings.end());
+    CHECK(std::find(back.floats.begin(), back.floats.end(), metadata.floats[0]) != back.floats.end());
+
+    const ExrChannels channels = readExrChannels(path);
+    CHECK((channels.width == 2 && channels.height == 1));
+    REQUIRE(channels.channels.size() == 4);
+    CHECK(channels.channels[2].name == "R");
+    CHECK(channels.channels[2].values == std::vector<float>{0, 1});
+    CHECK(channels.channels[3].name == "error.Y");
+    CHECK(channels.channels[3].values == std::vector<float>{0.25f, 0.5f});
+    CHECK_THROWS_WITH(readExrChannels(dir.file("none.exr")), Catch::Contains("none.exr"));
+}
+
+TEST_CASE("SHA-256 of files: the standard's test vectors", "[output]") {
+    TempDir dir;
+    auto fileWith = [&](const std::string& name, const std::string& bytes) {
+        std::ofstream(dir.file(name), std::ios::binary) << bytes;
+        return dir.file(name);
+    };
+    // FIPS 180-2, appendix B.1 and B.2, and the empty message.
+    CHECK(sha256OfFile(fileWith("abc", "abc")) == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    CHECK(sha256OfFile(fileWith("two", "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq")) ==
+          "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+    CHECK(sha256OfFile(fileWith("empty", "")) == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+    // Bigger than one read of the hasher (1 MiB): a million 'a's, FIPS 180-2 B.3.
+    CHECK(sha256OfFile(fileWith("million", std::string(1000000, 'a'))) ==
+          "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+    CHECK_THROWS_WITH(sha256OfFile(dir.file("none")), Catch::Contains("none"));
 }
 
 TEST_CASE("writeExr rejects malformed extra channels and writes nothing", "[output][exr]") {

@@ -8,12 +8,14 @@
 #include <sstream>
 #include "integrators/render_loop.h"
 #include "jobs/batch.h"
+#include "core/build_info.h"
 #include "core/scene_node.h"
 #include "film/accuracy.h"
 #include "output/cost_curve.h"
 #include "output/atomic_file.h"
 #include "output/exr.h"
 #include "output/progress_line.h"
+#include "output/provenance.h"
 #include "output/render_outputs.h"
 #include "scene/effect_analysis.h"
 #include "scene/scene.h"
@@ -52,6 +54,8 @@ struct RenderOptions {
     std::string reference;
     std::vector<std::string> defines;  // NAME=VALUE, for an XML scene's $NAMEs
     bool quiet = false;
+    bool printSettings = false;  // print the effective settings and render nothing
+    std::string replay;          // render again what this OUT.json's provenance says
 };
 
 /// -D NAME=VALUE, as `mitsuba -D`.
@@ -94,12 +98,39 @@ struct RenderResult {
     std::optional<double> target;  // the accuracy asked for
 };
 
+/// The scene a render reads and the settings it renders with: the scene
+/// file's, then (with --replay) the record's, then the command line's.
+struct SceneToRender {
+    std::string path;
+    SceneDefines defines;
+    std::unique_ptr<Scene> scene;
+    RenderSettings settings;
+};
+
+SceneToRender sceneToRender(const RenderOptions& o) {
+    if (o.replay.empty() == o.scene.empty()) throw std::runtime_error("render: give a scene file or --replay OUT.json, one of them");
+    if (!o.replay.empty() && !o.defines.empty()) throw std::runtime_error("--replay: the record's defines are the render's: no -D");
+    SceneToRender s;
+    std::optional<Replay> replay;
+    if (!o.replay.empty()) replay = readReplay(o.replay);
+    s.path = replay ? replay->scene : o.scene;
+    s.defines = replay ? replay->defines : definesOf(o);
+    s.scene = Scene::load(s.path, s.defines);
+    s.settings = RenderSettings::ofScene(*s.scene);
+    if (replay) s.settings.read(replay->settings);
+    s.settings.read(commandLineLayer(o));
+    return s;
+}
+
 /// Renders as `spbpm render` does and writes OUT.exr, OUT.png and OUT.json.
 RenderResult renderScene(const RenderOptions& o) {
+    if (o.output.empty()) throw std::runtime_error("render: -o,--output is required");
     prepareOutputFolder(o.output);
-    auto scene = Scene::load(o.scene, definesOf(o));
-    RenderSettings settings = RenderSettings::ofScene(*scene);
-    settings.read(commandLineLayer(o));
+    const std::string started = utcNow();
+    SceneToRender toRender = sceneToRender(o);
+    const std::unique_ptr<Scene>& scene = toRender.scene;
+    const RenderSettings& settings = toRender.settings;
+    const Provenance provenance = provenanceOf(*scene, toRender.path, toRender.defines, settings, started);
 
     if (!o.quiet) std::fprintf(stderr, "%s\n", describeEffects(analyzeEffects(*scene), settings.effects).c_str());
     FilmAccumulator film = makeFilm(*scene, settings);
@@ -116,14 +147,22 @@ RenderResult renderScene(const RenderOptions& o) {
     RenderStats stats = renderProgressively(*scene, settings, film, hooks);
     if (terminal) std::fprintf(stderr, "\n");
 
-    writeRenderOutputs(o.output, film, stats, o.scene);
+    writeRenderOutputs(o.output, film, stats, provenance);
     if (stats.counts.rejectedSamples > 0)
         std::fprintf(stderr, "spbpm: %llu samples were NaN or infinite and were left out\n",
                      (unsigned long long)stats.counts.rejectedSamples);
     return {stats, settings.accuracy};
 }
 
+/// `spbpm render --settings`: the settings the render would use, after every
+/// layer, as JSON; nothing is rendered or written.
+int printEffectiveSettings(const RenderOptions& o) {
+    std::printf("%s\n", settingsJson(sceneToRender(o).settings, 2).c_str());
+    return 0;
+}
+
 int runRender(const RenderOptions& o) {
+    if (o.printSettings) return printEffectiveSettings(o);
     renderScene(o);
     return 0;
 }
@@ -168,15 +207,23 @@ int main(int argc, char** argv) {
     CLI::App* render = app.add_subcommand("render", "Render a scene to OUT.exr, OUT.png and OUT.json");
     CLI::App* cost = app.add_subcommand("cost", "Render, then tabulate and plot what each accuracy costs in time");
     for (CLI::App* cmd : {render, cost}) {
-        cmd->add_option("scene", r.scene, "Scene file: YAML, or Mitsuba 3 XML (.xml)")->required();
+        cmd->add_option("scene", r.scene, "Scene file: YAML, or Mitsuba 3 XML (.xml)");
         cmd->add_option("-D,--define", r.defines, "NAME=VALUE: an XML scene's $NAME, over its <default>");
-        cmd->add_option("-o,--output", r.output, "Output EXR path")->required();
+        cmd->add_option("-o,--output", r.output, "Output EXR path (required, but with --settings)");
         for (const SettingOption& option : kSettingOptions)
             cmd->add_option(option.flag, r.settings[option.key], option.help)->type_name(option.value);
         cmd->add_option("--reference", r.reference,
                            "A reference EXR: the history then records the true error against it too");
         cmd->add_flag("-q,--quiet", r.quiet, "No progress line");
     }
+    render->add_flag("--settings", r.printSettings,
+                     "Print the settings the render would use (scene, then command line) as JSON; render nothing");
+    render->add_option("--replay", r.replay,
+                       "Render again what OUT.json's provenance says: its scene and settings, once every file's SHA-256 matches");
+    cost->get_option("scene")->required();
+    cost->get_option("--output")->required();
+    app.set_version_flag("--version", std::string("spbpm ") + spbpmVersion() + " (commit " + spbpmCommit() + ")",
+                         "Print the version and the commit it was built from");
 
     std::string queueFile;
     BatchOptions batchOptions;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 
@@ -80,14 +81,18 @@ SceneNode SceneNode::parse(const std::string& text, const std::string& fileName)
 }
 
 SceneNode::SceneNode(SceneValue root)
-    : root_(std::make_shared<const SceneValue>(std::move(root))), value_(root_.get()), path_(root_->label) {}
+    : root_(std::make_shared<const SceneValue>(std::move(root))),
+      value_(root_.get()),
+      path_(root_->label),
+      named_(std::make_shared<std::vector<std::string>>()) {}
 
-SceneNode::SceneNode(std::shared_ptr<const SceneValue> root, const SceneValue* value, std::string path)
-    : root_(std::move(root)), value_(value), path_(std::move(path)) {}
+SceneNode::SceneNode(std::shared_ptr<const SceneValue> root, const SceneValue* value, std::string path,
+                     std::shared_ptr<std::vector<std::string>> named)
+    : root_(std::move(root)), value_(value), path_(std::move(path)), named_(std::move(named)) {}
 
 /// A node for a value of this tree; a labelled value is named by its label.
 SceneNode SceneNode::at(const SceneValue& value, std::string path) const {
-    return SceneNode(root_, &value, value.label.empty() ? std::move(path) : value.label);
+    return SceneNode(root_, &value, value.label.empty() ? std::move(path) : value.label, named_);
 }
 
 const std::string& SceneNode::file() const {
@@ -100,9 +105,25 @@ SourceLocation SceneNode::location() const { return value_->where.location(); }
 std::string SceneNode::directory() const { return std::filesystem::path(file()).parent_path().string(); }
 
 std::string SceneNode::resolvePath(const std::string& relative) const {
-    std::filesystem::path p(relative);
-    if (p.is_absolute()) return p.string();
-    return (std::filesystem::path(directory()) / p).lexically_normal().string();
+    const std::filesystem::path p(relative);
+    const std::string path = p.is_absolute() ? p.string() : (std::filesystem::path(directory()) / p).lexically_normal().string();
+    if (std::find(named_->begin(), named_->end(), path) == named_->end()) named_->push_back(path);
+    return path;
+}
+
+std::vector<std::string> SceneNode::files() const {
+    std::vector<std::string> files;
+    auto add = [&](const std::string& file) {
+        if (!file.empty() && std::find(files.begin(), files.end(), file) == files.end()) files.push_back(file);
+    };
+    std::function<void(const SceneValue&)> visit = [&](const SceneValue& v) {
+        if (v.where.file) add(*v.where.file);
+        for (const SceneValue& item : v.items) visit(item);
+        for (const SceneEntry& entry : v.entries) visit(entry.value);
+    };
+    visit(*root_);
+    for (const std::string& file : *named_) add(file);
+    return files;
 }
 
 bool SceneNode::has(const std::string& key) const { return isMap() && value_->find(key); }

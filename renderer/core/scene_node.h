@@ -31,7 +31,12 @@ public:
     SourceLocation location() const;
     /// The folder of the scene file, for resolving relative paths ("" for the cwd).
     std::string directory() const;
+    /// A file the scene names, relative to its folder; the path is recorded
+    /// among the tree's files (files()).
     std::string resolvePath(const std::string& relative) const;
+    /// Every file this tree was read from (a Mitsuba scene's includes too),
+    /// then every file resolvePath gave a path to, each once, in the order met.
+    std::vector<std::string> files() const;
 
     bool isMap() const { return value_->kind == SceneValue::Kind::Map; }
     bool isNull() const { return value_->kind == SceneValue::Kind::Null; }
@@ -94,7 +99,8 @@ public:
     [[noreturn]] void failAt(const std::string& key, const std::string& reason) const;
 
 private:
-    SceneNode(std::shared_ptr<const SceneValue> root, const SceneValue* value, std::string path);
+    SceneNode(std::shared_ptr<const SceneValue> root, const SceneValue* value, std::string path,
+              std::shared_ptr<std::vector<std::string>> named);
     SceneNode at(const SceneValue& value, std::string path) const;
     std::string childPath(const std::string& key) const;
     void requireMap() const;
@@ -104,6 +110,7 @@ private:
     const SceneValue* value_;
     std::string path_;
     std::shared_ptr<std::set<std::string>> used_ = std::make_shared<std::set<std::string>>();
+    std::shared_ptr<std::vector<std::string>> named_;  // resolvePath's, shared by the whole tree
 };
 
 }  // namespace spbpm

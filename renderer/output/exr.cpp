@@ -1,10 +1,12 @@
 #include "output/exr.h"
 
 #include <ImfChannelList.h>
+#include <ImfFloatAttribute.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
 
 #include <cstddef>
 #include <set>
@@ -45,11 +47,13 @@ void checkWritable(const FloatImage& beauty, const std::vector<NamedChannel>& ex
 }  // namespace
 
 void writeExr(const std::string& path, const FloatImage& beauty,
-              const std::vector<NamedChannel>& extra) {
+              const std::vector<NamedChannel>& extra, const ExrMetadata& metadata) {
     try {
         checkWritable(beauty, extra);
         Imf::Header header(beauty.width, beauty.height);
         header.compression() = Imf::ZIP_COMPRESSION;
+        for (const auto& [name, value] : metadata.strings) header.insert(name, Imf::StringAttribute(value));
+        for (const auto& [name, value] : metadata.floats) header.insert(name, Imf::FloatAttribute(value));
         const Imath::Box2i window = header.dataWindow();
 
         Imf::FrameBuffer frame;
@@ -90,6 +94,22 @@ FloatImage readExr(const std::string& path, const std::string& layer) {
         file.setFrameBuffer(frame);
         file.readPixels(window.min.y, window.max.y);
         return image;
+    } catch (const std::exception& e) {
+        throw std::runtime_error("cannot read EXR '" + path + "': " + e.what());
+    }
+}
+
+ExrMetadata readExrMetadata(const std::string& path) {
+    try {
+        Imf::InputFile file(path.c_str());
+        ExrMetadata metadata;
+        for (auto a = file.header().begin(); a != file.header().end(); ++a) {
+            if (const auto* text = dynamic_cast<const Imf::StringAttribute*>(&a.attribute()))
+                metadata.strings.emplace_back(a.name(), text->value());
+            else if (const auto* number = dynamic_cast<const Imf::FloatAttribute*>(&a.attribute()))
+                metadata.floats.emplace_back(a.name(), number->value());
+        }
+        return metadata;
     } catch (const std::exception& e) {
         throw std::runtime_error("cannot read EXR '" + path + "': " + e.what());
     }

@@ -1,6 +1,7 @@
 // OpenEXR output and input of linear float images.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 #include "core/image.h"
 
@@ -10,8 +11,16 @@ namespace spbpm {
 /// named as given, ZIP-compressed, atomically. Each extra plane must hold
 /// width * height values and no two channels may share a name.
 /// Throws std::runtime_error naming `path` and the reason.
+/// Header attributes beside the standard ones ("spbpm:version", ...).
+struct ExrMetadata {
+    std::vector<std::pair<std::string, std::string>> strings;
+    std::vector<std::pair<std::string, float>> floats;
+};
+
 void writeExr(const std::string& path, const FloatImage& beauty,
-              const std::vector<NamedChannel>& extra = {});
+              const std::vector<NamedChannel>& extra = {}, const ExrMetadata& metadata = {});
+/// The string and float attributes of an EXR's header (the standard ones included).
+ExrMetadata readExrMetadata(const std::string& path);
 
 /// Reads channels R, G and B (converted to float) of a scanline or tiled EXR,
 /// or a layer's LAYER.R, LAYER.G and LAYER.B (a light component's: "indirect").

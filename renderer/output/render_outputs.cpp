@@ -31,6 +31,19 @@ std::vector<NamedChannel> exrLayers(const FilmAccumulator& film, const RenderSta
     return layers;
 }
 
+/// The EXR header's record of the render: its provenance, and how far it got.
+ExrMetadata exrMetadata(const Provenance& p, const RenderStats& stats) {
+    ExrMetadata m;
+    m.strings = {{"spbpm:version", p.version},         {"spbpm:commit", p.commit}, {"spbpm:commandLine", p.commandLine},
+                 {"spbpm:host", p.host},               {"spbpm:started", p.started}, {"spbpm:ended", p.ended},
+                 {"spbpm:scene", p.scene},             {"spbpm:settings", p.settings},
+                 {"spbpm:sceneSha256", p.files.empty() ? "" : p.files.front().sha256},
+                 {"spbpm:stopReason", stats.stopReason}};
+    m.floats = {{"spbpm:seconds", float(stats.seconds)}, {"spbpm:iterations", float(stats.iterations)}};
+    if (std::isfinite(stats.estimatedError)) m.floats.emplace_back("spbpm:estimatedError", float(stats.estimatedError));
+    return m;
+}
+
 }  // namespace
 
 std::string ocioConfigPath() {
@@ -56,7 +69,8 @@ void prepareOutputFolder(const std::string& path) {
 }
 
 void writeRenderOutputs(const std::string& exrPath, const FilmAccumulator& film, const RenderStats& stats,
-                        const std::string& scenePath, OutputSet which) {
+                        Provenance provenance, OutputSet which) {
+    if (provenance.ended.empty()) provenance.ended = utcNow();
     // Each file is written whole beside its final name first; only then are all
     // renamed, the JSON last. So a failed write (a full disk) leaves every
     // previous output as it was, not a new EXR beside an old JSON.
@@ -64,9 +78,9 @@ void writeRenderOutputs(const std::string& exrPath, const FilmAccumulator& film,
     auto stage = [&](const std::string& path) { return staged.emplace_back(path + ".tmp.staged", path).first; };
     try {
         const FloatImage image = film.image();
-        if (which.exr) writeExr(stage(exrPath), image, exrLayers(film, stats));
+        if (which.exr) writeExr(stage(exrPath), image, exrLayers(film, stats), exrMetadata(provenance, stats));
         if (which.png) writePng(stage(withExtension(exrPath, ".png")), image, ocioConfigPath());
-        writeStatsJson(stage(withExtension(exrPath, ".json")), stats, scenePath);
+        writeStatsJson(stage(withExtension(exrPath, ".json")), stats, provenance);
     } catch (...) {
         std::error_code ignored;
         for (const auto& file : staged) std::filesystem::remove(file.first, ignored);

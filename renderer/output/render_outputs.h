@@ -6,6 +6,7 @@
 #include <string>
 #include "film/film_accumulator.h"
 #include "integrators/common/render_stats.h"
+#include "output/provenance.h"
 
 namespace spbpm {
 
@@ -22,9 +23,10 @@ std::string withExtension(const std::string& path, const std::string& ext);
 /// to, before any time is spent rendering: a render must not be lost to a typo.
 void prepareOutputFolder(const std::string& path);
 
-/// Writes exrPath and its .png and .json siblings, each atomically. Throws
-/// std::runtime_error naming the file that could not be written.
+/// Writes exrPath and its .png and .json siblings, each atomically, with the
+/// render's provenance in the JSON and the EXR's header (its `ended` set now
+/// when empty). Throws std::runtime_error naming the file that could not be written.
 void writeRenderOutputs(const std::string& exrPath, const FilmAccumulator& film, const RenderStats& stats,
-                        const std::string& scenePath, OutputSet which = {});
+                        Provenance provenance, OutputSet which = {});
 
 }  // namespace spbpm

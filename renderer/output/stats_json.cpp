@@ -102,7 +102,18 @@ RenderStats statsFromJson(const std::string& text) {
     }
 }
 
-std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
+nlohmann::json provenanceJson(const Provenance& p) {
+    nlohmann::json files = nlohmann::json::array();
+    for (const SourceFile& f : p.files)
+        files.push_back({{"path", f.path}, {"sha256", f.sha256.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.sha256)},
+                         {"bytes", f.bytes}});
+    return {{"spbpm_version", p.version}, {"spbpm_commit", p.commit}, {"command_line", p.commandLine},
+            {"host", p.host},           {"started", p.started},      {"ended", p.ended},
+            {"defines", p.defines},     {"files", files},
+            {"settings", p.settings.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(p.settings)}};
+}
+
+std::string statsToJson(const RenderStats& s, const std::string& scenePath, const Provenance* provenance) {
     const RayCounts& c = s.counts;
     nlohmann::json history = nlohmann::json::array();
     for (const HistoryPoint& h : s.history) {
@@ -148,11 +159,12 @@ std::string statsToJson(const RenderStats& s, const std::string& scenePath) {
         j["techniques"]["first_iteration"] = mix(s.budget[0]);
         j["techniques"]["last_iteration"] = mix(s.budget[1]);
     }
+    if (provenance) j["provenance"] = provenanceJson(*provenance);
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-void writeStatsJson(const std::string& path, const RenderStats& stats, const std::string& scenePath) {
-    writeTextFileAtomically(path, statsToJson(stats, scenePath));
+void writeStatsJson(const std::string& path, const RenderStats& stats, const Provenance& provenance) {
+    writeTextFileAtomically(path, statsToJson(stats, provenance.scene, &provenance));
 }
 
 }  // namespace spbpm

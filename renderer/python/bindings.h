@@ -18,6 +18,7 @@ namespace py = pybind11;
 /// `render:` block under load's keyword arguments).
 struct LoadedScene {
     std::string path;
+    SceneDefines defines;
     std::shared_ptr<const Scene> scene;
     RenderSettings settings;
 };

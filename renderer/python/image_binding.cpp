@@ -105,6 +105,22 @@ void bindImages(py::module_& m) {
           R"(Every layer of an EXR: the beauty (R, G, B) as "", each layer with channels R, G
 and B by its name ("direct", ...) as H x W x 3 float32 arrays, and any other
 channel by its full name ("error.Y") as an H x W array.)");
+    m.def(
+        "exr_metadata",
+        [](const std::filesystem::path& path) {
+            const ExrMetadata metadata = [&] {
+                py::gil_scoped_release unlocked;
+                return readExrMetadata(path.string());
+            }();
+            py::dict d;
+            for (const auto& [name, value] : metadata.strings) d[py::str(name)] = py::bytes(value).attr("decode")("utf-8", "replace");
+            for (const auto& [name, value] : metadata.floats) d[py::str(name)] = value;
+            return d;
+        },
+        py::arg("path"),
+        R"(The string and float attributes of an EXR's header, by name: a render's
+provenance ("spbpm:version", "spbpm:commit", "spbpm:commandLine", "spbpm:scene",
+"spbpm:sceneSha256", "spbpm:settings", ...) among them.)");
     m.def("write_exr", &writeExrLayers, py::arg("path"), py::arg("image"), py::arg("layers") = py::dict(),
           R"(Writes image (H x W x 3) as R, G, B, and each of layers: an H x W x 3 array as
 NAME.R, NAME.G, NAME.B, an H x W array as one channel NAME ("error.Y"). Float32,

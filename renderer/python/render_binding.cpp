@@ -10,6 +10,7 @@
 #include "film/error_estimate.h"
 #include "integrators/render_loop.h"
 #include "output/progress_line.h"
+#include "output/provenance.h"
 #include "output/render_outputs.h"
 #include "output/stats_json.h"
 #include "python/bindings.h"
@@ -81,6 +82,7 @@ public:
     Renderer(const LoadedScene& scene, const py::kwargs& overrides)
         : scene_(scene), settings_(withOverrides(scene.settings, overrides)), film_(makeFilm(*scene.scene, settings_)) {
         py::gil_scoped_release unlocked;  // SPBPM's pilots render for a while
+        provenance_ = provenanceOf(*scene_.scene, scene_.path, scene_.defines, settings_, utcNow());
         render_ = std::make_unique<ProgressiveRender>(*scene_.scene, settings_, film_);
     }
 
@@ -115,13 +117,15 @@ public:
     }
     py::object stats() const {
         readable();
-        return py::module_::import("json").attr("loads")(statsToJson(render_->stats(), scene_.path));
+        Provenance provenance = provenance_;
+        provenance.ended = utcNow();
+        return py::module_::import("json").attr("loads")(statsToJson(render_->stats(), scene_.path, &provenance));
     }
     void save(const std::filesystem::path& path, bool png) const {
         readable();
         py::gil_scoped_release unlocked;
         prepareOutputFolder(path.string());
-        writeRenderOutputs(path.string(), film_, render_->stats(), scene_.path, {true, png});
+        writeRenderOutputs(path.string(), film_, render_->stats(), provenance_, {true, png});
     }
     int64_t iterations() const { return readable().iterations(); }
     py::dict settings() const { return settingsDict(settings_); }
@@ -164,6 +168,7 @@ private:
     LoadedScene scene_;
     RenderSettings settings_;
     FilmAccumulator film_;
+    Provenance provenance_;  // its files hashed as the render begins
     std::unique_ptr<ProgressiveRender> render_;
     std::atomic<bool> rendering_ = false;
     std::thread::id renderingThread_;

@@ -5,13 +5,12 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 #include "core/scene_error.h"
+#include "output/provenance.h"
 #include "python/bindings.h"
 #include "scene/effect_analysis.h"
 
 namespace spbpm::python {
 namespace {
-
-py::object optional(const auto& value) { return value ? py::cast(*value) : py::none(); }
 
 py::list effectNames(Effects effects) {
     py::list names;
@@ -22,30 +21,8 @@ py::list effectNames(Effects effects) {
 
 }  // namespace
 
-py::dict settingsDict(const RenderSettings& s) {
-    py::dict d;
-    d["integrator"] = std::string(kIntegratorNames.name(s.integrator));
-    d["time_limit"] = s.timeLimit;
-    d["accuracy"] = optional(s.accuracy);
-    d["iterations"] = optional(s.iterations);
-    d["threads"] = s.threads;
-    d["seed"] = s.seed;
-    d["max_depth"] = s.maxDepth;
-    d["effects"] = effectNames(s.effects);
-    const SpbpmSettings& p = s.spbpm;
-    d["method"] = std::string(kParallelMethodNames.name(p.method));
-    d["groups"] = p.groups;
-    d["map_sharing"] = std::string(kMapSharingOrderNames.name(p.mapSharing));
-    d["photon_budget"] = p.photonBudget;
-    d["forward_rays_per_pixel"] = p.forwardRaysPerPixel;
-    d["alpha"] = p.alpha;
-    d["initial_radius"] = p.initialRadiusPixels;
-    d["kernel_edges"] = p.kernelEdges;
-    d["phase_clip"] = p.phaseClip;
-    d["phase_clip_merge"] = optional(p.phaseClipMerge);
-    d["path_continuation"] = p.pathContinuation;
-    d["technique_budget"] = std::string(kTechniqueBudgetNames.name(p.techniqueBudget));
-    return d;
+py::dict settingsDict(const RenderSettings& settings) {
+    return py::module_::import("json").attr("loads")(settingsJson(settings));
 }
 
 namespace {
@@ -65,7 +42,7 @@ py::dict effectsDict(const Scene& scene, Effects requested) {
 LoadedScene load(const std::filesystem::path& path, const SceneDefines& defines, const py::kwargs& overrides) {
     const SceneNode layer = settingsLayer(overrides, "spbpm.load");
     py::gil_scoped_release unlocked;  // a large scene reads for seconds
-    LoadedScene loaded{path.string(), Scene::load(path.string(), defines), {}};
+    LoadedScene loaded{path.string(), defines, Scene::load(path.string(), defines), {}};
     loaded.settings = RenderSettings::ofScene(*loaded.scene);
     loaded.settings.read(layer);
     return loaded;

@@ -45,6 +45,9 @@ public:
     static std::unique_ptr<Scene> fromText(const std::string& text, const std::string& fileName,
                                            const SceneDefines& defines = {});
 
+    /// The scene file (and a Mitsuba scene's includes), then every file it
+    /// names (meshes, textures, grids): what the render's provenance hashes.
+    std::vector<std::string> files;
     Film film;
     Camera camera;
     std::shared_ptr<const SceneNode> renderBlock;  // the `render:` mapping; null when the file has none

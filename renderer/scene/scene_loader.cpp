@@ -180,6 +180,7 @@ std::unique_ptr<Scene> Scene::build(const SceneNode& root) {
             scene->lights.push_back(factory(node));
         }
     }
+    scene->files = root.files();
     scene->finalize();
     return scene;
 }

@@ -1,4 +1,7 @@
 """spbpm.batch and spbpm.batch_status."""
+import json
+import pathlib
+
 import pytest
 
 import spbpm
@@ -35,6 +38,10 @@ def test_batch_runs_the_queue_and_its_status_says_so(queue, tmp_path):
     assert jobs["first"]["seconds_left"] is None
     image = spbpm.read_exr(jobs["first"]["output"])[""]
     assert image.shape == (24, 32, 3)
+    # A job's record says what made it: the batch's command, the job's settings.
+    provenance = json.loads(pathlib.Path(jobs["first"]["output"]).with_suffix(".json").read_text())["provenance"]
+    assert f"batch {queue}" in provenance["command_line"]
+    assert (provenance["settings"]["iterations"], provenance["settings"]["method"]) == (16, "sync")
     assert (tmp_path / "out" / "report.html").exists()
 
 

@@ -26,11 +26,11 @@ if os.path.isdir(os.path.join(_HERE, "configs")):
     os.environ.setdefault("SPBPM_CONFIG_DIR", os.path.join(_HERE, "configs"))
 
 from . import _spbpm
-from ._spbpm import (Comparison, Renderer, Scene, SceneError, batch_status, compare, load, read_exr,
-                     write_exr)
+from ._spbpm import (Comparison, Renderer, Scene, SceneError, batch_status, compare, exr_metadata, load,
+                     read_exr, write_exr)
 
 __all__ = ["Scene", "SceneError", "Renderer", "RenderResult", "Comparison", "BatchResult", "load", "render",
-           "compare", "read_exr", "write_exr", "batch", "batch_status", "command"]
+           "compare", "read_exr", "write_exr", "exr_metadata", "batch", "batch_status", "command"]
 
 Progress = Callable[[dict], Optional[bool]]
 PathLike = Union[str, "os.PathLike[str]"]
