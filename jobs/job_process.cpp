@@ -163,17 +163,18 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
     const std::string started = utcNow();
     std::unique_ptr<Scene> scene;
     RenderSettings whole, settings;
+    Provenance provenance;
     try {
         scene = Scene::load(job.scene, job.defines);
         whole = settings = job.settingsOver(RenderSettings::ofScene(*scene));
+        // The files hashed as they were loaded (a split job's merge has its own).
+        if (slice.whole()) provenance = provenanceOf(*scene, job.scene, job.defines, settings, started);
     } catch (const std::exception& e) {
         parent.send("error", e.what());
         return kExitInputError;
     }
     settings.slice = slice;
     if (settings.iterations) settings.iterations = slice.share(*settings.iterations);
-    // The files hashed as they were loaded (a split job's merge has its own).
-    const Provenance provenance = slice.whole() ? provenanceOf(*scene, job.scene, job.defines, settings, started) : Provenance{};
     parent.send("time_limit", std::to_string(settings.timeLimit));
     try {
         logLine("%s", describeEffects(analyzeEffects(*scene), settings.effects).c_str());

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Checks that a change leaves every fixed-seed image bit for bit as it was:
 # builds BASE (a commit, default HEAD) in a worktree beside build/, renders the
-# same cases with both spbpm commands and compares the EXR files byte for byte
-# (every layer: the image, the light components and the error estimate).
+# same cases with both spbpm commands and compares the EXRs' pixels bit for bit
+# (every layer: the image, the light components and the error estimate; not the
+# header, whose provenance differs), with the Python module of build/.
 #   bash scripts/check-identical-images.sh [BASE]
 # The cases: each scene with each integrator and parallelization method, on 2
 # threads, a fixed seed and iteration count. Semisync runs one synchronous
@@ -30,6 +31,13 @@ cases=(
   "spbpm caustics only:--method sync --effects caustics"
   "spbpm depth 3:--method sync --max-depth 3"
 )
+# Every channel of two EXRs equal, bit for bit.
+same_pixels() {
+  PYTHONPATH=build/python /usr/bin/python3 -c '
+import sys, numpy, spbpm
+a, b = (spbpm.read_exr(path) for path in sys.argv[1:])
+sys.exit(0 if a.keys() == b.keys() and all(numpy.array_equal(a[k].view(numpy.uint32), b[k].view(numpy.uint32)) for k in a) else 1)' "$1" "$2"
+}
 failed=0
 for scene in scenes/*/scene.yaml; do
   name=$(basename "$(dirname "$scene")")
@@ -40,7 +48,7 @@ for scene in scenes/*/scene.yaml; do
     "$work/build/renderer/spbpm" render "$work/src/$scene" -o "$work/out/$tag.base.exr" --threads 2 --iterations 4 --seed 7 -q $args
     # shellcheck disable=SC2086
     build/renderer/spbpm render "$scene" -o "$work/out/$tag.new.exr" --threads 2 --iterations 4 --seed 7 -q $args
-    if cmp -s "$work/out/$tag.base.exr" "$work/out/$tag.new.exr"; then echo "identical  $tag"
+    if same_pixels "$work/out/$tag.base.exr" "$work/out/$tag.new.exr"; then echo "identical  $tag"
     else echo "DIFFERENT  $tag"; failed=1; fi
   done
 done

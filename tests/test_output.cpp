@@ -105,13 +105,13 @@ TEST_CASE("EXR header attributes and every channel read back as written", "[outp
     beauty.at(1, 0) = {1, 2, 3};
     ExrMetadata metadata;
     metadata.strings = {{"spbpm:commandLine", "spbpm render 'a b.yaml'"}, {"spbpm:settings", "{\"seed\": 1}"}};
-    metadata.floats = {{"spbpm:seconds", 12.5f}};
+    metadata.numbers = {{"spbpm:iterations", 123456789.0}};  // beyond a float's 2^24
     writeExr(path, beauty, {{"error.Y", {0.25f, 0.5f}}}, metadata);
 
     const ExrMetadata back = readExrMetadata(path);
     for (const auto& attribute : metadata.strings)
         CHECK(std::find(back.strings.begin(), back.strings.end(), attribute) != back.strings.end());
-    CHECK(std::find(back.floats.begin(), back.floats.end(), metadata.floats[0]) != back.floats.end());
+    CHECK(std::find(back.numbers.begin(), back.numbers.end(), metadata.numbers[0]) != back.numbers.end());
 
     const ExrChannels channels = readExrChannels(path);
     CHECK((channels.width == 2 && channels.height == 1));

@@ -107,14 +107,22 @@ std::string SceneNode::directory() const { return std::filesystem::path(file()).
 std::string SceneNode::resolvePath(const std::string& relative) const {
     const std::filesystem::path p(relative);
     const std::string path = p.is_absolute() ? p.string() : (std::filesystem::path(directory()) / p).lexically_normal().string();
-    if (std::find(named_->begin(), named_->end(), path) == named_->end()) named_->push_back(path);
+    recordFiles({path});
     return path;
+}
+
+void SceneNode::recordFiles(const std::vector<std::string>& paths) const {
+    for (const std::string& path : paths)
+        if (std::find(named_->begin(), named_->end(), path) == named_->end()) named_->push_back(path);
 }
 
 std::vector<std::string> SceneNode::files() const {
     std::vector<std::string> files;
     auto add = [&](const std::string& file) {
-        if (!file.empty() && std::find(files.begin(), files.end(), file) == files.end()) files.push_back(file);
+        if (file.empty()) return;
+        std::error_code ec;
+        const std::string path = std::filesystem::absolute(file, ec).lexically_normal().string();
+        if (!ec && std::find(files.begin(), files.end(), path) == files.end()) files.push_back(path);
     };
     std::function<void(const SceneValue&)> visit = [&](const SceneValue& v) {
         if (v.where.file) add(*v.where.file);

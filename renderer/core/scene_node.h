@@ -34,8 +34,11 @@ public:
     /// A file the scene names, relative to its folder; the path is recorded
     /// among the tree's files (files()).
     std::string resolvePath(const std::string& relative) const;
-    /// Every file this tree was read from (a Mitsuba scene's includes too),
-    /// then every file resolvePath gave a path to, each once, in the order met.
+    /// Files read to make this tree that it does not name (a Mitsuba scene's
+    /// includes and spectra): recorded among its files.
+    void recordFiles(const std::vector<std::string>& paths) const;
+    /// Every file this tree was read from, then every file recorded or given a
+    /// path by resolvePath, each once (as an absolute path), in the order met.
     std::vector<std::string> files() const;
 
     bool isMap() const { return value_->kind == SceneValue::Kind::Map; }
@@ -110,7 +113,7 @@ private:
     const SceneValue* value_;
     std::string path_;
     std::shared_ptr<std::set<std::string>> used_ = std::make_shared<std::set<std::string>>();
-    std::shared_ptr<std::vector<std::string>> named_;  // resolvePath's, shared by the whole tree
+    std::shared_ptr<std::vector<std::string>> named_;  // resolvePath's and recordFiles', shared by the whole tree
 };
 
 }  // namespace spbpm

@@ -1,6 +1,7 @@
 #include "output/exr.h"
 
 #include <ImfChannelList.h>
+#include <ImfDoubleAttribute.h>
 #include <ImfFloatAttribute.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -53,7 +54,7 @@ void writeExr(const std::string& path, const FloatImage& beauty,
         Imf::Header header(beauty.width, beauty.height);
         header.compression() = Imf::ZIP_COMPRESSION;
         for (const auto& [name, value] : metadata.strings) header.insert(name, Imf::StringAttribute(value));
-        for (const auto& [name, value] : metadata.floats) header.insert(name, Imf::FloatAttribute(value));
+        for (const auto& [name, value] : metadata.numbers) header.insert(name, Imf::DoubleAttribute(value));
         const Imath::Box2i window = header.dataWindow();
 
         Imf::FrameBuffer frame;
@@ -107,7 +108,9 @@ ExrMetadata readExrMetadata(const std::string& path) {
             if (const auto* text = dynamic_cast<const Imf::StringAttribute*>(&a.attribute()))
                 metadata.strings.emplace_back(a.name(), text->value());
             else if (const auto* number = dynamic_cast<const Imf::FloatAttribute*>(&a.attribute()))
-                metadata.floats.emplace_back(a.name(), number->value());
+                metadata.numbers.emplace_back(a.name(), number->value());
+            else if (const auto* wide = dynamic_cast<const Imf::DoubleAttribute*>(&a.attribute()))
+                metadata.numbers.emplace_back(a.name(), wide->value());
         }
         return metadata;
     } catch (const std::exception& e) {

@@ -14,12 +14,12 @@ namespace spbpm {
 /// Header attributes beside the standard ones ("spbpm:version", ...).
 struct ExrMetadata {
     std::vector<std::pair<std::string, std::string>> strings;
-    std::vector<std::pair<std::string, float>> floats;
+    std::vector<std::pair<std::string, double>> numbers;  // written as double attributes
 };
 
 void writeExr(const std::string& path, const FloatImage& beauty,
               const std::vector<NamedChannel>& extra = {}, const ExrMetadata& metadata = {});
-/// The string and float attributes of an EXR's header (the standard ones included).
+/// The string, float and double attributes of an EXR's header (the standard ones included).
 ExrMetadata readExrMetadata(const std::string& path);
 
 /// Reads channels R, G and B (converted to float) of a scanline or tiled EXR,

@@ -67,6 +67,16 @@ std::string sha256OfFile(const std::string& path) {
     return hex;
 }
 
+std::string filesJson(const Provenance& p) {
+    nlohmann::json files = nlohmann::json::array();
+    for (const SourceFile& f : p.files)
+        files.push_back({{"path", f.path}, {"sha256", f.sha256.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.sha256)},
+                         {"bytes", f.bytes}});
+    return files.dump();
+}
+
+std::string definesJson(const Provenance& p) { return nlohmann::json(p.defines).dump(); }
+
 std::string settingsJson(const RenderSettings& s, int indent) {
     std::vector<std::string> effects;
     for (int c = 0; c < kLightComponents; ++c)
@@ -90,7 +100,7 @@ std::string settingsJson(const RenderSettings& s, int indent) {
         {"initial_radius", p.initialRadiusPixels},
         {"kernel_edges", p.kernelEdges},
         {"phase_clip", p.phaseClip},
-        {"phase_clip_merge", orNull(p.phaseClipMerge)},
+        {"phase_clip_merge", p.phaseClipMerge ? nlohmann::json(*p.phaseClipMerge) : nlohmann::json("auto")},
         {"path_continuation", p.pathContinuation},
         {"technique_budget", std::string(kTechniqueBudgetNames.name(p.techniqueBudget))},
     };
@@ -102,7 +112,7 @@ Provenance provenanceOf(const Scene& scene, const std::string& scenePath, const 
     Provenance p{spbpmVersion(), spbpmCommit(), processCommandLine(), hostName(), started, "", scenePath, defines, {},
                  settingsJson(settings)};
     for (const std::string& file : scene.files) {
-        SourceFile& f = p.files.emplace_back(SourceFile{std::filesystem::absolute(file).lexically_normal().string(), "", 0});
+        SourceFile& f = p.files.emplace_back(SourceFile{file, "", 0});
         std::error_code ec;
         if (const auto bytes = std::filesystem::file_size(file, ec); !ec) f.bytes = bytes;
         try {
@@ -143,6 +153,7 @@ Replay readReplay(const std::string& jsonPath) {
     if (!record.is_object() || !record.contains("provenance") || !record["provenance"].is_object())
         throw fail("provenance", "the record has none (written by an spbpm before provenance, or not a render's)");
     const nlohmann::json& p = record["provenance"];
+    if (!p.contains("settings") || !p["settings"].is_object()) throw fail("provenance.settings", "missing: nothing to render with");
     try {
         const auto files = p.at("files");
         for (size_t i = 0; i < files.size(); ++i) {

@@ -24,8 +24,8 @@ struct Provenance {
     std::string started, ended;   // UTC, ISO 8601 ("2026-12-25T04:56:07Z"); ended: when the outputs were written
     std::string scene;            // the scene file, as given
     SceneDefines defines;         // an XML scene's $NAMEs
-    std::vector<SourceFile> files;  // Scene::files, as absolute paths, hashed
-    std::string settings;         // the effective settings, a JSON object (settingsJson)
+    std::vector<SourceFile> files;  // Scene::files (absolute paths), hashed
+    std::string settings;         // the effective settings, a JSON object (settingsJson; phase_clip_merge "auto" when not set)
 };
 
 /// The provenance of a render of scene (read from scenePath with defines)
@@ -52,6 +52,9 @@ std::string utcNow();
 std::string processCommandLine();
 /// The SHA-256 of a file's bytes, in hex; throws std::runtime_error naming it when it cannot be read.
 std::string sha256OfFile(const std::string& path);
+/// The provenance's files and defines as JSON text (OUT.json's, the EXR header's).
+std::string filesJson(const Provenance& provenance);
+std::string definesJson(const Provenance& provenance);
 /// Every render setting by its key, as the scene-format docs name them: a JSON
 /// object, on one line or indented by `indent` spaces.
 std::string settingsJson(const RenderSettings& settings, int indent = -1);

@@ -38,9 +38,10 @@ ExrMetadata exrMetadata(const Provenance& p, const RenderStats& stats) {
                  {"spbpm:host", p.host},               {"spbpm:started", p.started}, {"spbpm:ended", p.ended},
                  {"spbpm:scene", p.scene},             {"spbpm:settings", p.settings},
                  {"spbpm:sceneSha256", p.files.empty() ? "" : p.files.front().sha256},
+                 {"spbpm:files", filesJson(p)},        {"spbpm:defines", definesJson(p)},
                  {"spbpm:stopReason", stats.stopReason}};
-    m.floats = {{"spbpm:seconds", float(stats.seconds)}, {"spbpm:iterations", float(stats.iterations)}};
-    if (std::isfinite(stats.estimatedError)) m.floats.emplace_back("spbpm:estimatedError", float(stats.estimatedError));
+    m.numbers = {{"spbpm:seconds", stats.seconds}, {"spbpm:iterations", double(stats.iterations)}};
+    if (std::isfinite(stats.estimatedError)) m.numbers.emplace_back("spbpm:estimatedError", stats.estimatedError);
     return m;
 }
 

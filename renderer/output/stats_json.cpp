@@ -103,13 +103,14 @@ RenderStats statsFromJson(const std::string& text) {
 }
 
 nlohmann::json provenanceJson(const Provenance& p) {
-    nlohmann::json files = nlohmann::json::array();
-    for (const SourceFile& f : p.files)
-        files.push_back({{"path", f.path}, {"sha256", f.sha256.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.sha256)},
-                         {"bytes", f.bytes}});
-    return {{"spbpm_version", p.version}, {"spbpm_commit", p.commit}, {"command_line", p.commandLine},
-            {"host", p.host},           {"started", p.started},      {"ended", p.ended},
-            {"defines", p.defines},     {"files", files},
+    return {{"spbpm_version", p.version},
+            {"spbpm_commit", p.commit},
+            {"command_line", p.commandLine},
+            {"host", p.host},
+            {"started", p.started},
+            {"ended", p.ended},
+            {"defines", nlohmann::json::parse(definesJson(p))},
+            {"files", nlohmann::json::parse(filesJson(p))},
             {"settings", p.settings.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(p.settings)}};
 }
 

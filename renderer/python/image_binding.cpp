@@ -114,13 +114,13 @@ channel by its full name ("error.Y") as an H x W array.)");
             }();
             py::dict d;
             for (const auto& [name, value] : metadata.strings) d[py::str(name)] = py::bytes(value).attr("decode")("utf-8", "replace");
-            for (const auto& [name, value] : metadata.floats) d[py::str(name)] = value;
+            for (const auto& [name, value] : metadata.numbers) d[py::str(name)] = value;
             return d;
         },
         py::arg("path"),
-        R"(The string and float attributes of an EXR's header, by name: a render's
+        R"(The string and number attributes of an EXR's header, by name: a render's
 provenance ("spbpm:version", "spbpm:commit", "spbpm:commandLine", "spbpm:scene",
-"spbpm:sceneSha256", "spbpm:settings", ...) among them.)");
+"spbpm:sceneSha256", "spbpm:files", "spbpm:settings", ...) among them.)");
     m.def("write_exr", &writeExrLayers, py::arg("path"), py::arg("image"), py::arg("layers") = py::dict(),
           R"(Writes image (H x W x 3) as R, G, B, and each of layers: an H x W x 3 array as
 NAME.R, NAME.G, NAME.B, an H x W array as one channel NAME ("error.Y"). Float32,

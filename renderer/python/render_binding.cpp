@@ -117,7 +117,7 @@ public:
     }
     py::object stats() const {
         readable();
-        Provenance provenance = provenance_;
+        Provenance provenance = record();
         provenance.ended = utcNow();
         return py::module_::import("json").attr("loads")(statsToJson(render_->stats(), scene_.path, &provenance));
     }
@@ -125,7 +125,7 @@ public:
         readable();
         py::gil_scoped_release unlocked;
         prepareOutputFolder(path.string());
-        writeRenderOutputs(path.string(), film_, render_->stats(), provenance_, {true, png});
+        writeRenderOutputs(path.string(), film_, render_->stats(), record(), {true, png});
     }
     int64_t iterations() const { return readable().iterations(); }
     py::dict settings() const { return settingsDict(settings_); }
@@ -135,6 +135,18 @@ public:
     }
 
 private:
+    /// The provenance as of now. The runs' limits were the caller's, so its
+    /// settings hold the film's iterations: a replay renders as many.
+    Provenance record() const {
+        Provenance p = provenance_;
+        if (film_.iterations() > 0) {
+            RenderSettings rendered = settings_;
+            rendered.iterations = film_.iterations();
+            p.settings = settingsJson(rendered);
+        }
+        return p;
+    }
+
     static RenderSettings withOverrides(RenderSettings settings, const py::kwargs& overrides) {
         settings.read(settingsLayer(overrides, "spbpm.Renderer"));
         return settings;

@@ -45,8 +45,9 @@ public:
     static std::unique_ptr<Scene> fromText(const std::string& text, const std::string& fileName,
                                            const SceneDefines& defines = {});
 
-    /// The scene file (and a Mitsuba scene's includes), then every file it
-    /// names (meshes, textures, grids): what the render's provenance hashes.
+    /// The scene file (and a Mitsuba scene's includes and spectra), then every
+    /// file it names (meshes, textures, grids), as absolute paths: what the
+    /// render's provenance hashes.
     std::vector<std::string> files;
     Film film;
     Camera camera;

@@ -17,7 +17,12 @@ void requireNoDefines(const std::string& path, const SceneDefines& defines) {
 }  // namespace
 
 SceneNode readSceneFile(const std::string& path, const SceneDefines& defines) {
-    if (isMitsubaScene(path)) return SceneNode(mitsuba::translate(mitsuba::readDocument(path, defines)));
+    if (isMitsubaScene(path)) {
+        const mitsuba::Object document = mitsuba::readDocument(path, defines);
+        SceneNode root(mitsuba::translate(document));
+        root.recordFiles(document.filesRead);
+        return root;
+    }
     requireNoDefines(path, defines);
     return SceneNode::loadFile(path);
 }

@@ -29,8 +29,9 @@ def test_version_names_the_version_and_commit():
 
 
 def test_settings_prints_the_effective_settings_and_renders_nothing(tmp_path):
-    out = cli("render", TEXTURED, "-D", "res=16", "--settings", "--iterations", "7", "--method", "sync",
-              "--effects", "direct,indirect")
+    out = subprocess.run([spbpm.command(), "render", str(TEXTURED), "-D", "res=16", "--settings", "--iterations", "7",
+                          "--method", "sync", "--effects", "direct,indirect"],
+                         cwd=tmp_path, check=True, capture_output=True, text=True).stdout
     settings = json.loads(out)
     assert (settings["iterations"], settings["method"], settings["effects"]) == (7, "sync", ["direct", "indirect"])
     assert settings == spbpm.load(TEXTURED, defines={"res": "16"}, iterations=7, method="sync",
@@ -61,6 +62,7 @@ def test_the_record_and_the_header_say_what_made_the_render(tmp_path):
     assert header["spbpm:commandLine"] == p["command_line"]
     assert header["spbpm:sceneSha256"] == sha256(TEXTURED)
     assert json.loads(header["spbpm:settings"]) == p["settings"]
+    assert json.loads(header["spbpm:files"]) == p["files"] and json.loads(header["spbpm:defines"]) == {"res": "16"}
     assert header["spbpm:iterations"] == 2 and header["spbpm:stopReason"] == "iterations"
 
 
@@ -71,6 +73,8 @@ def test_a_render_saved_from_python_has_its_provenance(small_box, tmp_path):
     p = json.loads((tmp_path / "box.json").read_text())["provenance"]
     assert p["files"] == [{"path": str(small_box), "sha256": sha256(small_box), "bytes": small_box.stat().st_size}]
     assert p["settings"] == renderer.settings and "pytest" in p["command_line"]
+    renderer.iterate(5)  # runs of its own: the record holds the film's iterations, for a replay
+    assert renderer.stats()["provenance"]["settings"]["iterations"] == 8
     assert renderer.stats()["provenance"]["settings"]["seed"] == 4
 
 

@@ -125,6 +125,8 @@ public:
         scene.where = {files_.back()->name, 1, 1};
         readSceneFile(*files_.back(), scene, 0);
         resolveReferences();
+        for (const auto& f : files_) scene.filesRead.push_back(*f->name);
+        scene.filesRead.insert(scene.filesRead.end(), spectra_.begin(), spectra_.end());
         return scene;
     }
 
@@ -329,6 +331,7 @@ private:
     SampledSpectrum spectrumFile(const pugi::xml_node& node, const SourceFile& file, const std::string& path) const {
         auto text = regularFileText(path);
         if (!text) fail(node, file, "cannot open '" + path + "' as a file");
+        spectra_.push_back(path);
         std::istringstream in(*text);
         SampledSpectrum s;
         for (std::string line; std::getline(in, line);) {
@@ -522,6 +525,7 @@ private:
 
     Defines defines_;
     std::vector<std::unique_ptr<SourceFile>> files_;  // kept while reading: positions name their files
+    mutable std::vector<std::string> spectra_;         // the .spd files read
     std::map<std::string, std::shared_ptr<Object>> byId_;
     std::vector<PendingReference> pending_;
     std::vector<Alias> aliases_;

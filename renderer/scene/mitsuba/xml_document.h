@@ -57,6 +57,8 @@ struct Object {
     SourcePosition where;
     std::vector<Parameter> parameters;
     std::vector<Child> children;
+    /// The <scene>'s: every file the reader read (the scene, its includes, .spd spectra).
+    std::vector<std::string> filesRead;
 
     /// As the user wrote it, for messages: <bsdf type="diffuse" id="white">.
     std::string describe() const;
