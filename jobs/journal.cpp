@@ -5,7 +5,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -66,15 +65,6 @@ JobRecord recordFrom(const nlohmann::json& j) {
 }  // namespace
 
 const char* toString(JobState state) { return kStates[int(state)]; }
-
-std::string localTimeNow() {
-    const std::time_t now = std::time(nullptr);
-    std::tm local{};
-    localtime_r(&now, &local);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &local);
-    return buf;
-}
 
 Journal Journal::open(const std::string& path) {
     Journal journal;

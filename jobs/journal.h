@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include "output/timestamp.h"  // localTimeNow, which the journal's records hold
 
 namespace spbpm {
 
@@ -69,8 +70,5 @@ private:
     bool unreadable_ = false;
     std::map<std::string, JobRecord> records_;
 };
-
-/// The current local time, ISO 8601 to the second.
-std::string localTimeNow();
 
 }  // namespace spbpm

@@ -100,6 +100,7 @@ add_library(spbpm_renderer STATIC
   output/png.cpp
   output/progress_line.cpp
   output/provenance.cpp
+  output/timestamp.cpp
   output/stats_json.cpp
 )
 target_include_directories(spbpm_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

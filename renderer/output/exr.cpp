@@ -45,7 +45,25 @@ void checkWritable(const FloatImage& beauty, const std::vector<NamedChannel>& ex
     }
 }
 
+/// Runs read on the open file; any failure becomes one error naming the file.
+template <typename Read>
+auto readingExr(const std::string& path, Read read) {
+    try {
+        Imf::InputFile file(path.c_str());
+        return read(file);
+    } catch (const std::exception& e) {
+        throw std::runtime_error("cannot read EXR '" + path + "': " + e.what());
+    }
+}
+
 }  // namespace
+
+void appendLayerChannels(std::vector<NamedChannel>& channels, const std::string& layer, const FloatImage& image) {
+    for (int k = 0; k < 3; ++k) {
+        NamedChannel& plane = channels.emplace_back(NamedChannel{layer + "." + kRgbNames[k], std::vector<float>(image.pixels.size())});
+        for (size_t i = 0; i < image.pixels.size(); ++i) plane.values[i] = (&image.pixels[i].r)[k];
+    }
+}
 
 void writeExr(const std::string& path, const FloatImage& beauty,
               const std::vector<NamedChannel>& extra, const ExrMetadata& metadata) {
@@ -78,8 +96,7 @@ void writeExr(const std::string& path, const FloatImage& beauty,
 }
 
 FloatImage readExr(const std::string& path, const std::string& layer) {
-    try {
-        Imf::InputFile file(path.c_str());
+    return readingExr(path, [&](Imf::InputFile& file) {
         const Imf::Header& header = file.header();
         std::string names[3];
         for (int c = 0; c < 3; ++c) {
@@ -95,14 +112,11 @@ FloatImage readExr(const std::string& path, const std::string& layer) {
         file.setFrameBuffer(frame);
         file.readPixels(window.min.y, window.max.y);
         return image;
-    } catch (const std::exception& e) {
-        throw std::runtime_error("cannot read EXR '" + path + "': " + e.what());
-    }
+    });
 }
 
 ExrMetadata readExrMetadata(const std::string& path) {
-    try {
-        Imf::InputFile file(path.c_str());
+    return readingExr(path, [](Imf::InputFile& file) {
         ExrMetadata metadata;
         for (auto a = file.header().begin(); a != file.header().end(); ++a) {
             if (const auto* text = dynamic_cast<const Imf::StringAttribute*>(&a.attribute()))
@@ -113,14 +127,11 @@ ExrMetadata readExrMetadata(const std::string& path) {
                 metadata.numbers.emplace_back(a.name(), wide->value());
         }
         return metadata;
-    } catch (const std::exception& e) {
-        throw std::runtime_error("cannot read EXR '" + path + "': " + e.what());
-    }
+    });
 }
 
 ExrChannels readExrChannels(const std::string& path) {
-    try {
-        Imf::InputFile file(path.c_str());
+    return readingExr(path, [](Imf::InputFile& file) {
         const Imath::Box2i window = file.header().dataWindow();
         ExrChannels exr{window.max.x - window.min.x + 1, window.max.y - window.min.y + 1, {}};
         for (auto c = file.header().channels().begin(); c != file.header().channels().end(); ++c)
@@ -130,9 +141,7 @@ ExrChannels readExrChannels(const std::string& path) {
         file.setFrameBuffer(frame);
         file.readPixels(window.min.y, window.max.y);
         return exr;
-    } catch (const std::exception& e) {
-        throw std::runtime_error("cannot read EXR '" + path + "': " + e.what());
-    }
+    });
 }
 
 }  // namespace spbpm

@@ -22,6 +22,10 @@ void writeExr(const std::string& path, const FloatImage& beauty,
 /// The string, float and double attributes of an EXR's header (the standard ones included).
 ExrMetadata readExrMetadata(const std::string& path);
 
+/// Appends an RGB layer's planes LAYER.R, LAYER.G and LAYER.B (the EXR's
+/// light components, "direct.R" ...) to channels.
+void appendLayerChannels(std::vector<NamedChannel>& channels, const std::string& layer, const FloatImage& image);
+
 /// Reads channels R, G and B (converted to float) of a scanline or tiled EXR,
 /// or a layer's LAYER.R, LAYER.G and LAYER.B (a light component's: "indirect").
 /// Throws std::runtime_error naming `path` and the reason, for a missing,

@@ -1,7 +1,6 @@
 #include "output/provenance.h"
 #include <openssl/evp.h>
 #include <unistd.h>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -31,15 +30,6 @@ nlohmann::json orNull(const std::optional<T>& value) {
 }
 
 }  // namespace
-
-std::string utcNow() {
-    const std::time_t now = std::time(nullptr);
-    std::tm utc{};
-    gmtime_r(&now, &utc);
-    char text[32];
-    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-    return text;
-}
 
 std::string processCommandLine() {
     std::ifstream in("/proc/self/cmdline", std::ios::binary);

@@ -7,6 +7,7 @@
 #include <vector>
 #include "core/scene_node.h"
 #include "integrators/render_settings.h"
+#include "output/timestamp.h"
 #include "scene/scene.h"
 
 namespace spbpm {
@@ -46,8 +47,6 @@ struct Replay {
 /// the key and the file that differs, or a record without a provenance.
 Replay readReplay(const std::string& jsonPath);
 
-/// Now, in UTC, ISO 8601.
-std::string utcNow();
 /// This process's command line (/proc/self/cmdline), each argument shell-quoted where it needs it.
 std::string processCommandLine();
 /// The SHA-256 of a file's bytes, in hex; throws std::runtime_error naming it when it cannot be read.

@@ -20,13 +20,7 @@ std::vector<NamedChannel> exrLayers(const FilmAccumulator& film, const RenderSta
     if (std::isfinite(stats.estimatedError)) layers.push_back({"error.Y", errorImage(film)});
     for (int c = 0; c < kLightComponents; ++c) {
         if (!stats.effects.active.has(LightComponent(c))) continue;
-        const FloatImage layer = film.componentImage(LightComponent(c));
-        const std::string name(toString(LightComponent(c)));
-        for (int channel = 0; channel < 3; ++channel) {
-            NamedChannel plane{name + "." + "RGB"[channel], std::vector<float>(layer.pixels.size())};
-            for (size_t i = 0; i < layer.pixels.size(); ++i) plane.values[i] = (&layer.pixels[i].r)[channel];
-            layers.push_back(std::move(plane));
-        }
+        appendLayerChannels(layers, std::string(toString(LightComponent(c))), film.componentImage(LightComponent(c)));
     }
     return layers;
 }

@@ -50,24 +50,20 @@ py::dict readExrLayers(const std::filesystem::path& path) {
 
 /// An extra plane or RGB layer of write_exr, as the EXR's channels.
 void addChannels(std::vector<NamedChannel>& channels, const std::string& name, const py::array& array, int width, int height) {
+    auto requireSize = [&](py::ssize_t w, py::ssize_t h) {
+        if (w != width || h != height)
+            throw std::invalid_argument("write_exr: layer '" + name + "' is " + std::to_string(w) + "x" + std::to_string(h) +
+                                        ", the image " + std::to_string(width) + "x" + std::to_string(height));
+    };
     const auto values = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array);
-    const size_t count = size_t(width) * height;
     if (values && values.ndim() == 2) {
-        if (values.shape(0) != height || values.shape(1) != width)
-            throw std::invalid_argument("write_exr: layer '" + name + "' is " + std::to_string(values.shape(1)) + "x" +
-                                        std::to_string(values.shape(0)) + ", the image " + std::to_string(width) + "x" +
-                                        std::to_string(height));
-        channels.push_back({name, std::vector<float>(values.data(), values.data() + count)});
+        requireSize(values.shape(1), values.shape(0));
+        channels.push_back({name, std::vector<float>(values.data(), values.data() + size_t(width) * height)});
         return;
     }
     const FloatImage layer = toImage(array, "write_exr: layer '" + name + "'");
-    if (layer.width != width || layer.height != height)
-        throw std::invalid_argument("write_exr: layer '" + name + "' is " + std::to_string(layer.width) + "x" +
-                                    std::to_string(layer.height) + ", the image " + std::to_string(width) + "x" + std::to_string(height));
-    for (int k = 0; k < 3; ++k) {
-        NamedChannel& c = channels.emplace_back(NamedChannel{name + "." + "RGB"[k], std::vector<float>(count)});
-        for (size_t i = 0; i < count; ++i) c.values[i] = (&layer.pixels[i].r)[k];
-    }
+    requireSize(layer.width, layer.height);
+    appendLayerChannels(channels, name, layer);
 }
 
 void writeExrLayers(const std::filesystem::path& path, const py::array& image, const py::dict& layers) {
