@@ -7,9 +7,12 @@ add_library(spbpm_jobs STATIC
   job_process.cpp
   job_summary.cpp
   report.cpp
+  report_pictures.cpp
+  trend.cpp
+  junit_report.cpp
   batch.cpp
   split_job.cpp
   slurm_backend.cpp
 )
 target_include_directories(spbpm_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(spbpm_jobs PUBLIC spbpm_renderer PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(spbpm_jobs PUBLIC spbpm_renderer PRIVATE nlohmann_json::nlohmann_json pugixml::pugixml OpenSSL::Crypto)

@@ -19,6 +19,8 @@
 #include "output/render_outputs.h"
 #include "output/stats_json.h"
 #include "jobs/report.h"
+#include "jobs/junit_report.h"
+#include "jobs/trend.h"
 #include "jobs/slurm_backend.h"
 #include "scene/scene.h"
 
@@ -131,11 +133,12 @@ private:
         const JobSummary summary = summarize(queue_, journal_, job);
         JobRecord& r = journal_[job.name];
         std::printf("[%d/%d] %s: ", index, count, job.name.c_str());
-        if (summary.upToDate()) {
+        if (summary.upToDate() && !options_.rerun) {
             std::printf("done earlier, %s\n", describe(r).c_str());
             if (options_.check) check(job, summary.files, r);
             return;
         }
+        if (options_.rerun) startOver(summary.files, r);
         std::printf("%s\n", r.state == JobState::Pending ? "starting" : ("resuming (was " + std::string(toString(r.state)) + ")").c_str());
         std::fflush(stdout);
         r.spec = summary.spec;
@@ -169,7 +172,25 @@ private:
         }
         std::printf("    %s\n", describe(r).c_str());
         if (options_.check && r.state == JobState::Done) check(job, summary.files, r);
+        if (r.state == JobState::Done) addToTrend(job, r);
         save();
+    }
+
+    /// --rerun: the render's checkpoint and status go, so that it renders from
+    /// the first iteration (its outputs stay until the new ones replace them).
+    void startOver(const JobFiles& files, JobRecord& r) {
+        std::error_code ignored;
+        std::filesystem::remove(files.checkpoint, ignored);
+        std::filesystem::remove(files.status, ignored);
+        r.state = JobState::Pending;
+    }
+
+    void addToTrend(const Job& job, const JobRecord& r) const {
+        try {
+            appendTrendPoint(queue_, trendPointOf(job.name, r));
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "spbpm: warning: no trend point: %s\n", e.what());
+        }
     }
 
     void fail(JobRecord& r, const std::string& reason) {
@@ -209,10 +230,16 @@ private:
         } catch (const std::exception& e) {
             std::fprintf(stderr, "spbpm: warning: %s\n", e.what());
         }
+        const std::vector<JobSummary> jobs = summarize(queue_, journal_);
         try {
-            writeReport(queue_, summarize(queue_, journal_));
+            writeReport(queue_, jobs);
         } catch (const std::exception& e) {
             std::fprintf(stderr, "spbpm: warning: no report: %s\n", e.what());
+        }
+        try {
+            if (!options_.junit.empty()) writeJunitReport(options_.junit, queue_, jobs);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "spbpm: warning: no JUnit report: %s\n", e.what());
         }
     }
 
@@ -269,7 +296,66 @@ int printPlan(const Queue& queue) {
     return broken ? kBatchSomeFailed : kBatchAllMet;
 }
 
+/// Why a job's render is not made its reference ("" when it is).
+std::string whyNotPromoted(const JobSummary& s, bool acceptRegressions) {
+    const JobRecord& r = s.record;
+    if (!s.upToDate()) return "not rendered from its queue entry as it is now: run the batch first";
+    if (!r.metTarget)
+        return "stopped short of its target (" + percentText(r.estimatedError) + " for " + percentText(r.target.value_or(0)) + ")";
+    std::error_code ec;
+    if (acceptRegressions || !std::filesystem::exists(s.job->reference, ec)) return "";
+    try {
+        const CheckResult check = checkAgainstReference(*s.job, s.files, r);
+        if (check.passed()) return "";
+        return "REGRESSION: " + percentText(check.error) + " against the reference, at most " + percentText(check.tolerance) +
+               " (--accept-regressions promotes it)";
+    } catch (const std::exception& e) {
+        return std::string("cannot compare: ") + e.what() + " (--accept-regressions promotes it)";
+    }
+}
+
+/// Copies the render's EXR and JSON onto the reference and its sidecar: both
+/// are copied beside their final names first, then renamed.
+void promote(const JobSummary& s) {
+    const std::vector<std::pair<std::string, std::string>> copies = {
+        {s.files.exr, s.job->reference}, {s.files.json, withExtension(s.job->reference, ".json")}};
+    std::filesystem::create_directories(std::filesystem::path(s.job->reference).parent_path());
+    std::vector<std::string> staged;
+    try {
+        for (const auto& [from, to] : copies) {
+            staged.push_back(to + ".tmp.promoted");
+            std::filesystem::copy_file(from, staged.back(), std::filesystem::copy_options::overwrite_existing);
+        }
+    } catch (...) {
+        std::error_code ignored;
+        for (const std::string& file : staged) std::filesystem::remove(file, ignored);
+        throw;
+    }
+    for (size_t i = 0; i < copies.size(); ++i) renameDurably(staged[i], copies[i].second);
+}
+
 }  // namespace
+
+int updateReferences(const std::string& queueFile, const BatchOptions& options, bool acceptRegressions) {
+    const Queue queue = loadQueue(queueFile, options);
+    prepareOutputFolder(lockPath(queue));
+    const BatchLock lock(lockPath(queue));  // no batch writes the renders meanwhile
+    const Journal journal = Journal::open(journalPath(queue));
+    int withReference = 0, promoted = 0;
+    for (const JobSummary& s : summarize(queue, journal)) {
+        if (s.job->reference.empty()) continue;
+        ++withReference;
+        if (const std::string why = whyNotPromoted(s, acceptRegressions); !why.empty()) {
+            std::printf("%-20s kept: %s\n", s.job->name.c_str(), why.c_str());
+            continue;
+        }
+        promote(s);
+        ++promoted;
+        std::printf("%-20s promoted: %s -> %s (and its .json)\n", s.job->name.c_str(), s.files.exr.c_str(), s.job->reference.c_str());
+    }
+    std::printf("%d of %d references updated\n", promoted, withReference);
+    return promoted == withReference ? kBatchAllMet : kBatchSomeFailed;
+}
 
 int runBatch(const std::string& queueFile, const BatchOptions& options) {
     const Queue queue = loadQueue(queueFile, options);
@@ -320,6 +406,8 @@ BatchStatus batchStatus(const std::string& queueFile, const BatchOptions& option
             row.note = (it == slurmStates.end() ? std::string("-") : it->second) + (row.note.empty() ? "" : "; " + row.note);
         }
         row.output = s.files.exr;
+        std::error_code ec;
+        if (r.state != JobState::Done && std::filesystem::exists(s.files.preview, ec)) row.preview = s.files.preview;
     }
     return status;
 }
@@ -338,6 +426,8 @@ int printBatchStatus(const std::string& queueFile, const BatchOptions& options) 
                     row.target ? percentText(*row.target).c_str() : "-", row.secondsUsed ? seconds(*row.secondsUsed).c_str() : "-",
                     left.c_str(), row.note.c_str());
     }
+    for (const JobStatusRow& row : status.jobs)
+        if (!row.preview.empty()) std::printf("preview of %s: %s (and .png)\n", row.job.c_str(), row.preview.c_str());
     return 0;
 }
 

@@ -19,6 +19,8 @@ struct BatchOptions {
     bool check = false;     // compare each job that names a reference with it
     std::string outputDir;  // instead of the queue's output_dir, when not empty
     std::string backend;    // instead of the queue's backend (local | slurm), when not empty
+    std::string junit;      // a JUnit XML report to write, when not empty
+    bool rerun = false;     // render the jobs done earlier again, from scratch (a new build's regression run)
 };
 
 /// One job's row of `spbpm batch status`.
@@ -31,6 +33,7 @@ struct JobStatusRow {
     bool leftFromCostModel = false;      // secondsLeft fitted to the job's history; else its time limit's rest
     std::string note;                    // why it failed or stopped, or Slurm's state of it
     std::string output;                  // its EXR
+    std::string preview;                 // its live preview's EXR while it renders (or was interrupted), else ""
 };
 
 /// What `spbpm batch status` shows of a queue.
@@ -55,5 +58,12 @@ int printBatchStatus(const std::string& queueFile, const BatchOptions& options);
 int runBatchTask(const std::string& queueFile, const BatchOptions& options, const std::string& job, int64_t task);
 int runBatchMerge(const std::string& queueFile, const BatchOptions& options, const std::string& job);
 int cancelBatch(const std::string& queueFile, const BatchOptions& options);
+
+/// `spbpm batch update-references`: copies each job's render (NAME.exr and its
+/// NAME.json) onto its reference, for the jobs that are done, up to date, met
+/// their target and agree with the reference they have (all of them, with
+/// acceptRegressions: a change meant to alter the images). Returns 0 when
+/// every job with a reference was promoted, kBatchSomeFailed otherwise.
+int updateReferences(const std::string& queueFile, const BatchOptions& options, bool acceptRegressions);
 
 }  // namespace spbpm

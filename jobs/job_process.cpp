@@ -11,6 +11,7 @@
 #include "integrators/render_loop.h"
 #include "core/timer.h"
 #include "output/checkpoint.h"
+#include "output/live_preview.h"
 #include "output/progress_line.h"
 #include "output/provenance.h"
 #include "output/stats_json.h"
@@ -89,18 +90,23 @@ class JobProgress {
 public:
     /// checkTogether (for a split job's task): after each checkpoint, whether
     /// the tasks together meet the target.
+    /// preview: the live preview's, written at each checkpoint too (a split
+    /// job's task has none: its film holds a share of the iterations).
     JobProgress(const Job& job, const JobFiles& files, const std::string& fingerprint, std::optional<double> target,
-                int terminal, double resumedSeconds, double checkpointInterval, std::function<bool()> checkTogether)
+                int terminal, double resumedSeconds, double checkpointInterval, std::function<bool()> checkTogether,
+                LivePreview& preview)
         : job_(job), files_(files), fingerprint_(fingerprint), target_(target), terminal_(terminal),
-          checkpointInterval_(checkpointInterval), checkTogether_(std::move(checkTogether)),
+          checkpointInterval_(checkpointInterval), checkTogether_(std::move(checkTogether)), preview_(preview),
           lastCheckpoint_(resumedSeconds), lastStatus_(resumedSeconds) {}
 
     void phaseDone(const RenderStats& stats, const FilmAccumulator& film) {
         // After a failed write, try again at the next phase rather than an interval later.
-        if (stats.seconds - lastCheckpoint_ >= checkpointInterval_ && checkpoint(stats, film)) {
+        const bool checkpointed = stats.seconds - lastCheckpoint_ >= checkpointInterval_ && checkpoint(stats, film);
+        if (checkpointed) {
             lastCheckpoint_ = stats.seconds;
             if (checkTogether_) targetMetTogether_ = checkTogether_();
         }
+        preview_.phaseDone(stats, film, checkpointed);
         if (stats.seconds - lastStatus_ >= kStatusInterval) {
             writeStatus(stats);
             logLine("%s", progressLine(stats, target_).c_str());
@@ -139,6 +145,7 @@ private:
     int terminal_;
     double checkpointInterval_;
     std::function<bool()> checkTogether_;
+    LivePreview& preview_;
     bool targetMetTogether_ = false;
     double lastCheckpoint_, lastStatus_;
 };
@@ -191,9 +198,11 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
             logLine("%s: starting over", e.what());
         }
         const bool split = !slice.whole();
+        LivePreview preview(files.exr, split ? 0 : queue.previewInterval, provenance, resumed.seconds,
+                            [](const std::string& warning) { logLine("warning: %s", warning.c_str()); });
         JobProgress progress(job, files, fingerprint, settings.accuracy, terminal, resumed.seconds,
                              split ? std::min(queue.checkpointInterval, kSplitShareSeconds) : queue.checkpointInterval,
-                             split ? targetTestTogether(queue, job, *scene, whole) : nullptr);
+                             split ? targetTestTogether(queue, job, *scene, whole) : nullptr, preview);
         RenderHooks hooks;
         hooks.interrupted = [] { return gStopSignal != 0; };
         hooks.targetMetTogether = [&] { return progress.targetMetTogether(); };
@@ -207,6 +216,7 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
         const bool saved = progress.checkpoint(stats, film);
         progress.writeStatus(stats);
         if (stats.stopReason == "interrupted") {
+            preview.phaseDone(stats, film, true);  // what the checkpoint holds
             logLine("stopped by signal %d %s", int(gStopSignal), saved ? "after a checkpoint" : "WITHOUT a checkpoint");
             if (!saved) parent.send("error", "stopped by a signal, and its checkpoint could not be written");
             return kExitInterrupted;
@@ -217,6 +227,7 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
             return kExitFinished;
         }
         writeRenderOutputs(files.exr, film, stats, provenance, job.outputs);
+        removePreview(files.exr);
         logLine("finished (%s); wrote %s", stats.stopReason.c_str(), files.json.c_str());
         return kExitFinished;
     } catch (const std::exception& e) {
@@ -327,6 +338,7 @@ JobFiles::JobFiles(const Queue& queue, const Job& job, const IterationSlice& sli
     const std::string task = slice.whole() ? job.name : job.name + ".task-" + std::to_string(slice.task);
     exr = (out / (job.name + ".exr")).string();
     png = (out / (job.name + ".png")).string();
+    preview = previewPath(exr);
     json = (out / (job.name + ".json")).string();
     log = (out / (task + ".log")).string();
     checkpoint = (state / (task + ".checkpoint")).string();

@@ -16,6 +16,7 @@ namespace spbpm {
 /// outputs are the merge's.
 struct JobFiles {
     std::string exr, png, json, log;
+    std::string preview;     // the live preview's EXR (its PNG beside it), while the job renders
     std::string checkpoint;  // the accumulated film and stats, to resume from
     std::string status;      // the render's stats, rewritten every few seconds while it runs
 

@@ -85,6 +85,12 @@ Journal Journal::open(const std::string& path) {
     return journal;
 }
 
+std::string verdictOf(const JobRecord& r) {
+    if (r.state != JobState::Done) return toString(r.state);
+    if (r.check && !r.check->passed()) return "regression";
+    return r.metTarget ? "met" : "short";
+}
+
 const JobRecord* Journal::find(const std::string& job) const {
     auto it = records_.find(job);
     return it == records_.end() ? nullptr : &it->second;

@@ -47,6 +47,10 @@ struct JobRecord {
     int failures = 0;  // on Slurm: attempts that crashed or failed, each requeued while at most `retries`
 };
 
+/// What the report calls a job's outcome: its state, or for one done, "met"
+/// (its target), "short" (of it) or "regression" (its check failed).
+std::string verdictOf(const JobRecord& record);
+
 class Journal {
 public:
     /// The journal at path, or an empty one when there is none yet. A journal

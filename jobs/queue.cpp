@@ -114,6 +114,7 @@ Queue Queue::load(const std::string& path) {
     q.file = path;
     q.outputDir = absolute(root.resolvePath(root.getString("output_dir")));
     q.checkpointInterval = root.getNumberIn("checkpoint_interval", q.checkpointInterval, 1, 86400);
+    q.previewInterval = root.getNumberIn("preview_interval", q.previewInterval, 0, 86400);
     q.backend = root.getString("backend", q.backend);
     if (q.backend != "local" && q.backend != "slurm")
         root.failAt("backend", "must be local or slurm, got '" + q.backend + "'");

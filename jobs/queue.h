@@ -48,6 +48,7 @@ struct Queue {
     std::string file;       // the queue file itself
     std::string outputDir;  // resolved against the queue file's folder: an absolute path
     double checkpointInterval = 300;  // seconds between a running job's checkpoints
+    double previewInterval = 30;      // seconds between a running job's previews (and at each checkpoint); 0: none
     std::string backend = "local";    // local | slurm
     SlurmOptions slurm;
     std::vector<Job> jobs;  // in the order they run: priority, then file order

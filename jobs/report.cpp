@@ -9,18 +9,20 @@
 #include "output/cost_curve.h"
 #include "output/progress_line.h"
 #include "film/error_estimate.h"
+#include "jobs/report_pictures.h"
+#include "jobs/trend.h"
+#include "output/render_outputs.h"
 
 namespace spbpm {
 
 namespace {
 
 
-/// What the report says a job's state is: done splits by whether it met its target.
-std::string verdict(const JobSummary& s) {
-    const JobRecord& r = s.record;
-    if (r.state != JobState::Done) return toString(r.state);
-    if (r.check && !r.check->passed()) return "regression";
-    return r.metTarget ? "met" : "short";
+std::string verdict(const JobSummary& s) { return verdictOf(s.record); }
+
+bool exists(const std::string& path) {
+    std::error_code ec;
+    return std::filesystem::exists(path, ec);
 }
 
 std::string fileName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
@@ -47,6 +49,7 @@ nlohmann::json jobJson(const JobSummary& s) {
         if (s.job->outputs.png) files["png"] = fileName(s.files.png);
         j["files"] = files;
     }
+    if (r.state != JobState::Done && exists(s.files.preview)) j["preview"] = fileName(s.files.preview);
     if (r.check) j["check"] = {{"error", numberOrNull(r.check->error)}, {"tolerance", numberOrNull(r.check->tolerance)}, {"passed", r.check->passed()}};
     return j;
 }
@@ -93,17 +96,70 @@ std::string convergencePlot(const JobSummary& s) {
     return costPlotSvg(history, fitCostCurve(history), {}, s.settings.accuracy);
 }
 
-std::string jobCard(const JobSummary& s) {
+/// The finished job's pictures (made once, kept beside its checkpoint).
+std::optional<JobPictures> picturesOf(const Queue& queue, const JobSummary& s) {
+    if (s.record.state != JobState::Done || !s.job->outputs.exr || !exists(s.files.exr)) return std::nullopt;
+    const std::string cache = (std::filesystem::path(JobFiles::stateFolder(queue)) / (s.job->name + ".pictures.json")).string();
+    return jobPictures(s.files.exr, s.job->reference, cache);
+}
+
+std::string image(const std::string& src, const std::string& alt, const std::string& link) {
+    return "<a href=\"" + escape(link) + "\"><img alt=\"" + escape(alt) + "\" src=\"" + escape(src) + "\"></a>";
+}
+
+/// The render's thumbnail (embedded), or the live preview of a job not done
+/// (linked: the file is rewritten while the job runs).
+std::string thumbnail(const Queue& queue, const JobSummary& s, const std::optional<JobPictures>& pictures) {
+    const std::string previewPng = withExtension(s.files.preview, ".png");
+    const bool previewComing = s.record.state == JobState::Running && queue.previewInterval > 0;
+    const std::string full = fileName(s.job->outputs.png ? s.files.png : s.files.exr);
+    if (pictures && !pictures->thumbnail.empty()) return image(pictures->thumbnail, s.job->name, full);
+    if (s.record.state == JobState::Done && s.job->outputs.png && exists(s.files.png))
+        return image(fileName(s.files.png), s.job->name, fileName(s.files.png));
+    if (s.record.state != JobState::Done && (exists(previewPng) || previewComing))
+        return image(fileName(previewPng), s.job->name + " (live preview)", fileName(previewPng)) +
+               "<div class=\"caption\">live preview (<a href=\"" + escape(fileName(s.files.preview)) +
+               "\">EXR</a>), rewritten while it renders: reload to update</div>";
+    return "<div class=\"noimage\">no image yet</div>";
+}
+
+std::string figure(const std::string& src, const std::string& caption) {
+    return "<figure><img alt=\"" + escape(caption) + "\" src=\"" + src + "\"><figcaption>" + caption + "</figcaption></figure>";
+}
+
+/// Render, reference, difference and error map side by side, with the verdict.
+std::string comparison(const JobSummary& s, const std::optional<JobPictures>& pictures) {
+    if (s.job->reference.empty() || !pictures) return "";
+    std::string html = "<div class=\"comparison\"><h3>Against the reference <code>" + escape(s.job->reference) + "</code></h3>";
+    const JobRecord& r = s.record;
+    const std::string verdictText = !r.check ? "not checked (run the batch with --check)"
+                                    : r.check->passed() ? "agrees: " + percent(r.check->error) + ", at most " + percent(r.check->tolerance)
+                                                        : "<b>regression</b>: " + percent(r.check->error) + ", at most " + percent(r.check->tolerance);
+    html += "<p class=\"verdict\">" + verdictText + "</p>";
+    if (!pictures->comparison) return html + "<p class=\"reason\">no pictures: " + escape(pictures->problem) + "</p></div>";
+    const ComparisonPictures& c = *pictures->comparison;
+    char gain[32];
+    std::snprintf(gain, sizeof gain, "%g", kDifferenceGain);
+    html += "<div class=\"pictures\">" + figure(c.render, "render") + figure(c.reference, "reference") +
+            figure(c.difference, std::string("|render &minus; reference| &times; ") + gain);
+    if (c.errorMap.empty()) return html + "</div><p class=\"noplot\">No error map: the render has no error.Y yet.</p></div>";
+    char share[160];
+    std::snprintf(share, sizeof share, "%.2f %% of the pixels beyond &plusmn;3 (noise alone: 0.27 %%)", 100 * c.shareBeyond3);
+    const std::string units = c.referenceHasError ? "both images' error.Y" : "the render's error.Y; the reference has none";
+    html += figure(c.errorMap, "error in expected errors (" + units + ")") + "</div>";
+    char range[16];
+    std::snprintf(range, sizeof range, "%g", kErrorMapRange);
+    html += "<div class=\"legend\"><span>&minus;" + std::string(range) + " darker</span><span class=\"scale\" style=\"background: " +
+            errorMapGradientCss() + "\"></span><span>+" + range + " brighter</span> <span class=\"share\">" + share + "</span></div>";
+    return html + "</div>";
+}
+
+std::string jobCard(const Queue& queue, const JobSummary& s, const std::vector<TrendPoint>& trend) {
     const JobRecord& r = s.record;
     const std::string v = verdict(s);
+    const std::optional<JobPictures> pictures = picturesOf(queue, s);
     std::string html = "<section class=\"job " + v + "\"><h2>" + escape(s.job->name) + " <span class=\"badge\">" + v + "</span></h2>";
-    html += "<div class=\"body\"><div class=\"thumb\">";
-    if (r.state == JobState::Done && s.job->outputs.png && std::filesystem::exists(s.files.png))
-        html += "<a href=\"" + escape(fileName(s.files.png)) + "\"><img alt=\"" + escape(s.job->name) + "\" src=\"" +
-                escape(fileName(s.files.png)) + "\"></a>";
-    else
-        html += "<div class=\"noimage\">no image yet</div>";
-    html += "</div><table>";
+    html += "<div class=\"body\"><div class=\"thumb\">" + thumbnail(queue, s, pictures) + "</div><table>";
     html += row("scene", "<code>" + escape(s.job->scene) + "</code>");
     const std::string target = s.settings.accuracy ? "target " + percent(*s.settings.accuracy) : "no target";
     if (!s.stats) html += row("accuracy", target);
@@ -129,6 +185,9 @@ std::string jobCard(const JobSummary& s) {
         html += row("files", links);
     }
     html += "</table><div class=\"plot\">" + convergencePlot(s) + "</div></div>";
+    html += comparison(s, pictures);
+    if (const std::string svg = trendSvg(trend); !svg.empty())
+        html += "<div class=\"trend\"><h3>Over the last " + std::to_string(std::min(trend.size(), kTrendRuns)) + " runs</h3>" + svg + "</div>";
     return html + "</section>\n";
 }
 
@@ -149,6 +208,13 @@ h1 { margin-bottom: 0.2em; } .meta { color: #666; margin-top: 0; }
 table { border-collapse: collapse; flex: 1; min-width: 320px; } th { text-align: left; padding: 0.25em 1em 0.25em 0; color: #555; font-weight: 500; vertical-align: top; white-space: nowrap; }
 td { padding: 0.25em 0; } code { font-size: 0.9em; word-break: break-all; } .reason { color: #c62828; }
 .plot { flex: 1 1 380px; max-width: 460px; } .plot svg { width: 100%; height: auto; } .noplot { color: #888; font-size: 0.9em; }
+.caption { color: #666; font-size: 0.85em; margin-top: 0.3em; }
+.comparison h3, .trend h3 { font-size: 1em; margin: 1em 0 0.3em; color: #444; } .verdict { margin: 0.2em 0 0.6em; }
+.pictures { display: flex; gap: 0.8em; flex-wrap: wrap; } figure { margin: 0; } figcaption { font-size: 0.8em; color: #555; max-width: 240px; }
+.pictures img { width: 240px; height: auto; display: block; border: 1px solid #ccc; image-rendering: pixelated; }
+.legend { display: flex; align-items: center; gap: 0.5em; font-size: 0.8em; color: #555; margin-top: 0.4em; }
+.legend .scale { display: inline-block; width: 200px; height: 12px; border: 1px solid #ccc; } .legend .share { margin-left: 1em; }
+.trend svg { margin-right: 1em; }
 )";
 
 }  // namespace
@@ -170,7 +236,11 @@ std::string reportHtml(const Queue& queue, const std::vector<JobSummary>& jobs) 
             localTimeNow() + "</p><p class=\"summary\">";
     for (const auto& [verdictName, n] : counts) html += "<span class=\"" + verdictName + "\">" + std::to_string(n) + " " + verdictName + "</span>";
     html += "</p>\n";
-    for (const JobSummary& s : jobs) html += jobCard(s);
+    const auto trend = readTrend(queue);
+    for (const JobSummary& s : jobs) {
+        const auto points = trend.find(s.job->name);
+        html += jobCard(queue, s, points == trend.end() ? std::vector<TrendPoint>{} : points->second);
+    }
     return html + "</body></html>\n";
 }
 

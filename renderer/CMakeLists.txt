@@ -95,6 +95,7 @@ add_library(spbpm_renderer STATIC
   output/atomic_file.cpp
   output/checkpoint.cpp
   output/render_outputs.cpp
+  output/live_preview.cpp
   output/cost_curve.cpp
   output/exr.cpp
   output/png.cpp

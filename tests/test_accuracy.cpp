@@ -237,3 +237,37 @@ TEST_CASE("accuracy: the estimate follows the true error in exact rooms, for SPB
         }
     }
 }
+
+TEST_CASE("accuracy: each pixel's error (the EXR's error.Y) is the spread of that pixel's true error", "[accuracy]") {
+    // z_p = (Y_p - Yref_p) / e_p over the Cornell box's 4096 pixels, against
+    // the Mitsuba reference (whose per-pixel noise, a quarter of its 0.7 %
+    // after the box filter, is far below the render's): for a calibrated e its
+    // robust spread (median |z| / 0.6745) is 1, known here to a few percent.
+    // Each pixel's bias term taken whole (noise that may be negative) gave
+    // spreads of 0.3 to 0.6 and an error of 0 on most pixels.
+    auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 64);
+    const Reference ref = reference("cornell-box", 64);
+    RenderSettings s = RenderSettings::ofScene(*scene);
+    s.iterations = 320;
+    FilmAccumulator film = makeFilm(*scene, s);
+    renderProgressively(*scene, s, film);
+    const std::vector<float> error = errorImage(film);
+    const FloatImage image = film.image();
+    // An error of 0 is right only where the pixel is exact (black: outside the box).
+    const double tiny = 1e-3 * meanLuminance(ref.image);
+    std::vector<double> z;
+    size_t zeros = 0;
+    for (size_t p = 0; p < error.size(); ++p) {
+        const double d = std::abs(luminance(image.pixels[p]) - luminance(ref.image.pixels[p]));
+        zeros += error[p] == 0 && d > tiny;
+        if (error[p] > 0) z.push_back(d / error[p]);
+    }
+    std::nth_element(z.begin(), z.begin() + std::ptrdiff_t(z.size() / 2), z.end());
+    const double spread = z[z.size() / 2] / 0.6745;
+    const double beyond4 = double(std::count_if(z.begin(), z.end(), [](double v) { return v > 4; })) / double(z.size());
+    INFO("robust spread " << spread << ", share beyond 4: " << beyond4 << ", inexact pixels without an error: " << zeros);
+    CHECK(zeros <= error.size() / 100);
+    CHECK(spread >= 0.8);
+    CHECK(spread <= 1.25);
+    CHECK(beyond4 <= 0.02);  // a Student t of 7 degrees of freedom (the buckets'): 0.5 %
+}

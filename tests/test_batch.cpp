@@ -433,7 +433,7 @@ TEST_CASE("The morning report opens in headless Chromium: a card per job, its im
     CHECK(dom.find("<section class=\"job met\">") != std::string::npos);
     CHECK(dom.find("<section class=\"job short\">") != std::string::npos);
     CHECK(dom.find("<section class=\"job failed\">") != std::string::npos);
-    CHECK(dom.find("src=\"met.png\"") != std::string::npos);
+    CHECK(dom.find("<a href=\"met.png\"><img alt=\"met\" src=\"data:image/png;base64,") != std::string::npos);  // embedded
     CHECK(dom.find("missing.yaml: cannot open the file") != std::string::npos);
     CHECK(dom.find("<polyline") != std::string::npos);  // the short job's convergence plot
 

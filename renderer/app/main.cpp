@@ -14,6 +14,7 @@
 #include "output/cost_curve.h"
 #include "output/atomic_file.h"
 #include "output/exr.h"
+#include "output/live_preview.h"
 #include "output/progress_line.h"
 #include "output/provenance.h"
 #include "output/render_outputs.h"
@@ -54,6 +55,8 @@ struct RenderOptions {
     std::string reference;
     std::vector<std::string> defines;  // NAME=VALUE, for an XML scene's $NAMEs
     bool quiet = false;
+    std::string progress = "line";  // line (on a terminal) | json (on stdout) | none
+    double previewInterval = 0;     // seconds between live previews; 0: none
     bool printSettings = false;  // print the effective settings and render nothing
     std::string replay;          // render again what this OUT.json's provenance says
 };
@@ -91,6 +94,12 @@ SceneNode commandLineLayer(const RenderOptions& o) {
 void showProgress(const RenderStats& s, std::optional<double> target) {
     std::fprintf(stderr, "\r%s   ", progressLine(s, target).c_str());
     std::fflush(stderr);
+}
+
+/// `--progress json`: one object a line on stdout, for farm tools.
+void printProgressJson(const RenderStats& s, std::optional<double> target, bool stopped) {
+    std::printf("%s\n", progressJson(s, target, stopped).c_str());
+    std::fflush(stdout);
 }
 
 struct RenderResult {
@@ -134,20 +143,27 @@ RenderResult renderScene(const RenderOptions& o) {
 
     if (!o.quiet) std::fprintf(stderr, "%s\n", describeEffects(analyzeEffects(*scene), settings.effects).c_str());
     FilmAccumulator film = makeFilm(*scene, settings);
-    bool terminal = !o.quiet && isatty(STDERR_FILENO);
+    const bool json = o.progress == "json" && !o.quiet;
+    const bool terminal = o.progress == "line" && !o.quiet && isatty(STDERR_FILENO);
     std::optional<FloatImage> reference;
     if (!o.reference.empty()) reference = readExr(o.reference);
     if (reference && (reference->width != scene->film.width || reference->height != scene->film.height))
         throw std::runtime_error("--reference '" + o.reference + "' is " + std::to_string(reference->width) + "x" +
                                  std::to_string(reference->height) + ", the film " + std::to_string(scene->film.width) +
                                  "x" + std::to_string(scene->film.height));
+    LivePreview preview(o.output, o.previewInterval, provenance, 0,
+                        [](const std::string& warning) { std::fprintf(stderr, "\nspbpm: warning: %s\n", warning.c_str()); });
     RenderHooks hooks;
     if (terminal) hooks.progress = [&](const RenderStats& s) { showProgress(s, settings.accuracy); };
+    if (json) hooks.progress = [&](const RenderStats& s) { printProgressJson(s, settings.accuracy, false); };
+    if (preview.enabled()) hooks.phaseDone = [&](const RenderStats& s, const FilmAccumulator& f) { preview.phaseDone(s, f); };
     hooks.reference = reference ? &*reference : nullptr;
     RenderStats stats = renderProgressively(*scene, settings, film, hooks);
     if (terminal) std::fprintf(stderr, "\n");
+    if (json) printProgressJson(stats, settings.accuracy, true);
 
     writeRenderOutputs(o.output, film, stats, provenance);
+    if (preview.enabled()) removePreview(o.output);
     if (stats.counts.rejectedSamples > 0)
         std::fprintf(stderr, "spbpm: %llu samples were NaN or infinite and were left out\n",
                      (unsigned long long)stats.counts.rejectedSamples);
@@ -215,6 +231,13 @@ int main(int argc, char** argv) {
         cmd->add_option("--reference", r.reference,
                            "A reference EXR: the history then records the true error against it too");
         cmd->add_flag("-q,--quiet", r.quiet, "No progress line");
+        cmd->add_option("--progress", r.progress,
+                        "line: a progress line on stderr, on a terminal (default); json: one JSON object a line on "
+                        "stdout (seconds, iterations, estimated_error, target, seconds_left, rays, stop_reason); none")
+            ->check(CLI::IsMember({"line", "json", "none"}));
+        cmd->add_option("--preview-interval", r.previewInterval,
+                        "Seconds between live previews OUT.preview.exr and .png while rendering (default 0: none)")
+            ->check(CLI::Range(0.0, 86400.0));
     }
     render->add_flag("--settings", r.printSettings,
                      "Print the settings the render would use (scene, then command line) as JSON; render nothing");
@@ -231,8 +254,16 @@ int main(int argc, char** argv) {
     batch->add_option("queue", queueFile, "Queue file (YAML)");
     batch->add_flag("--dry-run", batchOptions.dryRun, "Show the plan and predicted times; render nothing");
     batch->add_flag("--check", batchOptions.check, "Compare each job that names a reference with it; fail on a regression");
+    batch->add_option("--junit", batchOptions.junit, "Also write a JUnit XML report of the jobs to FILE, for CI")->type_name("FILE");
+    batch->add_flag("--rerun", batchOptions.rerun,
+                    "Render the jobs done earlier again, from scratch (a regression run of a new build; the trend keeps each run)");
     CLI::App* batchStatus = batch->add_subcommand("status", "A table of the queue's jobs: state, accuracy, time used and left");
     CLI::App* batchCancel = batch->add_subcommand("cancel", "Slurm: cancel the queue's jobs (running tasks checkpoint first)");
+    CLI::App* batchUpdate = batch->add_subcommand(
+        "update-references", "Make the renders of the jobs that pass (done, at their target, agreeing with their reference) their references");
+    bool acceptRegressions = false;
+    batchUpdate->add_flag("--accept-regressions", acceptRegressions,
+                          "Also promote renders that disagree with their reference (a change meant to alter the images)");
     // What the Slurm batch scripts run on the nodes (not for people: hidden).
     std::string jobName;
     int64_t taskIndex = 0;
@@ -240,8 +271,9 @@ int main(int argc, char** argv) {
     CLI::App* batchMerge = batch->add_subcommand("merge", "Slurm: merge a split job's tasks (run by the batch scripts)")->group("");
     for (CLI::App* cmd : {batchTask, batchMerge}) cmd->add_option("--job", jobName, "The job's name")->required();
     batchTask->add_option("--task", taskIndex, "The split job's task index (SLURM_ARRAY_TASK_ID)")->check(CLI::NonNegativeNumber);
-    for (CLI::App* cmd : {batchStatus, batchCancel, batchTask, batchMerge}) cmd->add_option("queue", queueFile, "Queue file (YAML)")->required();
-    for (CLI::App* cmd : {batch, batchStatus, batchCancel, batchTask, batchMerge}) {
+    for (CLI::App* cmd : {batchStatus, batchCancel, batchUpdate, batchTask, batchMerge})
+        cmd->add_option("queue", queueFile, "Queue file (YAML)")->required();
+    for (CLI::App* cmd : {batch, batchStatus, batchCancel, batchUpdate, batchTask, batchMerge}) {
         cmd->add_option("--output-dir", batchOptions.outputDir, "Instead of the queue's output_dir");
         cmd->add_option("--backend", batchOptions.backend, "Instead of the queue's backend: local (default) | slurm")
             ->check(CLI::IsMember({"local", "slurm"}));
@@ -264,6 +296,7 @@ int main(int argc, char** argv) {
         if (*cost) return runCost(r);
         if (*batchStatus) return printBatchStatus(queueFile, batchOptions);
         if (*batchCancel) return cancelBatch(queueFile, batchOptions);
+        if (*batchUpdate) return updateReferences(queueFile, batchOptions, acceptRegressions);
         if (*batchTask) return runBatchTask(queueFile, batchOptions, jobName, taskIndex);
         if (*batchMerge) return runBatchMerge(queueFile, batchOptions, jobName);
         if (*batch) {

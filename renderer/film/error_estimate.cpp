@@ -107,9 +107,12 @@ std::vector<float> errorImage(const FilmAccumulator& film) {
     const FilmSums& s = film.sums();
     std::vector<float> out(s.pixelCount(), INFINITY);
     if (!errorAvailable(s)) return out;
+    // Each pixel's bias term by the image's rule: only beyond its own noise.
+    // Taken whole, its noise (it may be negative) would cancel the variance of
+    // most pixels and inflate that of a few.
     for (size_t p = 0; p < out.size(); ++p) {
         const PixelError e = pixelError(s, p);
-        out[p] = float(std::sqrt(std::max(e.variance + e.bias2, 0.0)));
+        out[p] = float(std::sqrt(e.variance + significantBias2(e.bias2, e.bias2WithoutBucket)));
     }
     return out;
 }

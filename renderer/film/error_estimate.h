@@ -19,8 +19,9 @@ inline constexpr int64_t kMinIterationsForError = 8 * FilmSums::kBuckets;
 /// The estimated relative RMS error of the film's image; infinite before
 /// kMinIterationsForError iterations.
 double estimatedError(const FilmAccumulator& film);
-/// The estimated RMS error of each pixel's luminance (the EXR's error layer);
-/// infinite where it is not yet available.
+/// The estimated RMS error of each pixel's luminance (the EXR's error layer):
+/// the variance of its mean plus its squared bias where that exceeds its own
+/// standard error (the image's rule, per pixel); infinite before it is available.
 std::vector<float> errorImage(const FilmAccumulator& film);
 
 }  // namespace spbpm

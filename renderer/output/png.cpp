@@ -46,26 +46,36 @@ FloatImage linearToDisplay(const FloatImage& linear, const std::string& ocioConf
     }
 }
 
+Rgb8Image toRgb8(const FloatImage& display) {
+    Rgb8Image out{display.width, display.height, {}};
+    out.bytes.reserve(display.pixels.size() * 3);
+    for (const Rgb& p : display.pixels)
+        for (int c = 0; c < 3; ++c) out.bytes.push_back(toByte(p[c]));
+    return out;
+}
+
+std::string encodePng(const Rgb8Image& rgb) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    image.width = png_uint_32(rgb.width);
+    image.height = png_uint_32(rgb.height);
+    image.format = PNG_FORMAT_RGB;  // 8-bit, tagged sRGB
+    png_alloc_size_t size = 0;
+    if (!png_image_write_to_memory(&image, nullptr, &size, 0, rgb.bytes.data(), 0, nullptr))
+        throw std::runtime_error(image.message);
+    std::string bytes(size, '\0');
+    if (!png_image_write_to_memory(&image, bytes.data(), &size, 0, rgb.bytes.data(), 0, nullptr))
+        throw std::runtime_error(image.message);
+    bytes.resize(size);
+    return bytes;
+}
+
 void writePng(const std::string& path, const FloatImage& linear, const std::string& ocioConfigPath) {
     try {
         if (linear.width <= 0 || linear.height <= 0 ||
             linear.pixels.size() != size_t(linear.width) * linear.height)
             throw std::runtime_error("image is empty or its pixel count does not match its size");
-        const FloatImage display = linearToDisplay(linear, ocioConfigPath);
-        std::vector<uint8_t> bytes;
-        bytes.reserve(display.pixels.size() * 3);
-        for (const Rgb& p : display.pixels)
-            for (int c = 0; c < 3; ++c) bytes.push_back(toByte(p[c]));
-
-        writeFileAtomically(path, [&](const std::string& tmpPath) {
-            png_image image{};
-            image.version = PNG_IMAGE_VERSION;
-            image.width = png_uint_32(display.width);
-            image.height = png_uint_32(display.height);
-            image.format = PNG_FORMAT_RGB;  // 8-bit, tagged sRGB
-            if (!png_image_write_to_file(&image, tmpPath.c_str(), 0, bytes.data(), 0, nullptr))
-                throw std::runtime_error(image.message);
-        });
+        writeTextFileAtomically(path, encodePng(toRgb8(linearToDisplay(linear, ocioConfigPath))));
     } catch (const std::exception& e) {
         throw std::runtime_error("cannot write PNG '" + path + "': " + e.what());
     }

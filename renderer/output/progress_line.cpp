@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include "output/cost_curve.h"
+#include "output/json_number.h"
 
 namespace spbpm {
 
@@ -22,16 +23,33 @@ std::string percentText(double error, const std::string& missing) {
     return buf;
 }
 
+std::optional<double> secondsLeftTo(const RenderStats& s, std::optional<double> target) {
+    const auto curve = target ? fitCostCurve(s.history) : std::nullopt;
+    if (!curve) return std::nullopt;
+    return std::max(0.0, curve->secondsFor(*target) - s.seconds);
+}
+
 std::string progressLine(const RenderStats& s, std::optional<double> target) {
     const double t = std::max(s.seconds, 1e-9);
     char left[48] = "", line[256];
-    if (auto curve = target ? fitCostCurve(s.history) : std::nullopt)
-        std::snprintf(left, sizeof left, "  ~%.0fs left to %.2f%%",
-                      std::max(0.0, curve->secondsFor(*target) - s.seconds), 100 * *target);
+    if (auto seconds = secondsLeftTo(s, target))
+        std::snprintf(left, sizeof left, "  ~%.0fs left to %.2f%%", *seconds, 100 * *target);
     std::snprintf(line, sizeof line, "%s  it %lld  %.1fs  %s rays/s (%s fwd/s)  err %s%s", s.integrator.c_str(),
                   (long long)s.iterations, s.seconds, withSiSuffix(double(s.counts.totalRays()) / t).c_str(),
                   withSiSuffix(double(s.counts.forwardRays) / t).c_str(), percentText(s.estimatedError).c_str(), left);
     return line;
+}
+
+std::string progressJson(const RenderStats& s, std::optional<double> target, bool stopped) {
+    const auto orNull = [](std::optional<double> v) { return v ? numberOrNull(*v) : nlohmann::json(); };
+    const nlohmann::ordered_json j = {{"seconds", s.seconds},
+                              {"iterations", s.iterations},
+                              {"estimated_error", numberOrNull(s.estimatedError)},
+                              {"target", orNull(target)},
+                              {"seconds_left", orNull(secondsLeftTo(s, target))},
+                              {"rays", s.counts.totalRays()},
+                              {"stop_reason", stopped ? nlohmann::json(s.stopReason) : nlohmann::json()}};
+    return j.dump();
 }
 
 }  // namespace spbpm

@@ -11,6 +11,16 @@ namespace spbpm {
 /// the time left (from the fitted cost curve) only with a target.
 std::string progressLine(const RenderStats& stats, std::optional<double> target);
 
+/// The seconds still needed to reach `target`, from the cost curve fitted to
+/// the history; none without a target or before there is a fit.
+std::optional<double> secondsLeftTo(const RenderStats& stats, std::optional<double> target);
+
+/// The same account for programs (`--progress json`), one JSON object on one
+/// line: {"seconds", "iterations", "estimated_error", "target", "seconds_left",
+/// "rays", "stop_reason"}; a number not known yet is null, and stop_reason is
+/// null until the render has stopped.
+std::string progressJson(const RenderStats& stats, std::optional<double> target, bool stopped);
+
 /// A relative error as a percentage, "3.10%"; `missing` where it is not finite
 /// (not yet estimated).
 std::string percentText(double error, const std::string& missing = "-");

@@ -25,7 +25,8 @@ std::vector<NamedChannel> exrLayers(const FilmAccumulator& film, const RenderSta
     return layers;
 }
 
-/// The EXR header's record of the render: its provenance, and how far it got.
+}  // namespace
+
 ExrMetadata exrMetadata(const Provenance& p, const RenderStats& stats) {
     ExrMetadata m;
     m.strings = {{"spbpm:version", p.version},         {"spbpm:commit", p.commit}, {"spbpm:commandLine", p.commandLine},
@@ -38,8 +39,6 @@ ExrMetadata exrMetadata(const Provenance& p, const RenderStats& stats) {
     if (std::isfinite(stats.estimatedError)) m.numbers.emplace_back("spbpm:estimatedError", stats.estimatedError);
     return m;
 }
-
-}  // namespace
 
 std::string ocioConfigPath() {
     const char* dir = std::getenv("SPBPM_CONFIG_DIR");

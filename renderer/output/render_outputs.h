@@ -5,6 +5,7 @@
 #pragma once
 #include <string>
 #include "film/film_accumulator.h"
+#include "output/exr.h"
 #include "integrators/common/render_stats.h"
 #include "output/provenance.h"
 
@@ -28,5 +29,8 @@ void prepareOutputFolder(const std::string& path);
 /// when empty). Throws std::runtime_error naming the file that could not be written.
 void writeRenderOutputs(const std::string& exrPath, const FilmAccumulator& film, const RenderStats& stats,
                         Provenance provenance, OutputSet which = {});
+
+/// The header of a render's EXR: its provenance, and how far it got (spbpm:seconds ...).
+ExrMetadata exrMetadata(const Provenance& provenance, const RenderStats& stats);
 
 }  // namespace spbpm

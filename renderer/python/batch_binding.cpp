@@ -20,6 +20,7 @@ py::dict jobDict(const JobStatusRow& row) {
     d["seconds_left_from_cost_model"] = row.leftFromCostModel;
     d["note"] = row.note;
     d["output"] = row.output;
+    d["preview"] = row.preview;
     return d;
 }
 
@@ -52,7 +53,8 @@ the queue's output folder), slurm_unavailable (why Slurm's view is missing, or
 None) and jobs, in the order they run, each a dict: job, state (pending, running,
 interrupted, done, failed), error (the estimated error reached, or None),
 accuracy (the target), seconds, seconds_left (predicted; None when done or
-failed), seconds_left_from_cost_model, note and output (its EXR).)");
+failed), seconds_left_from_cost_model, note, output (its EXR) and preview (its
+live preview's EXR while it renders, else "").)");
 }
 
 }  // namespace spbpm::python

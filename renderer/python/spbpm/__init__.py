@@ -97,14 +97,16 @@ class BatchResult:
 
 
 def batch(queue: PathLike, *, dry_run: bool = False, check: bool = False, output_dir: Optional[PathLike] = None,
-          backend: Optional[str] = None, quiet: bool = False) -> BatchResult:
+          backend: Optional[str] = None, junit: Optional[PathLike] = None, rerun: bool = False,
+          quiet: bool = False) -> BatchResult:
     """Runs a queue as `spbpm batch QUEUE` does, and waits for it.
 
     The batch runs in a process of its own, the spbpm command: it renders each
     job in a child process, so that a crash costs that job only, and it owns
     SIGINT and SIGTERM (Ctrl-C checkpoints the running job; running the same
     queue again resumes it, and KeyboardInterrupt is raised once it has
-    stopped). quiet: its output is captured, not shown. Raises RuntimeError for
+    stopped). junit: a JUnit XML report to write (--junit); rerun: render the
+    jobs done earlier again (--rerun). quiet: its output is captured, not shown. Raises RuntimeError for
     a queue or options the command rejects (exit status 1 or 2).
     """
     args = [command(), "batch", os.fspath(queue)]
@@ -116,6 +118,10 @@ def batch(queue: PathLike, *, dry_run: bool = False, check: bool = False, output
         args += ["--output-dir", os.fspath(output_dir)]
     if backend is not None:
         args += ["--backend", backend]
+    if junit is not None:
+        args += ["--junit", os.fspath(junit)]
+    if rerun:
+        args.append("--rerun")
     pipe = subprocess.PIPE if quiet else None
     with subprocess.Popen(args, stdout=pipe, stderr=pipe, text=True) as process:
         try:
