@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 #include "core/timer.h"
 #include "jobs/job_process.h"
@@ -70,11 +71,17 @@ double referenceError(const std::string& reference) {
     }
 }
 
+/// The check of a finished render against its reference; a failed one, with
+/// its problem, when the two cannot be compared.
 CheckResult checkAgainstReference(const Job& job, const JobFiles& files, const JobRecord& record) {
-    if (!std::isfinite(record.estimatedError))
-        throw std::runtime_error("the render has no error estimate to check against (it needs 64 iterations)");
-    const double error = relativeRmsError(readExr(files.exr), readExr(job.reference));
-    return {error, kCheckMargin * std::hypot(record.estimatedError, referenceError(job.reference))};
+    try {
+        if (!std::isfinite(record.estimatedError))
+            throw std::runtime_error("the render has no error estimate to check against (it needs 64 iterations)");
+        const double error = relativeRmsError(readExr(files.exr), readExr(job.reference));
+        return {error, kCheckMargin * std::hypot(record.estimatedError, referenceError(job.reference)), ""};
+    } catch (const std::exception& e) {
+        return {INFINITY, 0, e.what()};
+    }
 }
 
 Queue loadQueue(const std::string& file, const BatchOptions& options) {
@@ -108,8 +115,10 @@ void removeStaleTemporaries(const Queue& queue) {
 class BatchRun {
 public:
     BatchRun(const Queue& queue, const BatchOptions& options)
-        : queue_(queue), options_(options), journal_(Journal::open(journalPath(queue))) {
+        : queue_(queue), options_(options), journal_(Journal::open(journalPath(queue))),
+          rerunMarker_((std::filesystem::path(JobFiles::stateFolder(queue)) / "rerun").string()) {
         if (!journal_.warning().empty()) std::fprintf(stderr, "spbpm: warning: %s\n", journal_.warning().c_str());
+        if (options_.rerun) beginRerun();
     }
 
     int run() {
@@ -125,6 +134,8 @@ public:
             }
         }
         save();
+        std::error_code ignored;
+        if (!stopSignal()) std::filesystem::remove(rerunMarker_, ignored);  // any rerun is complete
         return exitStatus();
     }
 
@@ -133,12 +144,15 @@ private:
         const JobSummary summary = summarize(queue_, journal_, job);
         JobRecord& r = journal_[job.name];
         std::printf("[%d/%d] %s: ", index, count, job.name.c_str());
-        if (summary.upToDate() && !options_.rerun) {
+        // --rerun renders again what was done before the rerun began (a rerun
+        // stopped by a signal and run again goes on from where it stopped).
+        const bool again = summary.upToDate() && rerunPending_.count(job.name);
+        if (summary.upToDate() && !again) {
             std::printf("done earlier, %s\n", describe(r).c_str());
             if (options_.check) check(job, summary.files, r);
             return;
         }
-        if (options_.rerun) startOver(summary.files, r);
+        if (again) startOver(summary.files, r);
         std::printf("%s\n", r.state == JobState::Pending ? "starting" : ("resuming (was " + std::string(toString(r.state)) + ")").c_str());
         std::fflush(stdout);
         r.spec = summary.spec;
@@ -172,8 +186,41 @@ private:
         }
         std::printf("    %s\n", describe(r).c_str());
         if (options_.check && r.state == JobState::Done) check(job, summary.files, r);
-        if (r.state == JobState::Done) addToTrend(job, r);
+        if (r.state == JobState::Done) {
+            addToTrend(job, r);
+            rerendered(job.name);
+        }
         save();
+    }
+
+    /// The jobs a rerun renders again: those done now, kept in .spbpm/rerun
+    /// (a JSON list, each name struck off once rendered again) until a run
+    /// completes the queue; or, for the rerun a signal stopped, those it has not
+    /// rendered yet.
+    void beginRerun() {
+        try {
+            if (const auto text = readFileText(rerunMarker_)) {
+                rerunPending_ = nlohmann::json::parse(*text).get<std::set<std::string>>();
+                std::printf("going on with the rerun a signal stopped: %zu jobs to render again\n", rerunPending_.size());
+                return;
+            }
+        } catch (const std::exception&) {  // cut short by a crash: the rerun starts over
+        }
+        for (const JobSummary& s : summarize(queue_, journal_))
+            if (s.upToDate()) rerunPending_.insert(s.job->name);
+        saveRerun();
+    }
+
+    void rerendered(const std::string& job) {
+        if (rerunPending_.erase(job)) saveRerun();
+    }
+
+    void saveRerun() const {
+        try {
+            writeTextFileAtomically(rerunMarker_, nlohmann::json(rerunPending_).dump());
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "spbpm: warning: %s (a stopped rerun will start over)\n", e.what());
+        }
     }
 
     /// --rerun: the render's checkpoint and status go, so that it renders from
@@ -200,14 +247,8 @@ private:
 
     void check(const Job& job, const JobFiles& files, JobRecord& r) {
         if (job.reference.empty()) return;
-        try {
-            r.check = checkAgainstReference(job, files, r);
-            std::printf("    check: %s against the reference, at most %s: %s\n", percentText(r.check->error).c_str(),
-                        percentText(r.check->tolerance).c_str(), r.check->passed() ? "ok" : "REGRESSION");
-        } catch (const std::exception& e) {
-            r.check = CheckResult{INFINITY, 0};
-            std::printf("    check: cannot compare: %s\n", e.what());
-        }
+        r.check = checkAgainstReference(job, files, r);
+        std::printf("    check: %s: %s\n", checkText(*r.check).c_str(), r.check->passed() ? "ok" : "REGRESSION");
     }
 
     std::string describe(const JobRecord& r) const {
@@ -237,7 +278,7 @@ private:
             std::fprintf(stderr, "spbpm: warning: no report: %s\n", e.what());
         }
         try {
-            if (!options_.junit.empty()) writeJunitReport(options_.junit, queue_, jobs);
+            if (!options_.junit.empty()) writeJunitReport(options_.junit, queue_, jobs, options_.check);
         } catch (const std::exception& e) {
             std::fprintf(stderr, "spbpm: warning: no JUnit report: %s\n", e.what());
         }
@@ -258,6 +299,8 @@ private:
     const Queue& queue_;
     BatchOptions options_;
     Journal journal_;
+    std::string rerunMarker_;
+    std::set<std::string> rerunPending_;  // --rerun: the jobs done before it, not rendered again yet
 };
 
 std::string seconds(double s) {
@@ -303,19 +346,16 @@ std::string whyNotPromoted(const JobSummary& s, bool acceptRegressions) {
     if (!r.metTarget)
         return "stopped short of its target (" + percentText(r.estimatedError) + " for " + percentText(r.target.value_or(0)) + ")";
     std::error_code ec;
-    if (acceptRegressions || !std::filesystem::exists(s.job->reference, ec)) return "";
-    try {
-        const CheckResult check = checkAgainstReference(*s.job, s.files, r);
-        if (check.passed()) return "";
-        return "REGRESSION: " + percentText(check.error) + " against the reference, at most " + percentText(check.tolerance) +
-               " (--accept-regressions promotes it)";
-    } catch (const std::exception& e) {
-        return std::string("cannot compare: ") + e.what() + " (--accept-regressions promotes it)";
-    }
+    const bool firstReference = !std::filesystem::exists(s.job->reference, ec) && !ec;
+    if (acceptRegressions || firstReference) return "";
+    const CheckResult check = checkAgainstReference(*s.job, s.files, r);
+    if (check.passed()) return "";
+    return (check.problem.empty() ? "REGRESSION: " : "") + checkText(check) + " (--accept-regressions promotes it)";
 }
 
 /// Copies the render's EXR and JSON onto the reference and its sidecar: both
-/// are copied beside their final names first, then renamed.
+/// are written whole (and flushed) beside their final names first, then
+/// renamed, the JSON last. Throws std::runtime_error naming the file.
 void promote(const JobSummary& s) {
     const std::vector<std::pair<std::string, std::string>> copies = {
         {s.files.exr, s.job->reference}, {s.files.json, withExtension(s.job->reference, ".json")}};
@@ -323,8 +363,10 @@ void promote(const JobSummary& s) {
     std::vector<std::string> staged;
     try {
         for (const auto& [from, to] : copies) {
+            const auto bytes = readFileText(from);
+            if (!bytes) throw std::runtime_error("cannot read '" + from + "'");
             staged.push_back(to + ".tmp.promoted");
-            std::filesystem::copy_file(from, staged.back(), std::filesystem::copy_options::overwrite_existing);
+            writeTextFileAtomically(staged.back(), *bytes);
         }
     } catch (...) {
         std::error_code ignored;
@@ -349,7 +391,12 @@ int updateReferences(const std::string& queueFile, const BatchOptions& options, 
             std::printf("%-20s kept: %s\n", s.job->name.c_str(), why.c_str());
             continue;
         }
-        promote(s);
+        try {
+            promote(s);
+        } catch (const std::exception& e) {
+            std::printf("%-20s FAILED: %s\n", s.job->name.c_str(), e.what());
+            continue;
+        }
         ++promoted;
         std::printf("%-20s promoted: %s -> %s (and its .json)\n", s.job->name.c_str(), s.files.exr.c_str(), s.job->reference.c_str());
     }
@@ -360,7 +407,10 @@ int updateReferences(const std::string& queueFile, const BatchOptions& options, 
 int runBatch(const std::string& queueFile, const BatchOptions& options) {
     const Queue queue = loadQueue(queueFile, options);
     if (options.dryRun) return printPlan(queue);
+    if (queue.backend == "slurm" && (!options.junit.empty() || options.rerun))
+        throw std::runtime_error("--junit and --rerun are the local backend's: on Slurm the command returns once the jobs are submitted");
     prepareOutputFolder(lockPath(queue));  // the output folder and its .spbpm, writable
+    if (!options.junit.empty()) prepareOutputFolder(options.junit);
     const BatchLock lock(lockPath(queue));
     if (queue.backend == "slurm") return submitToSlurm(queue);
     removeStaleTemporaries(queue);

@@ -216,7 +216,7 @@ int renderJob(const Queue& queue, const Job& job, const JobFiles& files, const P
         const bool saved = progress.checkpoint(stats, film);
         progress.writeStatus(stats);
         if (stats.stopReason == "interrupted") {
-            preview.phaseDone(stats, film, true);  // what the checkpoint holds
+            if (saved) preview.phaseDone(stats, film, true);  // what the checkpoint holds
             logLine("stopped by signal %d %s", int(gStopSignal), saved ? "after a checkpoint" : "WITHOUT a checkpoint");
             if (!saved) parent.send("error", "stopped by a signal, and its checkpoint could not be written");
             return kExitInterrupted;

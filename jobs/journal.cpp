@@ -1,4 +1,5 @@
 #include "jobs/journal.h"
+#include "output/progress_line.h"
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -34,9 +35,11 @@ nlohmann::json toJson(const JobRecord& r) {
     if (!r.slurmJob.empty()) j["slurm_job"] = r.slurmJob;
     if (!r.slurmMerge.empty()) j["slurm_merge"] = r.slurmMerge;
     if (r.failures) j["failures"] = r.failures;
-    if (r.check)
+    if (r.check) {
         j["check"] = {{"error", numberOrNull(r.check->error)}, {"tolerance", numberOrNull(r.check->tolerance)},
                       {"passed", r.check->passed()}};
+        if (!r.check->problem.empty()) j["check"]["problem"] = r.check->problem;
+    }
     return j;
 }
 
@@ -58,7 +61,9 @@ JobRecord recordFrom(const nlohmann::json& j) {
     r.slurmJob = j.value("slurm_job", "");
     r.slurmMerge = j.value("slurm_merge", "");
     r.failures = j.value("failures", 0);
-    if (j.contains("check")) r.check = CheckResult{numberOrInfinity(j["check"].at("error")), numberOrInfinity(j["check"].at("tolerance"))};
+    if (j.contains("check"))
+        r.check = CheckResult{numberOrInfinity(j["check"].at("error")), numberOrInfinity(j["check"].at("tolerance")),
+                              j["check"].value("problem", "")};
     return r;
 }
 
@@ -83,6 +88,11 @@ Journal Journal::open(const std::string& path) {
                            ".unreadable' and every job starts afresh (from its checkpoint, where it has one)";
     }
     return journal;
+}
+
+std::string checkText(const CheckResult& c) {
+    if (!c.problem.empty()) return "cannot compare: " + c.problem;
+    return percentText(c.error) + " against the reference, at most " + percentText(c.tolerance);
 }
 
 std::string verdictOf(const JobRecord& r) {

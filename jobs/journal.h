@@ -24,8 +24,11 @@ const char* toString(JobState state);
 struct CheckResult {
     double error = 0;      // the relative RMS error against the reference
     double tolerance = 0;  // the most it may be
-    bool passed() const { return error <= tolerance; }
+    std::string problem;   // why the two could not be compared ("" when they were): a failed check
+    bool passed() const { return problem.empty() && error <= tolerance; }
 };
+/// "2.04% against the reference, at most 3.30%", or "cannot compare: REASON".
+std::string checkText(const CheckResult& check);
 
 struct JobRecord {
     JobState state = JobState::Pending;

@@ -19,14 +19,14 @@ struct Outcome {
     std::string type, message;
 };
 
-Outcome outcomeOf(const JobSummary& s) {
-    const JobRecord& r = s.record;
+Outcome outcomeOf(const JobSummary& s, bool checked) {
+    JobRecord r = s.record;
+    if (!checked) r.check.reset();
     const std::string verdict = verdictOf(r);
     if (r.state == JobState::Failed) return {"error", "failed", r.reason};
     if (r.state != JobState::Done)
         return {"skipped", verdict, verdict + (r.state == JobState::Pending ? ": not rendered yet" : ": resumes on the next run")};
-    if (verdict == "regression")
-        return {"failure", verdict, percentText(r.check->error) + " against the reference, at most " + percentText(r.check->tolerance)};
+    if (verdict == "regression") return {"failure", verdict, checkText(*r.check)};
     if (verdict == "short")
         return {"failure", verdict, "stopped short of its accuracy target: error " + percentText(r.estimatedError) + " for " +
                                         percentText(r.target.value_or(0)) + " (" + r.stopReason + ")"};
@@ -41,7 +41,7 @@ std::string details(const JobSummary& s) {
     if (r.state == JobState::Done)
         text << "estimated error " << percentText(r.estimatedError) << " in " << r.seconds << " s, " << r.iterations
              << " iterations (" << r.stopReason << ")\n";
-    if (r.check) text << "check: " << percentText(r.check->error) << " against the reference, at most " << percentText(r.check->tolerance) << "\n";
+    if (r.check) text << "check: " << checkText(*r.check) << "\n";
     if (r.state == JobState::Done) text << "output: " << s.files.exr << "\n";
     return text.str();
 }
@@ -54,7 +54,7 @@ std::string hostName() {
 
 }  // namespace
 
-std::string junitXml(const Queue& queue, const std::vector<JobSummary>& jobs) {
+std::string junitXml(const Queue& queue, const std::vector<JobSummary>& jobs, bool checked) {
     pugi::xml_document doc;
     pugi::xml_node decl = doc.append_child(pugi::node_declaration);
     decl.append_attribute("version") = "1.0";
@@ -82,7 +82,7 @@ std::string junitXml(const Queue& queue, const std::vector<JobSummary>& jobs) {
         const double time = s.record.state == JobState::Done ? s.record.seconds : 0;
         testcase.append_attribute("time") = time;
         seconds += time;
-        const Outcome outcome = outcomeOf(s);
+        const Outcome outcome = outcomeOf(s, checked);
         if (outcome.element) {
             pugi::xml_node result = testcase.append_child(outcome.element);
             result.append_attribute("type") = outcome.type.c_str();
@@ -106,8 +106,8 @@ std::string junitXml(const Queue& queue, const std::vector<JobSummary>& jobs) {
     return out.str();
 }
 
-void writeJunitReport(const std::string& path, const Queue& queue, const std::vector<JobSummary>& jobs) {
-    writeTextFileAtomically(path, junitXml(queue, jobs));
+void writeJunitReport(const std::string& path, const Queue& queue, const std::vector<JobSummary>& jobs, bool checked) {
+    writeTextFileAtomically(path, junitXml(queue, jobs, checked));
 }
 
 }  // namespace spbpm

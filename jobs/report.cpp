@@ -50,7 +50,9 @@ nlohmann::json jobJson(const JobSummary& s) {
         j["files"] = files;
     }
     if (r.state != JobState::Done && exists(s.files.preview)) j["preview"] = fileName(s.files.preview);
-    if (r.check) j["check"] = {{"error", numberOrNull(r.check->error)}, {"tolerance", numberOrNull(r.check->tolerance)}, {"passed", r.check->passed()}};
+    if (r.check)
+        j["check"] = {{"error", numberOrNull(r.check->error)}, {"tolerance", numberOrNull(r.check->tolerance)},
+                      {"passed", r.check->passed()}, {"problem", r.check->problem}};
     return j;
 }
 
@@ -133,8 +135,7 @@ std::string comparison(const JobSummary& s, const std::optional<JobPictures>& pi
     std::string html = "<div class=\"comparison\"><h3>Against the reference <code>" + escape(s.job->reference) + "</code></h3>";
     const JobRecord& r = s.record;
     const std::string verdictText = !r.check ? "not checked (run the batch with --check)"
-                                    : r.check->passed() ? "agrees: " + percent(r.check->error) + ", at most " + percent(r.check->tolerance)
-                                                        : "<b>regression</b>: " + percent(r.check->error) + ", at most " + percent(r.check->tolerance);
+                                    : (r.check->passed() ? "agrees: " : "<b>regression</b>: ") + escape(checkText(*r.check));
     html += "<p class=\"verdict\">" + verdictText + "</p>";
     if (!pictures->comparison) return html + "<p class=\"reason\">no pictures: " + escape(pictures->problem) + "</p></div>";
     const ComparisonPictures& c = *pictures->comparison;
@@ -175,9 +176,7 @@ std::string jobCard(const Queue& queue, const JobSummary& s, const std::vector<T
     if (s.stats) html += row("stopped", stopText(s));
     html += row("attempts", std::to_string(r.attempts));
     if (!r.reason.empty()) html += row(r.state == JobState::Failed ? "failed" : "last error", "<span class=\"reason\">" + escape(r.reason) + "</span>");
-    if (r.check)
-        html += row("check", percent(r.check->error) + " against the reference, at most " + percent(r.check->tolerance) +
-                                 (r.check->passed() ? ": ok" : ": <b>regression</b>"));
+    if (r.check) html += row("check", escape(checkText(*r.check)) + (r.check->passed() ? ": ok" : ": <b>regression</b>"));
     if (r.state == JobState::Done) {
         std::string links;
         if (s.job->outputs.exr) links += "<a href=\"" + escape(fileName(s.files.exr)) + "\">EXR</a> ";

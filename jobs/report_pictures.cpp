@@ -32,11 +32,13 @@ Rgb errorColour(double z) {
     return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b)};
 }
 
-/// Box-filters whole blocks of pixels down to at most kPictureWidth wide.
+/// Box-filters blocks of pixels down to at most kPictureWidth wide (partial
+/// blocks at the right and the bottom are left out; a film less tall than a
+/// block keeps one row of them).
 FloatImage scaledDown(const FloatImage& image) {
     const int f = std::max(1, (image.width + kPictureWidth - 1) / kPictureWidth);
     if (f == 1) return image;
-    FloatImage out(image.width / f, std::max(1, image.height / f));  // the right edge's partial blocks are left out
+    FloatImage out(image.width / f, std::max(1, image.height / f));
     for (int y = 0; y < out.height; ++y)
         for (int x = 0; x < out.width; ++x) {
             double sum[3] = {0, 0, 0};
@@ -133,9 +135,13 @@ std::string errorMapGradientCss() {
 
 namespace {
 
-/// What the pictures were made from: each file's path, size and time of change.
+/// Pictures made otherwise (another scale, other colours) have another version.
+constexpr int kPicturesVersion = 1;
+
+/// What the pictures were made from: each file's path, size and time of change
+/// (the images and the OpenColorIO config), and how.
 std::string sourcesKey(const std::vector<std::string>& paths) {
-    std::string key;
+    std::string key = "version " + std::to_string(kPicturesVersion) + "; ";
     for (const std::string& path : paths) {
         std::error_code ec;
         const auto size = std::filesystem::file_size(path, ec);
@@ -167,8 +173,8 @@ JobPictures fromJson(const nlohmann::json& j) {
 JobPictures makePictures(const std::string& renderExr, const std::string& referenceExr) {
     JobPictures p;
     try {
-        p.thumbnail = thumbnailUri(readExr(renderExr));
         if (!referenceExr.empty()) p.comparison = comparisonPictures(renderExr, referenceExr);
+        p.thumbnail = p.comparison ? p.comparison->render : thumbnailUri(readExr(renderExr));
     } catch (const std::exception& e) {
         p.problem = e.what();
     }
@@ -178,7 +184,7 @@ JobPictures makePictures(const std::string& renderExr, const std::string& refere
 }  // namespace
 
 JobPictures jobPictures(const std::string& renderExr, const std::string& referenceExr, const std::string& cacheFile) {
-    const std::string key = sourcesKey({renderExr, referenceExr});
+    const std::string key = sourcesKey({renderExr, referenceExr, ocioConfigPath()});
     if (const auto text = readFileText(cacheFile)) {
         try {
             const nlohmann::json j = nlohmann::json::parse(*text);
@@ -187,6 +193,7 @@ JobPictures jobPictures(const std::string& renderExr, const std::string& referen
         }
     }
     JobPictures pictures = makePictures(renderExr, referenceExr);
+    if (!pictures.problem.empty()) return pictures;  // tried again next time: the trouble may pass
     nlohmann::json j = toJson(pictures);
     j["key"] = key;
     try {

@@ -21,7 +21,10 @@ nlohmann::json toJson(const TrendPoint& p) {
     nlohmann::json j = {{"job", p.job}, {"ended", p.ended}, {"commit", p.commit}, {"seconds", p.seconds},
                         {"iterations", p.iterations}, {"estimated_error", numberOrNull(p.estimatedError)},
                         {"verdict", p.verdict}};
-    if (p.check) j["check"] = {{"error", numberOrNull(p.check->error)}, {"tolerance", numberOrNull(p.check->tolerance)}};
+    if (p.check) {
+        j["check"] = {{"error", numberOrNull(p.check->error)}, {"tolerance", numberOrNull(p.check->tolerance)}};
+        if (!p.check->problem.empty()) j["check"]["problem"] = p.check->problem;
+    }
     return j;
 }
 
@@ -29,7 +32,8 @@ TrendPoint fromJson(const nlohmann::json& j) {
     TrendPoint p{j.at("job"), j.at("ended"), j.at("commit"), j.at("seconds"), numberOrInfinity(j.at("estimated_error")),
                  j.at("iterations"), std::nullopt, j.at("verdict")};
     if (j.contains("check"))
-        p.check = CheckResult{numberOrInfinity(j["check"].at("error")), numberOrInfinity(j["check"].at("tolerance"))};
+        p.check = CheckResult{numberOrInfinity(j["check"].at("error")), numberOrInfinity(j["check"].at("tolerance")),
+                              j["check"].value("problem", "")};
     return p;
 }
 
@@ -66,7 +70,10 @@ TrendPoint trendPointOf(const std::string& job, const JobRecord& r) {
 }
 
 void appendTrendPoint(const Queue& queue, const TrendPoint& point) {
-    const std::string path = trendPath(queue), line = toJson(point).dump() + "\n";
+    const std::string path = trendPath(queue);
+    // A line a crash cut short is ended first, so that it alone is lost.
+    const auto text = readFileText(path);
+    const std::string line = (text && !text->empty() && text->back() != '\n' ? "\n" : "") + toJson(point).dump() + "\n";
     const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     const bool written = fd >= 0 && ::write(fd, line.data(), line.size()) == ssize_t(line.size()) && ::fsync(fd) == 0;
     const int error = errno;

@@ -97,7 +97,7 @@ void showProgress(const RenderStats& s, std::optional<double> target) {
 }
 
 /// `--progress json`: one object a line on stdout, for farm tools.
-void printProgressJson(const RenderStats& s, std::optional<double> target, bool stopped) {
+void printProgressJson(const RenderStats& s, std::optional<double> target, bool stopped) {  // the last: stopped
     std::printf("%s\n", progressJson(s, target, stopped).c_str());
     std::fflush(stdout);
 }
@@ -155,12 +155,11 @@ RenderResult renderScene(const RenderOptions& o) {
                         [](const std::string& warning) { std::fprintf(stderr, "\nspbpm: warning: %s\n", warning.c_str()); });
     RenderHooks hooks;
     if (terminal) hooks.progress = [&](const RenderStats& s) { showProgress(s, settings.accuracy); };
-    if (json) hooks.progress = [&](const RenderStats& s) { printProgressJson(s, settings.accuracy, false); };
+    if (json) hooks.progress = [&](const RenderStats& s) { printProgressJson(s, settings.accuracy, !s.stopReason.empty()); };
     if (preview.enabled()) hooks.phaseDone = [&](const RenderStats& s, const FilmAccumulator& f) { preview.phaseDone(s, f); };
     hooks.reference = reference ? &*reference : nullptr;
     RenderStats stats = renderProgressively(*scene, settings, film, hooks);
     if (terminal) std::fprintf(stderr, "\n");
-    if (json) printProgressJson(stats, settings.accuracy, true);
 
     writeRenderOutputs(o.output, film, stats, provenance);
     if (preview.enabled()) removePreview(o.output);

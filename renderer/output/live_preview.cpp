@@ -1,7 +1,5 @@
 #include "output/live_preview.h"
-#include <cmath>
 #include <filesystem>
-#include "film/error_estimate.h"
 #include "output/exr.h"
 #include "output/png.h"
 #include "output/render_outputs.h"
@@ -14,12 +12,11 @@ void writePreview(const std::string& exrPath, const FilmAccumulator& film, const
                   const Provenance& provenance) {
     const std::string exr = previewPath(exrPath);
     const FloatImage image = film.image();
-    std::vector<NamedChannel> layers;
-    if (std::isfinite(stats.estimatedError)) layers.push_back({"error.Y", errorImage(film)});
     Provenance now = provenance;
     now.ended.clear();  // not ended: still rendering
-    writeExr(exr, image, layers, exrMetadata(now, stats));
+    // The PNG first: whoever finds the EXR finds its PNG beside it.
     writePng(withExtension(exr, ".png"), image, ocioConfigPath());
+    writeExr(exr, image, renderExrLayers(film, stats), exrMetadata(now, stats));
 }
 
 void removePreview(const std::string& exrPath) {
@@ -29,9 +26,9 @@ void removePreview(const std::string& exrPath) {
     std::filesystem::remove(withExtension(exr, ".png"), ignored);
 }
 
-LivePreview::LivePreview(std::string exrPath, double interval, const Provenance& provenance, double resumedSeconds,
+LivePreview::LivePreview(std::string exrPath, double interval, Provenance provenance, double resumedSeconds,
                          std::function<void(const std::string&)> warn)
-    : exrPath_(std::move(exrPath)), interval_(interval), provenance_(provenance), lastWrite_(resumedSeconds),
+    : exrPath_(std::move(exrPath)), interval_(interval), provenance_(std::move(provenance)), lastWrite_(resumedSeconds),
       warn_(std::move(warn)) {}
 
 void LivePreview::phaseDone(const RenderStats& stats, const FilmAccumulator& film, bool now) {

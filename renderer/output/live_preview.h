@@ -1,6 +1,7 @@
 // The live preview of a running render: OUT.preview.exr (the current estimate
-// and, once it is estimated, its per-pixel error `error.Y`, with the render's
-// provenance and progress in the header) and OUT.preview.png beside the final
+// with the layers of the final EXR, its per-pixel error `error.Y` once it is
+// estimated, and the render's provenance and progress in the header) and
+// OUT.preview.png beside the final
 // OUT.exr, each rewritten atomically, so that a person or a farm tool may open
 // them at any moment and see a whole image.
 #pragma once
@@ -27,7 +28,7 @@ void removePreview(const std::string& exrPath);
 /// told through `warn` and tried again at the next phase: it never stops the render.
 class LivePreview {
 public:
-    LivePreview(std::string exrPath, double interval, const Provenance& provenance, double resumedSeconds,
+    LivePreview(std::string exrPath, double interval, Provenance provenance, double resumedSeconds,
                 std::function<void(const std::string&)> warn);
     /// After a phase; `now` forces a write (when interval is not 0).
     void phaseDone(const RenderStats& stats, const FilmAccumulator& film, bool now = false);
@@ -36,7 +37,7 @@ public:
 private:
     std::string exrPath_;
     double interval_;
-    const Provenance& provenance_;
+    Provenance provenance_;
     double lastWrite_;
     std::function<void(const std::string&)> warn_;
 };

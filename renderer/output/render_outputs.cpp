@@ -12,10 +12,7 @@
 
 namespace spbpm {
 
-namespace {
-
-/// The EXR's extra layers: the error, and a layer per light component computed.
-std::vector<NamedChannel> exrLayers(const FilmAccumulator& film, const RenderStats& stats) {
+std::vector<NamedChannel> renderExrLayers(const FilmAccumulator& film, const RenderStats& stats) {
     std::vector<NamedChannel> layers;
     if (std::isfinite(stats.estimatedError)) layers.push_back({"error.Y", errorImage(film)});
     for (int c = 0; c < kLightComponents; ++c) {
@@ -24,8 +21,6 @@ std::vector<NamedChannel> exrLayers(const FilmAccumulator& film, const RenderSta
     }
     return layers;
 }
-
-}  // namespace
 
 ExrMetadata exrMetadata(const Provenance& p, const RenderStats& stats) {
     ExrMetadata m;
@@ -72,7 +67,7 @@ void writeRenderOutputs(const std::string& exrPath, const FilmAccumulator& film,
     auto stage = [&](const std::string& path) { return staged.emplace_back(path + ".tmp.staged", path).first; };
     try {
         const FloatImage image = film.image();
-        if (which.exr) writeExr(stage(exrPath), image, exrLayers(film, stats), exrMetadata(provenance, stats));
+        if (which.exr) writeExr(stage(exrPath), image, renderExrLayers(film, stats), exrMetadata(provenance, stats));
         if (which.png) writePng(stage(withExtension(exrPath, ".png")), image, ocioConfigPath());
         writeStatsJson(stage(withExtension(exrPath, ".json")), stats, provenance);
     } catch (...) {

@@ -30,6 +30,10 @@ void prepareOutputFolder(const std::string& path);
 void writeRenderOutputs(const std::string& exrPath, const FilmAccumulator& film, const RenderStats& stats,
                         Provenance provenance, OutputSet which = {});
 
+/// The EXR's layers beside the image: `error.Y` once the error is estimated,
+/// and a layer per light component computed.
+std::vector<NamedChannel> renderExrLayers(const FilmAccumulator& film, const RenderStats& stats);
+
 /// The header of a render's EXR: its provenance, and how far it got (spbpm:seconds ...).
 ExrMetadata exrMetadata(const Provenance& provenance, const RenderStats& stats);
 

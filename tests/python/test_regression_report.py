@@ -10,6 +10,7 @@ import os
 import pathlib
 import re
 import shutil
+import signal
 import subprocess
 import time
 
@@ -154,16 +155,20 @@ jobs:
     points = [json.loads(line) for line in (tmp_path / "out" / "trend.jsonl").read_text().splitlines()]
     assert [p["job"] for p in points] == ["box", "box"]
     assert all(p["iterations"] == 70 and p["commit"] == points[0]["commit"] for p in points)
-    assert points[0]["ended"] <= points[1]["ended"]
+    log = (tmp_path / "out" / "box.log").read_text()
+    assert log.count("job box, attempt") == 2 and "resuming" not in log  # rendered again from its first iteration
     report = (tmp_path / "out" / "report.html").read_text()
     assert "Over the last 2 runs" in report and report.count('class="trend"') >= 2  # the section and its charts
 
 
 def preview_iterations(path):
-    """The iterations in the preview's header, or None while there is none."""
+    """The iterations in the preview's header, checking that its image reads
+    whole; None when there is none (not yet, or removed at the end)."""
     try:
-        return int(spbpm.exr_metadata(path)["spbpm:iterations"])
-    except (RuntimeError, OSError, KeyError, ValueError):
+        iterations = int(spbpm.exr_metadata(path)["spbpm:iterations"])
+        assert spbpm.read_exr(path)[""].ndim == 3
+        return iterations
+    except (RuntimeError, OSError):
         return None
 
 
@@ -172,25 +177,49 @@ def test_the_preview_updates_while_a_render_runs(tmp_path, small_box):
     preview = tmp_path / "out.preview.exr"
     with subprocess.Popen([spbpm.command(), "render", small_box, "-o", out, "--time-limit", "8", "--method", "sync",
                            "--preview-interval", "0.5", "--progress", "json"], stdout=subprocess.PIPE, text=True) as render:
-        seen = []
+        seen, failed_reads = [], 0
         while render.poll() is None:
-            if preview.exists():
-                n = preview_iterations(preview)
-                assert n is not None or not preview.exists()  # whole whenever it is there: written atomically
-                if n is not None and (not seen or n != seen[-1]):
-                    seen.append(n)
-                    assert spbpm.read_exr(preview)[""].shape == (24, 32, 3)
-                    assert os.path.exists(tmp_path / "out.preview.png")
+            n = preview_iterations(preview)
+            if n is None:
+                failed_reads += preview.exists() and render.poll() is None  # there, yet not whole: not atomic
+            elif not seen or n != seen[-1]:
+                seen.append(n)
+                assert (tmp_path / "out.preview.png").exists()  # written before the EXR
             time.sleep(0.2)
         lines = [json.loads(line) for line in render.stdout.read().splitlines()]
     assert render.returncode == 0
     assert len(seen) >= 4 and seen == sorted(seen), seen
+    assert failed_reads <= 1, failed_reads  # at most the final removal, between two checks
     assert not preview.exists() and out.exists()  # the final outputs replace it
-    # --progress json: one object a line, the last with the stop reason.
+    # --progress json: one object a line, the last (only) with the stop reason.
     assert len(lines) >= 5 and all(line["stop_reason"] is None for line in lines[:-1])
     assert lines[-1]["stop_reason"] == "time_limit" and lines[-1]["iterations"] >= seen[-1]
     assert [line["iterations"] for line in lines] == sorted(line["iterations"] for line in lines)
     assert set(lines[-1]) == {"seconds", "iterations", "estimated_error", "target", "seconds_left", "rays", "stop_reason"}
+
+
+def test_a_rerun_stopped_by_a_signal_goes_on_where_it_stopped(tmp_path, small_box):
+    (tmp_path / "queue.yaml").write_text(f"""output_dir: out
+checkpoint_interval: 1
+jobs:
+  - {{name: first, scene: {small_box}, iterations: 70, method: sync}}
+  - {{name: second, scene: {small_box}, time_limit: 12, method: sync}}
+""")
+    queue = tmp_path / "queue.yaml"
+    assert spbpm.batch(queue, quiet=True).returncode == 0
+    with subprocess.Popen([spbpm.command(), "batch", queue, "--rerun"], stdout=subprocess.DEVNULL) as batch:
+        while (tmp_path / "out" / "second.log").read_text().count("job second, attempt") < 2:
+            time.sleep(0.2)
+        time.sleep(3)  # a checkpoint or two into the second job's rerender
+        batch.send_signal(signal.SIGINT)
+    assert batch.returncode == 128 + signal.SIGINT
+    assert spbpm.batch(queue, rerun=True, quiet=True).returncode == 0
+    first = (tmp_path / "out" / "first.log").read_text()
+    second = (tmp_path / "out" / "second.log").read_text()
+    assert first.count("job first, attempt") == 2  # once, then once in the rerun; not a third time
+    assert second.count("job second, attempt") == 3 and second.count("resuming from the checkpoint") == 1
+    points = [json.loads(line)["job"] for line in (tmp_path / "out" / "trend.jsonl").read_text().splitlines()]
+    assert points == ["first", "second", "first", "second"]
 
 
 def test_batch_status_names_the_preview_of_the_running_job(tmp_path, small_box):
