@@ -2,6 +2,7 @@
 #include <unistd.h>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <pugixml.hpp>
 #include <sstream>
@@ -46,6 +47,13 @@ std::string details(const JobSummary& s) {
     return text.str();
 }
 
+/// Seconds as JUnit's `time` attributes give them, to the millisecond.
+std::string secondsText(double seconds) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3f", seconds);
+    return text;
+}
+
 std::string hostName() {
     char host[HOST_NAME_MAX + 1] = "";
     ::gethostname(host, sizeof host);
@@ -80,7 +88,7 @@ std::string junitXml(const Queue& queue, const std::vector<JobSummary>& jobs, bo
         testcase.append_attribute("name") = s.job->name.c_str();
         testcase.append_attribute("classname") = ("spbpm." + suiteName).c_str();
         const double time = s.record.state == JobState::Done ? s.record.seconds : 0;
-        testcase.append_attribute("time") = time;
+        testcase.append_attribute("time") = secondsText(time).c_str();
         seconds += time;
         const Outcome outcome = outcomeOf(s, checked);
         if (outcome.element) {
@@ -99,7 +107,7 @@ std::string junitXml(const Queue& queue, const std::vector<JobSummary>& jobs, bo
         node.append_attribute("failures") = failures;
         node.append_attribute("errors") = errors;
         node.append_attribute("skipped") = skipped;
-        node.append_attribute("time") = seconds;
+        node.append_attribute("time") = secondsText(seconds).c_str();
     }
     std::ostringstream out;
     doc.save(out, "  ", pugi::format_default, pugi::encoding_utf8);
