@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
+#include "core/build_info.h"
 #include "core/timer.h"
 #include "jobs/job_process.h"
 #include "jobs/job_summary.h"
@@ -134,8 +135,7 @@ public:
             }
         }
         save();
-        std::error_code ignored;
-        if (!stopSignal()) std::filesystem::remove(rerunMarker_, ignored);  // any rerun is complete
+        if (!stopSignal()) endRerun();
         return exitStatus();
     }
 
@@ -144,15 +144,15 @@ private:
         const JobSummary summary = summarize(queue_, journal_, job);
         JobRecord& r = journal_[job.name];
         std::printf("[%d/%d] %s: ", index, count, job.name.c_str());
-        // --rerun renders again what was done before the rerun began (a rerun
+        // --rerun renders every job from its first iteration, once (a rerun
         // stopped by a signal and run again goes on from where it stopped).
-        const bool again = summary.upToDate() && rerunPending_.count(job.name);
+        const bool again = rerunPending_.count(job.name) > 0;
         if (summary.upToDate() && !again) {
             std::printf("done earlier, %s\n", describe(r).c_str());
             if (options_.check) check(job, summary.files, r);
             return;
         }
-        if (again) startOver(summary.files, r);
+        if (again) startOver(job, summary.files, r);
         std::printf("%s\n", r.state == JobState::Pending ? "starting" : ("resuming (was " + std::string(toString(r.state)) + ")").c_str());
         std::fflush(stdout);
         r.spec = summary.spec;
@@ -186,38 +186,44 @@ private:
         }
         std::printf("    %s\n", describe(r).c_str());
         if (options_.check && r.state == JobState::Done) check(job, summary.files, r);
-        if (r.state == JobState::Done) {
-            addToTrend(job, r);
-            rerendered(job.name);
-        }
+        if (r.state == JobState::Done) addToTrend(job, r);
         save();
     }
 
-    /// The jobs a rerun renders again: those done now, kept in .spbpm/rerun
-    /// (a JSON list, each name struck off once rendered again) until a run
-    /// completes the queue; or, for the rerun a signal stopped, those it has not
-    /// rendered yet.
+    /// The jobs a rerun has still to start over: every job of the queue, kept
+    /// in .spbpm/rerun with this build's commit (each name struck off as its
+    /// render starts over) until a run completes the queue; or, when a signal
+    /// stopped a rerun of this same build, those it had not reached.
     void beginRerun() {
         try {
             if (const auto text = readFileText(rerunMarker_)) {
-                rerunPending_ = nlohmann::json::parse(*text).get<std::set<std::string>>();
-                std::printf("going on with the rerun a signal stopped: %zu jobs to render again\n", rerunPending_.size());
-                return;
+                const nlohmann::json marker = nlohmann::json::parse(*text);
+                if (marker.at("commit") == spbpmCommit()) {
+                    rerunPending_ = marker.at("jobs").get<std::set<std::string>>();
+                    std::printf("going on with the rerun a signal stopped: %zu jobs still to start over\n", rerunPending_.size());
+                    return;
+                }
             }
-        } catch (const std::exception&) {  // cut short by a crash: the rerun starts over
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "spbpm: warning: '%s' cannot be read (%s): the rerun starts over\n", rerunMarker_.c_str(), e.what());
         }
-        for (const JobSummary& s : summarize(queue_, journal_))
-            if (s.upToDate()) rerunPending_.insert(s.job->name);
+        for (const Job& job : queue_.jobs) rerunPending_.insert(job.name);
         saveRerun();
     }
 
-    void rerendered(const std::string& job) {
-        if (rerunPending_.erase(job)) saveRerun();
+    /// A run that completes the queue ends any rerun; one stopped earlier and
+    /// not gone on with leaves the jobs it had not reached as they were.
+    void endRerun() const {
+        std::error_code ec;
+        if (!std::filesystem::exists(rerunMarker_, ec)) return;
+        if (!options_.rerun)
+            std::printf("the rerun stopped earlier ends here: the jobs it had not reached keep their renders\n");
+        std::filesystem::remove(rerunMarker_, ec);
     }
 
     void saveRerun() const {
         try {
-            writeTextFileAtomically(rerunMarker_, nlohmann::json(rerunPending_).dump());
+            writeTextFileAtomically(rerunMarker_, nlohmann::json({{"commit", spbpmCommit()}, {"jobs", rerunPending_}}).dump());
         } catch (const std::exception& e) {
             std::fprintf(stderr, "spbpm: warning: %s (a stopped rerun will start over)\n", e.what());
         }
@@ -225,11 +231,13 @@ private:
 
     /// --rerun: the render's checkpoint and status go, so that it renders from
     /// the first iteration (its outputs stay until the new ones replace them).
-    void startOver(const JobFiles& files, JobRecord& r) {
+    void startOver(const Job& job, const JobFiles& files, JobRecord& r) {
         std::error_code ignored;
         std::filesystem::remove(files.checkpoint, ignored);
         std::filesystem::remove(files.status, ignored);
         r.state = JobState::Pending;
+        rerunPending_.erase(job.name);
+        saveRerun();
     }
 
     void addToTrend(const Job& job, const JobRecord& r) const {
@@ -300,7 +308,7 @@ private:
     BatchOptions options_;
     Journal journal_;
     std::string rerunMarker_;
-    std::set<std::string> rerunPending_;  // --rerun: the jobs done before it, not rendered again yet
+    std::set<std::string> rerunPending_;  // --rerun: the jobs whose render has still to start over
 };
 
 std::string seconds(double s) {
@@ -364,7 +372,9 @@ void promote(const JobSummary& s) {
     try {
         for (const auto& [from, to] : copies) {
             const auto bytes = readFileText(from);
-            if (!bytes) throw std::runtime_error("cannot read '" + from + "'");
+            std::error_code ec;
+            if (!bytes || bytes->size() != std::filesystem::file_size(from, ec) || ec)
+                throw std::runtime_error("cannot read '" + from + "' whole");
             staged.push_back(to + ".tmp.promoted");
             writeTextFileAtomically(staged.back(), *bytes);
         }
@@ -382,7 +392,7 @@ int updateReferences(const std::string& queueFile, const BatchOptions& options, 
     const Queue queue = loadQueue(queueFile, options);
     prepareOutputFolder(lockPath(queue));
     const BatchLock lock(lockPath(queue));  // no batch writes the renders meanwhile
-    const Journal journal = Journal::open(journalPath(queue));
+    Journal journal = Journal::open(journalPath(queue));
     int withReference = 0, promoted = 0;
     for (const JobSummary& s : summarize(queue, journal)) {
         if (s.job->reference.empty()) continue;
@@ -398,7 +408,12 @@ int updateReferences(const std::string& queueFile, const BatchOptions& options, 
             continue;
         }
         ++promoted;
+        journal[s.job->name].check.reset();  // it was against the old reference
         std::printf("%-20s promoted: %s -> %s (and its .json)\n", s.job->name.c_str(), s.files.exr.c_str(), s.job->reference.c_str());
+    }
+    if (promoted > 0) {
+        journal.save();
+        writeReport(queue, summarize(queue, journal));
     }
     std::printf("%d of %d references updated\n", promoted, withReference);
     return promoted == withReference ? kBatchAllMet : kBatchSomeFailed;

@@ -174,6 +174,10 @@ JobPictures makePictures(const std::string& renderExr, const std::string& refere
     JobPictures p;
     try {
         if (!referenceExr.empty()) p.comparison = comparisonPictures(renderExr, referenceExr);
+    } catch (const std::exception& e) {
+        p.problem = e.what();
+    }
+    try {
         p.thumbnail = p.comparison ? p.comparison->render : thumbnailUri(readExr(renderExr));
     } catch (const std::exception& e) {
         p.problem = e.what();
@@ -192,8 +196,8 @@ JobPictures jobPictures(const std::string& renderExr, const std::string& referen
         } catch (const std::exception&) {  // a cache of another version, or cut short: made again
         }
     }
+    // A failure is kept too: the key changes with the files that caused it.
     JobPictures pictures = makePictures(renderExr, referenceExr);
-    if (!pictures.problem.empty()) return pictures;  // tried again next time: the trouble may pass
     nlohmann::json j = toJson(pictures);
     j["key"] = key;
     try {

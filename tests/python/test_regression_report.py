@@ -184,7 +184,8 @@ def test_the_preview_updates_while_a_render_runs(tmp_path, small_box):
                 failed_reads += preview.exists() and render.poll() is None  # there, yet not whole: not atomic
             elif not seen or n != seen[-1]:
                 seen.append(n)
-                assert (tmp_path / "out.preview.png").exists()  # written before the EXR
+                # Written before the EXR (and removed after it, at the end).
+                assert (tmp_path / "out.preview.png").exists() or not preview.exists()
             time.sleep(0.2)
         lines = [json.loads(line) for line in render.stdout.read().splitlines()]
     assert render.returncode == 0
@@ -208,7 +209,9 @@ jobs:
     queue = tmp_path / "queue.yaml"
     assert spbpm.batch(queue, quiet=True).returncode == 0
     with subprocess.Popen([spbpm.command(), "batch", queue, "--rerun"], stdout=subprocess.DEVNULL) as batch:
+        deadline = time.monotonic() + 60
         while (tmp_path / "out" / "second.log").read_text().count("job second, attempt") < 2:
+            assert batch.poll() is None and time.monotonic() < deadline, "the rerun never reached its second job"
             time.sleep(0.2)
         time.sleep(3)  # a checkpoint or two into the second job's rerender
         batch.send_signal(signal.SIGINT)
@@ -217,6 +220,7 @@ jobs:
     first = (tmp_path / "out" / "first.log").read_text()
     second = (tmp_path / "out" / "second.log").read_text()
     assert first.count("job first, attempt") == 2  # once, then once in the rerun; not a third time
+    assert not (tmp_path / "out" / ".spbpm" / "rerun").exists()  # the rerun is complete
     assert second.count("job second, attempt") == 3 and second.count("resuming from the checkpoint") == 1
     points = [json.loads(line)["job"] for line in (tmp_path / "out" / "trend.jsonl").read_text().splitlines()]
     assert points == ["first", "second", "first", "second"]
