@@ -472,7 +472,7 @@ BatchStatus batchStatus(const std::string& queueFile, const BatchOptions& option
         }
         row.output = s.files.exr;
         std::error_code ec;
-        if (r.state != JobState::Done && std::filesystem::exists(s.files.preview, ec)) row.preview = s.files.preview;
+        if (previewShown(r) && std::filesystem::exists(s.files.preview, ec)) row.preview = s.files.preview;
     }
     return status;
 }

@@ -20,7 +20,7 @@ struct BatchOptions {
     std::string outputDir;  // instead of the queue's output_dir, when not empty
     std::string backend;    // instead of the queue's backend (local | slurm), when not empty
     std::string junit;      // a JUnit XML report to write, when not empty
-    bool rerun = false;     // render the jobs done earlier again, from scratch (a new build's regression run)
+    bool rerun = false;     // render every job again from its first iteration (a new build's regression run)
 };
 
 /// One job's row of `spbpm batch status`.

@@ -54,6 +54,10 @@ struct JobRecord {
 /// (its target), "short" (of it) or "regression" (its check failed).
 std::string verdictOf(const JobRecord& record);
 
+/// Whether a job's live preview is worth showing: it renders, or was
+/// interrupted (and its preview shows its checkpoint).
+inline bool previewShown(const JobRecord& r) { return r.state == JobState::Running || r.state == JobState::Interrupted; }
+
 class Journal {
 public:
     /// The journal at path, or an empty one when there is none yet. A journal

@@ -49,7 +49,7 @@ nlohmann::json jobJson(const JobSummary& s) {
         if (s.job->outputs.png) files["png"] = fileName(s.files.png);
         j["files"] = files;
     }
-    if (r.state != JobState::Done && exists(s.files.preview)) j["preview"] = fileName(s.files.preview);
+    if (previewShown(r) && exists(s.files.preview)) j["preview"] = fileName(s.files.preview);
     if (r.check)
         j["check"] = {{"error", numberOrNull(r.check->error)}, {"tolerance", numberOrNull(r.check->tolerance)},
                       {"passed", r.check->passed()}, {"problem", r.check->problem}};
@@ -118,7 +118,7 @@ std::string thumbnail(const Queue& queue, const JobSummary& s, const std::option
     if (pictures && !pictures->thumbnail.empty()) return image(pictures->thumbnail, s.job->name, full);
     if (s.record.state == JobState::Done && s.job->outputs.png && exists(s.files.png))
         return image(fileName(s.files.png), s.job->name, fileName(s.files.png));
-    if (s.record.state != JobState::Done && (exists(previewPng) || previewComing))
+    if (previewShown(s.record) && (exists(previewPng) || previewComing))
         return image(fileName(previewPng), s.job->name + " (live preview)", fileName(previewPng)) +
                "<div class=\"caption\">live preview (<a href=\"" + escape(fileName(s.files.preview)) +
                "\">EXR</a>), rewritten while it renders: reload to update</div>";
@@ -145,7 +145,7 @@ std::string comparison(const JobSummary& s, const std::optional<JobPictures>& pi
             figure(c.difference, std::string("|render &minus; reference| &times; ") + gain);
     if (c.errorMap.empty()) return html + "</div><p class=\"noplot\">No error map: the render has no error.Y yet.</p></div>";
     char share[160];
-    std::snprintf(share, sizeof share, "%.2f %% of the pixels beyond &plusmn;3 (noise alone: 0.27 %%)", 100 * c.shareBeyond3);
+    std::snprintf(share, sizeof share, "%.2f %% of the pixels beyond &plusmn;3 (Gaussian noise: 0.27 %%)", 100 * c.shareBeyond3);
     const std::string units = c.referenceHasError ? "both images' error.Y" : "the render's error.Y; the reference has none";
     html += figure(c.errorMap, "error in expected errors (" + units + ")") + "</div>";
     char range[16];

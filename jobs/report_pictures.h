@@ -26,7 +26,7 @@ constexpr double kErrorMapRange = 4;
 struct ComparisonPictures {
     std::string render, reference, difference, errorMap;  // data: URIs; errorMap "" without the render's error.Y
     int width = 0, height = 0;                             // of the pictures
-    double shareBeyond3 = 0;     // of the pixels with |z| > 3 (Gaussian noise alone: 0.27 %)
+    double shareBeyond3 = 0;     // of the pixels with |z| > 3 (Gaussian noise: 0.27 %; the estimated errors' tails are heavier)
     bool referenceHasError = false;  // the reference's own error.Y went into z
 };
 

@@ -255,7 +255,7 @@ int main(int argc, char** argv) {
     batch->add_flag("--check", batchOptions.check, "Compare each job that names a reference with it; fail on a regression");
     batch->add_option("--junit", batchOptions.junit, "Also write a JUnit XML report of the jobs to FILE, for CI")->type_name("FILE");
     batch->add_flag("--rerun", batchOptions.rerun,
-                    "Render the jobs done earlier again, from scratch (a regression run of a new build; the trend keeps each run)");
+                    "Render every job again from its first iteration (a regression run of a new build; the trend keeps each run)");
     CLI::App* batchStatus = batch->add_subcommand("status", "A table of the queue's jobs: state, accuracy, time used and left");
     CLI::App* batchCancel = batch->add_subcommand("cancel", "Slurm: cancel the queue's jobs (running tasks checkpoint first)");
     CLI::App* batchUpdate = batch->add_subcommand(

@@ -20,8 +20,9 @@ inline constexpr int64_t kMinIterationsForError = 8 * FilmSums::kBuckets;
 /// kMinIterationsForError iterations.
 double estimatedError(const FilmAccumulator& film);
 /// The estimated RMS error of each pixel's luminance (the EXR's error layer):
-/// the variance of its mean plus its squared bias where that exceeds its own
-/// standard error (the image's rule, per pixel); infinite before it is available.
+/// sqrt(var + max(0, bias2 - sigma_J)), the variance of its mean plus its
+/// squared bias less that term's own jackknife standard error (the image's
+/// rule, per pixel); infinite before it is available.
 std::vector<float> errorImage(const FilmAccumulator& film);
 
 }  // namespace spbpm

@@ -54,7 +54,7 @@ None) and jobs, in the order they run, each a dict: job, state (pending, running
 interrupted, done, failed), error (the estimated error reached, or None),
 accuracy (the target), seconds, seconds_left (predicted; None when done or
 failed), seconds_left_from_cost_model, note, output (its EXR) and preview (its
-live preview's EXR while it renders, else "").)");
+live preview's EXR while it renders or after an interruption, else "").)");
 }
 
 }  // namespace spbpm::python

@@ -106,7 +106,7 @@ def batch(queue: PathLike, *, dry_run: bool = False, check: bool = False, output
     SIGINT and SIGTERM (Ctrl-C checkpoints the running job; running the same
     queue again resumes it, and KeyboardInterrupt is raised once it has
     stopped). junit: a JUnit XML report to write (--junit); rerun: render the
-    jobs done earlier again (--rerun). quiet: its output is captured, not shown. Raises RuntimeError for
+    jobs again from their first iteration (--rerun). quiet: its output is captured, not shown. Raises RuntimeError for
     a queue or options the command rejects (exit status 1 or 2).
     """
     args = [command(), "batch", os.fspath(queue)]
