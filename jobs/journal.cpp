@@ -35,11 +35,7 @@ nlohmann::json toJson(const JobRecord& r) {
     if (!r.slurmJob.empty()) j["slurm_job"] = r.slurmJob;
     if (!r.slurmMerge.empty()) j["slurm_merge"] = r.slurmMerge;
     if (r.failures) j["failures"] = r.failures;
-    if (r.check) {
-        j["check"] = {{"error", numberOrNull(r.check->error)}, {"tolerance", numberOrNull(r.check->tolerance)},
-                      {"passed", r.check->passed()}};
-        if (!r.check->problem.empty()) j["check"]["problem"] = r.check->problem;
-    }
+    if (r.check) j["check"] = checkJson(*r.check);
     return j;
 }
 
@@ -61,9 +57,7 @@ JobRecord recordFrom(const nlohmann::json& j) {
     r.slurmJob = j.value("slurm_job", "");
     r.slurmMerge = j.value("slurm_merge", "");
     r.failures = j.value("failures", 0);
-    if (j.contains("check"))
-        r.check = CheckResult{numberOrInfinity(j["check"].at("error")), numberOrInfinity(j["check"].at("tolerance")),
-                              j["check"].value("problem", "")};
+    if (j.contains("check")) r.check = checkFromJson(j["check"]);
     return r;
 }
 
@@ -88,6 +82,16 @@ Journal Journal::open(const std::string& path) {
                            ".unreadable' and every job starts afresh (from its checkpoint, where it has one)";
     }
     return journal;
+}
+
+nlohmann::json checkJson(const CheckResult& c) {
+    nlohmann::json j = {{"error", numberOrNull(c.error)}, {"tolerance", numberOrNull(c.tolerance)}, {"passed", c.passed()}};
+    if (!c.problem.empty()) j["problem"] = c.problem;
+    return j;
+}
+
+CheckResult checkFromJson(const nlohmann::json& j) {
+    return {numberOrInfinity(j.at("error")), numberOrInfinity(j.at("tolerance")), j.value("problem", "")};
 }
 
 std::string checkText(const CheckResult& c) {

@@ -4,6 +4,7 @@
 // resume the one that was running from its checkpoint.
 #pragma once
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <map>
 #include <optional>
 #include <string>
@@ -27,6 +28,10 @@ struct CheckResult {
     std::string problem;   // why the two could not be compared ("" when they were): a failed check
     bool passed() const { return problem.empty() && error <= tolerance; }
 };
+/// A check as the journal, the trend and report.json hold it: {error,
+/// tolerance, passed, problem (only when there is one)}, and back.
+nlohmann::json checkJson(const CheckResult& check);
+CheckResult checkFromJson(const nlohmann::json& j);
 /// "2.04% against the reference, at most 3.30%", or "cannot compare: REASON".
 std::string checkText(const CheckResult& check);
 

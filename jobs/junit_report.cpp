@@ -1,6 +1,4 @@
 #include "jobs/junit_report.h"
-#include <unistd.h>
-#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +7,7 @@
 #include "core/build_info.h"
 #include "output/atomic_file.h"
 #include "output/progress_line.h"
+#include "output/provenance.h"
 
 namespace spbpm {
 
@@ -52,12 +51,6 @@ std::string secondsText(double seconds) {
     char text[32];
     std::snprintf(text, sizeof text, "%.3f", seconds);
     return text;
-}
-
-std::string hostName() {
-    char host[HOST_NAME_MAX + 1] = "";
-    ::gethostname(host, sizeof host);
-    return host;
 }
 
 }  // namespace

@@ -50,9 +50,7 @@ nlohmann::json jobJson(const JobSummary& s) {
         j["files"] = files;
     }
     if (previewShown(r) && exists(s.files.preview)) j["preview"] = fileName(s.files.preview);
-    if (r.check)
-        j["check"] = {{"error", numberOrNull(r.check->error)}, {"tolerance", numberOrNull(r.check->tolerance)},
-                      {"passed", r.check->passed()}, {"problem", r.check->problem}};
+    if (r.check) j["check"] = checkJson(*r.check);
     return j;
 }
 

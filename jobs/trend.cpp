@@ -21,19 +21,14 @@ nlohmann::json toJson(const TrendPoint& p) {
     nlohmann::json j = {{"job", p.job}, {"ended", p.ended}, {"commit", p.commit}, {"seconds", p.seconds},
                         {"iterations", p.iterations}, {"estimated_error", numberOrNull(p.estimatedError)},
                         {"verdict", p.verdict}};
-    if (p.check) {
-        j["check"] = {{"error", numberOrNull(p.check->error)}, {"tolerance", numberOrNull(p.check->tolerance)}};
-        if (!p.check->problem.empty()) j["check"]["problem"] = p.check->problem;
-    }
+    if (p.check) j["check"] = checkJson(*p.check);
     return j;
 }
 
 TrendPoint fromJson(const nlohmann::json& j) {
     TrendPoint p{j.at("job"), j.at("ended"), j.at("commit"), j.at("seconds"), numberOrInfinity(j.at("estimated_error")),
                  j.at("iterations"), std::nullopt, j.at("verdict")};
-    if (j.contains("check"))
-        p.check = CheckResult{numberOrInfinity(j["check"].at("error")), numberOrInfinity(j["check"].at("tolerance")),
-                              j["check"].value("problem", "")};
+    if (j.contains("check")) p.check = checkFromJson(j["check"]);
     return p;
 }
 

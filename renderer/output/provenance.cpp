@@ -11,11 +11,6 @@
 namespace spbpm {
 namespace {
 
-std::string hostName() {
-    char name[256] = {};
-    return ::gethostname(name, sizeof name - 1) == 0 ? name : "unknown";
-}
-
 std::string shellQuoted(const std::string& arg) {
     if (!arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,+@%") == std::string::npos)
         return arg;
@@ -30,6 +25,11 @@ nlohmann::json orNull(const std::optional<T>& value) {
 }
 
 }  // namespace
+
+std::string hostName() {
+    char name[256] = {};
+    return ::gethostname(name, sizeof name - 1) == 0 ? name : "unknown";
+}
 
 std::string processCommandLine() {
     std::ifstream in("/proc/self/cmdline", std::ios::binary);

@@ -47,6 +47,8 @@ struct Replay {
 /// the key and the file that differs, or a record without a provenance.
 Replay readReplay(const std::string& jsonPath);
 
+/// This machine's host name ("unknown" when it cannot be had).
+std::string hostName();
 /// This process's command line (/proc/self/cmdline), each argument shell-quoted where it needs it.
 std::string processCommandLine();
 /// The SHA-256 of a file's bytes, in hex; throws std::runtime_error naming it when it cannot be read.
