@@ -31,6 +31,11 @@ the bench goes on. Compare figures within one run only: machines differ
     python3 bench/techniques.py                          # 60 s surfaces, 120 s media
     python3 bench/techniques.py --scenes cornell-box --surface-seconds 600
     python3 bench/techniques.py --surface-seconds 10 --media-seconds 10 --no-mitsuba
+    python3 bench/techniques.py --scenes cornell-box --sampler stratified --mitsuba-sampler multijitter
+
+spbpm's renders take --sampler (render.sampler: independent, the default, or
+stratified); Mitsuba's its default `independent` sampler unless --mitsuba-sampler
+names another (each of its ~16 passes is then stratified on its own).
 """
 import argparse
 import csv
@@ -73,9 +78,10 @@ def render_spbpm(args, scene, estimator, seconds, noise):
     """One spbpm render; returns its row."""
     scene_file = os.path.join(ROOT, "scenes", scene, "scene.yaml")
     reference = os.path.join(ROOT, "tests", "references", scene + ".exr")
-    image = os.path.join(args.out, f"{scene}_{estimator}_{seconds:g}s.exr")
+    suffix = "" if args.sampler == "independent" else "-" + args.sampler
+    image = os.path.join(args.out, f"{scene}_{estimator}{suffix}_{seconds:g}s.exr")
     cmd = [args.spbpm, "render", scene_file, "-o", image, "-q", "--integrator", estimator, "--time-limit", str(seconds),
-           "--threads", str(args.threads), "--reference", reference]
+           "--threads", str(args.threads), "--reference", reference, "--sampler", args.sampler]
     if args.fresh or not os.path.exists(os.path.splitext(image)[0] + ".json"):
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     with open(os.path.splitext(image)[0] + ".json") as f:
@@ -83,7 +89,7 @@ def render_spbpm(args, scene, estimator, seconds, noise):
     error = without_reference_noise(compare(args.spbpm, image, reference), noise)
     history = [(h["seconds"], without_reference_noise(h["reference_error"], noise))
                for h in record["history"] if "reference_error" in h]
-    row = {"scene": scene, "estimator": estimator, "seconds": record["seconds"], "iterations": record["iterations"],
+    row = {"scene": scene, "estimator": estimator + suffix, "seconds": record["seconds"], "iterations": record["iterations"],
            "error": error, "exponent": fit_exponent(history, seconds),
            "est_over_true": (record["estimated_error"] or float("nan")) / error if error > 0 else float("nan")}
     t = record.get("techniques", {})
@@ -112,7 +118,7 @@ def mitsuba_available():
 
 def render_mitsuba(args, scene, seconds, noise):
     """Mitsuba's row, rendered once and kept in OUT (None if it cannot render the scene)."""
-    kept = os.path.join(args.out, f"{scene}_mitsuba_{seconds:g}s.json")
+    kept = os.path.join(args.out, f"{scene}_mitsuba-{args.mitsuba_sampler}_{seconds:g}s.json")
     if not args.fresh and os.path.exists(kept):
         with open(kept) as f:
             return json.load(f)
@@ -145,7 +151,7 @@ def render_mitsuba_now(args, scene, seconds, noise):
     depth = int((description.get("render") or {}).get("max_depth", 64))
     work = os.path.join(args.out, "mitsuba-" + scene)
     os.makedirs(work, exist_ok=True)
-    mscene = mi.load_dict(mr.convert(description, depth, 1, scene_dir=scene_dir, vol_dir=work))
+    mscene = mi.load_dict(mr.convert(description, depth, 1, scene_dir=scene_dir, vol_dir=work, sampler=args.mitsuba_sampler))
     exact = np.array(mi.Bitmap(os.path.join(ROOT, "tests", "references", scene + ".exr")), dtype=np.float64)[..., :3]
     mi.render(mscene, seed=10**6, spp=1)  # the JIT compilation, not timed
     t0 = time.time()
@@ -162,7 +168,8 @@ def render_mitsuba_now(args, scene, seconds, noise):
         total = img * spp_pass if total is None else total + img * spp_pass
         spp += spp_pass
         history.append((spent, without_reference_noise(mr.metric(total / spp, exact), noise)))
-    return {"scene": scene, "estimator": "mitsuba", "seconds": spent, "iterations": spp, "error": history[-1][1],
+    label = "mitsuba" + ("" if args.mitsuba_sampler == "independent" else "-" + args.mitsuba_sampler)
+    return {"scene": scene, "estimator": label, "seconds": spent, "iterations": spp, "error": history[-1][1],
             "exponent": fit_exponent(history, spent), "est_over_true": float("nan")}
 
 
@@ -179,11 +186,11 @@ def print_table(rows):
         group = [r for r in rows if r["scene"] == scene]
         for r in group:
             r["error"] = at_time(r, r["target_seconds"])
-        mis = next((r["error"] for r in group if r["estimator"] == "spbpm-mis"), float("nan"))
+        mis = next((r["error"] for r in group if r["estimator"].startswith("spbpm-mis")), float("nan"))
         for r in group:
             ratio = mis / r["error"] if r["error"] > 0 else float("nan")
             shares = ""
-            if r["estimator"] == "spbpm-mis":
+            if r["estimator"].startswith("spbpm-mis"):
                 shares = f"merged {r.get('merged_share') or float('nan'):.3f}; first {r.get('budget_first', '-')}, " \
                          f"last {r.get('budget_last', '-')}"
             print(f"{scene:18} {r['estimator']:10} {r['seconds']:8.1f} {r['iterations']:8d} {100 * r['error']:8.3f} "
@@ -200,6 +207,10 @@ def main():
     p.add_argument("--scenes", default=",".join(SCENES), help="comma-separated, of " + ", ".join(SCENES))
     p.add_argument("--estimators", default=",".join(ESTIMATORS + ["mitsuba"]))
     p.add_argument("--no-mitsuba", action="store_true")
+    p.add_argument("--sampler", default="independent", choices=["independent", "stratified"],
+                   help="spbpm's render.sampler (its rows are named ESTIMATOR-stratified for stratified)")
+    p.add_argument("--mitsuba-sampler", default="independent",
+                   help="Mitsuba's sampler: independent (its default), or stratified, multijitter, ...")
     p.add_argument("--fresh", action="store_true", help="render everything again, even what OUT holds")
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)

@@ -11,6 +11,7 @@ target_compile_options(spbpm_test_main PRIVATE -O0 -fno-sanitize=all)
 add_executable(spbpm_tests
   test_output.cpp
   test_sampling.cpp
+  test_stratified_sequence.cpp
   test_microfacet.cpp
   test_scene_loading.cpp
   test_mitsuba_scenes.cpp

@@ -33,6 +33,7 @@ struct RoomRun {
     int threads;
     int iterations, perEstimate;   // iterations in all, and per estimate (film)
     double phaseClip = 4;          // render.phase_clip: 0 is the paper's estimator
+    PathSampler sampler = PathSampler::Independent;
 };
 
 constexpr auto PT = IntegratorType::PathTracer, SPBPM = IntegratorType::Spbpm, MIS = IntegratorType::SpbpmMis;
@@ -50,9 +51,11 @@ void checkRoom(const RoomRun& run, const Scene& scene) {
     s.spbpm.method = run.method;
     s.threads = run.threads;
     s.spbpm.phaseClip = run.phaseClip;
+    s.sampler = run.sampler;
     auto result = test::renderBlocks(scene, s, run.iterations, 16, {}, std::nullopt, run.perEstimate);
     INFO(run.room << ", " << kIntegratorNames.name(run.integrator) << ", " << kParallelMethodNames.name(run.method)
-                  << " on " << run.threads << " threads, phase clip " << run.phaseClip << ": mean " << result.whole.mean << " +- "
+                  << " on " << run.threads << " threads, phase clip " << run.phaseClip << ", "
+                  << kPathSamplerNames.name(run.sampler) << ": mean " << result.whole.mean << " +- "
                   << result.whole.standardError);
     CHECK(test::sigmas(result.whole, kAnswer) < 4);
     CHECK(result.whole.standardError < 0.0025 * kAnswer);  // a 1 % bias is 4 standard errors
@@ -114,6 +117,24 @@ TEST_CASE("exact rooms: spbpm-mis, surfaces and albedo-1 media, every method", "
              RoomRun{"fog-inside", MIS, SemiSync, 2, 256, 8},
              RoomRun{"fog-touching", MIS, Sync, 2, 256, 1},
              RoomRun{"vdb-fog", MIS, Async, 2, 256, 8},
+         })
+        checkRoom(run);
+}
+
+TEST_CASE("exact rooms: stratified camera paths, every integrator", "[exact][media][stratified]") {
+    // A pixel's iterations are stratified, not independent: the standard error
+    // from their spread is that of independent iterations, which overstates the
+    // stratified mean's (test_stratified_sequence.cpp measures the gain), so a
+    // bias of 4 of them still fails.
+    constexpr auto Stratified = PathSampler::Stratified;
+    for (const RoomRun& run : {
+             RoomRun{"box", PT, Sync, 2, 256, 1, 4, Stratified},
+             RoomRun{"box", SPBPM, Sync, 2, 512, 1, 4, Stratified},
+             RoomRun{"boxes", MIS, Async, 2, 256, 8, 4, Stratified},
+             RoomRun{"fog-filled", PT, Sync, 2, 256, 1, 4, Stratified},
+             RoomRun{"fog-filled", SPBPM, SemiSync, 2, 512, 8, 4, Stratified},
+             RoomRun{"fog-touching", MIS, Sync, 2, 256, 1, 4, Stratified},
+             RoomRun{"glowing-fog", PT, Sync, 2, 256, 1, 4, Stratified},
          })
         checkRoom(run);
 }

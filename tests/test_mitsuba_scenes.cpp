@@ -183,6 +183,7 @@ TEST_CASE("Mitsuba XML: each plugin takes Mitsuba's defaults, not spbpm's", "[mi
     RenderSettings settings = RenderSettings::ofScene(*sampled);
     CHECK(settings.iterations.value_or(0) == 16);
     CHECK(settings.seed == 7);
+    CHECK(settings.sampler == PathSampler::Stratified);  // any sampler but independent stratifies
     CHECK(sampled->film.width == 768);  // hdrfilm's own size and filter
     CHECK(sampled->film.height == 576);
     CHECK(sampled->film.filter.type() == PixelFilter::Type::Gaussian);
@@ -224,6 +225,7 @@ TEST_CASE("Mitsuba XML: a Mitsuba 0.x scene's names are upgraded as Mitsuba 3 up
         "<shape type=\"sphere\"><bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"1.33\"/></bsdf></shape></scene>",
         kXmlPath);
     CHECK(root.child("render").getNumber("iterations") == 8);
+    CHECK(root.child("render").getString("sampler") == "independent");
     CHECK(root.child("camera").has("transform"));
     const std::string glass = root.child("shapes").elements()[0].getString("material");
     CHECK(root.child("materials").child(glass).getNumber("ior") == Approx(1.33));

@@ -47,9 +47,12 @@ TEST_CASE("The slices of a split render cover every iteration once", "[split]") 
 
 TEST_CASE("A render split in tasks, combined, is the render of one machine", "[split]") {
     auto scene = test::loadProjectScene("scenes/cornell-box/scene.yaml", 24);
-    for (const char* integrator : {"spbpm", "pt"}) {
+    // A stratified render's points are its global iterations' (stratified_sequence.h).
+    for (auto [integrator, sampler] : {std::pair{"spbpm", PathSampler::Independent}, std::pair{"pt", PathSampler::Independent},
+                                       std::pair{"pt", PathSampler::Stratified}}) {
         RenderSettings settings = RenderSettings::ofScene(*scene);
         settings.integrator = *kIntegratorNames.find(integrator);
+        settings.sampler = sampler;
         settings.spbpm.method = ParallelMethod::Sync;  // one group: the image does not depend on how iterations fall into phases
         settings.threads = 2;
         constexpr int64_t total = 600;
@@ -60,7 +63,7 @@ TEST_CASE("A render split in tasks, combined, is the render of one machine", "[s
         for (int64_t tasks : {2, 3}) {
             FilmAccumulator combined = makeFilm(*scene, settings);
             for (int64_t k = 0; k < tasks; ++k) combined.combine(renderSlice(*scene, settings, {k, tasks}, total));
-            INFO(integrator << " in " << tasks << " tasks");
+            INFO(integrator << ", " << kPathSamplerNames.name(sampler) << ", in " << tasks << " tasks");
             CHECK(combined.iterations() == total);
             // The same iterations, summed in another order.
             CHECK(largestRelativeDifference(combined.image(), whole.image()) < 1e-5);

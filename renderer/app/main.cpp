@@ -45,6 +45,7 @@ constexpr SettingOption kSettingOptions[] = {
     {"--photon-budget", "photon_budget", "N", "Most backward photons held at once, all maps together (0 = one per pixel)"},
     {"--integrator", "integrator", "I", "spbpm (default) | spbpm-mis (SPBPM and paths under MIS) | pt (plain path tracer)"},
     {"--seed", "seed", "N", "Random seed"},
+    {"--sampler", "sampler", "S", "independent (default) | stratified (each pixel's camera paths stratified)"},
     {"--max-depth", "max_depth", "N", "Longest path, in segments"},
     {"--effects", "effects", "LIST", "Only these light components, comma-separated: direct, indirect, caustics, volume"},
 };

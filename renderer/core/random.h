@@ -1,6 +1,10 @@
-// PCG32 (O'Neill 2014): small state, good statistics, independent streams.
+// PCG32 (O'Neill 2014): small state, good statistics, independent streams;
+// a camera path's generator first hands out the stratified pairs of its pixel
+// (stratified_sequence.h), then PCG's numbers.
 #pragma once
 #include <cstdint>
+#include "core/stratified_sequence.h"
+#include "core/vector.h"
 
 namespace spbpm {
 
@@ -25,7 +29,16 @@ public:
     }
 
     /// Uniform in [0, 1), never 1.
-    float uniform() { return float(nextUint() >> 8) * 0x1p-24f; }
+    float uniform() { return stratified_.active() ? stratified_.next1D() : float(nextUint() >> 8) * 0x1p-24f; }
+    /// Two numbers for one 2D decision (a film position, a point on a light, a
+    /// direction): one stratified pair while there are any.
+    Vec2 uniform2D() {
+        if (stratified_.active()) return stratified_.next2D();
+        const float x = uniform();
+        return {x, uniform()};
+    }
+    /// The next decisions draw from `s` until its pairs are used up.
+    void stratify(const StratifiedSequence& s) { stratified_ = s; }
 
 private:
     static uint64_t mix(uint64_t v) {  // splitmix64 finalizer: decorrelates nearby seeds
@@ -34,6 +47,7 @@ private:
         return v ^ (v >> 31);
     }
     uint64_t state_ = 0, inc_ = 1;
+    StratifiedSequence stratified_;
 };
 
 }  // namespace spbpm

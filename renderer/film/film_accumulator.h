@@ -21,6 +21,7 @@
 #include <vector>
 #include "core/image.h"
 #include "core/rgb.h"
+#include "core/stratified_sequence.h"
 #include "scene/iteration_slice.h"
 #include "scene/light_component.h"
 
@@ -30,6 +31,7 @@ namespace spbpm {
 /// the bucket sums its error estimate fits.
 struct FilmSums {
     static constexpr int kBuckets = 8;
+    static_assert(kBuckets == StratifiedSequence::kSequences, "each bucket its own stratified sequence");
     struct Bucket {
         double y = 0, wy = 0;  // sum Y_i and sum w_i Y_i
     };

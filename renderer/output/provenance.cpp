@@ -79,6 +79,7 @@ std::string settingsJson(const RenderSettings& s, int indent) {
         {"iterations", orNull(s.iterations)},
         {"threads", s.threads},
         {"seed", s.seed},
+        {"sampler", std::string(kPathSamplerNames.name(s.sampler))},
         {"max_depth", s.maxDepth},
         {"effects", effects},
         {"method", std::string(kParallelMethodNames.name(p.method))},

@@ -65,10 +65,9 @@ public:
 
     bool hasMedia() const { return !media.empty(); }
     /// A camera sample of `pixel` (row-major), its film position drawn from the
-    /// pixel filter by the next two numbers of rng (x, then y).
+    /// pixel filter by rng's next pair (x, then y).
     CameraSample cameraSample(uint32_t pixel, Rng& rng) const {
-        const float ux = rng.uniform(), uy = rng.uniform();
-        const PixelFilter::Sample s = film.filter.sample(int(pixel % uint32_t(film.width)), int(pixel / uint32_t(film.width)), {ux, uy});
+        const PixelFilter::Sample s = film.filter.sample(int(pixel % uint32_t(film.width)), int(pixel / uint32_t(film.width)), rng.uniform2D());
         return {camera.generateRay(s.x, s.y), s.weight};
     }
     /// The medium that contains p, by casting a ray from p to the first medium

@@ -81,7 +81,7 @@ def test_a_render_saved_from_python_has_its_provenance(small_box, tmp_path):
 def test_replay_renders_the_same_image_from_the_record_alone(tmp_path):
     first = tmp_path / "first.exr"
     cli("render", TEXTURED, "-D", "res=16", "-o", first, "--iterations", "65", "--method", "sync", "--seed", "3",
-        "--max-depth", "5", "-q")
+        "--max-depth", "5", "--sampler", "stratified", "-q")
     again = tmp_path / "elsewhere" / "again.exr"
     # From another folder, with no scene named: the record says it all.
     subprocess.run([spbpm.command(), "render", "--replay", str(first.with_suffix(".json")), "-o", str(again), "-q"],
@@ -93,6 +93,7 @@ def test_replay_renders_the_same_image_from_the_record_alone(tmp_path):
     replayed = json.loads(again.with_suffix(".json").read_text())["provenance"]
     original = json.loads(first.with_suffix(".json").read_text())["provenance"]
     assert replayed["settings"] == original["settings"] and replayed["defines"] == {"res": "16"}
+    assert replayed["settings"]["sampler"] == "stratified"
     assert replayed["files"] == original["files"]
 
 

@@ -11,7 +11,7 @@ Rgb sampleDirectLight(const Scene& scene, const ScatteringVertex& v, Vec3 wo, Rn
     float uLight = rng.uniform();
     auto [light, pick] = scene.lightSampler.sample(uLight);
     // (A volume's point takes a third coordinate; other lights keep their random streams.)
-    const Vec2 u = {rng.uniform(), rng.uniform()};
+    const Vec2 u = rng.uniform2D();
     auto ls = light->sampleLi(v.position(), u, {uLight, light->emittingMedium() ? rng.uniform() : 0.5f});
     if (!ls || ls->pdf <= 0) return Rgb(0);
     Rgb f = v.f(wo, ls->wi);

@@ -8,6 +8,7 @@
 #include "core/random.h"
 #include "film/film_accumulator.h"
 #include "integrators/common/render_stats.h"
+#include "integrators/common/trace_settings.h"
 #include "scene/scene.h"
 
 namespace spbpm {
@@ -29,6 +30,15 @@ public:
 /// decorrelated PCG streams, so an image does not depend on thread scheduling.
 inline Rng rngFor(uint64_t seed, int64_t iteration, uint64_t stream) {
     return Rng(seed * 0x9E3779B97F4A7C15ULL + uint64_t(iteration), stream);
+}
+
+/// The numbers of `pixel`'s camera path at `iteration`: its stream, drawn from
+/// the pixel's stratified pairs first unless the render asks for independent
+/// numbers (render.sampler).
+inline Rng cameraPathRng(const TraceSettings& trace, int64_t iteration, uint32_t pixel) {
+    Rng rng = rngFor(trace.seed, iteration, pixel);
+    if (trace.sampler == PathSampler::Stratified) rng.stratify(StratifiedSequence(trace.seed, iteration, pixel));
+    return rng;
 }
 
 }  // namespace spbpm

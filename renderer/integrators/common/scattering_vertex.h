@@ -37,8 +37,11 @@ struct ScatteringVertex {
     }
     /// Samples the BSDF or the phase function (weight f / pdf, exactly 1 for phases).
     std::optional<BsdfSample> sample(Vec3 wo, Rng& rng, Transport mode) const {
-        if (hit) return material->sample(*hit, wo, rng.uniform(), {rng.uniform(), rng.uniform()}, mode);
-        Vec3 wi = medium->phase().sample(wo, {rng.uniform(), rng.uniform()});
+        if (hit) {
+            const Vec2 u = rng.uniform2D();  // the direction's pair, then the lobe's choice
+            return material->sample(*hit, wo, rng.uniform(), u, mode);
+        }
+        Vec3 wi = medium->phase().sample(wo, rng.uniform2D());
         return BsdfSample{wi, Rgb(1), medium->phase().pdf(wo, wi), false};
     }
     /// A mixed material's part for this vertex, drawn (the path's weight takes its factor).

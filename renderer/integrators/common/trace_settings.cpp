@@ -23,13 +23,14 @@ void TraceSettings::read(const SceneNode& node) {
         }
     }
     seed = uint64_t(node.getInt64("seed", int64_t(seed), 0, int64_t(1) << 53));
+    sampler = node.getEnum("sampler", sampler, kPathSamplerNames);
 }
 
 std::string TraceSettings::text() const {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "threads %d accuracy %.17g time_limit %.17g iterations %lld max_depth %d seed %llu effects %s",
+    std::snprintf(buf, sizeof buf, "threads %d accuracy %.17g time_limit %.17g iterations %lld max_depth %d seed %llu effects %s sampler %s",
                   threads, accuracy.value_or(-1), timeLimit, (long long)iterations.value_or(-1), maxDepth,
-                  (unsigned long long)seed, effects.names().c_str());
+                  (unsigned long long)seed, effects.names().c_str(), std::string(kPathSamplerNames.name(sampler)).c_str());
     return buf;
 }
 

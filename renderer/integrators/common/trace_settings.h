@@ -15,16 +15,25 @@
 // | max_depth    | 64       | [1, 65535]                          | the most path segments, counted as Mitsuba   |
 // | effects      | all four | direct, indirect, caustics, volume  | the light components to compute              |
 // | seed         | 1        | [0, 2^53]                           | the random seed                              |
+// | sampler      | independent | independent, stratified          | a camera path's numbers (stratified_sequence.h) |
 #pragma once
 #include <cstdint>
 #include <optional>
 #include <string>
+#include "core/enum_names.h"
 #include "scene/iteration_slice.h"
 #include "scene/light_component.h"
 
 namespace spbpm {
 
 class SceneNode;
+
+/// How a camera path draws its first decisions: from its pixel's stratified
+/// pairs (core/stratified_sequence.h), or independently (Mitsuba's
+/// `independent` sampler).
+enum class PathSampler { Stratified, Independent };
+inline constexpr EnumNames<PathSampler, 2> kPathSamplerNames{{{{PathSampler::Stratified, "stratified"},
+                                                                {PathSampler::Independent, "independent"}}}};
 
 struct TraceSettings {
     int threads = 0;                    // 0 = every core
@@ -34,6 +43,7 @@ struct TraceSettings {
     int maxDepth = 64;
     Effects effects;                    // the light components to compute (default: all)
     uint64_t seed = 1;
+    PathSampler sampler = PathSampler::Independent;
     /// The iterations this process traces: all, or a split job's task's share
     /// (set by the batch, never read from a scene).
     IterationSlice slice;

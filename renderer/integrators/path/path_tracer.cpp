@@ -23,7 +23,7 @@ void PathTracer::iterate(int64_t index, FilmAccumulator& film, RayCounts& counts
     tbb::parallel_for(tbb::blocked_range<int>(0, scene_.film.pixelCount(), 256), [&](const tbb::blocked_range<int>& r) {
         RayCounts& c = local.local();
         for (int p = r.begin(); p != r.end(); ++p) {
-            Rng rng = rngFor(trace_.seed, index, uint64_t(p));
+            Rng rng = cameraPathRng(trace_, index, uint32_t(p));
             ComponentRgb L = radiance(scene_.cameraSample(uint32_t(p), rng), rng, c);
             ++c.backwardPaths;
             if (!L.total().isFinite()) {

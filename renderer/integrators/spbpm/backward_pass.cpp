@@ -136,7 +136,7 @@ ComponentRgb BackwardPass::tracePath(uint32_t pixel, Rng& rng, float radius2Fact
         }
         if (direct && !material.isSpecular())
             L[LightComponent::Direct] += beta * sampleDirectLight(scene_, vertex, wo, rng, counts.backwardRays);
-        auto s = material.sample(*hit, wo, rng.uniform(), {rng.uniform(), rng.uniform()}, Transport::Radiance);
+        auto s = vertex.sample(wo, rng, Transport::Radiance);
         if (!s) break;
         beta *= s->weight;
         chainPdf = s->pdf;
@@ -211,7 +211,7 @@ BackwardPass::Result BackwardPass::trace(std::span<const uint32_t> pixels, int64
         RayCounts& c = f.counts;
         PathEnd end;
         for (size_t i = r.begin(); i != r.end(); ++i) {
-            Rng rng = rngFor(trace_.seed, index, pixels[i]);
+            Rng rng = cameraPathRng(trace_, index, pixels[i]);
             ComponentRgb L = spbpm_.continuePaths
                                  ? tracePathOn(pixels[i], rng, float(radius2Factor), plan, end, c)
                                  : tracePath(pixels[i], rng, float(radius2Factor), share, end, c);

@@ -181,9 +181,12 @@ private:
         return filter;
     }
 
-    /// A sampler is read for its sample count (the render's iterations) and seed only.
+    /// A sampler is read for its sample count (the render's iterations), its seed,
+    /// and whether it stratifies: `independent` is render.sampler's independent,
+    /// every other (stratified, multijitter, orthogonal, ldsampler) its stratified.
     void sampler(const Object& o) {
         Plugin p(o);
+        render_.add("sampler", text(p.type() == "independent" ? "independent" : "stratified", p.where()));
         if (auto count = p.integer("sample_count")) render_.add("iterations", std::move(*count));
         if (auto seed = p.integer("seed")) render_.add("seed", std::move(*seed));
         p.acceptAll();
