@@ -9,6 +9,7 @@ add_custom_target(spbpm_build_info
   COMMENT "spbpm's version and commit")
 add_library(spbpm_core STATIC
   core/transform.cpp
+  core/stratified_sequence.cpp
   core/colour_matching.cpp
   core/blackbody.cpp
   core/scene_node.cpp

@@ -183,7 +183,11 @@ TEST_CASE("Mitsuba XML: each plugin takes Mitsuba's defaults, not spbpm's", "[mi
     RenderSettings settings = RenderSettings::ofScene(*sampled);
     CHECK(settings.iterations.value_or(0) == 16);
     CHECK(settings.seed == 7);
-    CHECK(settings.sampler == PathSampler::Stratified);  // any sampler but independent stratifies
+    CHECK(settings.sampler == PathSampler::Stratified);  // Mitsuba's samplers but independent stratify
+    CHECK_THROWS_WITH(Scene::fromText("<scene version=\"3.0.0\"><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/><sampler type=\"jittered\"/>"
+                                      "<film type=\"hdrfilm\"/></sensor></scene>",
+                                      kXmlPath),
+                      Catch::Contains("scene.xml:1:") && Catch::Contains("jittered") && Catch::Contains("multijitter"));
     CHECK(sampled->film.width == 768);  // hdrfilm's own size and filter
     CHECK(sampled->film.height == 576);
     CHECK(sampled->film.filter.type() == PixelFilter::Type::Gaussian);

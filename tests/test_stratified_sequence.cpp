@@ -7,6 +7,7 @@
 #include <vector>
 #include "chi_square.h"
 #include "core/random.h"
+#include "integrators/common/integrator.h"
 
 using namespace spbpm;
 
@@ -61,6 +62,41 @@ TEST_CASE("Every aligned block of 2^m points of a pair is a (0,m,2)-net", "[stra
                         INFO("pixel " << pixel << " sequence " << s << " pair " << pair << " m " << m << " block " << block);
                         REQUIRE(isNet(points, m));
                     }
+}
+
+TEST_CASE("Within its stratum each point of a block lies at its own place: both coordinates are scrambled", "[stratified]") {
+    // An aligned block of 2^m Sobol points, shuffled but not scrambled, shares
+    // every digit beyond the m-th: each point would sit at the same offset within
+    // its 1/2^m stratum. Owen scrambling draws those digits afresh per point.
+    constexpr int m = 6, n = 1 << m;
+    for (int pair : {0, 3}) {
+        std::vector<double> dx, dy;
+        for (int64_t i = 0; i < n; ++i) {
+            const Vec2 p = pointOf(13, 99, 4, i, pair);
+            dx.push_back(double(p.x) * n - std::floor(double(p.x) * n));
+            dy.push_back(double(p.y) * n - std::floor(double(p.y) * n));
+        }
+        for (const auto* offsets : {&dx, &dy}) {
+            double mean = 0, var = 0;
+            for (double d : *offsets) mean += d / n;
+            for (double d : *offsets) var += (d - mean) * (d - mean) / (n - 1);
+            INFO("pair " << pair << ": offsets' mean " << mean << ", variance " << var << " (uniform: 1/12)");
+            CHECK(var > 0.5 / 12);
+            CHECK(var < 1.5 / 12);
+        }
+    }
+}
+
+TEST_CASE("A stratified render's camera paths take the pairs: a pixel's film positions over one sequence form nets", "[stratified]") {
+    TraceSettings trace;
+    constexpr int m = 8;
+    for (PathSampler sampler : {PathSampler::Stratified, PathSampler::Independent}) {
+        trace.sampler = sampler;
+        std::vector<Vec2> positions;
+        for (int64_t n = 0; n < (1 << m); ++n) positions.push_back(cameraPathRng(trace, n * kSequences + 3, 321).uniform2D());
+        INFO(kPathSamplerNames.name(sampler));
+        CHECK(isNet(positions, m) == (sampler == PathSampler::Stratified));
+    }
 }
 
 TEST_CASE("Each stratified point alone is uniform, and pairs and sequences are independent", "[stratified]") {

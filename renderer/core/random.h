@@ -29,11 +29,16 @@ public:
     }
 
     /// Uniform in [0, 1), never 1.
-    float uniform() { return stratified_.active() ? stratified_.next1D() : float(nextUint() >> 8) * 0x1p-24f; }
+    float uniform() {
+        if (stratified_.active()) [[unlikely]]
+            return stratified_.next1D();
+        return float(nextUint() >> 8) * 0x1p-24f;
+    }
     /// Two numbers for one 2D decision (a film position, a point on a light, a
     /// direction): one stratified pair while there are any.
     Vec2 uniform2D() {
-        if (stratified_.active()) return stratified_.next2D();
+        if (stratified_.active()) [[unlikely]]
+            return stratified_.next2D();
         const float x = uniform();
         return {x, uniform()};
     }

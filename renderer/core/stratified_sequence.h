@@ -35,22 +35,16 @@ public:
     StratifiedSequence() = default;
     /// The pairs of `pixel` (any stream id) at global iteration `iteration`.
     StratifiedSequence(uint64_t seed, int64_t iteration, uint64_t pixel)
-        : index_(uint32_t(uint64_t(iteration) / kSequences)),
-          seed_(mix(mix(seed ^ 0x5851F42D4C957F2DULL) + pixel * kSequences + uint64_t(iteration) % kSequences)),
+        : seed_(mix(mix(seed ^ 0x5851F42D4C957F2DULL) + pixel * kSequences + uint64_t(iteration) % kSequences)),
+          index_(uint32_t(uint64_t(iteration) / kSequences)),
           left_(kPairs) {}
 
     /// Pairs are left to draw from.
     bool active() const { return left_ > 0; }
-    /// The next pair's first coordinate (its second is not drawn).
-    float next1D() {
-        const uint64_t s = nextPairSeed();
-        return toUnit(firstCoordinate(shuffledIndex(s), s));
-    }
-    Vec2 next2D() {
-        const uint64_t s = nextPairSeed();
-        const uint32_t i = shuffledIndex(s);
-        return {toUnit(firstCoordinate(i, s)), toUnit(nestedUniformScramble(sobolSecond(i), uint32_t((s * 0xD1342543DE82EF95ULL) >> 32)))};
-    }
+    /// The next pair's first coordinate (its second is not drawn). Out of line,
+    /// as next2D: Rng::uniform's hot loops keep only the test of active().
+    float next1D();
+    Vec2 next2D();
 
     static uint32_t reverseBits(uint32_t x) {
         x = __builtin_bswap32(x);
@@ -87,16 +81,16 @@ private:
     }
     static float toUnit(uint32_t bits) { return float(bits >> 8) * 0x1p-24f; }
     /// The seed of the next pair, which is used up.
-    uint64_t nextPairSeed() { return seed_ + uint64_t(kPairs - left_--) * 0x9E3779B97F4A7C15ULL; }
+    uint64_t nextPairSeed() { return mix(seed_ + uint64_t(kPairs - left_--) * 0x9E3779B97F4A7C15ULL); }
     /// The index shuffled for the pair of seed s.
     uint32_t shuffledIndex(uint64_t s) const { return nestedUniformScramble(index_, uint32_t(s >> 32)); }
     /// The first dimension, the index's bits reversed, Owen-scrambled:
     /// reverse(lk(reverse(reverse(i)))) = reverse(lk(i)).
     static uint32_t firstCoordinate(uint32_t index, uint64_t seed) { return reverseBits(lkHash(index, uint32_t(seed))); }
 
-    uint32_t index_ = 0;
     uint64_t seed_ = 0;
-    int left_ = 0;
+    uint32_t index_ = 0;
+    int32_t left_ = 0;  // the pairs left; 0: inactive
 };
 
 }  // namespace spbpm

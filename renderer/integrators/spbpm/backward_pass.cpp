@@ -30,8 +30,8 @@ double BackwardPass::volumeFootprintDistance(Vec3 p, const Medium* medium, doubl
 BackwardPass::Traced BackwardPass::traceOn(const VolumePhoton& at, const Medium* medium, const PhaseFunction::Split& traced,
                                            Rng& rng, RayCounts& counts) const {
     const PhaseFunction& phase = medium->phase();
-    float u1 = rng.uniform(), u2 = rng.uniform();
-    auto wi = phase.sampleSplit(at.wo, traced, {u1, u2}, rng.uniform());
+    const Vec2 u = rng.uniform2D();
+    auto wi = phase.sampleSplit(at.wo, traced, u, rng.uniform());
     if (!wi) return {};
     ++counts.tracedOn;
     PathStart start{Ray{at.p, *wi}, medium, at.beta, at.segments + 1, true, false};

@@ -183,10 +183,13 @@ private:
 
     /// A sampler is read for its sample count (the render's iterations), its seed,
     /// and whether it stratifies: `independent` is render.sampler's independent,
-    /// every other (stratified, multijitter, orthogonal, ldsampler) its stratified.
+    /// Mitsuba's others (stratified, multijitter, orthogonal, ldsampler) its stratified.
     void sampler(const Object& o) {
         Plugin p(o);
-        render_.add("sampler", text(p.type() == "independent" ? "independent" : "stratified", p.where()));
+        const std::string& type = p.type();
+        if (type != "independent" && type != "stratified" && type != "multijitter" && type != "orthogonal" && type != "ldsampler")
+            unsupported(p, "sampler", "independent, stratified, multijitter, orthogonal, ldsampler");
+        render_.add("sampler", text(type == "independent" ? "independent" : "stratified", p.where()));
         if (auto count = p.integer("sample_count")) render_.add("iterations", std::move(*count));
         if (auto seed = p.integer("seed")) render_.add("seed", std::move(*seed));
         p.acceptAll();
