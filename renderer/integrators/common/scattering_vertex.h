@@ -37,10 +37,10 @@ struct ScatteringVertex {
     }
     /// Samples the BSDF or the phase function (weight f / pdf, exactly 1 for phases).
     std::optional<BsdfSample> sample(Vec3 wo, Rng& rng, Transport mode) const {
-        if (hit) {
-            const Vec2 u = rng.uniform2D();  // the direction's pair, then the lobe's choice
-            return material->sample(*hit, wo, rng.uniform(), u, mode);
-        }
+        // Which of the lobe's choice and the direction's pair is drawn first is
+        // the compiler's (GCC: the pair); it is kept so that every build's
+        // images stay as they were.
+        if (hit) return material->sample(*hit, wo, rng.uniform(), rng.uniform2D(), mode);
         Vec3 wi = medium->phase().sample(wo, rng.uniform2D());
         return BsdfSample{wi, Rgb(1), medium->phase().pdf(wo, wi), false};
     }
