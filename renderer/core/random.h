@@ -3,6 +3,7 @@
 // (stratified_sequence.h), then PCG's numbers.
 #pragma once
 #include <cstdint>
+#include "core/hash.h"
 #include "core/stratified_sequence.h"
 #include "core/vector.h"
 
@@ -46,11 +47,7 @@ public:
     void stratify(const StratifiedSequence& s) { stratified_ = s; }
 
 private:
-    static uint64_t mix(uint64_t v) {  // splitmix64 finalizer: decorrelates nearby seeds
-        v = (v ^ (v >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        v = (v ^ (v >> 27)) * 0x94d049bb133111ebULL;
-        return v ^ (v >> 31);
-    }
+    static uint64_t mix(uint64_t v) { return splitmix64Finalizer(v); }  // decorrelates nearby seeds
     uint64_t state_ = 0, inc_ = 1;
     StratifiedSequence stratified_;
 };

@@ -23,6 +23,7 @@
 // randomizations, and the spread between them is the error of their mean.
 #pragma once
 #include <cstdint>
+#include "core/hash.h"
 #include "core/vector.h"
 
 namespace spbpm {
@@ -74,11 +75,7 @@ public:
     }
 
 private:
-    static uint64_t mix(uint64_t v) {  // splitmix64's finalizer
-        v = (v ^ (v >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        v = (v ^ (v >> 27)) * 0x94d049bb133111ebULL;
-        return v ^ (v >> 31);
-    }
+    static uint64_t mix(uint64_t v) { return splitmix64Finalizer(v); }
     static float toUnit(uint32_t bits) { return float(bits >> 8) * 0x1p-24f; }
     /// The seed of the next pair, which is used up.
     uint64_t nextPairSeed() { return mix(seed_ + uint64_t(kPairs - left_--) * 0x9E3779B97F4A7C15ULL); }
