@@ -74,12 +74,16 @@ def compare(spbpm, image, reference):
     return float(dict(line.split() for line in out.splitlines())["relative_rms_error"])
 
 
+def labelled(name, sampler):
+    """An estimator's row name: ESTIMATOR, or ESTIMATOR-SAMPLER for a sampler other than independent."""
+    return name if sampler == "independent" else f"{name}-{sampler}"
+
+
 def render_spbpm(args, scene, estimator, seconds, noise):
     """One spbpm render; returns its row."""
     scene_file = os.path.join(ROOT, "scenes", scene, "scene.yaml")
     reference = os.path.join(ROOT, "tests", "references", scene + ".exr")
-    suffix = "" if args.sampler == "independent" else "-" + args.sampler
-    image = os.path.join(args.out, f"{scene}_{estimator}{suffix}_{seconds:g}s.exr")
+    image = os.path.join(args.out, f"{scene}_{labelled(estimator, args.sampler)}_{seconds:g}s.exr")
     cmd = [args.spbpm, "render", scene_file, "-o", image, "-q", "--integrator", estimator, "--time-limit", str(seconds),
            "--threads", str(args.threads), "--reference", reference, "--sampler", args.sampler]
     if args.fresh or not os.path.exists(os.path.splitext(image)[0] + ".json"):
@@ -89,7 +93,7 @@ def render_spbpm(args, scene, estimator, seconds, noise):
     error = without_reference_noise(compare(args.spbpm, image, reference), noise)
     history = [(h["seconds"], without_reference_noise(h["reference_error"], noise))
                for h in record["history"] if "reference_error" in h]
-    row = {"scene": scene, "estimator": estimator + suffix, "seconds": record["seconds"], "iterations": record["iterations"],
+    row = {"scene": scene, "estimator": labelled(estimator, args.sampler), "seconds": record["seconds"], "iterations": record["iterations"],
            "error": error, "exponent": fit_exponent(history, seconds),
            "est_over_true": (record["estimated_error"] or float("nan")) / error if error > 0 else float("nan")}
     t = record.get("techniques", {})
@@ -168,8 +172,7 @@ def render_mitsuba_now(args, scene, seconds, noise):
         total = img * spp_pass if total is None else total + img * spp_pass
         spp += spp_pass
         history.append((spent, without_reference_noise(mr.metric(total / spp, exact), noise)))
-    label = "mitsuba" + ("" if args.mitsuba_sampler == "independent" else "-" + args.mitsuba_sampler)
-    return {"scene": scene, "estimator": label, "seconds": spent, "iterations": spp, "error": history[-1][1],
+    return {"scene": scene, "estimator": labelled("mitsuba", args.mitsuba_sampler), "seconds": spent, "iterations": spp, "error": history[-1][1],
             "exponent": fit_exponent(history, spent), "est_over_true": float("nan")}
 
 
