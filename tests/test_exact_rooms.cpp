@@ -98,7 +98,7 @@ TEST_CASE("exact rooms: albedo-1 media, every integrator and method", "[exact][m
              RoomRun{"fog-inside", SPBPM, Sync, 2, 3072, 1, 0},
              RoomRun{"fog-inside", SPBPM, SemiSync, 2, 512, 8},
              RoomRun{"fog-touching", PT, Sync, 2, 256, 1},
-             RoomRun{"fog-touching", SPBPM, Async, 2, 3072, 8, 0},
+             RoomRun{"fog-touching", SPBPM, Async, 2, 4608, 8, 0},
              RoomRun{"fog-touching", SPBPM, Sync, 2, 512, 1},
              RoomRun{"vdb-fog", PT, Sync, 2, 256, 1},
              RoomRun{"vdb-fog", SPBPM, SemiSync, 2, 512, 8},

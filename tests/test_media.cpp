@@ -352,10 +352,10 @@ namespace {
 /// An albedo-1 medium sphere (behind a null boundary) under a uniform sky L:
 /// scattering without absorption in a uniform radiance field leaves it uniform,
 /// so every pixel sees L, through the sphere or not.
-std::unique_ptr<Scene> volumetricFurnace(float g, float initialRadius = 0.5f, const std::string& render = "") {
+std::unique_ptr<Scene> volumetricFurnace(float g, float initialRadius = 0.5f, const std::string& render = "", int size = 16) {
     std::string text = R"(
 camera: {fov: 30, look_at: {origin: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 0]}}
-film: {width: 16, height: 16}
+film: {width: N, height: N}
 materials: {bounds: {type: null}}
 media: {cloud: {type: homogeneous, sigma_t: 2, albedo: 1, phase: {type: hg, g: G}}}
 shapes:
@@ -364,6 +364,7 @@ lights:
   - {type: constant, radiance: 1}
 render: {max_depth: 1000, initial_radius: R}
 )";
+    for (int k = 0; k < 2; ++k) text.replace(text.find(": N"), 3, ": " + std::to_string(size));
     text.replace(text.find("g: G"), 4, "g: " + std::to_string(g));
     text.replace(text.find("initial_radius: R"), 17, "initial_radius: " + std::to_string(initialRadius));
     if (!render.empty()) text.replace(text.find("initial_radius"), 0, render + ", ");
@@ -404,15 +405,21 @@ TEST_CASE("media: the volumetric furnace with a phase clip: merged and path-trac
 }
 
 TEST_CASE("media: the volumetric furnace at the default radius: kernels cut by the boundary lose no light", "[media][furnace][hard]") {
-    // At 16^2 and the default initial radius 3 a volume photon's kernel is
-    // about a tenth of the sphere's radius, and a third of the photons lie
-    // within it of the boundary: dividing their beams by the whole disk made
-    // the sphere 1.5 % dark (beam_kernel.h).
-    auto scene = volumetricFurnace(0.6f, 3.0f);
+    // At the default initial radius 3 a volume photon's kernel is a good part
+    // of the sphere's radius, and many photons lie within it of the boundary.
+    // Dividing their beams by the whole disk makes the sphere 1.8 % dark here
+    // (kernel_edges: false), and a support on one side of the photon alone made
+    // it 2 % bright at its rim at 16 x 16 (beam_kernel.h), so every pixel that
+    // sees the sphere counts. The
+    // estimator's own bias, of second order in r (the scattered light is
+    // concave in the ball: 0.5 % dark at 16 x 16), falls 16-fold at 64 x 64,
+    // below what the check resolves.
+    auto scene = volumetricFurnace(0.6f, 3.0f, "", 64);
     RenderSettings s = RenderSettings::ofScene(*scene);
     s.spbpm.method = ParallelMethod::Sync;
-    const auto inside = [](int x, int y) { return (x - 7.5) * (x - 7.5) + (y - 7.5) * (y - 7.5) < 5.0 * 5.0; };
-    auto result = test::renderBlocks(*scene, s, 8192, 16, inside);
+    // The sphere's image has a radius of 24.4 pixels: 64/2 tan(asin(1/5)) / tan(15 deg).
+    const auto seesSphere = [](int x, int y) { return (x - 31.5) * (x - 31.5) + (y - 31.5) * (y - 31.5) < 24.0 * 24.0; };
+    auto result = test::renderBlocks(*scene, s, 512, 16, seesSphere);
     INFO("mean " << result.whole.mean << " +- " << result.whole.standardError);
     CHECK(test::sigmas(result.whole, 1.0) < 4);
     CHECK(result.whole.standardError < 0.002);  // the check sees a 0.8 % bias
@@ -614,49 +621,104 @@ shapes:
     CHECK(near > 50);  // about 1 - exp(-1) of them lie nearer than one mean free path
 }
 
-TEST_CASE("media: the part of a beam's disk on the photon's side of a boundary", "[media][photonmap]") {
-    // Against counting points drawn uniformly on the disk.
+TEST_CASE("media: the part of a beam's disk in the photon's support, cut by one plane or several", "[media][photonmap]") {
+    // Against counting points drawn uniformly on the disk, which must also be
+    // the points inKernelSupport keeps.
     Rng rng(5);
     const float r = 0.3f;
-    for (int trial = 0; trial < 40; ++trial) {
-        const KernelBoundary boundary{sampleUniformSphere({rng.uniform(), rng.uniform()}), r * rng.uniform()};
-        const Vec3 w = sampleUniformSphere({rng.uniform(), rng.uniform()});
-        const Frame disk(w);
-        constexpr int kPoints = 20000;
-        int inside = 0;
-        for (int i = 0; i < kPoints; ++i) {
-            const Vec2 u = sampleUniformDisk({rng.uniform(), rng.uniform()});
-            inside += dot(disk.toWorld({r * u.x, r * u.y, 0}), boundary.n) < boundary.distance;
+    for (int planes = 1; planes <= KernelBoundary::kMaxPlanes; ++planes)
+        for (int trial = 0; trial < 20; ++trial) {
+            KernelBoundary boundary;
+            for (int i = 0; i < planes; ++i)
+                boundary.planes[boundary.count++] = {sampleUniformSphere(rng.uniform2D()), r * rng.uniform()};
+            const Vec3 w = sampleUniformSphere(rng.uniform2D());
+            const Frame disk(w);
+            constexpr int kPoints = 20000;
+            int inside = 0;
+            for (int i = 0; i < kPoints; ++i) {
+                const Vec2 u = sampleUniformDisk(rng.uniform2D());
+                inside += inKernelSupport(boundary, r * r, disk.toWorld({r * u.x, r * u.y, 0}));
+            }
+            const double expected = double(inside) / kPoints, sigma = std::sqrt(expected * (1 - expected) / kPoints);
+            INFO(planes << " planes, the first at " << boundary.planes[0].distance / r << " r, n.w " << dot(boundary.planes[0].n, w));
+            CHECK(std::abs(kernelInsideFraction(boundary, r * r, w) - expected) < 4 * sigma + 1e-4);
         }
-        const double expected = double(inside) / kPoints, sigma = std::sqrt(expected * (1 - expected) / kPoints);
-        INFO("distance " << boundary.distance / r << " r, n.w " << dot(boundary.n, w));
-        CHECK(std::abs(kernelInsideFraction(boundary, r * r, w) - expected) < 4 * sigma + 1e-4);
-    }
-    CHECK(kernelInsideFraction({Vec3(0, 0, 1), 0}, r * r, Vec3(1, 0, 0)) == Approx(0.5));  // a plane through the centre
-    CHECK(kernelInsideFraction({Vec3(0, 0, 1), 0}, r * r, Vec3(0, 0, 1)) == 1);            // the disk parallel to it
-    CHECK(kernelInsideFraction({}, r * r, Vec3(1, 0, 0)) == 1);                            // no boundary
+    const KernelBoundary throughCentre{{KernelPlane{Vec3(0, 0, 1), 0}}, 1};
+    // A plane through the centre keeps the strip [-r/10, 0] ...
+    const double strip = (std::asin(0.1) + 0.1 * std::sqrt(0.99)) / M_PI;
+    CHECK(kernelInsideFraction(throughCentre, r * r, Vec3(1, 0, 0)) == Approx(strip).epsilon(1e-5));
+    CHECK(kernelInsideFraction(throughCentre, r * r, Vec3(0, 0, 1)) == 1);  // ... none where the disk lies parallel to it
+    // One at r/2 the strip [-r/2, r/2]: what lies beyond either chord goes.
+    const KernelBoundary half{{KernelPlane{Vec3(0, 0, 1), 0.5f * r}}, 1};
+    CHECK(kernelInsideFraction(half, r * r, Vec3(1, 0, 0)) == Approx(1 - 2 * (std::acos(0.5) - 0.5 * std::sqrt(0.75)) / M_PI).epsilon(1e-5));
+    CHECK(kernelInsideFraction({}, r * r, Vec3(1, 0, 0)) == 1);  // no boundary
 }
 
-TEST_CASE("media: a volume photon finds the nearest plane that beams do not cross", "[media][photonmap]") {
-    // Fog in [-1, 1]^3 bounded by null faces to vacuum, and within it a sphere
-    // of other fog: beams end at the cube's faces, not at the sphere.
+TEST_CASE("media: a volume photon's support is cut by every surface within r that beams do not cross", "[media][photonmap]") {
+    // Fog in [-1, 1]^3 bounded by null faces to vacuum, within it a sphere of
+    // other fog (beams end at the cube's faces, not at the sphere) and an
+    // opaque ball.
     auto scene = Scene::fromText(R"(
 camera: {look_at: {origin: [0, 0, 5], target: [0, 0, 0]}}
-materials: {bounds: {type: null}}
+materials: {bounds: {type: null}, grey: {type: diffuse}}
 media: {fog: {type: homogeneous, sigma_t: 1}, denser: {type: homogeneous, sigma_t: 4}}
 shapes:
   - {type: cube, material: bounds, interior: fog}
   - {type: sphere, center: [0.5, 0.5, 0], radius: 0.2, material: bounds, interior: denser, exterior: fog}
+  - {type: sphere, center: [-0.5, 0.5, 0], radius: 0.2, material: grey, interior: fog, exterior: fog}
 )", "/tmp/spbpm-tests/kernel-boundary.yaml");
     const Medium* fog = scene->mediumAt(Vec3(0, 0, 0));
     REQUIRE(fog != nullptr);
-    uint64_t rays = 0;
-    const KernelBoundary nearWall = kernelBoundary(*scene, Vec3(0.1f, -0.93f, 0.2f), fog, 0.2f, rays);
-    CHECK(nearWall.distance == Approx(0.07).margin(1e-4));
-    CHECK(nearWall.n.y == Approx(-1).margin(1e-5));
-    CHECK(kernelBoundary(*scene, Vec3(0.5f, 0.5f, 0.25f), fog, 0.2f, rays).distance == INFINITY);  // only the sphere
-    CHECK(kernelBoundary(*scene, Vec3(0, 0, 0), fog, 0.2f, rays).distance == INFINITY);           // nothing within r
-    CHECK(rays == 18);
+    std::vector<NearbyPrimitive> nearby;
+    const auto planesAt = [&](Vec3 p) { return kernelBoundary(*scene, p, fog, 0.2f, nearby); };
+    // A face: one plane (its two triangles one plane), at the photon's distance.
+    const KernelBoundary face = planesAt(Vec3(0.1f, -0.93f, 0.2f));
+    REQUIRE(face.count == 1);
+    CHECK(face.planes[0].distance == Approx(0.07).margin(1e-4));
+    CHECK(face.planes[0].n.y == Approx(-1).margin(1e-5));
+    // A face met at a slant from the photon's own frame (what six probes missed).
+    const KernelBoundary slant = planesAt(Vec3(0.3f, 0.3f, -0.85f));
+    REQUIRE(slant.count == 1);
+    CHECK(slant.planes[0].distance == Approx(0.15).margin(1e-4));
+    // An edge and a corner: the faces' planes, nearest first.
+    const KernelBoundary edge = planesAt(Vec3(0.95f, -0.9f, 0));
+    REQUIRE(edge.count == 2);
+    CHECK(edge.planes[0].n.x == Approx(1).margin(1e-5));
+    CHECK(edge.planes[1].n.y == Approx(-1).margin(1e-5));
+    CHECK(planesAt(Vec3(0.9f, 0.92f, -0.94f)).count == 3);
+    // The opaque ball, from outside: the plane touching it nearest the photon.
+    const KernelBoundary ball = planesAt(Vec3(-0.5f, 0.5f, 0.3f));
+    REQUIRE(ball.count == 1);
+    CHECK(ball.planes[0].distance == Approx(0.1).margin(1e-4));
+    CHECK(ball.planes[0].n.z == Approx(-1).margin(1e-5));
+    CHECK(planesAt(Vec3(0.5f, 0.5f, 0.25f)).count == 0);  // only the sphere of denser fog
+    CHECK(planesAt(Vec3(0, 0, 0)).count == 0);            // nothing within r
+}
+
+TEST_CASE("media: inside a ball of fog the support keeps to the ball", "[media][photonmap]") {
+    // The plane across the radius at h = (R^2 - D^2 - r^2) / 2D: every point of
+    // the disk on the photon's side of it lies in the ball.
+    auto scene = Scene::fromText(R"(
+camera: {look_at: {origin: [0, 0, 5], target: [0, 0, 0]}}
+materials: {bounds: {type: null}}
+media: {fog: {type: homogeneous, sigma_t: 1}}
+shapes:
+  - {type: sphere, center: [0, 0, 0], radius: 1, material: bounds, interior: fog}
+)", "/tmp/spbpm-tests/kernel-ball.yaml");
+    const Medium* fog = scene->mediumAt(Vec3(0, 0, 0));
+    REQUIRE(fog != nullptr);
+    std::vector<NearbyPrimitive> nearby;
+    const float r = 0.3f;
+    const KernelBoundary b = kernelBoundary(*scene, Vec3(0, 0.8f, 0), fog, r, nearby);
+    REQUIRE(b.count == 1);
+    CHECK(b.planes[0].n.y == Approx(1).margin(1e-6));
+    CHECK(b.planes[0].distance == Approx((1 - 0.64 - 0.09) / 1.6).margin(1e-5));
+    Rng rng(3);
+    for (int i = 0; i < 10000; ++i) {
+        const Vec3 offset = sampleUniformSphere(rng.uniform2D()) * (r * std::cbrt(rng.uniform()));
+        if (inKernelSupport(b, r * r, offset)) CHECK(length(Vec3(0, 0.8f, 0) + offset) < 1);
+    }
+    CHECK(kernelBoundary(*scene, Vec3(0, 0.5f, 0), fog, r, nearby).count == 0);  // the ball farther than r
 }
 
 namespace {

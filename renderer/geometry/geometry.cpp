@@ -101,6 +101,7 @@ Geometry::Geometry(const std::vector<Shape>& shapes) : shapes_(shapes) {
     nullOnScatterer_ = nullSurfacesOnScatterers(shapes);
     for (unsigned id = 0; id < shapes.size(); ++id) {
         const Shape& shape = shapes[id];
+        if (std::holds_alternative<Sphere>(shape.geometry)) spheres_.push_back(id);
         RTCGeometry g = makeGeometry(shape);
         if (shape.isNullSurface) {
             rtcSetGeometryOccludedFilterFunction(g, &passThrough);
@@ -195,19 +196,20 @@ namespace {
 struct NearbyQuery {
     const std::vector<Shape>* shapes;
     std::vector<NearbyPrimitive>* out;
+    bool nullSurfaces;
 };
 
 /// Embree calls it for each primitive whose bounds meet the query's sphere.
 bool collectNearby(RTCPointQueryFunctionArguments* args) {
     auto* query = static_cast<NearbyQuery*>(args->userPtr);
     const Shape& shape = (*query->shapes)[args->geomID];
-    if (!shape.isNullSurface) query->out->push_back({&shape, args->primID});
+    if (query->nullSurfaces || !shape.isNullSurface) query->out->push_back({&shape, args->primID});
     return false;  // the query's radius stays
 }
 
 }  // namespace
 
-void Geometry::primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>& out) const {
+void Geometry::primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>& out, bool nullSurfaces) const {
     out.clear();
     RTCPointQuery query;
     query.x = p.x;
@@ -217,8 +219,11 @@ void Geometry::primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>
     query.time = 0;
     RTCPointQueryContext context;
     rtcInitPointQueryContext(&context);
-    NearbyQuery collect{&shapes_, &out};
+    NearbyQuery collect{&shapes_, &out, nullSurfaces};
     rtcPointQuery(scene_, &query, &context, &collectNearby, &collect);
+    const Bounds3 ball = Bounds3{p, p}.grown(radius);
+    for (uint32_t id : spheres_)
+        if ((nullSurfaces || !shapes_[id].isNullSurface) && ball.overlaps(shapes_[id].bounds())) out.push_back({&shapes_[id], 0});
 }
 
 std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {

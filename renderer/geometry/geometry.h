@@ -54,7 +54,7 @@ inline bool mayMeetBoundary(const Bounds3& boundary, const Bounds3& other, float
     return boundary.grown(window).overlaps(other) && !boundary.grown(-window).contains(other);
 }
 
-/// A primitive of a scattering surface (not a null one) near a point.
+/// A primitive of a surface near a point.
 struct NearbyPrimitive {
     const Shape* shape;
     uint32_t primitive;  // the triangle of a mesh; 0 for a sphere
@@ -100,9 +100,11 @@ public:
     /// Returns the count written to out.
     int boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCrossing* out, int capacity) const;
 
-    /// Every primitive of a scattering surface whose bounds come within radius of
-    /// p (Embree's point query): a superset of those that do, written to out.
-    void primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>& out) const;
+    /// Every primitive of a scattering surface (or of any surface, null ones
+    /// too, with nullSurfaces) whose bounds come within radius of p (Embree's
+    /// point query for the triangles, which it sees alone; each sphere's box
+    /// for the spheres): a superset of those that do, written to out.
+    void primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>& out, bool nullSurfaces = false) const;
 
     Bounds3 bounds() const { return bounds_; }
     /// The Embree device, for other acceleration structures (the volume photon map).
@@ -125,6 +127,7 @@ private:
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
     RTCScene boundaries_ = nullptr;  // the medium boundaries alone; null when there are none
+    std::vector<uint32_t> spheres_;  // the shapes that are spheres
     std::vector<bool> nullOnScatterer_;  // per shape: a null surface whose bounds meet a scattering shape's
     Bounds3 bounds_;
 };

@@ -27,6 +27,8 @@ struct TriangleMesh {
                                      // hit's uv is its barycentrics (b1, b2), as in Mitsuba
     std::vector<uint32_t> indices;   // three per triangle, counter-clockwise seen from the front
     size_t triangleCount() const { return indices.size() / 3; }
+    /// Corner k (0, 1, 2) of a triangle.
+    Vec3 corner(size_t triangle, int k) const { return positions[indices[3 * triangle + k]]; }
     /// The front becomes the back: the winding reverses and the normals turn.
     void flip();
     /// The texture coordinates at barycentrics (u, v) of a triangle, the point

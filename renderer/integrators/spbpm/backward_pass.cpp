@@ -71,7 +71,7 @@ void BackwardPass::leaveVolumePhoton(Vec3 p, const Medium* medium, Vec3 wo, Rgb 
     const float r2 = radius2(volumeFootprintDistance(p, medium, pathLength), radius2Factor);
     const float q = spbpm_.phaseMax();
     end.volume = VolumePhoton{p, wo, beta, medium->phase().g(), {q, merge.below, merge.above}, r2, {}, 0, 0, uint16_t(segments)};
-    if (spbpm_.kernelEdges) end.volume.boundary = kernelBoundary(scene_, p, medium, std::sqrt(r2), counts.backwardRays);
+    if (spbpm_.kernelEdges) end.volume.boundary = kernelBoundary(scene_, p, medium, std::sqrt(r2), end.nearby);
     end.kind = r2 > 0 ? PathEnd::Kind::Volume : PathEnd::Kind::None;
 }
 

@@ -84,7 +84,8 @@ void VolumePhotonMap::occluded(const RTCOccludedFunctionNArguments* args) {
     float t = dot(v, beam.w);
     if (t < 0 || t > beam.length) return;
     if (lengthSquared(v) - t * t >= ph.radius2) return;
-    // Divided by the part of the beam's disk on the photon's side of a boundary (beam_kernel.h).
+    // Only within the kernel's support, divided by its part of the beam's disk (beam_kernel.h).
+    if (!inKernelSupport(ph.boundary, ph.radius2, beam.w * t - v)) return;
     const PhaseFunction phase(ph.g);
     float merged = ph.merged.of(phase.eval(ph.wo, -beam.w));
     // spbpm-mis: the merge's share of the path.
