@@ -196,20 +196,20 @@ namespace {
 struct NearbyQuery {
     const std::vector<Shape>* shapes;
     std::vector<NearbyPrimitive>* out;
-    bool nullSurfaces;
+    bool everySurface;
 };
 
 /// Embree calls it for each primitive whose bounds meet the query's sphere.
 bool collectNearby(RTCPointQueryFunctionArguments* args) {
     auto* query = static_cast<NearbyQuery*>(args->userPtr);
     const Shape& shape = (*query->shapes)[args->geomID];
-    if (query->nullSurfaces || !shape.isNullSurface) query->out->push_back({&shape, args->primID});
+    if (query->everySurface || !shape.isNullSurface) query->out->push_back({&shape, args->primID});
     return false;  // the query's radius stays
 }
 
 }  // namespace
 
-void Geometry::primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>& out, bool nullSurfaces) const {
+void Geometry::primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>& out, bool everySurface) const {
     out.clear();
     RTCPointQuery query;
     query.x = p.x;
@@ -219,11 +219,12 @@ void Geometry::primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>
     query.time = 0;
     RTCPointQueryContext context;
     rtcInitPointQueryContext(&context);
-    NearbyQuery collect{&shapes_, &out, nullSurfaces};
+    NearbyQuery collect{&shapes_, &out, everySurface};
     rtcPointQuery(scene_, &query, &context, &collectNearby, &collect);
+    if (!everySurface) return;
     const Bounds3 ball = Bounds3{p, p}.grown(radius);
     for (uint32_t id : spheres_)
-        if ((nullSurfaces || !shapes_[id].isNullSurface) && ball.overlaps(shapes_[id].bounds())) out.push_back({&shapes_[id], 0});
+        if (ball.overlaps(shapes_[id].bounds())) out.push_back({&shapes_[id], 0});
 }
 
 std::optional<SurfaceHit> Geometry::intersect(const Ray& ray) const {

@@ -100,11 +100,11 @@ public:
     /// Returns the count written to out.
     int boundaryCrossings(const Ray& ray, float t0, float t1, BoundaryCrossing* out, int capacity) const;
 
-    /// Every primitive of a scattering surface (or of any surface, null ones
-    /// too, with nullSurfaces) whose bounds come within radius of p (Embree's
-    /// point query for the triangles, which it sees alone; each sphere's box
-    /// for the spheres): a superset of those that do, written to out.
-    void primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>& out, bool nullSurfaces = false) const;
+    /// Every triangle of a scattering surface whose bounds come within radius
+    /// of p (Embree's point query, which sees triangles alone): a superset of
+    /// those that do, written to out. With everySurface, those of null surfaces
+    /// too, and every sphere whose box does (a loop over the spheres).
+    void primitivesNear(Vec3 p, float radius, std::vector<NearbyPrimitive>& out, bool everySurface = false) const;
 
     Bounds3 bounds() const { return bounds_; }
     /// The Embree device, for other acceleration structures (the volume photon map).
