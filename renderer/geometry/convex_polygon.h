@@ -34,4 +34,17 @@ private:
 /// triangles and circular sectors, split where its edge a-b crosses the circle.
 double diskPolygonArea(std::span<const Vec2> corners, double radius);
 
+/// The area of the disk of `radius` about the origin of the plane z = 0 that
+/// lies on the side dot(x, m) < h of every line (each with m in that plane and
+/// h): a square about the disk, cut by each line, met with the disk.
+template <class Line>
+double diskAreaWithinLines(std::span<const Line> lines, float radius) {
+    const float s = 2 * radius;
+    ConvexPolygon square({-s, -s, 0}, {s, -s, 0}, {s, s, 0}, {-s, s, 0});
+    for (const Line& line : lines) square.cut(line.m, line.h);
+    std::array<Vec2, ConvexPolygon::kMaxCorners> flat;
+    for (int i = 0; i < square.size(); ++i) flat[i] = {square[i].x, square[i].y};
+    return diskPolygonArea(std::span(flat.data(), size_t(square.size())), radius);
+}
+
 }  // namespace spbpm

@@ -113,7 +113,11 @@ float kernelInsideFraction(const KernelBoundary& boundary, float radius2, Vec3 w
     // Each plane as two lines across the disk: -c' < dot(y, m) < c for y in the
     // disk's plane, m unit; a line cuts only where it comes within r.
     const float r = std::sqrt(radius2), floor = kMinHalfWidth * r;
-    std::array<std::pair<Vec3, float>, 2 * KernelBoundary::kMaxPlanes> cuts;
+    struct Line {
+        Vec3 m;
+        float h;
+    };
+    std::array<Line, 2 * KernelBoundary::kMaxPlanes> cuts;
     int n = 0;
     for (uint32_t i = 0; i < boundary.count; ++i) {
         const KernelPlane& plane = boundary.planes[i];
@@ -125,16 +129,12 @@ float kernelInsideFraction(const KernelBoundary& boundary, float radius2, Vec3 w
         if (cBelow < r * sine) cuts[n++] = {-across / sine, cBelow / sine};
     }
     if (n == 0) return 1;
-    if (n <= 2 && (n == 1 || dot(cuts[0].first, cuts[1].first) < -0.999999f))  // chords of one plane: parallel
-        return 1 - (segmentArea(cuts[0].second / r) + (n == 2 ? segmentArea(cuts[1].second / r) : 0)) / float(M_PI);
-    // A square around the disk, cut by each line, met with the disk.
+    if (n <= 2 && (n == 1 || dot(cuts[0].m, cuts[1].m) < -0.999999f))  // chords of one plane: parallel
+        return 1 - (segmentArea(cuts[0].h / r) + (n == 2 ? segmentArea(cuts[1].h / r) : 0)) / float(M_PI);
+    // Several: the lines in the disk's own frame, met with it exactly.
     const Frame frame(w);
-    const float s = 2 * r;
-    ConvexPolygon square({-s, -s, 0}, {s, -s, 0}, {s, s, 0}, {-s, s, 0});
-    for (int i = 0; i < n; ++i) square.cut(frame.toLocal(cuts[i].first), cuts[i].second);
-    std::array<Vec2, ConvexPolygon::kMaxCorners> flat;
-    for (int i = 0; i < square.size(); ++i) flat[i] = {square[i].x, square[i].y};
-    const double area = diskPolygonArea(std::span(flat.data(), size_t(square.size())), r);
+    for (int i = 0; i < n; ++i) cuts[i].m = frame.toLocal(cuts[i].m);
+    const double area = diskAreaWithinLines(std::span<const Line>(cuts.data(), size_t(n)), r);
     return float(std::max(area / (M_PI * radius2), 1e-3));
 }
 

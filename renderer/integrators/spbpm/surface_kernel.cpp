@@ -90,17 +90,6 @@ double ownTriangleArea(const LocalTriangle& tri, const SurfaceKernel& kernel, fl
     return diskPolygonArea(std::span(flat.data(), size_t(piece.size())), std::sqrt(rho2));
 }
 
-/// The disk of radius r in the tangent plane cut by the walls: a square well
-/// around it, cut, met with it.
-double cutDiskArea(const SurfaceKernel& kernel, float r) {
-    const float s = 2 * r;
-    ConvexPolygon square({-s, -s, 0}, {s, -s, 0}, {s, s, 0}, {-s, s, 0});
-    for (uint32_t k = 0; k < kernel.edgeCount; ++k) square.cut(kernel.edges[k].m, kernel.edges[k].h);
-    std::array<Vec2, ConvexPolygon::kMaxCorners> flat;
-    for (int i = 0; i < square.size(); ++i) flat[i] = {square[i].x, square[i].y};
-    return diskPolygonArea(std::span(flat.data(), size_t(square.size())), r);
-}
-
 }  // namespace
 
 SurfaceKernel surfaceKernel(const Geometry& geometry, const Shape& shape, Vec3 p, Vec3 n, float radius2,
@@ -128,7 +117,7 @@ SurfaceKernel surfaceKernel(const Geometry& geometry, const Shape& shape, Vec3 p
         // plane, and those within chord distance rho form a cap of area pi rho^2
         // (Archimedes): the ball and the slab keep rho^2 = min(r^2, 2 R 0.1 r).
         const float rho2 = std::min(radius2, 2 * sphere->radius * kSlabHalfThickness * r);
-        area += cutDiskArea(kernel, std::sqrt(rho2));
+        area += diskAreaWithinLines(std::span<const KernelEdge>(kernel.edges.data(), kernel.edgeCount), std::sqrt(rho2));
     }
     for (const LocalTriangle& tri : triangles)
         if (std::abs(tri.u.z) >= kSameSurfaceCos) area += ownTriangleArea(tri, kernel, r);
